@@ -1,0 +1,47 @@
+# libdwa3d_planner: what a real drone runs. Depends on Eigen, OctoMap and OMPL only.
+# Builds on its own (cmake -S planner -B build-planner) or as part of the whole project.
+cmake_minimum_required(VERSION 3.25)
+if(PROJECT_IS_TOP_LEVEL OR NOT DEFINED PROJECT_NAME)
+  project(dwa3d_planner VERSION 0.1.0 LANGUAGES CXX)
+  set(CMAKE_CXX_STANDARD 20)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  include(cmake/Dwa3dCompileOptions.cmake)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(octomap 1.9 REQUIRED)
+include(${CMAKE_CURRENT_LIST_DIR}/cmake/OmplTarget.cmake)
+
+add_library(octomap_imported INTERFACE)
+target_include_directories(octomap_imported SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(octomap_imported INTERFACE ${OCTOMAP_LIBRARIES})
+
+add_library(dwa3d_planner
+  src/occupancy_map.cc
+  src/dwa3d_params.cc
+  src/terms.cc
+  src/dwa3d.cc
+)
+add_library(dwa3d::planner ALIAS dwa3d_planner)
+target_include_directories(dwa3d_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(dwa3d_planner PUBLIC Eigen3::Eigen octomap_imported dwa3d::ompl)
+dwa3d_target_options(dwa3d_planner)
+
+# The command-line tools parse JSON; they are built when nlohmann-json and CLI11 are present
+# (tools/setup.sh installs both). The library itself never needs them.
+find_package(nlohmann_json 3 QUIET)
+find_package(CLI11 QUIET)
+if(nlohmann_json_FOUND AND CLI11_FOUND)
+  add_library(dwa3d_planner_io tools/case_io.cc)
+  target_include_directories(dwa3d_planner_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+  target_link_libraries(dwa3d_planner_io PUBLIC dwa3d_planner nlohmann_json::nlohmann_json)
+  dwa3d_target_options(dwa3d_planner_io)
+
+  add_executable(dwa3d-plan tools/dwa3d_plan.cc)
+  target_link_libraries(dwa3d-plan PRIVATE dwa3d_planner_io CLI11::CLI11)
+  dwa3d_target_options(dwa3d-plan)
+else()
+  message(STATUS "dwa3d planner: nlohmann-json or CLI11 not found; skipping dwa3d-plan")
+endif()

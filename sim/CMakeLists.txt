@@ -1,0 +1,17 @@
+# libdwa3d_sim: MuJoCo hexarotor, Embree OS0-32, closed loop, rendering. Each module below is its
+# own static library so that modules build and test independently; dwa3d_sim links them all.
+find_package(mujoco 2.2 REQUIRED)
+find_package(embree 3.13 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+add_library(dwa3d_sim_core src/mujoco_handle.cc)
+target_include_directories(dwa3d_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(dwa3d_sim_core PUBLIC mujoco::mujoco Eigen3::Eigen)
+dwa3d_target_options(dwa3d_sim_core)
+
+add_subdirectory(src/vehicle)
+add_subdirectory(src/sensors)
+add_subdirectory(apps)

@@ -1,0 +1,9 @@
+# dwa3d-sim: one program, one subcommand per file (*_command.cc), registered in dwa3d_sim.cc.
+add_executable(dwa3d-sim
+  dwa3d_sim.cc
+  fly_command.cc
+  lidar_command.cc
+)
+target_link_libraries(dwa3d-sim PRIVATE dwa3d_sim_vehicle dwa3d_sim_sensors CLI11::CLI11)
+target_include_directories(dwa3d-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+dwa3d_target_options(dwa3d-sim)

@@ -1,0 +1,13 @@
+// Subcommands of dwa3d-sim. Each Add*Command registers its subcommand on `app`; when that
+// subcommand runs, its callback stores the process exit code in `exit_code` (0 success,
+// 1 a run that failed its criteria, 2 bad input).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace dwa3d::sim::apps {
+
+void AddFlyCommand(CLI::App& app, int& exit_code);
+void AddLidarCommand(CLI::App& app, int& exit_code);
+
+}  // namespace dwa3d::sim::apps

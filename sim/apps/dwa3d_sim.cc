@@ -1,0 +1,19 @@
+// dwa3d-sim: the simulator's command line. Usage errors exit 2.
+#include <iostream>
+
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"dwa3d-sim: software-in-the-loop testbed for the DWA-3D planner"};
+  app.require_subcommand(1);
+  int exit_code = 0;
+  dwa3d::sim::apps::AddFlyCommand(app, exit_code);
+  dwa3d::sim::apps::AddLidarCommand(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  return exit_code;
+}

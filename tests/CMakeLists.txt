@@ -1,0 +1,24 @@
+# GTest suites. Every ctest test carries one label: unit, integration, scenario or render.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# dwa3d_add_gtest(NAME LABEL <label> SOURCES <files...> LIBS <targets...> [TIMEOUT s])
+function(dwa3d_add_gtest name)
+  cmake_parse_arguments(ARG "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_LABEL MATCHES "^(unit|integration|scenario|render)$")
+    message(FATAL_ERROR "${name}: LABEL must be unit, integration, scenario or render")
+  endif()
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    DWA3D_SOURCE_DIR="${DWA3D_SOURCE_DIR}" DWA3D_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  dwa3d_target_options(${name})
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
+    PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT})
+endfunction()
+
+add_subdirectory(planner)
+add_subdirectory(sim)
