@@ -32,7 +32,8 @@ std::vector<std::string> OccupancyMapParams::Validate() const {
   check(std::isfinite(resolution_m) && resolution_m >= 0.01 && resolution_m <= 2.0, "resolution_m",
         "must be finite, in [0.01, 2] m");
   check(std::isfinite(max_range_m) && max_range_m > 0.0, "max_range_m", "must be finite and > 0");
-  check(std::isfinite(prob_hit) && prob_hit > 0.5 && prob_hit < 1.0, "prob_hit", "must be in (0.5, 1)");
+  check(std::isfinite(prob_hit) && prob_hit > 0.5 && prob_hit < 1.0, "prob_hit",
+        "must be in (0.5, 1)");
   check(std::isfinite(prob_miss) && prob_miss > 0.0 && prob_miss < 0.5, "prob_miss",
         "must be in (0, 0.5)");
   check(std::isfinite(clamp_min) && clamp_min > 0.0 && clamp_min < 0.5, "clamp_min",

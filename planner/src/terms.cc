@@ -1,1 +1,123 @@
-// in progress
+#include "dwa3d/local/terms.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace dwa3d {
+
+double WrapAngle(double a) {
+  if (!std::isfinite(a)) return a;
+  return std::remainder(a, 2.0 * std::numbers::pi);  // in [-pi, pi]
+}
+
+Pose PredictPose(const Pose& x, const Twist& v, double dt_s) {
+  Pose out;
+  out.yaw_rad = x.yaw_rad + v.wz_radps * dt_s;
+  out.p_W.x() = x.p_W.x() + v.vx_mps * dt_s * std::cos(out.yaw_rad);
+  out.p_W.y() = x.p_W.y() + v.vx_mps * dt_s * std::sin(out.yaw_rad);
+  out.p_W.z() = x.p_W.z() + v.vz_mps * dt_s;
+  return out;
+}
+
+std::vector<double> GridValues(double lo, double hi, double step_size) {
+  constexpr double kTol = 1e-9;
+  std::vector<double> out;
+  if (!(step_size > 0.0) || !(lo <= hi + kTol)) return out;
+  const long k_lo = static_cast<long>(std::ceil((lo - kTol) / step_size));
+  const long k_hi = static_cast<long>(std::floor((hi + kTol) / step_size));
+  for (long k = k_lo; k <= k_hi; ++k) out.push_back(static_cast<double>(k) * step_size);
+  return out;
+}
+
+std::vector<Twist> CandidateVelocities(const Twist& c, const Dwa3dParams& p) {
+  const double h = p.window_horizon_s;
+  const auto vx = GridValues(std::max(0.0, c.vx_mps - p.a_max_x * h),
+                             std::min(p.v_max_x, c.vx_mps + p.a_max_x * h), p.v_step_x);
+  const auto vz = GridValues(std::max(-p.v_max_z, c.vz_mps - p.a_max_z * h),
+                             std::min(p.v_max_z, c.vz_mps + p.a_max_z * h), p.v_step_z);
+  const auto wz = GridValues(std::max(-p.w_max_z, c.wz_radps - p.w_acc_max_z * h),
+                             std::min(p.w_max_z, c.wz_radps + p.w_acc_max_z * h), p.w_step_z);
+  std::vector<Twist> out;
+  out.reserve(vx.size() * vz.size() * wz.size());
+  for (double x : vx)
+    for (double z : vz)
+      for (double w : wz) out.push_back({x, z, w});
+  return out;
+}
+
+double HeadingYaw(const Pose& predicted, const Eigen::Vector3d& goal_W) {
+  const double rel = std::atan2(goal_W.y() - predicted.p_W.y(), goal_W.x() - predicted.p_W.x());
+  return 1.0 - std::abs(WrapAngle(rel - predicted.yaw_rad)) / std::numbers::pi;
+}
+
+double HeadingZ(double dz, double max_dz) { return max_dz > 0.0 ? 1.0 - dz / max_dz : 1.0; }
+
+double BeamElevation(const Twist& v) {
+  if (v.vx_mps == 0.0 && v.vz_mps == 0.0) return 0.0;
+  return std::atan2(v.vz_mps, v.vx_mps);
+}
+
+double BeamRayLength(double psi_i, double theta_j, const Dwa3dParams& p) {
+  const double rho_psi =
+      p.psi_max_beam_rad > 0.0 ? 1.0 - p.lambda_psi * std::abs(psi_i) / p.psi_max_beam_rad : 1.0;
+  const double rho_theta = p.theta_max_beam_rad > 0.0
+                               ? 1.0 - p.lambda_theta * std::abs(theta_j) / p.theta_max_beam_rad
+                               : 1.0;
+  return p.r_search_m * rho_psi * rho_theta;
+}
+
+std::vector<double> BeamAngles(double max_rad, double step_rad) {
+  // Symmetric about 0 and both ends included even when max is not a multiple of the step.
+  std::vector<double> out = GridValues(-max_rad, max_rad, step_rad);
+  if (out.empty() || out.front() > -max_rad + 1e-9) out.insert(out.begin(), -max_rad);
+  if (out.back() < max_rad - 1e-9) out.push_back(max_rad);
+  return out;
+}
+
+BeamResult CastBeam(const Pose& predicted, const Twist& v, const Dwa3dParams& p,
+                    const RayCastFn& cast) {
+  BeamResult r;
+  r.dist_min_m = p.r_search_m;
+  const double theta_beam = BeamElevation(v);
+  const auto psis = BeamAngles(p.psi_max_beam_rad, p.delta_psi_rad);
+  const auto thetas = BeamAngles(p.theta_max_beam_rad, p.delta_theta_rad);
+  for (double psi_i : psis) {
+    const double az = psi_i + predicted.yaw_rad;
+    const double c_az = std::cos(az);
+    const double s_az = std::sin(az);
+    for (double theta_j : thetas) {
+      const double length = BeamRayLength(psi_i, theta_j, p);
+      const double el = theta_j + theta_beam;
+      const Eigen::Vector3d dir(c_az * std::cos(el), s_az * std::cos(el), std::sin(el));
+      const double d = cast(predicted.p_W, dir, length);
+      ++r.rays_cast;
+      if (d >= 0.0) {
+        ++r.rays_hit;
+        r.dist_min_m = std::min(r.dist_min_m, d);
+      }
+    }
+  }
+  return r;
+}
+
+double DistanceTerm(double dist_min_m, const Dwa3dParams& p) {
+  return std::max(0.0, (dist_min_m - p.r_drone_m) / (p.r_search_m - p.r_drone_m));
+}
+
+bool Admissible(const Twist& v, double dist_min_m, const Dwa3dParams& p) {
+  const double d_col = std::max(0.0, dist_min_m - p.r_drone_m);
+  const double a_max = std::min(p.a_max_x, p.a_max_z);
+  return std::hypot(v.vx_mps, v.vz_mps) <= std::sqrt(2.0 * d_col * a_max);
+}
+
+double VelocityTerm(const Twist& v, double head_psi, const Dwa3dParams& p) {
+  const bool reward = p.k_z > p.k_psi || (p.k_psi > p.k_z && head_psi > 0.5);
+  return reward ? v.vx_mps / p.v_max_x : 0.0;
+}
+
+double Objective(double head_psi, double head_z, double dist, double vel, const Dwa3dParams& p) {
+  return p.alpha * (p.k_psi * head_psi + p.k_z * head_z) + p.beta * dist + p.gamma * vel;
+}
+
+}  // namespace dwa3d

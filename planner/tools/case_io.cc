@@ -1,1 +1,255 @@
-// in progress
+#include "case_io.h"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace dwa3d::io {
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void Fail(const std::string& key, const std::string& reason) {
+  throw CaseError(key + ": " + reason);
+}
+
+const json& Member(const json& obj, const std::string& path, const char* name) {
+  auto it = obj.find(name);
+  if (it == obj.end()) Fail(path + name, "missing");
+  return *it;
+}
+
+void ExpectObject(const json& j, const std::string& key, const std::set<std::string>& allowed) {
+  if (!j.is_object()) Fail(key, "must be an object");
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (!allowed.count(it.key()))
+      Fail(key.empty() ? it.key() : key + "." + it.key(), "unknown key");
+  }
+}
+
+double Number(const json& j, const std::string& key) {
+  if (!j.is_number()) Fail(key, "must be a number");
+  const double v = j.get<double>();
+  if (!std::isfinite(v)) Fail(key, "must be finite");
+  return v;
+}
+
+Eigen::Vector3d Vec3(const json& j, const std::string& key) {
+  if (!j.is_array() || j.size() != 3) Fail(key, "must be an array of 3 numbers");
+  return {Number(j[0], key + "[0]"), Number(j[1], key + "[1]"), Number(j[2], key + "[2]")};
+}
+
+struct ParamField {
+  const char* name;
+  double Dwa3dParams::*member;
+};
+
+constexpr ParamField kParamFields[] = {
+    {"alpha", &Dwa3dParams::alpha},
+    {"beta", &Dwa3dParams::beta},
+    {"gamma", &Dwa3dParams::gamma},
+    {"control_period_s", &Dwa3dParams::control_period_s},
+    {"prediction_dt_s", &Dwa3dParams::prediction_dt_s},
+    {"window_horizon_s", &Dwa3dParams::window_horizon_s},
+    {"k_psi", &Dwa3dParams::k_psi},
+    {"k_z", &Dwa3dParams::k_z},
+    {"r_search_m", &Dwa3dParams::r_search_m},
+    {"lambda_psi", &Dwa3dParams::lambda_psi},
+    {"lambda_theta", &Dwa3dParams::lambda_theta},
+    {"psi_max_beam_rad", &Dwa3dParams::psi_max_beam_rad},
+    {"theta_max_beam_rad", &Dwa3dParams::theta_max_beam_rad},
+    {"delta_psi_rad", &Dwa3dParams::delta_psi_rad},
+    {"delta_theta_rad", &Dwa3dParams::delta_theta_rad},
+    {"v_step_x", &Dwa3dParams::v_step_x},
+    {"v_step_z", &Dwa3dParams::v_step_z},
+    {"w_step_z", &Dwa3dParams::w_step_z},
+    {"v_max_x", &Dwa3dParams::v_max_x},
+    {"v_max_z", &Dwa3dParams::v_max_z},
+    {"w_max_z", &Dwa3dParams::w_max_z},
+    {"a_max_x", &Dwa3dParams::a_max_x},
+    {"a_max_z", &Dwa3dParams::a_max_z},
+    {"w_acc_max_z", &Dwa3dParams::w_acc_max_z},
+    {"r_drone_m", &Dwa3dParams::r_drone_m},
+    {"h_drone_m", &Dwa3dParams::h_drone_m},
+};
+
+Dwa3dParams ParseParams(const json& j) {
+  std::set<std::string> allowed{"unknown_is_obstacle"};
+  for (const ParamField& f : kParamFields) allowed.insert(f.name);
+  ExpectObject(j, "params", allowed);
+  Dwa3dParams p;
+  for (const ParamField& f : kParamFields) {
+    if (auto it = j.find(f.name); it != j.end()) {
+      p.*f.member = Number(*it, std::string("params.") + f.name);
+    }
+  }
+  if (auto it = j.find("unknown_is_obstacle"); it != j.end()) {
+    if (!it->is_boolean()) Fail("params.unknown_is_obstacle", "must be true or false");
+    p.unknown_is_obstacle = it->get<bool>();
+  }
+  const ValidationReport report = Validate(p);
+  if (!report.ok()) throw CaseError("params." + report.errors.front());
+  return p;
+}
+
+// "line:col" (1-based) of a byte offset, as editors show it.
+std::string LineCol(const std::string& text, std::size_t offset) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t i = 0; i < std::min(offset, text.size()); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return std::to_string(line) + ":" + std::to_string(col);
+}
+
+}  // namespace
+
+PlanningCase ParseCase(const json& j) {
+  ExpectObject(j, "", {"params", "state", "subgoal", "map"});
+  PlanningCase c;
+  if (auto it = j.find("params"); it != j.end()) c.params = ParseParams(*it);
+
+  const json& state = Member(j, "", "state");
+  ExpectObject(state, "state", {"position", "yaw", "velocity"});
+  c.pose.p_W = Vec3(Member(state, "state.", "position"), "state.position");
+  c.pose.yaw_rad = Number(Member(state, "state.", "yaw"), "state.yaw");
+  const json& vel = Member(state, "state.", "velocity");
+  ExpectObject(vel, "state.velocity", {"vx", "vz", "wz"});
+  c.velocity.vx_mps = Number(Member(vel, "state.velocity.", "vx"), "state.velocity.vx");
+  c.velocity.vz_mps = Number(Member(vel, "state.velocity.", "vz"), "state.velocity.vz");
+  c.velocity.wz_radps = Number(Member(vel, "state.velocity.", "wz"), "state.velocity.wz");
+
+  c.subgoal_W = Vec3(Member(j, "", "subgoal"), "subgoal");
+
+  const json& map = Member(j, "", "map");
+  ExpectObject(map, "map", {"resolution", "occupied", "free_box"});
+  c.resolution_m = Number(Member(map, "map.", "resolution"), "map.resolution");
+  if (c.resolution_m < 0.01 || c.resolution_m > 2.0)
+    Fail("map.resolution", "must be in [0.01, 2] m");
+  const json& occ = Member(map, "map.", "occupied");
+  if (!occ.is_array()) Fail("map.occupied", "must be an array of [x, y, z] points");
+  c.occupied_W.reserve(occ.size());
+  for (std::size_t i = 0; i < occ.size(); ++i) {
+    c.occupied_W.push_back(Vec3(occ[i], "map.occupied[" + std::to_string(i) + "]"));
+  }
+  if (auto it = map.find("free_box"); it != map.end()) {
+    ExpectObject(*it, "map.free_box", {"min", "max"});
+    const Eigen::Vector3d lo = Vec3(Member(*it, "map.free_box.", "min"), "map.free_box.min");
+    const Eigen::Vector3d hi = Vec3(Member(*it, "map.free_box.", "max"), "map.free_box.max");
+    if ((hi.array() < lo.array()).any()) Fail("map.free_box", "max must be >= min on every axis");
+    const Eigen::Vector3d cells = (hi - lo) / c.resolution_m;
+    if ((cells.array() + 1.0).prod() > kMaxFreeBoxVoxels) {
+      Fail("map.free_box", "spans more than 2e7 voxels at this resolution");
+    }
+    c.free_box_W = Eigen::AlignedBox3d(lo, hi);
+  }
+  return c;
+}
+
+PlanningCase LoadCase(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CaseError(path.string() + ": cannot open the case file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    // e.byte is 1-based.
+    throw CaseError(path.string() + ":" + LineCol(text, e.byte > 0 ? e.byte - 1 : 0) +
+                    ": malformed JSON");
+  } catch (const json::out_of_range& e) {
+    // nlohmann reports an overflowing literal ("1e999", i.e. infinity) with the token only:
+    // find it to name the line and the key it belongs to.
+    const std::string what = e.what();
+    const auto q0 = what.find('\''), q1 = what.rfind('\'');
+    const std::string token = q0 < q1 ? what.substr(q0 + 1, q1 - q0 - 1) : "";
+    const std::size_t at = token.empty() ? std::string::npos : text.find(token);
+    if (at == std::string::npos) throw CaseError(path.string() + ": number out of range");
+    std::string key = "(value)";
+    const std::size_t colon = text.rfind(':', at);
+    if (colon != std::string::npos) {
+      const std::size_t close = text.rfind('"', colon);
+      const std::size_t open = close == std::string::npos ? close : text.rfind('"', close - 1);
+      if (open != std::string::npos) key = text.substr(open + 1, close - open - 1);
+    }
+    throw CaseError(path.string() + ":" + LineCol(text, at) + ": " + key + ": " + token +
+                    " is not a finite number");
+  }
+  try {
+    return ParseCase(j);
+  } catch (const CaseError& e) {
+    throw CaseError(path.string() + ": " + e.what());
+  }
+}
+
+OccupancyMap BuildCaseMap(const PlanningCase& c) {
+  OccupancyMapParams mp;
+  mp.resolution_m = c.resolution_m;
+  OccupancyMap map(mp);
+  if (c.free_box_W) {
+    const octomap::OcTree& tree = map.tree();
+    const Eigen::Vector3d lo = c.free_box_W->min(), hi = c.free_box_W->max();
+    // Voxel centres inside the box: start from the centre of the voxel holding `lo`.
+    const octomap::OcTreeKey k0 = tree.coordToKey(lo.x(), lo.y(), lo.z());
+    const Eigen::Vector3d c0(tree.keyToCoord(k0[0]), tree.keyToCoord(k0[1]),
+                             tree.keyToCoord(k0[2]));
+    const double r = c.resolution_m;
+    for (double x = c0.x(); x <= hi.x() + 1e-9; x += r) {
+      if (x < lo.x() - 1e-9) continue;
+      for (double y = c0.y(); y <= hi.y() + 1e-9; y += r) {
+        if (y < lo.y() - 1e-9) continue;
+        for (double z = c0.z(); z <= hi.z() + 1e-9; z += r) {
+          if (z < lo.z() - 1e-9) continue;
+          map.setFree({x, y, z});
+        }
+      }
+    }
+  }
+  for (const Eigen::Vector3d& p : c.occupied_W) {
+    if (!map.setOccupied(p)) throw CaseError("map.occupied: point outside the map's key range");
+  }
+  return map;
+}
+
+nlohmann::json DecisionToJson(const Decision& d, const ValidationReport& report,
+                              const Evaluation* evaluation) {
+  json out;
+  out["command"] = {{"vx", d.command.vx_mps}, {"vz", d.command.vz_mps}, {"wz", d.command.wz_radps}};
+  out["emergency_brake"] = d.emergency_brake;
+  out["score"] = d.score;
+  out["terms"] = {{"head_psi", d.terms.head_psi},
+                  {"head_z", d.terms.head_z},
+                  {"dist", d.terms.dist},
+                  {"vel", d.terms.vel}};
+  out["dist_min"] = d.dist_min_m;
+  out["candidates"] = d.candidates;
+  out["admissible"] = d.admissible;
+  out["rays_cast"] = d.rays_cast;
+  out["warnings"] = report.warnings;
+  if (evaluation) {
+    json all = json::array();
+    for (const CandidateEvaluation& c : evaluation->candidates) {
+      all.push_back({{"vx", c.v.vx_mps},
+                     {"vz", c.v.vz_mps},
+                     {"wz", c.v.wz_radps},
+                     {"admissible", c.admissible},
+                     {"head_psi", c.terms.head_psi},
+                     {"head_z", c.terms.head_z},
+                     {"dist", c.terms.dist},
+                     {"vel", c.terms.vel},
+                     {"dist_min", c.dist_min_m},
+                     {"g", c.g}});
+    }
+    out["evaluated"] = std::move(all);
+  }
+  return out;
+}
+
+}  // namespace dwa3d::io

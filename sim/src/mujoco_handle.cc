@@ -63,7 +63,8 @@ ModelPtr LoadModelString(const std::string& mjcf_xml, const std::string& virtual
   };
   std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
   mj_defaultVFS(vfs.get());
-  if (mj_makeEmptyFileVFS(vfs.get(), virtual_name.c_str(), static_cast<int>(mjcf_xml.size())) != 0) {
+  if (mj_makeEmptyFileVFS(vfs.get(), virtual_name.c_str(), static_cast<int>(mjcf_xml.size())) !=
+      0) {
     throw MujocoError(virtual_name + ": could not create the in-memory model file");
   }
   const int index = mj_findFileVFS(vfs.get(), virtual_name.c_str());

@@ -1,1 +1,10 @@
-# planner tests
+dwa3d_add_gtest(test_dwa3d_terms LABEL unit SOURCES test_terms.cc LIBS dwa3d_planner)
+dwa3d_add_gtest(test_dwa3d_params LABEL unit SOURCES test_params.cc LIBS dwa3d_planner)
+dwa3d_add_gtest(test_occupancy_map LABEL unit SOURCES test_occupancy_map.cc LIBS dwa3d_planner)
+dwa3d_add_gtest(test_dwa3d_planner LABEL unit SOURCES test_dwa3d_planner.cc LIBS dwa3d_planner)
+if(TARGET dwa3d-plan)
+  find_package(nlohmann_json 3 REQUIRED)
+  dwa3d_add_gtest(test_dwa3d_plan_cli LABEL integration SOURCES test_dwa3d_plan_cli.cc
+    LIBS nlohmann_json::nlohmann_json)
+  add_dependencies(test_dwa3d_plan_cli dwa3d-plan)
+endif()

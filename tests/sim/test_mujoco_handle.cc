@@ -1,9 +1,9 @@
-#include "dwa3d/sim/mujoco_handle.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+
+#include "dwa3d/sim/mujoco_handle.h"
 
 namespace dwa3d::sim {
 namespace {

@@ -18,11 +18,11 @@
 namespace dwa3d {
 
 struct OccupancyMapParams {
-  double resolution_m = 0.10;     // voxel edge (the paper's 10 cm)
-  double max_range_m = 20.0;      // insertion range: longer rays clear free space up to here only
-  double prob_hit = 0.7;          // OctoMap's sensor model
+  double resolution_m = 0.10;  // voxel edge (the paper's 10 cm)
+  double max_range_m = 20.0;   // insertion range: longer rays clear free space up to here only
+  double prob_hit = 0.7;       // OctoMap's sensor model
   double prob_miss = 0.4;
-  double clamp_min = 0.1192;      // OctoMap's default clamping thresholds
+  double clamp_min = 0.1192;  // OctoMap's default clamping thresholds
   double clamp_max = 0.971;
   double occupancy_threshold = 0.5;
 
@@ -36,7 +36,7 @@ struct InsertStats {
   std::size_t inserted = 0;           // points that reached OctoMap
   std::size_t dropped_nonfinite = 0;  // NaN/inf coordinates (OctoMap's coordToKey is UB on them)
   std::size_t dropped_out_of_key_range = 0;  // beyond the tree's addressable cube
-  std::size_t beyond_max_range = 0;   // inserted as free space only, up to max_range_m
+  std::size_t beyond_max_range = 0;          // inserted as free space only, up to max_range_m
 };
 
 // What a cast ray met first.

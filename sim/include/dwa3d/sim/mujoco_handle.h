@@ -43,7 +43,8 @@ ModelPtr LoadModelFile(const std::filesystem::path& mjcf_path);
 // Compiles an MJCF document held in memory (through MuJoCo's VFS; nothing is written to disk).
 // `virtual_name` is the file name MuJoCo sees; it appears in its messages. Relative asset paths
 // resolve against the working directory: use LoadModelFile for models with mesh files.
-ModelPtr LoadModelString(const std::string& mjcf_xml, const std::string& virtual_name = "model.xml");
+ModelPtr LoadModelString(const std::string& mjcf_xml,
+                         const std::string& virtual_name = "model.xml");
 
 // mj_makeData with a null check.
 DataPtr MakeData(const mjModel& model);

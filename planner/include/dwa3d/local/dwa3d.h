@@ -1,0 +1,91 @@
+// Dwa3dPlanner: the DWA-3D reactive planner of the paper (section "DWA-3D (Reactive Planner)").
+//
+// Each control period it picks the command v = (v_x, v_z, w_z) that maximises
+// G = alpha (k_psi Head_psi + k_z Head_z) + beta Dist + gamma Vel over V_s, V_d and V_a, from the
+// pose estimate, the current velocity, the tracked subgoal and the occupancy map.
+//
+// Frames: W (world, z up); yaw about W's z. Units: metres, seconds, radians.
+// Thread safety: plan() is const and touches no shared state; one planner may serve several
+// threads as long as the map is not being modified meanwhile. Non-copyable (it owns its params).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "dwa3d/local/dwa3d_params.h"
+#include "dwa3d/local/terms.h"
+#include "dwa3d/map/occupancy_map.h"
+#include "dwa3d/types.h"
+
+namespace dwa3d {
+
+// The objective's terms for one candidate, each normalised to [0, 1].
+struct Terms {
+  double head_psi = 0.0;
+  double head_z = 0.0;
+  double dist = 0.0;
+  double vel = 0.0;
+};
+
+// One evaluated candidate (for the optional evaluation record).
+struct CandidateEvaluation {
+  Twist v;
+  bool admissible = false;
+  Terms terms;
+  double dist_min_m = 0.0;
+  double g = 0.0;
+};
+
+// Filled by plan() when asked for: every candidate in V_s and V_d, in CandidateVelocities order.
+struct Evaluation {
+  std::vector<CandidateEvaluation> candidates;
+};
+
+struct Decision {
+  Twist command;                 // always finite
+  bool emergency_brake = false;  // no admissible candidate: the reachable command nearest a stop
+  double score = 0.0;            // G of the chosen command (0 on emergency brake)
+  Terms terms;                   // of the chosen command
+  double dist_min_m = 0.0;       // of the chosen command's beam
+  std::size_t candidates = 0;    // |V_s and V_d|
+  std::size_t admissible = 0;    // |V_r|
+  std::size_t rays_cast = 0;     // over all candidates
+};
+
+class Dwa3dPlanner {
+ public:
+  // Throws std::invalid_argument listing the errors when Validate(params) fails.
+  explicit Dwa3dPlanner(const Dwa3dParams& params);
+  Dwa3dPlanner(const Dwa3dPlanner&) = delete;
+  Dwa3dPlanner& operator=(const Dwa3dPlanner&) = delete;
+
+  // One planning cycle. `current` is the measured (v_x, v_z, w_z); `subgoal_W` the tracked
+  // waypoint. `evaluation`, when not null, receives every candidate (costs nothing otherwise).
+  // Non-finite inputs yield an emergency brake toward zero.
+  Decision plan(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W,
+                const OccupancyMap& map, Evaluation* evaluation = nullptr) const;
+
+  // The same with any obstacle query (tests use analytic geometry); see RayCastFn.
+  Decision plan(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W,
+                const RayCastFn& cast, Evaluation* evaluation = nullptr) const;
+
+  // The reachable command nearest to a stop: each component of `current` moved toward 0 by at
+  // most its acceleration times the window horizon (v_x never below 0).
+  Twist brakeCommand(const Twist& current) const;
+
+  const Dwa3dParams& params() const { return params_; }
+
+ private:
+  Dwa3dParams params_;
+};
+
+// Ties within this tolerance on G are broken by smallest |w_z|, then smallest |v_z|, then largest
+// v_x, then positive w_z (turn left), then positive v_z (climb).
+inline constexpr double kScoreTieTolerance = 1e-9;
+
+// True when candidate a should win over b at (near) equal G.
+bool PreferOnTie(const Twist& a, const Twist& b);
+
+}  // namespace dwa3d

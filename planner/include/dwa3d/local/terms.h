@@ -1,0 +1,71 @@
+// The DWA-3D building blocks, each a pure function tested on its own (as nav2's DWB critics).
+// Frames: W (world, z up). Units: metres, seconds, radians. All functions are thread-safe.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "dwa3d/local/dwa3d_params.h"
+#include "dwa3d/types.h"
+
+namespace dwa3d {
+
+// The paper's pose prediction: yaw first, then x, y along the new yaw, z from v_z.
+Pose PredictPose(const Pose& x, const Twist& v, double dt_s);
+
+// Integer multiples k * step_size inside [lo, hi] (closed, 1e-9 tolerance), ascending.
+std::vector<double> GridValues(double lo, double hi, double step_size);
+
+// Candidate velocities: V_s intersected with V_d around `current`, on the parameter grid.
+// Ordered by v_x, then v_z, then w_z, ascending.
+std::vector<Twist> CandidateVelocities(const Twist& current, const Dwa3dParams& p);
+
+// Head_psi = 1 - |wrap(atan2(y_g - y', x_g - x') - yaw')| / pi, in [0, 1].
+double HeadingYaw(const Pose& predicted, const Eigen::Vector3d& goal_W);
+
+// Head_z = 1 - dz / max_dz, 1 when max_dz is 0. dz = |z_g - z'|.
+double HeadingZ(double dz, double max_dz);
+
+// theta_beam = atan2(v_z, v_x), 0 when both are 0.
+double BeamElevation(const Twist& v);
+
+// L_ij = r_search * rho_psi_i * rho_theta_j, with rho = 1 - lambda * |angle| / angle_max
+// (rho = 1 when angle_max is 0).
+double BeamRayLength(double psi_i, double theta_j, const Dwa3dParams& p);
+
+// The beam's ray offsets psi_i in [-psi_max, psi_max] (step delta_psi, both ends included);
+// likewise theta_j.
+std::vector<double> BeamAngles(double max_rad, double step_rad);
+
+// Distance to the first obstacle along a unit ray from origin_W, at most max_length_m; returns a
+// negative number when the ray meets nothing within max_length_m.
+using RayCastFn = std::function<double(const Eigen::Vector3d& origin_W,
+                                       const Eigen::Vector3d& dir_W, double max_length_m)>;
+
+struct BeamResult {
+  double dist_min_m = 0.0;  // starts at r_search; only rays that meet something lower it
+  std::size_t rays_cast = 0;
+  std::size_t rays_hit = 0;
+};
+
+// Algorithm "Distance term evaluation": casts the beam from the predicted pose, oriented by the
+// predicted yaw and by theta_beam of the command.
+BeamResult CastBeam(const Pose& predicted, const Twist& v, const Dwa3dParams& p,
+                    const RayCastFn& cast);
+
+// Dist = max(0, (dist_min - R_drone) / (r_search - R_drone)).
+double DistanceTerm(double dist_min_m, const Dwa3dParams& p);
+
+// V_a: sqrt(v_x^2 + v_z^2) <= sqrt(2 * d_col * a_max), d_col = max(0, dist_min - R_drone),
+// a_max = min(a_max_x, a_max_z).
+bool Admissible(const Twist& v, double dist_min_m, const Dwa3dParams& p);
+
+// Vel = v_x / v_max_x if k_z > k_psi, or if k_psi > k_z and Head_psi > 0.5; otherwise 0.
+double VelocityTerm(const Twist& v, double head_psi, const Dwa3dParams& p);
+
+// G = alpha * (k_psi * Head_psi + k_z * Head_z) + beta * Dist + gamma * Vel.
+double Objective(double head_psi, double head_z, double dist, double vel, const Dwa3dParams& p);
+
+}  // namespace dwa3d

@@ -1,0 +1,264 @@
+// Dwa3dPlanner: selection, tie-breaking, the emergency brake, the evaluation record, and the
+// behaviours the paper describes on small maps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "dwa3d/local/dwa3d.h"
+
+namespace dwa3d {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// A map with a known-free box and optional occupied boxes (voxel centres at 0.05 + 0.1 k).
+struct MapBuilder {
+  OccupancyMap map;
+  MapBuilder& freeBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    forEach(lo, hi, [this](const Eigen::Vector3d& p) { map.setFree(p); });
+    return *this;
+  }
+  MapBuilder& occupiedBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    forEach(lo, hi, [this](const Eigen::Vector3d& p) { map.setOccupied(p); });
+    return *this;
+  }
+  template <typename F>
+  static void forEach(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, F f) {
+    for (double x = lo.x() + 0.05; x < hi.x(); x += 0.1)
+      for (double y = lo.y() + 0.05; y < hi.y(); y += 0.1)
+        for (double z = lo.z() + 0.05; z < hi.z(); z += 0.1) f({x, y, z});
+  }
+};
+
+OccupancyMap OpenRoom() {
+  MapBuilder b;
+  b.freeBox({-4, -4, 0}, {6, 4, 3});
+  return std::move(b.map);
+}
+
+TEST(Dwa3dPlanner, RejectsInvalidParams) {
+  Dwa3dParams p;
+  p.alpha = 0.9;
+  EXPECT_THROW(Dwa3dPlanner{p}, std::invalid_argument);
+}
+
+TEST(Dwa3dPlanner, OpenSpaceGoalAheadFliesStraightAtTheHighestReachableSpeed) {
+  const OccupancyMap map = OpenRoom();
+  const Dwa3dPlanner planner(Dwa3dParams{});
+  Evaluation eval;
+  const Decision d = planner.plan({{0, 0, 1}, 0.0}, {0.15, 0, 0}, {4, 0, 1}, map, &eval);
+  EXPECT_FALSE(d.emergency_brake);
+  EXPECT_NEAR(d.command.vx_mps, 0.25, 1e-9);
+  EXPECT_DOUBLE_EQ(d.command.vz_mps, 0.0);
+  EXPECT_DOUBLE_EQ(d.command.wz_radps, 0.0);
+  EXPECT_EQ(d.candidates, 225u);
+  EXPECT_EQ(d.admissible, 225u);
+  EXPECT_EQ(d.rays_cast, 225u * 361u);
+  EXPECT_DOUBLE_EQ(d.dist_min_m, 1.5);
+  // G = 0.3 (0.2 * 1 + 0.8 * 1) + 0.6 * 1 + 0.1 * 0.25 / 0.3
+  EXPECT_NEAR(d.score, 0.3 + 0.6 + 0.1 * 0.25 / 0.3, 1e-12);
+  ASSERT_EQ(eval.candidates.size(), 225u);
+  // The record agrees with the decision, and no candidate beats the chosen one.
+  for (const CandidateEvaluation& c : eval.candidates) {
+    EXPECT_LE(c.g, d.score + kScoreTieTolerance);
+    EXPECT_TRUE(c.admissible);
+  }
+}
+
+TEST(Dwa3dPlanner, EvaluationRecordIsOptionalAndIdentical) {
+  const OccupancyMap map = OpenRoom();
+  const Dwa3dPlanner planner(Dwa3dParams{});
+  Evaluation eval;
+  const Decision a = planner.plan({{0, 0, 1}, 0.3}, {0.1, 0.05, 0.1}, {3, 2, 2}, map, &eval);
+  const Decision b = planner.plan({{0, 0, 1}, 0.3}, {0.1, 0.05, 0.1}, {3, 2, 2}, map);
+  EXPECT_EQ(a.command.vx_mps, b.command.vx_mps);
+  EXPECT_EQ(a.command.vz_mps, b.command.vz_mps);
+  EXPECT_EQ(a.command.wz_radps, b.command.wz_radps);
+  EXPECT_EQ(a.score, b.score);
+  EXPECT_EQ(eval.candidates.size(), a.candidates);
+}
+
+TEST(Dwa3dPlanner, HeadZNormalisedOverAdmissibleCandidates) {
+  const OccupancyMap map = OpenRoom();
+  const Dwa3dPlanner planner(Dwa3dParams{});
+  Evaluation eval;
+  // Goal 1 m above: v_z in [-0.1, 0.1] predicts z' in [0.9, 1.1]; max dz = 1.1.
+  planner.plan({{0, 0, 1}, 0.0}, {0.15, 0, 0}, {4, 0, 2}, map, &eval);
+  for (const CandidateEvaluation& c : eval.candidates) {
+    const double dz = std::abs(2.0 - (1.0 + c.v.vz_mps));
+    EXPECT_NEAR(c.terms.head_z, 1.0 - dz / 1.1, 1e-9);
+  }
+}
+
+TEST(Dwa3dPlanner, TieBreakOrder) {
+  EXPECT_TRUE(PreferOnTie({0.1, 0.0, 0.0}, {0.1, 0.0, 0.1}));     // smaller |w_z|
+  EXPECT_TRUE(PreferOnTie({0.1, 0.0, -0.1}, {0.1, 0.05, 0.1}));   // then smaller |v_z|
+  EXPECT_TRUE(PreferOnTie({0.2, 0.05, 0.1}, {0.1, 0.05, 0.1}));   // then larger v_x
+  EXPECT_TRUE(PreferOnTie({0.1, 0.0, 0.1}, {0.1, 0.0, -0.1}));    // then left
+  EXPECT_TRUE(PreferOnTie({0.1, 0.05, 0.0}, {0.1, -0.05, 0.0}));  // then up
+  EXPECT_FALSE(PreferOnTie({0.1, 0.0, 0.0}, {0.1, 0.0, 0.0}));
+}
+
+TEST(Dwa3dPlanner, TiesAreBrokenTowardNoTurn) {
+  // Head_psi is the only term that differs between +w_z and -w_z when the goal is straight
+  // ahead, and it is symmetric: w_z = 0 wins. With Vel off (k equal), every v_x ties except by
+  // heading; the largest v_x is preferred.
+  Dwa3dParams p;
+  p.k_psi = 0.5;
+  p.k_z = 0.5;
+  const Dwa3dPlanner planner(p);
+  const Decision d = planner.plan({{0, 0, 1}, 0.0}, {0.15, 0, 0}, {40, 0, 1}, OpenRoom());
+  EXPECT_DOUBLE_EQ(d.command.wz_radps, 0.0);
+  EXPECT_DOUBLE_EQ(d.command.vz_mps, 0.0);
+}
+
+TEST(Dwa3dPlanner, EmergencyBrakeWhenNothingIsAdmissible) {
+  // Everything unknown (treated as an obstacle) means every beam hits at the origin: only
+  // standing still would be admissible, and standing still is not reachable from 0.3 m/s.
+  OccupancyMap unknown;
+  const Dwa3dPlanner planner(Dwa3dParams{});
+  const Decision d = planner.plan({{0, 0, 1}, 0.0}, {0.3, 0.2, 0.5}, {4, 0, 1}, unknown);
+  EXPECT_TRUE(d.emergency_brake);
+  EXPECT_EQ(d.admissible, 0u);
+  EXPECT_NEAR(d.command.vx_mps, 0.2, 1e-12);  // 0.3 - 1 m/s^2 * 0.1 s
+  EXPECT_NEAR(d.command.vz_mps, 0.1, 1e-12);  // 0.2 toward 0
+  EXPECT_NEAR(d.command.wz_radps, 0.5 - 100 * kDeg * 0.1, 1e-12);
+}
+
+TEST(Dwa3dPlanner, BrakeCommandReachesZeroWhenWithinTheWindow) {
+  const Dwa3dPlanner planner(Dwa3dParams{});
+  const Twist b = planner.brakeCommand({0.05, -0.08, -0.1});
+  EXPECT_DOUBLE_EQ(b.vx_mps, 0.0);
+  EXPECT_DOUBLE_EQ(b.vz_mps, 0.0);
+  EXPECT_DOUBLE_EQ(b.wz_radps, 0.0);
+  EXPECT_DOUBLE_EQ(planner.brakeCommand({-0.3, 0, 0}).vx_mps, 0.0);  // never backwards
+}
+
+TEST(Dwa3dPlanner, NonFiniteInputNeverGivesANonFiniteCommand) {
+  const OccupancyMap map = OpenRoom();
+  const Dwa3dPlanner planner(Dwa3dParams{});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const Decision& d : {planner.plan({{nan, 0, 1}, 0.0}, {0.1, 0, 0}, {4, 0, 1}, map),
+                            planner.plan({{0, 0, 1}, nan}, {0.1, 0, 0}, {4, 0, 1}, map),
+                            planner.plan({{0, 0, 1}, 0.0}, {nan, 0, 0}, {4, 0, 1}, map),
+                            planner.plan({{0, 0, 1}, 0.0}, {0.1, 0, 0}, {4, nan, 1}, map)}) {
+    EXPECT_TRUE(d.emergency_brake);
+    EXPECT_TRUE(std::isfinite(d.command.vx_mps) && std::isfinite(d.command.vz_mps) &&
+                std::isfinite(d.command.wz_radps));
+  }
+}
+
+// A wall 3 m wide across the path, 1.2 m ahead, floor to 1.6 m, in a room free elsewhere.
+OccupancyMap WallAhead() {
+  MapBuilder b;
+  b.freeBox({-4, -4, 0}, {6, 4, 3});
+  b.occupiedBox({1.2, -1.5, 0.0}, {1.4, 1.5, 1.6});
+  return std::move(b.map);
+}
+
+TEST(Dwa3dPlanner, WallAheadVerticalPresetClimbsRatherThanTurns) {
+  const OccupancyMap map = WallAhead();
+  const Dwa3dPlanner planner(Dwa3dParams::Vertical());
+  const Decision d = planner.plan({{0, 0, 1}, 0.0}, {0.2, 0, 0}, {4, 0, 1}, map);
+  EXPECT_FALSE(d.emergency_brake);
+  EXPECT_GT(d.command.vz_mps, 0.0);
+  EXPECT_DOUBLE_EQ(d.command.wz_radps, 0.0);
+}
+
+// The paper's wall scenario flown kinematically: each command held for T and taken as the next
+// current velocity. Wall 1 m high, 1.5 m long, 0.3 m thick, 2 m ahead; start and goal 0.7 m up.
+struct Flight {
+  double z_max = 0.0;
+  double y_abs_max = 0.0;
+  bool reached = false;
+  bool braked = false;
+};
+
+Flight FlyPastWall(const Dwa3dParams& params) {
+  MapBuilder b;
+  b.freeBox({-1, -3, 0}, {6, 3, 3});
+  b.occupiedBox({2.0, -0.75, 0.0}, {2.3, 0.75, 1.0});
+  const Dwa3dPlanner planner(params);
+  Pose x{{0, 0, 0.7}, 0.0};
+  Twist v;
+  const Eigen::Vector3d goal(4.5, 0, 0.7);
+  Flight f;
+  for (int k = 0; k < 400 && !f.reached; ++k) {
+    const Decision d = planner.plan(x, v, goal, b.map);
+    f.braked |= d.emergency_brake;
+    v = d.command;
+    x = PredictPose(x, v, params.control_period_s);
+    f.z_max = std::max(f.z_max, x.p_W.z());
+    f.y_abs_max = std::max(f.y_abs_max, std::abs(x.p_W.y()));
+    f.reached = (x.p_W - goal).norm() < 0.2;
+  }
+  return f;
+}
+
+TEST(Dwa3dPlanner, WallScenarioVerticalPresetFliesOver) {
+  const Flight f = FlyPastWall(Dwa3dParams::Vertical());
+  EXPECT_TRUE(f.reached);
+  EXPECT_FALSE(f.braked);
+  EXPECT_GT(f.z_max, 1.0 + 0.3);  // clears the wall's top by more than the drone's half height
+  EXPECT_LT(f.y_abs_max, 0.3);    // and never goes round it
+}
+
+TEST(Dwa3dPlanner, WallScenarioLateralPresetGoesBeside) {
+  const Flight f = FlyPastWall(Dwa3dParams::Lateral());
+  EXPECT_TRUE(f.reached);
+  EXPECT_FALSE(f.braked);
+  EXPECT_GT(f.y_abs_max, 0.75 + 0.4);  // past the wall's end by more than R_drone
+  EXPECT_LT(f.z_max, 0.75);            // keeping the goal's height
+}
+
+TEST(Dwa3dPlanner, ObstacleInsideRadiusAheadNeverYieldsForwardMotion) {
+  MapBuilder b;
+  b.freeBox({-4, -4, 0}, {6, 4, 3});
+  b.occupiedBox({0.3, -1.0, 0.0}, {0.5, 1.0, 2.5});  // 0.3 m ahead: inside R_drone = 0.4
+  const Dwa3dPlanner planner(Dwa3dParams{});
+  for (double yaw_rate : {-0.2, 0.0, 0.2}) {
+    for (double vx : {0.0, 0.1, 0.3}) {
+      const Decision d = planner.plan({{0, 0, 1}, 0.0}, {vx, 0, yaw_rate}, {4, 0, 1}, b.map);
+      if (!d.emergency_brake) {
+        EXPECT_DOUBLE_EQ(d.command.vx_mps, 0.0) << "vx " << vx << " wz " << yaw_rate;
+      } else {
+        EXPECT_LE(d.command.vx_mps, std::max(0.0, vx - 0.1) + 1e-12);
+      }
+    }
+  }
+}
+
+TEST(Dwa3dPlanner, GoalBehindTurnsTheShortWayRound) {
+  const OccupancyMap map = OpenRoom();
+  const Dwa3dPlanner planner(Dwa3dParams{});
+  // Goal behind and to the left (150 deg): turn left (w_z > 0) at the fastest reachable rate.
+  Decision d = planner.plan({{0, 0, 1}, 0.0}, {0, 0, 0},
+                            {-3 * std::cos(30 * kDeg), 3 * std::sin(30 * kDeg), 1}, map);
+  EXPECT_NEAR(d.command.wz_radps, 10 * kDeg, 1e-9);
+  // Behind and to the right (-150 deg): turn right.
+  d = planner.plan({{0, 0, 1}, 0.0}, {0, 0, 0},
+                   {-3 * std::cos(30 * kDeg), -3 * std::sin(30 * kDeg), 1}, map);
+  EXPECT_NEAR(d.command.wz_radps, -10 * kDeg, 1e-9);
+  // Across the +-pi seam: yaw 170 deg, goal at -170 deg is 20 deg to the left.
+  d = planner.plan({{0, 0, 1}, 170 * kDeg}, {0, 0, 0},
+                   {3 * std::cos(-170 * kDeg), 3 * std::sin(-170 * kDeg), 1}, map);
+  EXPECT_GT(d.command.wz_radps, 0.0);
+}
+
+TEST(Dwa3dPlanner, UnknownSpaceSwitch) {
+  // Only a narrow free corridor is known; with unknown as free the planner flies on.
+  MapBuilder b;
+  b.freeBox({-0.5, -0.3, 0.7}, {0.5, 0.3, 1.3});
+  Dwa3dParams p;
+  const Decision blocked = Dwa3dPlanner(p).plan({{0, 0, 1}, 0.0}, {0.1, 0, 0}, {4, 0, 1}, b.map);
+  p.unknown_is_obstacle = false;
+  const Decision open = Dwa3dPlanner(p).plan({{0, 0, 1}, 0.0}, {0.1, 0, 0}, {4, 0, 1}, b.map);
+  EXPECT_LT(blocked.dist_min_m, 0.5);
+  EXPECT_DOUBLE_EQ(open.dist_min_m, 1.5);
+  EXPECT_GT(open.command.vx_mps, 0.1);
+}
+
+}  // namespace
+}  // namespace dwa3d

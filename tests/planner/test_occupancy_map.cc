@@ -1,0 +1,158 @@
+// OccupancyMap: insertion from sensor-frame scans, occupancy queries, ray casting, files.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "dwa3d/map/occupancy_map.h"
+
+namespace dwa3d {
+namespace {
+
+constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
+
+Eigen::Isometry3d Pose(const Eigen::Vector3d& t, double yaw) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X.translation() = t;
+  return X;
+}
+
+// A 2 m x 2 m wall of points, 2 m ahead of the sensor along its x axis.
+std::vector<Eigen::Vector3f> WallAhead(float distance) {
+  std::vector<Eigen::Vector3f> pts;
+  for (int iy = -20; iy <= 20; ++iy)
+    for (int iz = -20; iz <= 20; ++iz) pts.emplace_back(distance, 0.05f * iy, 0.05f * iz);
+  return pts;
+}
+
+TEST(OccupancyMap, DefaultsAndValidation) {
+  OccupancyMap map;
+  EXPECT_DOUBLE_EQ(map.resolution(), 0.10);
+  OccupancyMapParams bad;
+  bad.resolution_m = std::nan("");
+  EXPECT_THROW(OccupancyMap{bad}, std::invalid_argument);
+  bad = {};
+  bad.max_range_m = -1;
+  EXPECT_FALSE(bad.Validate().empty());
+}
+
+TEST(OccupancyMap, InsertScanInSensorFrameWithSensorPose) {
+  OccupancyMap map;
+  // Sensor at (1, 1, 1) facing +y: sensor x is world +y, so the wall lands at y = 3.
+  const auto stats = map.insertScan(WallAhead(2.0f), Pose({1, 1, 1}, M_PI / 2));
+  EXPECT_EQ(stats.inserted, 41u * 41u);
+  EXPECT_EQ(map.occupancy({1.0, 3.0, 1.0}), Occupancy::kOccupied);
+  EXPECT_EQ(map.occupancy({1.0, 2.0, 1.0}), Occupancy::kFree);     // on the ray: cleared
+  EXPECT_EQ(map.occupancy({1.0, 3.5, 1.0}), Occupancy::kUnknown);  // behind the wall
+  EXPECT_EQ(map.occupancy({3.0, 1.0, 1.0}), Occupancy::kUnknown);  // never observed
+}
+
+TEST(OccupancyMap, NonFiniteAndFarPointsAreDroppedAndCounted) {
+  OccupancyMap map;
+  std::vector<Eigen::Vector3f> pts = {{kNaNf, 0, 0},
+                                      {1, std::numeric_limits<float>::infinity(), 0},
+                                      {1e7f, 0, 0},  // beyond the tree's +-3276.8 m key range
+                                      {1, 0, 0}};
+  const auto stats = map.insertScan(pts, Pose({0, 0, 1}, 0));
+  EXPECT_EQ(stats.dropped_nonfinite, 2u);
+  EXPECT_EQ(stats.dropped_out_of_key_range, 1u);
+  EXPECT_EQ(stats.inserted, 1u);
+  EXPECT_EQ(map.occupancy({1.0, 0.0, 1.0}), Occupancy::kOccupied);
+
+  // A non-finite sensor pose inserts nothing.
+  Eigen::Isometry3d bad = Pose({0, 0, 1}, 0);
+  bad.translation().x() = std::nan("");
+  const auto none = map.insertScan(WallAhead(2.0f), bad);
+  EXPECT_EQ(none.inserted, 0u);
+  EXPECT_EQ(none.dropped_nonfinite, 41u * 41u);
+  EXPECT_EQ(map.occupancy({std::nan(""), 0.0, 0.0}), Occupancy::kUnknown);
+}
+
+TEST(OccupancyMap, MaxRangeClearsButDoesNotMark) {
+  OccupancyMapParams params;
+  params.max_range_m = 3.0;
+  OccupancyMap map(params);
+  const auto stats = map.insertScan({{5.0f, 0.0f, 0.0f}}, Pose({0, 0, 1}, 0));
+  EXPECT_EQ(stats.beyond_max_range, 1u);
+  EXPECT_EQ(map.occupancy({5.0, 0.0, 1.0}), Occupancy::kUnknown);  // endpoint not marked
+  EXPECT_EQ(map.occupancy({2.5, 0.0, 1.0}), Occupancy::kFree);     // cleared up to 3 m
+  EXPECT_EQ(map.occupancy({3.5, 0.0, 1.0}), Occupancy::kUnknown);
+}
+
+TEST(OccupancyMap, CastRayReturnsDistanceToVoxelCentre) {
+  OccupancyMap map;
+  map.insertScan(WallAhead(2.0f), Pose({0.05, 0.05, 1.05}, 0));  // wall voxels centred x = 2.05
+  const Eigen::Vector3d o(0.05, 0.05, 1.05);                     // a voxel centre
+  RayHit hit = map.castRay(o, {1, 0, 0}, 5.0, true);
+  ASSERT_EQ(hit.kind, RayHit::Kind::kOccupied);
+  EXPECT_NEAR(hit.distance_m, 2.0, 1e-6);
+  // Too short to reach the centre of the wall voxel.
+  EXPECT_FALSE(map.castRay(o, {1, 0, 0}, 1.95, true).hit());
+  EXPECT_TRUE(map.castRay(o, {2, 0, 0}, 2.01, true).hit());  // direction need not be unit
+  // Backwards is unknown space: an obstacle only when unknown counts as one.
+  hit = map.castRay(o, {-1, 0, 0}, 1.0, true);
+  ASSERT_EQ(hit.kind, RayHit::Kind::kUnknown);
+  EXPECT_NEAR(hit.distance_m, 0.1, 1e-6);  // the first voxel behind the origin's own
+  EXPECT_FALSE(map.castRay(o, {-1, 0, 0}, 1.0, false).hit());
+}
+
+TEST(OccupancyMap, CastRayDiagonalAndOriginVoxel) {
+  OccupancyMap map;
+  ASSERT_TRUE(map.setOccupied({1.05, 1.05, 1.05}));
+  // Known free elsewhere along the diagonal, so unknown does not interfere.
+  for (int i = 0; i < 10; ++i) map.setFree({0.05 + 0.1 * i, 0.05 + 0.1 * i, 0.05 + 0.1 * i});
+  ASSERT_TRUE(map.setOccupied({1.05, 1.05, 1.05}));
+  const RayHit hit = map.castRay({0.05, 0.05, 0.05}, {1, 1, 1}, 3.0, false);
+  ASSERT_EQ(hit.kind, RayHit::Kind::kOccupied);
+  EXPECT_NEAR(hit.distance_m, std::sqrt(3.0), 1e-6);
+  // From inside an occupied voxel the hit is that voxel.
+  const RayHit inside = map.castRay({1.02, 1.08, 1.05}, {0, 0, 1}, 1.0, false);
+  ASSERT_EQ(inside.kind, RayHit::Kind::kOccupied);
+  EXPECT_NEAR(inside.distance_m, std::hypot(0.03, 0.03), 1e-6);
+}
+
+TEST(OccupancyMap, CastRayRejectsBadInput) {
+  OccupancyMap map;
+  map.setOccupied({0.55, 0.05, 0.05});
+  EXPECT_FALSE(map.castRay({std::nan(""), 0, 0}, {1, 0, 0}, 1, true).hit());
+  EXPECT_FALSE(map.castRay({0, 0, 0}, {0, 0, 0}, 1, true).hit());
+  EXPECT_FALSE(map.castRay({0, 0, 0}, {1, std::nan(""), 0}, 1, true).hit());
+  EXPECT_FALSE(
+      map.castRay({0, 0, 0}, {1, 0, 0}, std::numeric_limits<double>::infinity(), true).hit());
+  EXPECT_FALSE(map.setOccupied({1e9, 0, 0}));
+  EXPECT_FALSE(map.setOccupied({0, std::nan(""), 0}));
+}
+
+TEST(OccupancyMap, MovedObstacleIsClearedByLaterScans) {
+  OccupancyMap map;
+  const auto X = Pose({0, 0, 1}, 0);
+  for (int i = 0; i < 3; ++i) map.insertScan(WallAhead(1.0f), X);
+  ASSERT_EQ(map.occupancy({1.0, 0.0, 1.0}), Occupancy::kOccupied);
+  for (int i = 0; i < 10; ++i) map.insertScan(WallAhead(3.0f), X);  // the wall moved back
+  EXPECT_EQ(map.occupancy({1.0, 0.0, 1.0}), Occupancy::kFree);
+  EXPECT_EQ(map.occupancy({3.0, 0.0, 1.0}), Occupancy::kOccupied);
+}
+
+TEST(OccupancyMap, SaveAndLoadBtAndOt) {
+  OccupancyMap map;
+  map.insertScan(WallAhead(2.0f), Pose({0, 0, 1}, 0));
+  const auto dir = std::filesystem::temp_directory_path() / "dwa3d_map_test";
+  std::filesystem::create_directories(dir);
+  for (const char* name : {"map.bt", "map.ot"}) {
+    map.save(dir / name);
+    OccupancyMap loaded;
+    loaded.load(dir / name);
+    EXPECT_EQ(loaded.occupancy({2.0, 0.0, 1.0}), Occupancy::kOccupied) << name;
+    EXPECT_EQ(loaded.occupancy({1.0, 0.0, 1.0}), Occupancy::kFree) << name;
+    EXPECT_EQ(loaded.occupiedVoxelCount(), map.occupiedVoxelCount()) << name;
+  }
+  OccupancyMap other;
+  EXPECT_THROW(other.load(dir / "missing.bt"), std::runtime_error);
+  EXPECT_THROW(map.save(dir / "map.txt"), std::runtime_error);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace dwa3d

@@ -1,0 +1,212 @@
+// Each DWA-3D term alone, against values computed by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "dwa3d/local/terms.h"
+
+namespace dwa3d {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kDeg = kPi / 180.0;
+
+TEST(PredictPose, YawFirstThenTranslationAlongNewYaw) {
+  const Pose x{{1.0, 2.0, 3.0}, 0.0};
+  const Pose p = PredictPose(x, {0.3, -0.1, 90 * kDeg}, 1.0);
+  EXPECT_NEAR(p.yaw_rad, kPi / 2, 1e-12);
+  EXPECT_NEAR(p.p_W.x(), 1.0, 1e-12);  // moved along the *new* yaw (+y), not along x
+  EXPECT_NEAR(p.p_W.y(), 2.3, 1e-12);
+  EXPECT_NEAR(p.p_W.z(), 2.9, 1e-12);
+}
+
+TEST(PredictPose, ScalesWithDt) {
+  const Pose p = PredictPose({{0, 0, 0}, 0.0}, {0.2, 0.1, 0.0}, 0.5);
+  EXPECT_NEAR(p.p_W.x(), 0.1, 1e-12);
+  EXPECT_NEAR(p.p_W.z(), 0.05, 1e-12);
+}
+
+TEST(GridValues, ClosedIntervalWithTolerance) {
+  const auto v = GridValues(0.1, 0.3, 0.05);  // 0.1..0.3 hit exactly despite rounding
+  ASSERT_EQ(v.size(), 5u);
+  EXPECT_NEAR(v.front(), 0.1, 1e-12);
+  EXPECT_NEAR(v.back(), 0.3, 1e-12);
+  EXPECT_EQ(GridValues(0.01, 0.04, 0.05).size(), 0u);  // no multiple inside
+  EXPECT_EQ(GridValues(-0.1, 0.1, 0.05).size(), 5u);
+  EXPECT_EQ(GridValues(0.3, 0.1, 0.05).size(), 0u);  // empty interval
+}
+
+TEST(CandidateVelocities, IntersectsMaxVelocitiesAndDynamicWindow) {
+  Dwa3dParams p;  // steps 0.05, 0.05, 2.5 deg/s; window 0.1 s; acc 1, 1, 100 deg/s^2
+  // From rest: v_x in [0, 0.1] (3), v_z in [-0.1, 0.1] (5), w_z in [-10, 10] deg/s (9).
+  auto c = CandidateVelocities({0, 0, 0}, p);
+  EXPECT_EQ(c.size(), 3u * 5u * 9u);
+  // Near the limits V_s clips: v_x in [0.2, 0.3] (3), v_z in [0.2, 0.3] (3), w_z in [35, 45] (5).
+  c = CandidateVelocities({0.3, 0.3, 45 * kDeg}, p);
+  EXPECT_EQ(c.size(), 3u * 3u * 5u);
+  for (const Twist& v : c) {
+    EXPECT_GE(v.vx_mps, 0.2 - 1e-9);
+    EXPECT_LE(v.vx_mps, 0.3 + 1e-9);
+    EXPECT_LE(v.wz_radps, 45 * kDeg + 1e-9);
+  }
+  // A mid-range velocity gives the full window: 5 x 5 x 9.
+  EXPECT_EQ(CandidateVelocities({0.15, 0.0, 0.0}, p).size(), 225u);
+  // The horizon is a parameter: the paper's equation (Delta t = 1 s) opens the whole of V_s.
+  p.window_horizon_s = 1.0;
+  EXPECT_EQ(CandidateVelocities({0.15, 0.0, 0.0}, p).size(), 7u * 13u * 37u);
+}
+
+TEST(CandidateVelocities, NeverBackwards) {
+  Dwa3dParams p;
+  for (const Twist& v : CandidateVelocities({0.02, 0, 0}, p)) EXPECT_GE(v.vx_mps, 0.0);
+}
+
+TEST(HeadingYaw, HandValues) {
+  const Eigen::Vector3d g(1.0, 0.0, 0.0);
+  EXPECT_NEAR(HeadingYaw({{0, 0, 0}, 0.0}, g), 1.0, 1e-12);
+  EXPECT_NEAR(HeadingYaw({{0, 0, 0}, kPi / 2}, g), 0.5, 1e-12);
+  EXPECT_NEAR(HeadingYaw({{0, 0, 0}, kPi}, g), 0.0, 1e-12);
+  EXPECT_NEAR(HeadingYaw({{0, 0, 0}, -kPi / 4}, g), 0.75, 1e-12);
+  // Wrapping: yaw 350 deg and the goal at +10 deg are 20 deg apart, not 340.
+  EXPECT_NEAR(HeadingYaw({{0, 0, 0}, 350 * kDeg}, {std::cos(10 * kDeg), std::sin(10 * kDeg), 0}),
+              1.0 - 20.0 / 180.0, 1e-12);
+  // Uses the predicted position: goal at (0, 1) seen from (0, 0) with yaw 90 deg.
+  EXPECT_NEAR(HeadingYaw({{0, 0, 5}, kPi / 2}, {0, 1, 0}), 1.0, 1e-12);
+}
+
+TEST(HeadingZ, NormalisedByTheMaximum) {
+  EXPECT_DOUBLE_EQ(HeadingZ(0.0, 0.4), 1.0);
+  EXPECT_DOUBLE_EQ(HeadingZ(0.1, 0.4), 0.75);
+  EXPECT_DOUBLE_EQ(HeadingZ(0.4, 0.4), 0.0);
+  EXPECT_DOUBLE_EQ(HeadingZ(0.0, 0.0), 1.0);  // every candidate equally aligned
+}
+
+TEST(BeamElevation, ArgumentOfVxVz) {
+  EXPECT_DOUBLE_EQ(BeamElevation({0, 0, 0.3}), 0.0);
+  EXPECT_NEAR(BeamElevation({0.3, 0.3, 0}), kPi / 4, 1e-12);
+  EXPECT_NEAR(BeamElevation({0.0, 0.2, 0}), kPi / 2, 1e-12);
+  EXPECT_NEAR(BeamElevation({0.0, -0.2, 0}), -kPi / 2, 1e-12);
+}
+
+TEST(BeamRayLength, EquationNotTheListing) {
+  Dwa3dParams p;  // r 1.5, lambda 0.5 / 0.75, beam 90 / 90 deg
+  EXPECT_NEAR(BeamRayLength(0, 0, p), 1.5, 1e-12);
+  EXPECT_NEAR(BeamRayLength(90 * kDeg, 0, p), 0.75, 1e-12);
+  EXPECT_NEAR(BeamRayLength(0, 90 * kDeg, p), 0.375, 1e-12);
+  EXPECT_NEAR(BeamRayLength(-45 * kDeg, 45 * kDeg, p), 1.5 * 0.75 * 0.625, 1e-12);
+  p.psi_max_beam_rad = 0.0;  // degenerate beam: rho = 1, no division by zero
+  EXPECT_NEAR(BeamRayLength(0, 0, p), 1.5, 1e-12);
+}
+
+TEST(BeamAngles, BothEndsIncluded) {
+  const auto a = BeamAngles(90 * kDeg, 10 * kDeg);
+  ASSERT_EQ(a.size(), 19u);
+  EXPECT_NEAR(a.front(), -90 * kDeg, 1e-12);
+  EXPECT_NEAR(a.back(), 90 * kDeg, 1e-12);
+  const auto b = BeamAngles(25 * kDeg, 10 * kDeg);  // -25, -20, ..., 20, 25
+  ASSERT_EQ(b.size(), 7u);
+  EXPECT_NEAR(b.front(), -25 * kDeg, 1e-12);
+  EXPECT_NEAR(b.back(), 25 * kDeg, 1e-12);
+  EXPECT_EQ(BeamAngles(0.0, 10 * kDeg).size(), 1u);
+}
+
+// A plane x = wall_x as the only obstacle: distance along a unit ray from o.
+RayCastFn PlaneX(double wall_x) {
+  return [wall_x](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double len) {
+    if (d.x() <= 0.0) return -1.0;
+    const double t = (wall_x - o.x()) / d.x();
+    return (t >= 0.0 && t <= len) ? t : -1.0;
+  };
+}
+
+TEST(CastBeam, NothingWithinReachLeavesRSearch) {
+  Dwa3dParams p;
+  const BeamResult r = CastBeam({{0, 0, 1}, 0.0}, {0.3, 0, 0}, p, PlaneX(10.0));
+  EXPECT_DOUBLE_EQ(r.dist_min_m, 1.5);
+  EXPECT_EQ(r.rays_cast, 19u * 19u);
+  EXPECT_EQ(r.rays_hit, 0u);
+}
+
+TEST(CastBeam, ClosestHitOfTheBeam) {
+  Dwa3dParams p;
+  // Wall 1 m ahead: the central ray (L = 1.5) meets it at 1.0; oblique rays are longer to the
+  // wall and shorter in reach, so the minimum is the central ray.
+  const BeamResult r = CastBeam({{0, 0, 1}, 0.0}, {0.3, 0, 0}, p, PlaneX(1.0));
+  EXPECT_NEAR(r.dist_min_m, 1.0, 1e-12);
+  EXPECT_GT(r.rays_hit, 0u);
+}
+
+TEST(CastBeam, BeamTiltsWithTheMotionDirection) {
+  Dwa3dParams p;
+  // Climbing at 45 deg: the central ray points 45 deg up and meets the wall at 1/cos(45) = 1.414.
+  // Rays below the axis are shorter but closer to the wall's normal; the closest one that still
+  // reaches is 30 deg below the axis (15 deg up, L = 1.5 * (1 - 0.75 * 3 / 9) = 1.125): 1.0353.
+  // The next (5 deg up, L = 1.0) falls short of its 1.0038.
+  const BeamResult r = CastBeam({{0, 0, 1}, 0.0}, {0.2, 0.2, 0}, p, PlaneX(1.0));
+  double expect = 1.5;
+  for (int j = -9; j <= 9; ++j) {
+    const double el = 45 * kDeg + j * 10 * kDeg;
+    const double len = 1.5 * (1 - 0.75 * std::abs(j) / 9.0);
+    if (std::cos(el) > 0 && 1.0 / std::cos(el) <= len)
+      expect = std::min(expect, 1.0 / std::cos(el));
+  }
+  EXPECT_NEAR(r.dist_min_m, expect, 1e-12);
+  EXPECT_NEAR(expect, 1.0 / std::cos(15 * kDeg), 1e-12);
+}
+
+TEST(CastBeam, BeamTurnsWithThePredictedYaw) {
+  Dwa3dParams p;
+  // Facing +y, the wall at x = 1 is to the right: only rays near -90 deg point toward +x, and the
+  // -90 deg ray is 0.75 long, short of the wall, so nothing is hit.
+  BeamResult r = CastBeam({{0, 0, 1}, kPi / 2}, {0.3, 0, 0}, p, PlaneX(1.0));
+  EXPECT_DOUBLE_EQ(r.dist_min_m, 1.5);
+  r = CastBeam({{0, 0, 1}, kPi / 2}, {0.3, 0, 0}, p, PlaneX(0.5));
+  EXPECT_NEAR(r.dist_min_m, 0.5, 1e-12);  // the -90 deg ray, L 0.75, meets it at 0.5
+}
+
+TEST(DistanceTerm, NormalisedAndSaturated) {
+  Dwa3dParams p;  // r_search 1.5, R 0.4
+  EXPECT_DOUBLE_EQ(DistanceTerm(1.5, p), 1.0);
+  EXPECT_NEAR(DistanceTerm(0.95, p), 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(DistanceTerm(0.4, p), 0.0);
+  EXPECT_DOUBLE_EQ(DistanceTerm(0.1, p), 0.0);
+}
+
+TEST(Admissible, BrakingDistance) {
+  Dwa3dParams p;  // a_max = min(1, 1) = 1
+  // d_col = 0.445 - 0.4 = 0.045: sqrt(2 * 0.045) = 0.3.
+  EXPECT_TRUE(Admissible({0.3, 0.0, 0}, 0.4451, p));
+  EXPECT_FALSE(Admissible({0.3, 0.0, 0}, 0.4449, p));
+  EXPECT_FALSE(Admissible({0.2, 0.25, 0}, 0.4449, p));  // |(0.2, 0.25)| = 0.32
+  EXPECT_TRUE(Admissible({0.0, 0.0, 0.5}, 0.0, p));     // hovering is always admissible
+  EXPECT_FALSE(Admissible({0.05, 0.0, 0}, 0.3, p));     // obstacle inside R_drone
+  p.a_max_z = 0.5;                                      // the smaller acceleration counts
+  EXPECT_FALSE(Admissible({0.3, 0.0, 0}, 0.4451, p));
+}
+
+TEST(VelocityTerm, DependsOnThePreset) {
+  Dwa3dParams lateral = Dwa3dParams::Lateral();
+  Dwa3dParams vertical = Dwa3dParams::Vertical();
+  EXPECT_DOUBLE_EQ(VelocityTerm({0.15, 0, 0}, 0.1, lateral), 0.5);   // always when k_z > k_psi
+  EXPECT_DOUBLE_EQ(VelocityTerm({0.15, 0, 0}, 0.6, vertical), 0.5);  // goal in front
+  EXPECT_DOUBLE_EQ(VelocityTerm({0.15, 0, 0}, 0.5, vertical), 0.0);  // not strictly in front
+  Dwa3dParams equal;
+  equal.k_psi = equal.k_z = 0.5;
+  EXPECT_DOUBLE_EQ(VelocityTerm({0.15, 0, 0}, 1.0, equal), 0.0);  // the paper's rule: neither case
+}
+
+TEST(Objective, WeightedSum) {
+  Dwa3dParams p;  // 0.3 (0.2 hpsi + 0.8 hz) + 0.6 dist + 0.1 vel
+  EXPECT_NEAR(Objective(1, 1, 1, 1, p), 1.0, 1e-12);
+  EXPECT_NEAR(Objective(0.5, 0.25, 0.5, 1.0, p), 0.3 * (0.1 + 0.2) + 0.3 + 0.1, 1e-12);
+}
+
+TEST(WrapAngle, IntoMinusPiPi) {
+  EXPECT_NEAR(WrapAngle(3 * kPi / 2), -kPi / 2, 1e-12);
+  EXPECT_NEAR(WrapAngle(-3 * kPi / 2), kPi / 2, 1e-12);
+  EXPECT_NEAR(WrapAngle(0.1), 0.1, 1e-15);
+}
+
+}  // namespace
+}  // namespace dwa3d
