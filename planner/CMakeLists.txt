@@ -23,6 +23,9 @@ add_library(dwa3d_planner
   src/dwa3d_params.cc
   src/terms.cc
   src/dwa3d.cc
+  src/global/clearance_grid.cc
+  src/global/global_planner.cc
+  src/navigator.cc
 )
 add_library(dwa3d::planner ALIAS dwa3d_planner)
 target_include_directories(dwa3d_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -42,6 +45,10 @@ if(nlohmann_json_FOUND AND CLI11_FOUND)
   add_executable(dwa3d-plan tools/dwa3d_plan.cc)
   target_link_libraries(dwa3d-plan PRIVATE dwa3d_planner_io CLI11::CLI11)
   dwa3d_target_options(dwa3d-plan)
+
+  add_executable(dwa3d-global tools/dwa3d_global.cc)
+  target_link_libraries(dwa3d-global PRIVATE dwa3d_planner_io CLI11::CLI11)
+  dwa3d_target_options(dwa3d-global)
 else()
-  message(STATUS "dwa3d planner: nlohmann-json or CLI11 not found; skipping dwa3d-plan")
+  message(STATUS "dwa3d planner: nlohmann-json or CLI11 not found; skipping dwa3d-plan and dwa3d-global")
 endif()

@@ -129,6 +129,38 @@ bool OccupancyMap::setFree(const Eigen::Vector3d& p_W) {
   return true;
 }
 
+std::size_t OccupancyMap::markFreeIfUnknown(const Eigen::Vector3d& axis_W, double radius_m,
+                                            double z_min_m, double z_max_m) {
+  if (!axis_W.allFinite() || !std::isfinite(radius_m) || !std::isfinite(z_min_m) ||
+      !std::isfinite(z_max_m) || radius_m < 0.0 || z_max_m < z_min_m) {
+    return 0;
+  }
+  octomap::OcTreeKey lo, hi;
+  if (!keyFor({axis_W.x() - radius_m, axis_W.y() - radius_m, z_min_m}, &lo) ||
+      !keyFor({axis_W.x() + radius_m, axis_W.y() + radius_m, z_max_m}, &hi)) {
+    return 0;
+  }
+  std::size_t n = 0;
+  const double r2 = radius_m * radius_m + 1e-12;
+  for (unsigned kx = lo[0]; kx <= hi[0]; ++kx) {
+    for (unsigned ky = lo[1]; ky <= hi[1]; ++ky) {
+      const double dx = tree_->keyToCoord(static_cast<octomap::key_type>(kx)) - axis_W.x();
+      const double dy = tree_->keyToCoord(static_cast<octomap::key_type>(ky)) - axis_W.y();
+      if (dx * dx + dy * dy > r2) continue;
+      for (unsigned kz = lo[2]; kz <= hi[2]; ++kz) {
+        const octomap::OcTreeKey key(static_cast<octomap::key_type>(kx),
+                                     static_cast<octomap::key_type>(ky),
+                                     static_cast<octomap::key_type>(kz));
+        const double z = tree_->keyToCoord(key[2]);
+        if (z < z_min_m - 1e-9 || z > z_max_m + 1e-9 || tree_->search(key) != nullptr) continue;
+        tree_->setNodeValue(key, tree_->getClampingThresMinLog());
+        ++n;
+      }
+    }
+  }
+  return n;
+}
+
 RayHit OccupancyMap::castRay(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
                              double max_length_m, bool unknown_is_obstacle) const {
   RayHit result;

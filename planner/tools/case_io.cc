@@ -107,27 +107,9 @@ std::string LineCol(const std::string& text, std::size_t offset) {
   return std::to_string(line) + ":" + std::to_string(col);
 }
 
-}  // namespace
-
-PlanningCase ParseCase(const json& j) {
-  ExpectObject(j, "", {"params", "state", "subgoal", "map"});
-  PlanningCase c;
-  if (auto it = j.find("params"); it != j.end()) c.params = ParseParams(*it);
-
-  const json& state = Member(j, "", "state");
-  ExpectObject(state, "state", {"position", "yaw", "velocity"});
-  c.pose.p_W = Vec3(Member(state, "state.", "position"), "state.position");
-  c.pose.yaw_rad = Number(Member(state, "state.", "yaw"), "state.yaw");
-  const json& vel = Member(state, "state.", "velocity");
-  ExpectObject(vel, "state.velocity", {"vx", "vz", "wz"});
-  c.velocity.vx_mps = Number(Member(vel, "state.velocity.", "vx"), "state.velocity.vx");
-  c.velocity.vz_mps = Number(Member(vel, "state.velocity.", "vz"), "state.velocity.vz");
-  c.velocity.wz_radps = Number(Member(vel, "state.velocity.", "wz"), "state.velocity.wz");
-
-  c.subgoal_W = Vec3(Member(j, "", "subgoal"), "subgoal");
-
-  const json& map = Member(j, "", "map");
+CaseMap ParseMap(const json& map) {
   ExpectObject(map, "map", {"resolution", "occupied", "free_box"});
+  CaseMap c;
   c.resolution_m = Number(Member(map, "map.", "resolution"), "map.resolution");
   if (c.resolution_m < 0.01 || c.resolution_m > 2.0)
     Fail("map.resolution", "must be in [0.01, 2] m");
@@ -151,7 +133,30 @@ PlanningCase ParseCase(const json& j) {
   return c;
 }
 
-PlanningCase LoadCase(const std::filesystem::path& path) {
+}  // namespace
+
+PlanningCase ParseCase(const json& j) {
+  ExpectObject(j, "", {"params", "state", "subgoal", "map"});
+  PlanningCase c;
+  if (auto it = j.find("params"); it != j.end()) c.params = ParseParams(*it);
+
+  const json& state = Member(j, "", "state");
+  ExpectObject(state, "state", {"position", "yaw", "velocity"});
+  c.pose.p_W = Vec3(Member(state, "state.", "position"), "state.position");
+  c.pose.yaw_rad = Number(Member(state, "state.", "yaw"), "state.yaw");
+  const json& vel = Member(state, "state.", "velocity");
+  ExpectObject(vel, "state.velocity", {"vx", "vz", "wz"});
+  c.velocity.vx_mps = Number(Member(vel, "state.velocity.", "vx"), "state.velocity.vx");
+  c.velocity.vz_mps = Number(Member(vel, "state.velocity.", "vz"), "state.velocity.vz");
+  c.velocity.wz_radps = Number(Member(vel, "state.velocity.", "wz"), "state.velocity.wz");
+
+  c.subgoal_W = Vec3(Member(j, "", "subgoal"), "subgoal");
+
+  c.map = ParseMap(Member(j, "", "map"));
+  return c;
+}
+
+json LoadJson(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CaseError(path.string() + ": cannot open the case file");
   std::stringstream buffer;
@@ -182,6 +187,72 @@ PlanningCase LoadCase(const std::filesystem::path& path) {
     throw CaseError(path.string() + ":" + LineCol(text, at) + ": " + key + ": " + token +
                     " is not a finite number");
   }
+  return j;
+}
+
+GlobalCase ParseGlobalCase(const json& j) {
+  ExpectObject(j, "", {"start", "goal", "planner", "map"});
+  GlobalCase c;
+  c.start_W = Vec3(Member(j, "", "start"), "start");
+  c.goal_W = Vec3(Member(j, "", "goal"), "goal");
+  c.map = ParseMap(Member(j, "", "map"));
+  const json& p = Member(j, "", "planner");
+  ExpectObject(p, "planner",
+               {"variant", "seed", "max_iterations", "time_limit_s", "safety_distance_m",
+                "k_length", "k_height", "bounds", "unknown_traversable", "range_m",
+                "goal_tolerance_m", "stop_at_first_solution", "simplify"});
+  GlobalPlannerParams& g = c.planner;
+  const json& variant = Member(p, "planner.", "variant");
+  if (!variant.is_string() || !ParseGlobalVariant(variant.get<std::string>(), &g.variant)) {
+    Fail("planner.variant", "must be \"naive\", \"rrt_star\" or \"rrt_star_size_aware\"");
+  }
+  auto whole = [&p](const char* key, double lo, double hi, auto* out) {
+    if (auto it = p.find(key); it != p.end()) {
+      const std::string k = std::string("planner.") + key;
+      const double v = Number(*it, k);
+      if (v != std::floor(v) || v < lo || v > hi) {
+        Fail(k, "must be a whole number in [" + std::to_string(static_cast<long long>(lo)) + ", " +
+                    std::to_string(static_cast<long long>(hi)) + "]");
+      }
+      *out = static_cast<std::remove_pointer_t<decltype(out)>>(v);
+    }
+  };
+  whole("seed", 0, 4294967295.0, &g.seed);
+  whole("max_iterations", 0, 1e9, &g.max_iterations);
+  for (const auto& [key, member] :
+       {std::pair{"time_limit_s", &GlobalPlannerParams::time_limit_s},
+        std::pair{"safety_distance_m", &GlobalPlannerParams::safety_distance_m},
+        std::pair{"k_length", &GlobalPlannerParams::k_length},
+        std::pair{"k_height", &GlobalPlannerParams::k_height},
+        std::pair{"range_m", &GlobalPlannerParams::range_m},
+        std::pair{"goal_tolerance_m", &GlobalPlannerParams::goal_tolerance_m}}) {
+    if (auto it = p.find(key); it != p.end())
+      g.*member = Number(*it, std::string("planner.") + key);
+  }
+  for (const auto& [key, member] :
+       {std::pair{"unknown_traversable", &GlobalPlannerParams::unknown_traversable},
+        std::pair{"stop_at_first_solution", &GlobalPlannerParams::stop_at_first_solution},
+        std::pair{"simplify", &GlobalPlannerParams::simplify}}) {
+    if (auto it = p.find(key); it != p.end()) {
+      if (!it->is_boolean()) Fail(std::string("planner.") + key, "must be true or false");
+      g.*member = it->get<bool>();
+    }
+  }
+  const json& bounds = Member(p, "planner.", "bounds");
+  ExpectObject(bounds, "planner.bounds", {"min", "max"});
+  g.bounds_W =
+      Eigen::AlignedBox3d(Vec3(Member(bounds, "planner.bounds.", "min"), "planner.bounds.min"),
+                          Vec3(Member(bounds, "planner.bounds.", "max"), "planner.bounds.max"));
+  if (const auto errors = g.Validate(); !errors.empty())
+    throw CaseError("planner." + errors.front());
+  for (const auto& [what, x] : {std::pair{"start", c.start_W}, std::pair{"goal", c.goal_W}}) {
+    if (!g.bounds_W.contains(x)) Fail(what, "lies outside planner.bounds");
+  }
+  return c;
+}
+
+PlanningCase LoadCase(const std::filesystem::path& path) {
+  const json j = LoadJson(path);
   try {
     return ParseCase(j);
   } catch (const CaseError& e) {
@@ -189,7 +260,16 @@ PlanningCase LoadCase(const std::filesystem::path& path) {
   }
 }
 
-OccupancyMap BuildCaseMap(const PlanningCase& c) {
+GlobalCase LoadGlobalCase(const std::filesystem::path& path) {
+  const json j = LoadJson(path);
+  try {
+    return ParseGlobalCase(j);
+  } catch (const CaseError& e) {
+    throw CaseError(path.string() + ": " + e.what());
+  }
+}
+
+OccupancyMap BuildCaseMap(const CaseMap& c) {
   OccupancyMapParams mp;
   mp.resolution_m = c.resolution_m;
   OccupancyMap map(mp);
@@ -249,6 +329,20 @@ nlohmann::json DecisionToJson(const Decision& d, const ValidationReport& report,
     }
     out["evaluated"] = std::move(all);
   }
+  return out;
+}
+
+json GlobalPathToJson(const GlobalPath& path, bool with_timing) {
+  json out;
+  out["status"] = path.ok() ? "ok" : "no_path";
+  json pts = json::array();
+  for (const Eigen::Vector3d& p : path.waypoints_W) pts.push_back({p.x(), p.y(), p.z()});
+  out["path"] = std::move(pts);
+  out["cost"] = path.cost;
+  out["length_m"] = path.length_m;
+  if (with_timing) out["planning_time_s"] = path.planning_time_s;
+  out["iterations"] = path.iterations;
+  if (!path.ok()) out["reason"] = path.reason;
   return out;
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "dwa3d/global/global_planner.h"
 #include "dwa3d/local/dwa3d.h"
 #include "dwa3d/map/occupancy_map.h"
 
@@ -21,24 +22,43 @@ class CaseError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-struct PlanningCase {
-  Dwa3dParams params;
-  Pose pose;
-  Twist velocity;
-  Eigen::Vector3d subgoal_W = Eigen::Vector3d::Zero();
+// The "map" object shared by dwa3d-plan and dwa3d-global.
+struct CaseMap {
   double resolution_m = 0.1;
   std::vector<Eigen::Vector3d> occupied_W;
   std::optional<Eigen::AlignedBox3d> free_box_W;
 };
 
+struct PlanningCase {
+  Dwa3dParams params;
+  Pose pose;
+  Twist velocity;
+  Eigen::Vector3d subgoal_W = Eigen::Vector3d::Zero();
+  CaseMap map;
+};
+
+struct GlobalCase {
+  GlobalPlannerParams planner;
+  Eigen::Vector3d start_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
+  CaseMap map;
+};
+
 // Limits the free box so that a typo cannot ask for billions of voxels.
 inline constexpr double kMaxFreeBoxVoxels = 2.0e7;
 
+// Reads a JSON file; malformed JSON and overflowing numbers name "file:line:col".
+nlohmann::json LoadJson(const std::filesystem::path& path);
+
 PlanningCase ParseCase(const nlohmann::json& j);
-PlanningCase LoadCase(const std::filesystem::path& path);  // adds "file:line:col" to parse errors
+PlanningCase LoadCase(const std::filesystem::path& path);  // errors prefixed with the file name
+GlobalCase ParseGlobalCase(const nlohmann::json& j);
+GlobalCase LoadGlobalCase(const std::filesystem::path& path);
 
 // Voxels of occupied points are occupied; voxel centres inside free_box not occupied are free.
-OccupancyMap BuildCaseMap(const PlanningCase& c);
+OccupancyMap BuildCaseMap(const CaseMap& m);
+
+nlohmann::json GlobalPathToJson(const GlobalPath& path, bool with_timing);
 
 nlohmann::json DecisionToJson(const Decision& d, const ValidationReport& report,
                               const Evaluation* evaluation);

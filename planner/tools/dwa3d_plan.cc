@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   }
   try {
     const dwa3d::io::PlanningCase c = dwa3d::io::LoadCase(case_path);
-    const dwa3d::OccupancyMap map = dwa3d::io::BuildCaseMap(c);
+    const dwa3d::OccupancyMap map = dwa3d::io::BuildCaseMap(c.map);
     const dwa3d::Dwa3dPlanner planner(c.params);
     dwa3d::Evaluation evaluation;
     const dwa3d::Decision d =

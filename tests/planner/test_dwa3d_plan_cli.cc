@@ -1,52 +1,27 @@
 // dwa3d-plan as a user runs it: the output schema, --candidates, and each kind of bad input.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+
+#include "support/run_command.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using Result = dwa3d::testing::CommandResult;
+using dwa3d::testing::Slurp;
 
 const fs::path kExe = fs::path(DWA3D_BIN_DIR) / "dwa3d-plan";
 const fs::path kCases = fs::path(DWA3D_SOURCE_DIR) / "tests" / "data" / "cases";
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-Result RunPlan(const std::string& args) {
-  const fs::path err = fs::temp_directory_path() / ("dwa3d_plan_err_" + std::to_string(::getpid()));
-  const std::string cmd = kExe.string() + " " + args + " 2>" + err.string() + " </dev/null";
-  Result r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = Slurp(err);
-  fs::remove(err);
-  return r;
-}
+Result RunPlan(const std::string& args) { return dwa3d::testing::RunCommand(kExe, args); }
 
 fs::path WriteCase(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / ("dwa3d_case_" + name + ".json");
-  std::ofstream(p) << text;
-  return p;
+  return dwa3d::testing::WriteTemp(name, text);
 }
 
 json OpenSpace() { return json::parse(Slurp(kCases / "open_space.json")); }

@@ -1,3 +1,10 @@
-# sensors module (OS0-32 on Embree, rangefinder, faults): filled by its issue.
-add_library(dwa3d_sim_sensors INTERFACE)
-target_link_libraries(dwa3d_sim_sensors INTERFACE dwa3d_sim_core embree)
+# sensors module: OS0-32 LiDAR emulator on Embree 3, rangefinder, noise and faults.
+add_library(dwa3d_sim_sensors
+  embree_scene.cc
+  faults.cc
+  lidar.cc
+  lidar_json.cc
+  rangefinder.cc
+)
+target_link_libraries(dwa3d_sim_sensors PUBLIC dwa3d_sim_core embree nlohmann_json::nlohmann_json)
+dwa3d_target_options(dwa3d_sim_sensors)

@@ -1,3 +1,11 @@
-# vehicle module (hexarotor, mixer, flight controller, disturbances): filled by its issue.
-add_library(dwa3d_sim_vehicle INTERFACE)
-target_link_libraries(dwa3d_sim_vehicle INTERFACE dwa3d_sim_core)
+# vehicle module: hexarotor motors, mixer, flight controller, wind, and the 1 kHz vehicle stepper.
+add_library(dwa3d_sim_vehicle STATIC
+  hexarotor.cc
+  mixer.cc
+  disturbances.cc
+  flight_controller.cc
+  vehicle_sim.cc
+  command_file.cc
+)
+target_link_libraries(dwa3d_sim_vehicle PUBLIC dwa3d_sim_core)
+dwa3d_target_options(dwa3d_sim_vehicle)

@@ -70,6 +70,12 @@ class OccupancyMap {
   bool setOccupied(const Eigen::Vector3d& p_W);
   bool setFree(const Eigen::Vector3d& p_W);
 
+  // Marks free every *unknown* voxel whose centre lies in the vertical cylinder of radius_m
+  // around axis_W between z_min_m and z_max_m (observed voxels keep their state). For space the
+  // drone occupies or has flown through, which its sensor may never see. Returns the count.
+  std::size_t markFreeIfUnknown(const Eigen::Vector3d& axis_W, double radius_m, double z_min_m,
+                                double z_max_m);
+
   // Walks the voxels along the ray from origin_W in direction dir_W (need not be unit) and
   // returns the first occupied voxel, or the first unknown one when unknown_is_obstacle, whose
   // centre lies within max_length_m of the origin. The voxel containing the origin counts.

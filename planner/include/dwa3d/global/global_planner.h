@@ -1,0 +1,105 @@
+// Global planners: the naive straight segment and OMPL RRT* (not size-aware, size-aware), behind
+// one interface. OMPL stays inside the .cc files.
+//
+// Frames: W (world, z up). Units: metres, seconds.
+// Thread safety: a planner instance is used by one thread at a time. OMPL's random seed is
+// process-wide: SeedOmpl() (called by MakeGlobalPlanner) sets it once, before any OMPL object.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dwa3d/map/occupancy_map.h"
+
+namespace dwa3d {
+
+enum class GlobalVariant { kNaive, kRrtStar, kRrtStarSizeAware };
+
+// "naive", "rrt_star", "rrt_star_size_aware"; ParseGlobalVariant returns false for other text.
+const char* ToString(GlobalVariant v);
+bool ParseGlobalVariant(const std::string& text, GlobalVariant* out);
+
+struct GlobalPlannerParams {
+  GlobalVariant variant = GlobalVariant::kRrtStarSizeAware;
+  std::uint32_t seed = 1;
+  // Termination: after max_iterations RRT* iterations (reproducible) when > 0, and in any case
+  // after time_limit_s of wall-clock time (not reproducible when it is what stops the search).
+  int max_iterations = 0;
+  double time_limit_s = 1.0;
+  bool stop_at_first_solution = false;  // end the search as soon as any path is found
+  // Size-aware only: the free sphere every waypoint needs and every segment sweeps (the paper:
+  // r_search / 2 = 0.75 m with the Table's r_search; the rings scenes use 0.2 m).
+  double safety_distance_m = 0.75;
+  // Objective: k_length * sum of segment lengths + k_height * sum over waypoints |z_goal - z_i|.
+  double k_length = 1.0;
+  double k_height = 0.0;
+  // The planning volume in W. Start and goal must lie inside it.
+  Eigen::AlignedBox3d bounds_W{Eigen::Vector3d(-3, -3, 0), Eigen::Vector3d(3, 3, 3)};
+  // Unknown voxels are traversable for planning (the map is built online).
+  bool unknown_traversable = true;
+  // RRT* step (OMPL's range); 0 lets OMPL choose (a fifth of the volume's diagonal).
+  double range_m = 0.0;
+  double goal_tolerance_m = 0.05;
+  // Shortcut RRT*'s path afterwards (OMPL's PathSimplifier, objective-aware, step-bounded): fewer
+  // and better-placed waypoints, never a worse cost. Off gives RRT*'s own tree path.
+  bool simplify = true;
+
+  std::vector<std::string> Validate() const;  // "<field>: <reason>" per problem
+};
+
+struct GlobalPath {
+  enum class Status { kOk, kNoPath } status = Status::kNoPath;
+  std::string reason;                        // why there is no path (empty when kOk)
+  std::vector<Eigen::Vector3d> waypoints_W;  // start first, goal last
+  double cost = 0.0;                         // the objective, over all waypoints
+  double length_m = 0.0;
+  double planning_time_s = 0.0;  // wall-clock, for reporting only
+  unsigned iterations = 0;       // RRT* iterations run
+  bool ok() const { return status == Status::kOk; }
+};
+
+// k_length * length + k_height * sum_i |z_goal - z_i| of a polyline.
+double PathCost(const std::vector<Eigen::Vector3d>& waypoints_W, double k_length, double k_height);
+double PathLength(const std::vector<Eigen::Vector3d>& waypoints_W);
+
+class GlobalPlanner {
+ public:
+  virtual ~GlobalPlanner() = default;
+  GlobalPlanner(const GlobalPlanner&) = delete;
+  GlobalPlanner& operator=(const GlobalPlanner&) = delete;
+
+  // Plans from start to goal in `map` as it is now. Throws std::invalid_argument when start or
+  // goal is non-finite or outside the bounds; an unreachable goal (inside an obstacle, no
+  // connection found) is a kNoPath result, not an exception. Size-aware: a start closer than
+  // safety_distance_m to an obstacle (a drone replanning mid-flight) is accepted, and the
+  // segments leaving it need line of sight only; every other waypoint and segment keeps it.
+  virtual GlobalPath plan(const OccupancyMap& map, const Eigen::Vector3d& start_W,
+                          const Eigen::Vector3d& goal_W) = 0;
+
+  // Whether every segment of `waypoints_W` is still valid for this planner in `map` (used for
+  // replanning when the map changes). The naive planner's path is always valid. As in plan(),
+  // a first waypoint closer than safety_distance_m to an obstacle needs only line of sight out.
+  virtual bool pathValid(const OccupancyMap& map,
+                         const std::vector<Eigen::Vector3d>& waypoints_W) const = 0;
+
+  // Forgets every search structure (OMPL's Planner::clear); the next plan starts afresh.
+  virtual void clear() = 0;
+
+  const GlobalPlannerParams& params() const { return params_; }
+
+ protected:
+  explicit GlobalPlanner(const GlobalPlannerParams& params) : params_(params) {}
+  GlobalPlannerParams params_;
+};
+
+// Throws std::invalid_argument when params.Validate() fails.
+std::unique_ptr<GlobalPlanner> MakeGlobalPlanner(const GlobalPlannerParams& params);
+
+// Sets OMPL's process-wide seed the first time it is called; later calls do nothing (OMPL cannot
+// reseed deterministically once it has made random generators). Returns the seed in force.
+std::uint32_t SeedOmpl(std::uint32_t seed);
+
+}  // namespace dwa3d

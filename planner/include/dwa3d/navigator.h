@@ -1,0 +1,122 @@
+// Navigator: the one entry point a drone (or the simulator) calls every control period T.
+//
+// It inserts LiDAR clouds into the occupancy map, plans and replans the global path, tracks the
+// current waypoint, calls DWA-3D with it as the subgoal and returns the velocity command. A
+// mission is a list of goals flown in order; at the last one it commands hover.
+//
+// Frames: W (world, z up), B (body: x forward, z up). Units: metres, seconds, radians.
+// Decisions depend only on the times passed in (simulated or real), never on the wall clock;
+// the wall clock only measures the stage times reported. Not thread-safe; non-copyable.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dwa3d/global/global_planner.h"
+#include "dwa3d/local/dwa3d.h"
+#include "dwa3d/map/occupancy_map.h"
+#include "dwa3d/types.h"
+
+namespace dwa3d {
+
+enum class ReplanPolicy {
+  kNever,        // plan once per goal (the paper's arena experiments)
+  kPeriodic,     // every replan_period_s
+  kWhenInvalid,  // when the path ahead is no longer valid in the updated map (field tests)
+};
+const char* ToString(ReplanPolicy p);
+bool ParseReplanPolicy(const std::string& text,
+                       ReplanPolicy* out);  // "never", "periodic", "when_invalid"
+
+struct NavigatorParams {
+  Dwa3dParams dwa;
+  OccupancyMapParams map;
+  GlobalPlannerParams global;
+  ReplanPolicy replan = ReplanPolicy::kNever;
+  double replan_period_s = 5.0;          // kPeriodic; also the retry period after "no path"
+  double validity_check_period_s = 1.0;  // kWhenInvalid: how often the path ahead is checked
+  double acceptance_radius_m = 0.3;      // a waypoint counts as reached within this distance
+  double goal_tolerance_m = 0.2;         // a mission goal counts as reached within this distance
+  // The OS0-32's +-45 deg field of view never sees the cones right above and below the drone.
+  // The space the drone's body occupies (cylinder R_drone x H_drone) is free by definition: each
+  // update marks its unknown voxels free, so the volume flown through accumulates as free.
+  bool clear_own_volume = true;
+
+  std::vector<std::string> Validate() const;  // all sub-parameters too, prefixed "dwa.", ...
+};
+
+enum class NavigatorState {
+  kWaitingForMap,   // no cloud yet: hover
+  kPlanning,        // the global planner ran this cycle (and DWA-3D flew the new path)
+  kTracking,        // following the path with DWA-3D
+  kGoalReached,     // a goal was reached this cycle, or the mission is complete: hover
+  kNoPath,          // the global planner found no path: hover, retry after replan_period_s
+  kEmergencyBrake,  // DWA-3D found no admissible command
+};
+const char* ToString(NavigatorState s);
+
+// Wall-clock seconds spent in each stage during one update (for reporting only).
+struct StageTimes {
+  double map_insert_s = 0.0;
+  double global_plan_s = 0.0;
+  double dwa_s = 0.0;
+};
+
+struct NavigatorOutput {
+  Twist command;  // always finite
+  NavigatorState state = NavigatorState::kWaitingForMap;
+  std::size_t goal_index = 0;      // mission goal being flown to (== goals when complete)
+  std::size_t waypoint_index = 0;  // index into path() of the tracked waypoint
+  Eigen::Vector3d subgoal_W = Eigen::Vector3d::Zero();
+  bool replanned = false;
+  Decision dwa;        // the DWA-3D decision (when it ran)
+  InsertStats insert;  // of the cloud inserted this cycle, if any
+  StageTimes times;
+};
+
+class Navigator {
+ public:
+  // Throws std::invalid_argument for invalid params or an empty / non-finite mission.
+  Navigator(const NavigatorParams& params, std::vector<Eigen::Vector3d> goals_W);
+  Navigator(const Navigator&) = delete;
+  Navigator& operator=(const Navigator&) = delete;
+  ~Navigator();
+
+  // One control cycle at time t_s. X_WB: the pose estimate; velocity: measured (v_x along the
+  // heading, v_z up, w_z); cloud: a new LiDAR frame (points in S with X_WS), or null.
+  NavigatorOutput update(double t_s, const Eigen::Isometry3d& X_WB, const Twist& velocity,
+                         const PointCloud* cloud);
+
+  const OccupancyMap& map() const { return map_; }
+  OccupancyMap& mutableMap() { return map_; }  // e.g. to clear the drone's own volume
+  const std::vector<Eigen::Vector3d>& path() const { return path_.waypoints_W; }
+  const std::vector<Eigen::Vector3d>& goals() const { return goals_; }
+  bool missionComplete() const { return goal_index_ >= goals_.size(); }
+  const NavigatorParams& params() const { return params_; }
+
+ private:
+  bool planTo(double t_s, const Eigen::Vector3d& p_W, NavigatorOutput* out);
+  void advanceWaypoint(const Eigen::Vector3d& p_W);
+
+  NavigatorParams params_;
+  std::vector<Eigen::Vector3d> goals_;
+  OccupancyMap map_;
+  Dwa3dPlanner dwa_;
+  std::unique_ptr<GlobalPlanner> global_;
+  GlobalPath path_;
+  bool have_path_ = false;
+  bool map_ready_ = false;
+  bool no_path_ = false;
+  std::size_t goal_index_ = 0;
+  std::size_t waypoint_index_ = 0;
+  double last_plan_t_s_ = 0.0;
+  double last_check_t_s_ = 0.0;
+  bool map_changed_ = false;
+};
+
+// Yaw of a pose about W's z axis.
+double YawOf(const Eigen::Isometry3d& X_WB);
+
+}  // namespace dwa3d

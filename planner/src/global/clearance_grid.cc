@@ -1,0 +1,184 @@
+#include "clearance_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace dwa3d::internal {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// "No obstacle" as a large finite squared distance keeps the parabola arithmetic finite.
+constexpr double kFar = 1e12;
+
+// 1D squared distance transform (Felzenszwalb & Huttenlocher 2012): f in, result in f.
+void Edt1d(std::vector<double>& f, std::vector<double>& d, std::vector<int>& v,
+           std::vector<double>& z) {
+  const int n = static_cast<int>(f.size());
+  auto F = [&f](int i) { return f[static_cast<size_t>(i)]; };
+  auto V = [&v](int i) -> int& { return v[static_cast<size_t>(i)]; };
+  auto Z = [&z](int i) -> double& { return z[static_cast<size_t>(i)]; };
+  int k = 0;
+  V(0) = 0;
+  Z(0) = -kInf;
+  Z(1) = kInf;
+  for (int q = 1; q < n; ++q) {
+    double s = ((F(q) + q * q) - (F(V(k)) + V(k) * V(k))) / (2.0 * (q - V(k)));
+    while (s <= Z(k)) {
+      --k;
+      s = ((F(q) + q * q) - (F(V(k)) + V(k) * V(k))) / (2.0 * (q - V(k)));
+    }
+    ++k;
+    V(k) = q;
+    Z(k) = s;
+    Z(k + 1) = kInf;
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (Z(k + 1) < q) ++k;
+    d[static_cast<size_t>(q)] = (q - V(k)) * (q - V(k)) + F(V(k));
+  }
+  f.swap(d);
+}
+
+}  // namespace
+
+ClearanceGrid::ClearanceGrid(const OccupancyMap& map, const Eigen::AlignedBox3d& bounds_W,
+                             double pad_m, bool unknown_is_obstacle)
+    : res_(map.resolution()) {
+  // Align cells with OctoMap's voxels: voxel k spans [k res, (k + 1) res).
+  const Eigen::Vector3d lo = ((bounds_W.min().array() - pad_m) / res_).floor() * res_;
+  const Eigen::Vector3d hi = ((bounds_W.max().array() + pad_m) / res_).ceil() * res_;
+  origin_W_ = lo;
+  n_ = ((hi - lo) / res_).array().round().cast<int>().max(1);
+  const std::size_t total = static_cast<std::size_t>(n_.x()) * static_cast<std::size_t>(n_.y()) *
+                            static_cast<std::size_t>(n_.z());
+  blocked_.assign(total, 0);
+  std::vector<double> sq(total, kFar);
+  for (int z = 0; z < n_.z(); ++z) {
+    for (int y = 0; y < n_.y(); ++y) {
+      for (int x = 0; x < n_.x(); ++x) {
+        const Eigen::Vector3d c =
+            origin_W_ + (Eigen::Vector3d(x, y, z).array() + 0.5).matrix() * res_;
+        const Occupancy o = map.occupancy(c);
+        const bool b =
+            o == Occupancy::kOccupied || (unknown_is_obstacle && o == Occupancy::kUnknown);
+        const std::size_t i = index({x, y, z});
+        blocked_[i] = b ? 1 : 0;
+        if (b) sq[i] = 0.0;
+      }
+    }
+  }
+  // Separable transform along x, then y, then z.
+  const int longest = n_.maxCoeff();
+  std::vector<double> f(static_cast<size_t>(longest)), d(static_cast<size_t>(longest)),
+      z(static_cast<size_t>(longest) + 1);
+  std::vector<int> v(static_cast<size_t>(longest));
+  for (int axis = 0; axis < 3; ++axis) {
+    const int len = n_[axis];
+    f.resize(static_cast<size_t>(len));
+    d.resize(static_cast<size_t>(len));
+    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    for (int j = 0; j < n_[a2]; ++j) {
+      for (int i = 0; i < n_[a1]; ++i) {
+        Eigen::Vector3i c;
+        c[a1] = i;
+        c[a2] = j;
+        for (int q = 0; q < len; ++q) {
+          c[axis] = q;
+          f[static_cast<size_t>(q)] = sq[index(c)];
+        }
+        Edt1d(f, d, v, z);
+        for (int q = 0; q < len; ++q) {
+          c[axis] = q;
+          sq[index(c)] = f[static_cast<size_t>(q)];
+        }
+      }
+    }
+  }
+  clearance_m_.resize(total);
+  for (std::size_t i = 0; i < total; ++i) {
+    clearance_m_[i] = sq[i] >= 0.5 * kFar ? std::numeric_limits<float>::infinity()
+                                          : static_cast<float>(std::sqrt(sq[i]) * res_);
+  }
+}
+
+bool ClearanceGrid::cellOf(const Eigen::Vector3d& p_W, Eigen::Vector3i* c) const {
+  if (!p_W.allFinite()) return false;
+  const Eigen::Vector3d f = ((p_W - origin_W_) / res_).array().floor();
+  if ((f.array() < 0).any() || (f.array() >= n_.cast<double>().array()).any()) return false;
+  *c = f.cast<int>();
+  return true;
+}
+
+bool ClearanceGrid::inside(const Eigen::Vector3d& p_W) const {
+  Eigen::Vector3i c;
+  return cellOf(p_W, &c);
+}
+
+bool ClearanceGrid::blocked(const Eigen::Vector3d& p_W) const {
+  Eigen::Vector3i c;
+  return !cellOf(p_W, &c) || blocked_[index(c)] != 0;
+}
+
+double ClearanceGrid::clearance(const Eigen::Vector3d& p_W) const {
+  Eigen::Vector3i c;
+  if (!cellOf(p_W, &c)) return 0.0;
+  return clearance_m_[index(c)];
+}
+
+bool ClearanceGrid::sphereClear(const Eigen::Vector3d& p_W, double radius_m) const {
+  const double half_diag = 0.5 * std::sqrt(3.0) * res_;
+  return clearance(p_W) >= radius_m + half_diag;
+}
+
+bool ClearanceGrid::sweptSphereClear(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
+                                     double radius_m) const {
+  const double len = (b_W - a_W).norm();
+  const int steps = std::max(1, static_cast<int>(std::ceil(len / (0.25 * res_))));
+  const double spacing = len / steps;
+  const double margin = radius_m + 0.5 * std::sqrt(3.0) * res_ + 0.5 * spacing;
+  for (int i = 0; i <= steps; ++i) {
+    const Eigen::Vector3d p = a_W + (b_W - a_W) * (static_cast<double>(i) / steps);
+    if (clearance(p) < margin) return false;
+  }
+  return true;
+}
+
+bool ClearanceGrid::lineOfSight(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const {
+  Eigen::Vector3i c, end;
+  if (!cellOf(a_W, &c) || !cellOf(b_W, &end)) return false;
+  const Eigen::Vector3d d = b_W - a_W;
+  int step[3];
+  double t_max[3], t_delta[3];
+  for (int i = 0; i < 3; ++i) {
+    const double lo = origin_W_[i] + c[i] * res_;
+    if (d[i] > 0) {
+      step[i] = 1;
+      t_max[i] = (lo + res_ - a_W[i]) / d[i];
+      t_delta[i] = res_ / d[i];
+    } else if (d[i] < 0) {
+      step[i] = -1;
+      t_max[i] = (lo - a_W[i]) / d[i];
+      t_delta[i] = -res_ / d[i];
+    } else {
+      step[i] = 0;
+      t_max[i] = t_delta[i] = kInf;
+    }
+  }
+  // t runs from 0 (a) to 1 (b); visit every cell the segment touches.
+  for (int guard = 0; guard < 3 * (n_.sum() + 3); ++guard) {
+    if (blocked_[index(c)]) return false;
+    if (c == end) return true;
+    const int dim =
+        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    if (t_max[dim] > 1.0) return true;
+    c[dim] += step[dim];
+    if (c[dim] < 0 || c[dim] >= n_[dim]) return false;
+    t_max[dim] += t_delta[dim];
+  }
+  return true;
+}
+
+}  // namespace dwa3d::internal

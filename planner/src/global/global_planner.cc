@@ -1,0 +1,383 @@
+#include "dwa3d/global/global_planner.h"
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/OptimizationObjective.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+
+#include "clearance_grid.h"
+
+namespace dwa3d {
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+const char* ToString(GlobalVariant v) {
+  switch (v) {
+    case GlobalVariant::kNaive:
+      return "naive";
+    case GlobalVariant::kRrtStar:
+      return "rrt_star";
+    case GlobalVariant::kRrtStarSizeAware:
+      return "rrt_star_size_aware";
+  }
+  return "?";
+}
+
+bool ParseGlobalVariant(const std::string& text, GlobalVariant* out) {
+  for (GlobalVariant v :
+       {GlobalVariant::kNaive, GlobalVariant::kRrtStar, GlobalVariant::kRrtStarSizeAware}) {
+    if (text == ToString(v)) {
+      *out = v;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<std::string> GlobalPlannerParams::Validate() const {
+  std::vector<std::string> e;
+  auto check = [&e](bool ok, const char* field, const char* reason) {
+    if (!ok) e.push_back(std::string(field) + ": " + reason);
+  };
+  check(max_iterations >= 0, "max_iterations", "must be >= 0");
+  check(std::isfinite(time_limit_s) && time_limit_s > 0.0, "time_limit_s",
+        "must be finite and > 0");
+  check(std::isfinite(safety_distance_m) && safety_distance_m >= 0.0, "safety_distance_m",
+        "must be finite and >= 0");
+  check(std::isfinite(k_length) && k_length >= 0.0, "k_length", "must be finite and >= 0");
+  check(std::isfinite(k_height) && k_height >= 0.0, "k_height", "must be finite and >= 0");
+  check(k_length > 0.0 || k_height > 0.0, "k_length", "k_length and k_height cannot both be 0");
+  check(bounds_W.min().allFinite() && bounds_W.max().allFinite(), "bounds", "must be finite");
+  check((bounds_W.max().array() > bounds_W.min().array()).all(), "bounds",
+        "max must exceed min on every axis");
+  check(std::isfinite(range_m) && range_m >= 0.0, "range_m", "must be finite and >= 0");
+  check(std::isfinite(goal_tolerance_m) && goal_tolerance_m > 0.0, "goal_tolerance_m",
+        "must be finite and > 0");
+  return e;
+}
+
+double PathLength(const std::vector<Eigen::Vector3d>& w) {
+  double len = 0.0;
+  for (std::size_t i = 1; i < w.size(); ++i) len += (w[i] - w[i - 1]).norm();
+  return len;
+}
+
+double PathCost(const std::vector<Eigen::Vector3d>& w, double k_length, double k_height) {
+  if (w.empty()) return 0.0;
+  double height = 0.0;
+  for (const Eigen::Vector3d& p : w) height += std::abs(w.back().z() - p.z());
+  return k_length * PathLength(w) + k_height * height;
+}
+
+std::uint32_t SeedOmpl(std::uint32_t seed) {
+  static std::once_flag once;
+  std::call_once(once, [seed] {
+    ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+    ompl::RNG::setSeed(seed);
+  });
+  return static_cast<std::uint32_t>(ompl::RNG::getSeed());
+}
+
+namespace {
+
+void CheckEndpoint(const GlobalPlannerParams& p, const Eigen::Vector3d& x, const char* what) {
+  if (!x.allFinite()) throw std::invalid_argument(std::string(what) + " is not finite");
+  if (!p.bounds_W.contains(x)) {
+    std::ostringstream s;
+    s << what << " (" << x.x() << ", " << x.y() << ", " << x.z()
+      << ") is outside the planning bounds [" << p.bounds_W.min().transpose() << "] .. ["
+      << p.bounds_W.max().transpose() << "]";
+    throw std::invalid_argument(s.str());
+  }
+}
+
+// The validity rules of both RRT* variants, on one grid.
+//
+// A drone replanning mid-flight may be closer to an obstacle than safety_distance_m (DWA-3D only
+// keeps R_drone). Such a start, when free, is valid, and motions leaving it need line of sight
+// only; every other state and motion keeps the full safety sphere.
+struct Validity {
+  const internal::ClearanceGrid& grid;
+  bool size_aware;
+  double radius_m;
+  Eigen::Vector3d start;
+  bool relax_start = false;
+
+  Validity(const internal::ClearanceGrid& g, bool aware, double r, const Eigen::Vector3d& s)
+      : grid(g), size_aware(aware), radius_m(r), start(s) {
+    relax_start = size_aware && !grid.blocked(s) && !grid.sphereClear(s, r);
+  }
+  bool isRelaxed(const Eigen::Vector3d& p) const { return relax_start && p == start; }
+  bool state(const Eigen::Vector3d& p) const {
+    if (!size_aware || isRelaxed(p)) return !grid.blocked(p);
+    return grid.sphereClear(p, radius_m);
+  }
+  bool motion(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+    if (!size_aware || isRelaxed(a) || isRelaxed(b)) return grid.lineOfSight(a, b);
+    return grid.sweptSphereClear(a, b, radius_m);
+  }
+};
+
+Eigen::Vector3d ToEigen(const ob::State* s) {
+  const auto* r = s->as<ob::RealVectorStateSpace::StateType>();
+  return {r->values[0], r->values[1], r->values[2]};
+}
+
+class GridMotionValidator : public ob::MotionValidator {
+ public:
+  GridMotionValidator(const ob::SpaceInformationPtr& si, const Validity& v)
+      : ob::MotionValidator(si), v_(v) {}
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const bool ok = v_.state(ToEigen(s2)) && v_.motion(ToEigen(s1), ToEigen(s2));
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    // Bisect for the last valid fraction (RRT* does not use it; OMPL's contract asks for it).
+    if (checkMotion(s1, s2)) return true;
+    double lo = 0.0, hi = 1.0;
+    const Eigen::Vector3d a = ToEigen(s1), b = ToEigen(s2);
+    for (int i = 0; i < 20; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (v_.motion(a, a + (b - a) * mid) ? lo : hi) = mid;
+    }
+    if (last_valid.first) si_->getStateSpace()->interpolate(s1, s2, lo, last_valid.first);
+    last_valid.second = lo;
+    return false;
+  }
+
+ private:
+  Validity v_;
+};
+
+// k_length * |s1 s2| + k_height * |z_goal - z(s2)|: the height term enters each motion through
+// its end state, so a path's cost is the objective summed over every waypoint after the start.
+class LengthHeightObjective : public ob::OptimizationObjective {
+ public:
+  LengthHeightObjective(const ob::SpaceInformationPtr& si, double k_length, double k_height,
+                        double z_goal)
+      : ob::OptimizationObjective(si), k_length_(k_length), k_height_(k_height), z_goal_(z_goal) {
+    description_ = "k_length * length + k_height * sum |z_goal - z_i|";
+  }
+  ob::Cost stateCost(const ob::State* s) const override {
+    return ob::Cost(k_height_ * std::abs(z_goal_ - ToEigen(s).z()));
+  }
+  ob::Cost motionCost(const ob::State* s1, const ob::State* s2) const override {
+    return ob::Cost(k_length_ * si_->distance(s1, s2) + stateCost(s2).value());
+  }
+  // The height term belongs to the end state, so a motion costs differently each way.
+  bool isSymmetric() const override { return false; }
+  ob::Cost motionCostHeuristic(const ob::State* s1, const ob::State* s2) const override {
+    return ob::Cost(k_length_ * si_->distance(s1, s2));  // admissible: the height term is >= 0
+  }
+
+ private:
+  double k_length_, k_height_, z_goal_;
+};
+
+// RRT*'s sampler, seeded from the plan's own seed so that a plan does not depend on earlier
+// OMPL use. With k_height > 0 the objective rewards waypoints at the goal's height, which uniform
+// 3D samples almost never hit: half the samples then lie on that plane (x, y still uniform).
+// Uniform samples keep RRT*'s completeness and asymptotic optimality.
+class SeededSampler : public ob::RealVectorStateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, std::uint32_t seed, double plane_z,
+                double plane_probability)
+      : ob::RealVectorStateSampler(space),
+        plane_z_(plane_z),
+        plane_probability_(plane_probability) {
+    rng_.setLocalSeed(seed);
+  }
+  void sampleUniform(ob::State* state) override {
+    ob::RealVectorStateSampler::sampleUniform(state);
+    if (plane_probability_ > 0.0 && rng_.uniform01() < plane_probability_) {
+      state->as<ob::RealVectorStateSpace::StateType>()->values[2] = plane_z_;
+    }
+  }
+
+ private:
+  double plane_z_;
+  double plane_probability_;
+};
+
+class NaivePlanner final : public GlobalPlanner {
+ public:
+  explicit NaivePlanner(const GlobalPlannerParams& p) : GlobalPlanner(p) {}
+  GlobalPath plan(const OccupancyMap& map, const Eigen::Vector3d& start_W,
+                  const Eigen::Vector3d& goal_W) override {
+    CheckEndpoint(params_, start_W, "start");
+    CheckEndpoint(params_, goal_W, "goal");
+    GlobalPath path;
+    if (map.occupancy(goal_W) == Occupancy::kOccupied) {
+      path.reason = "goal is inside an occupied voxel";
+      return path;
+    }
+    path.status = GlobalPath::Status::kOk;
+    path.waypoints_W = {start_W, goal_W};
+    path.length_m = PathLength(path.waypoints_W);
+    path.cost = PathCost(path.waypoints_W, params_.k_length, params_.k_height);
+    return path;
+  }
+  bool pathValid(const OccupancyMap&, const std::vector<Eigen::Vector3d>&) const override {
+    return true;
+  }
+  void clear() override {}
+};
+
+class RrtStarPlanner final : public GlobalPlanner {
+ public:
+  explicit RrtStarPlanner(const GlobalPlannerParams& p) : GlobalPlanner(p) {}
+
+  GlobalPath plan(const OccupancyMap& map, const Eigen::Vector3d& start_W,
+                  const Eigen::Vector3d& goal_W) override {
+    CheckEndpoint(params_, start_W, "start");
+    CheckEndpoint(params_, goal_W, "goal");
+    const auto t0 = std::chrono::steady_clock::now();
+    auto elapsed = [&t0] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    GlobalPath path;
+    const internal::ClearanceGrid grid = makeGrid(map);
+    const Validity validity(grid, sizeAware(), params_.safety_distance_m, start_W);
+    if (!validity.state(goal_W)) {
+      path.reason = sizeAware() ? "goal has no free sphere of safety_distance_m"
+                                : "goal is inside an obstacle";
+      path.planning_time_s = elapsed();
+      return path;
+    }
+    if (!validity.state(start_W)) {
+      path.reason = "start is inside an obstacle";
+      path.planning_time_s = elapsed();
+      return path;
+    }
+
+    auto space = std::make_shared<ob::RealVectorStateSpace>(3);
+    ob::RealVectorBounds b(3);
+    for (int i = 0; i < 3; ++i) {
+      b.setLow(static_cast<unsigned>(i), params_.bounds_W.min()[i]);
+      b.setHigh(static_cast<unsigned>(i), params_.bounds_W.max()[i]);
+    }
+    space->setBounds(b);
+    const std::uint32_t seed = params_.seed;
+    const double plane_z = goal_W.z();
+    const double plane_probability = params_.k_height > 0.0 ? 0.5 : 0.0;
+    space->setStateSamplerAllocator(
+        [seed, plane_z, plane_probability](const ob::StateSpace* s) -> ob::StateSamplerPtr {
+          return std::make_shared<SeededSampler>(s, seed, plane_z, plane_probability);
+        });
+    auto si = std::make_shared<ob::SpaceInformation>(space);
+    si->setStateValidityChecker(
+        [validity](const ob::State* s) { return validity.state(ToEigen(s)); });
+    si->setMotionValidator(std::make_shared<GridMotionValidator>(si, validity));
+    si->setup();
+
+    ob::ScopedState<ob::RealVectorStateSpace> start(space), goal(space);
+    for (int i = 0; i < 3; ++i) {
+      start[static_cast<unsigned>(i)] = start_W[i];
+      goal[static_cast<unsigned>(i)] = goal_W[i];
+    }
+    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+    pdef->setStartAndGoalStates(start, goal, params_.goal_tolerance_m);
+    pdef->setOptimizationObjective(std::make_shared<LengthHeightObjective>(
+        si, params_.k_length, params_.k_height, goal_W.z()));
+
+    planner_ = std::make_shared<og::RRTstar>(si);
+    if (params_.range_m > 0.0) planner_->setRange(params_.range_m);
+    planner_->setProblemDefinition(pdef);
+    planner_->setup();
+
+    const int max_it = params_.max_iterations;
+    const auto planner = planner_;
+    ob::PlannerTerminationCondition by_iterations([planner, max_it] {
+      return max_it > 0 && planner->numIterations() >= static_cast<unsigned>(max_it);
+    });
+    ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
+        by_iterations, ob::timedPlannerTerminationCondition(params_.time_limit_s));
+    if (params_.stop_at_first_solution) {
+      // RRT* hands its path to the problem definition only when solve() returns; its best cost
+      // turns finite as soon as a path exists.
+      ptc = ob::plannerOrTerminationCondition(ptc, ob::PlannerTerminationCondition([planner] {
+                                                return std::isfinite(planner->bestCost().value());
+                                              }));
+    }
+    const ob::PlannerStatus status = planner_->solve(ptc);
+    path.iterations = planner_->numIterations();
+    path.planning_time_s = elapsed();
+    if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+      path.reason = "no connection found within the budget";
+      return path;
+    }
+    auto* geometric = pdef->getSolutionPath()->as<og::PathGeometric>();
+    if (params_.simplify) {
+      // Step-bounded (so reproducible) shortcutting that keeps only cost-improving changes.
+      og::PathSimplifier simplifier(si, pdef->getGoal(), pdef->getOptimizationObjective());
+      simplifier.reduceVertices(*geometric);
+      simplifier.shortcutPath(*geometric);
+    }
+    for (std::size_t i = 0; i < geometric->getStateCount(); ++i) {
+      path.waypoints_W.push_back(ToEigen(geometric->getState(i)));
+    }
+    // RRT* ends within goal_tolerance_m of the goal; end exactly there when that step is valid.
+    if (path.waypoints_W.back() != goal_W && validity.motion(path.waypoints_W.back(), goal_W)) {
+      path.waypoints_W.push_back(goal_W);
+    }
+    path.status = GlobalPath::Status::kOk;
+    path.length_m = PathLength(path.waypoints_W);
+    path.cost = PathCost(path.waypoints_W, params_.k_length, params_.k_height);
+    return path;
+  }
+
+  bool pathValid(const OccupancyMap& map, const std::vector<Eigen::Vector3d>& w) const override {
+    if (w.empty()) return false;
+    const internal::ClearanceGrid grid = makeGrid(map);
+    const Validity validity(grid, sizeAware(), params_.safety_distance_m, w.front());
+    for (std::size_t i = 1; i < w.size(); ++i) {
+      if (!validity.motion(w[i - 1], w[i])) return false;
+    }
+    return true;
+  }
+
+  void clear() override {
+    if (planner_) planner_->clear();
+    planner_.reset();
+  }
+
+ private:
+  bool sizeAware() const { return params_.variant == GlobalVariant::kRrtStarSizeAware; }
+  internal::ClearanceGrid makeGrid(const OccupancyMap& map) const {
+    const double pad = (sizeAware() ? params_.safety_distance_m : 0.0) + 2.0 * map.resolution();
+    return internal::ClearanceGrid(map, params_.bounds_W, pad, !params_.unknown_traversable);
+  }
+
+  std::shared_ptr<og::RRTstar> planner_;
+};
+
+}  // namespace
+
+std::unique_ptr<GlobalPlanner> MakeGlobalPlanner(const GlobalPlannerParams& params) {
+  const auto errors = params.Validate();
+  if (!errors.empty()) {
+    std::string msg = "invalid GlobalPlannerParams:";
+    for (const auto& e : errors) msg += " " + e + ";";
+    throw std::invalid_argument(msg);
+  }
+  SeedOmpl(params.seed);
+  if (params.variant == GlobalVariant::kNaive) return std::make_unique<NaivePlanner>(params);
+  return std::make_unique<RrtStarPlanner>(params);
+}
+
+}  // namespace dwa3d

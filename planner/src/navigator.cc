@@ -1,0 +1,223 @@
+#include "dwa3d/navigator.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace dwa3d {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+OccupancyMapParams CheckedMapParams(const NavigatorParams& p) {
+  const auto errors = p.Validate();
+  if (!errors.empty()) {
+    std::string msg = "invalid NavigatorParams:";
+    for (const auto& e : errors) msg += " " + e + ";";
+    throw std::invalid_argument(msg);
+  }
+  return p.map;
+}
+
+}  // namespace
+
+const char* ToString(ReplanPolicy p) {
+  switch (p) {
+    case ReplanPolicy::kNever:
+      return "never";
+    case ReplanPolicy::kPeriodic:
+      return "periodic";
+    case ReplanPolicy::kWhenInvalid:
+      return "when_invalid";
+  }
+  return "?";
+}
+
+bool ParseReplanPolicy(const std::string& text, ReplanPolicy* out) {
+  for (ReplanPolicy p :
+       {ReplanPolicy::kNever, ReplanPolicy::kPeriodic, ReplanPolicy::kWhenInvalid}) {
+    if (text == ToString(p)) {
+      *out = p;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* ToString(NavigatorState s) {
+  switch (s) {
+    case NavigatorState::kWaitingForMap:
+      return "waiting_for_map";
+    case NavigatorState::kPlanning:
+      return "planning";
+    case NavigatorState::kTracking:
+      return "tracking";
+    case NavigatorState::kGoalReached:
+      return "goal_reached";
+    case NavigatorState::kNoPath:
+      return "no_path";
+    case NavigatorState::kEmergencyBrake:
+      return "emergency_brake";
+  }
+  return "?";
+}
+
+std::vector<std::string> NavigatorParams::Validate() const {
+  std::vector<std::string> e;
+  for (const auto& s : dwa3d::Validate(dwa).errors) e.push_back("dwa." + s);
+  for (const auto& s : map.Validate()) e.push_back("map." + s);
+  for (const auto& s : global.Validate()) e.push_back("global." + s);
+  auto positive = [&e](const char* name, double v) {
+    if (!(std::isfinite(v) && v > 0.0)) e.push_back(std::string(name) + ": must be finite and > 0");
+  };
+  positive("replan_period_s", replan_period_s);
+  positive("validity_check_period_s", validity_check_period_s);
+  positive("acceptance_radius_m", acceptance_radius_m);
+  positive("goal_tolerance_m", goal_tolerance_m);
+  return e;
+}
+
+double YawOf(const Eigen::Isometry3d& X_WB) {
+  const Eigen::Matrix3d R = X_WB.rotation();
+  return std::atan2(R(1, 0), R(0, 0));
+}
+
+Navigator::Navigator(const NavigatorParams& params, std::vector<Eigen::Vector3d> goals_W)
+    : params_(params),
+      goals_(std::move(goals_W)),
+      map_(CheckedMapParams(params)),
+      dwa_(params.dwa),
+      global_(MakeGlobalPlanner(params.global)) {
+  if (goals_.empty()) throw std::invalid_argument("the mission has no goal");
+  for (const Eigen::Vector3d& g : goals_) {
+    if (!g.allFinite()) throw std::invalid_argument("a mission goal is not finite");
+  }
+}
+
+Navigator::~Navigator() = default;
+
+bool Navigator::planTo(double t_s, const Eigen::Vector3d& p_W, NavigatorOutput* out) {
+  const auto t0 = Clock::now();
+  last_plan_t_s_ = t_s;
+  last_check_t_s_ = t_s;
+  GlobalPath path;
+  const Eigen::Vector3d& goal = goals_[goal_index_];
+  if (!params_.global.bounds_W.contains(p_W) || !params_.global.bounds_W.contains(goal)) {
+    path.reason = "the drone or the goal is outside the planning bounds";
+  } else {
+    path = global_->plan(map_, p_W, goal);
+  }
+  out->times.global_plan_s += Seconds(t0);
+  out->replanned = true;
+  if (!path.ok()) {
+    no_path_ = true;
+    return false;
+  }
+  path_ = std::move(path);
+  have_path_ = true;
+  no_path_ = false;
+  waypoint_index_ = path_.waypoints_W.size() > 1 ? 1 : 0;  // waypoint 0 is where we are
+  return true;
+}
+
+void Navigator::advanceWaypoint(const Eigen::Vector3d& p_W) {
+  const auto& w = path_.waypoints_W;
+  while (waypoint_index_ + 1 < w.size()) {
+    const Eigen::Vector3d& current = w[waypoint_index_];
+    const Eigen::Vector3d& next = w[waypoint_index_ + 1];
+    const bool reached = (p_W - current).norm() <= params_.acceptance_radius_m;
+    // Already closer to the next waypoint than the current one is: the current one is behind.
+    const bool passed = (p_W - next).norm() < (current - next).norm();
+    if (!reached && !passed) break;
+    ++waypoint_index_;
+  }
+}
+
+NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, const Twist& velocity,
+                                  const PointCloud* cloud) {
+  NavigatorOutput out;
+  if (cloud) {
+    const auto t0 = Clock::now();
+    out.insert = map_.insertScan(cloud->points_S, cloud->X_WS);
+    out.times.map_insert_s = Seconds(t0);
+    map_ready_ = map_ready_ || out.insert.inserted > 0;
+    map_changed_ = true;
+  }
+  out.goal_index = goal_index_;
+  const Eigen::Vector3d p_W = X_WB.translation();
+  if (params_.clear_own_volume && p_W.allFinite()) {
+    const double half_h = 0.5 * params_.dwa.h_drone_m;
+    map_.markFreeIfUnknown(p_W, params_.dwa.r_drone_m, p_W.z() - half_h, p_W.z() + half_h);
+  }
+  if (!map_ready_) {
+    out.state = NavigatorState::kWaitingForMap;
+    return out;
+  }
+  if (missionComplete()) {
+    out.state = NavigatorState::kGoalReached;
+    return out;
+  }
+  if (!p_W.allFinite() || !std::isfinite(t_s)) {
+    out.command = dwa_.brakeCommand(velocity);
+    out.state = NavigatorState::kEmergencyBrake;
+    return out;
+  }
+
+  // Goal reached: hover this cycle; the next goal is planned for on the next one.
+  if ((p_W - goals_[goal_index_]).norm() <= params_.goal_tolerance_m) {
+    ++goal_index_;
+    have_path_ = false;
+    no_path_ = false;
+    out.goal_index = goal_index_;
+    out.state = NavigatorState::kGoalReached;
+    return out;
+  }
+
+  // Global planning and the replanning policy.
+  bool plan_now = !have_path_ && (!no_path_ || t_s - last_plan_t_s_ >= params_.replan_period_s);
+  if (have_path_ && params_.replan == ReplanPolicy::kPeriodic &&
+      t_s - last_plan_t_s_ >= params_.replan_period_s) {
+    plan_now = true;
+  }
+  if (have_path_ && params_.replan == ReplanPolicy::kWhenInvalid && map_changed_ &&
+      t_s - last_check_t_s_ >= params_.validity_check_period_s) {
+    last_check_t_s_ = t_s;
+    map_changed_ = false;
+    const auto t0 = Clock::now();
+    // The segment being flown and every one after it.
+    const auto& w = path_.waypoints_W;
+    const std::size_t from = waypoint_index_ > 0 ? waypoint_index_ - 1 : 0;
+    const std::vector<Eigen::Vector3d> ahead(w.begin() + static_cast<std::ptrdiff_t>(from),
+                                             w.end());
+    plan_now = !global_->pathValid(map_, ahead);
+    out.times.global_plan_s += Seconds(t0);
+  }
+  if (plan_now && !planTo(t_s, p_W, &out) && !have_path_) {
+    out.state = NavigatorState::kNoPath;
+    return out;
+  }
+  if (!have_path_) {
+    out.state = NavigatorState::kNoPath;
+    return out;
+  }
+
+  advanceWaypoint(p_W);
+  out.waypoint_index = waypoint_index_;
+  out.subgoal_W = path_.waypoints_W[waypoint_index_];
+
+  const auto t0 = Clock::now();
+  out.dwa = dwa_.plan({p_W, YawOf(X_WB)}, velocity, out.subgoal_W, map_);
+  out.times.dwa_s = Seconds(t0);
+  out.command = out.dwa.command;
+  if (out.dwa.emergency_brake) {
+    out.state = NavigatorState::kEmergencyBrake;
+  } else {
+    out.state = out.replanned ? NavigatorState::kPlanning : NavigatorState::kTracking;
+  }
+  return out;
+}
+
+}  // namespace dwa3d

@@ -1,0 +1,80 @@
+// Sensor noise and faults for the OS0-32 emulator, and the seeded random streams they draw from.
+//
+// Everything here is off by default. All randomness derives from the scenario seed: each kind of
+// fault has its own named stream, re-seeded per frame from (seed, stream name, frame stamp), so a
+// frame's output depends only on the seed, the stamp and the scene, never on call history or on
+// which other faults are on. Times are simulated seconds.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <random>
+#include <stdexcept>
+#include <string_view>
+#include <vector>
+
+namespace dwa3d::sim::sensors {
+
+// Invalid sensor configuration or metadata; the message names the field (and file) and the reason.
+class SensorConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Ouster OS0 datasheet range precision, Lambertian targets: 1.5 cm (1 sigma, best class of the
+// stated "+/-1.5 - 5 cm"). See docs in lidar.h.
+inline constexpr double kOs0RangeSigma_m = 0.015;
+
+// Axis-aligned volume of airborne dust in W. Rays crossing it return early with probability
+// 1 - exp(-extinction_per_m * path length inside), at an exponentially distributed depth (Beer-
+// Lambert), as the spurious short returns seen in the Somport tunnel.
+struct DustVolume {
+  Eigen::Vector3d min_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max_W = Eigen::Vector3d::Zero();
+  double extinction_per_m = 0.0;
+};
+
+// [start_s, end_s) in simulated time.
+struct TimeInterval {
+  double start_s = 0.0;
+  double end_s = 0.0;
+};
+
+// During [start_s, end_s) only frames whose index (round(stamp * rate_hz)) is a multiple of
+// keep_every_n are delivered.
+struct ReducedRate {
+  double start_s = 0.0;
+  double end_s = 0.0;
+  int keep_every_n = 1;
+};
+
+struct LidarFaults {
+  bool range_noise = false;                 // Gaussian range noise with range_sigma_m
+  double range_sigma_m = kOs0RangeSigma_m;  // 1 sigma
+  double dropout_probability = 0.0;         // each return independently lost
+  // Returns hitting a surface at more than grazing_angle_rad from its normal are lost with
+  // grazing_dropout_probability (0: off).
+  double grazing_angle_rad = 1.3962634015954636;  // 80 deg
+  double grazing_dropout_probability = 0.0;
+  std::vector<DustVolume> dust;
+  std::vector<TimeInterval> outages;  // columns fired inside an outage give no returns
+  std::vector<ReducedRate> reduced_rates;
+
+  // Throws SensorConfigError naming the field.
+  void Validate() const;
+};
+
+// 64-bit seed of stream `name` for the event at `stamp_s` (bit pattern of the double), derived
+// from `seed` by FNV-1a and SplitMix64. Streams with different names are independent.
+std::uint64_t StreamSeed(std::uint64_t seed, std::string_view name, double stamp_s);
+
+// Portable draws (std distributions differ between standard libraries; these do not).
+double Uniform01(std::mt19937_64& rng);       // [0, 1)
+double StandardNormal(std::mt19937_64& rng);  // Box-Muller, two draws from rng
+
+// Distance along a ray (origin o, unit direction d, up to max_t) at which dust in `volume` returns
+// the ray, given `rng`; +inf when it passes. Draws exactly one number from `rng`.
+double DustReturnRange(const DustVolume& volume, const Eigen::Vector3d& o_W,
+                       const Eigen::Vector3d& d_W, double max_t, std::mt19937_64& rng);
+
+}  // namespace dwa3d::sim::sensors

@@ -1,0 +1,50 @@
+#include "dwa3d/sim/sensors/rangefinder.h"
+
+#include <cmath>
+#include <random>
+
+namespace dwa3d::sim::sensors {
+
+void RangefinderConfig::Validate() const {
+  if (!std::isfinite(min_range_m) || !std::isfinite(max_range_m) || min_range_m < 0.0 ||
+      max_range_m <= min_range_m) {
+    throw SensorConfigError(
+        "rangefinder: range limits must be finite with 0 <= min_range_m < max_range_m");
+  }
+  if (!direction_R.allFinite() || std::abs(direction_R.norm() - 1.0) > 1e-6) {
+    throw SensorConfigError("rangefinder: direction_R must be a finite unit vector");
+  }
+  if (!std::isfinite(range_sigma_m) || range_sigma_m < 0.0) {
+    throw SensorConfigError("rangefinder: range_sigma_m must be finite and not negative");
+  }
+  if (!std::isfinite(dropout_probability) || dropout_probability < 0.0 ||
+      dropout_probability > 1.0) {
+    throw SensorConfigError("rangefinder: dropout_probability must be in [0, 1]");
+  }
+}
+
+Rangefinder::Rangefinder(const RangefinderConfig& config, std::uint64_t seed)
+    : config_(config), seed_(seed) {
+  config_.Validate();
+}
+
+std::optional<double> Rangefinder::Measure(const EmbreeScene& scene, const Eigen::Isometry3d& X_WR,
+                                           double stamp_s) const {
+  if (!std::isfinite(stamp_s) || !X_WR.matrix().allFinite()) {
+    throw SensorConfigError("rangefinder: stamp and pose must be finite");
+  }
+  std::mt19937_64 noise_rng(StreamSeed(seed_, "rangefinder/range_noise", stamp_s));
+  std::mt19937_64 dropout_rng(StreamSeed(seed_, "rangefinder/dropout", stamp_s));
+  const double noise_m =
+      config_.range_noise ? config_.range_sigma_m * StandardNormal(noise_rng) : 0.0;
+  const bool lost =
+      config_.dropout_probability > 0.0 && Uniform01(dropout_rng) < config_.dropout_probability;
+  const std::optional<RayHit> hit =
+      scene.Cast(X_WR.translation(), X_WR.linear() * config_.direction_R, 0.0, config_.max_range_m);
+  if (!hit || lost) return std::nullopt;
+  const double range_m = hit->range_m + noise_m;
+  if (range_m < config_.min_range_m || range_m > config_.max_range_m) return std::nullopt;
+  return range_m;
+}
+
+}  // namespace dwa3d::sim::sensors

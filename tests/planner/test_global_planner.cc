@@ -1,0 +1,283 @@
+// Global planners on small maps: wall, narrow gap, ring, unreachable goal, bounds, safety, the
+// height term, and OMPL-style conformance (solve, clear, solve again; time budget).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "case_io.h"
+#include "dwa3d/global/global_planner.h"
+
+namespace dwa3d {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kCases = fs::path(DWA3D_SOURCE_DIR) / "tests" / "data" / "global";
+
+struct Loaded {
+  io::GlobalCase c;
+  OccupancyMap map;
+};
+
+Loaded Load(const std::string& name, GlobalVariant v) {
+  io::GlobalCase c = io::LoadGlobalCase(kCases / name);
+  c.planner.variant = v;
+  OccupancyMap map = io::BuildCaseMap(c.map);
+  return {std::move(c), std::move(map)};
+}
+
+std::vector<Eigen::Vector3d> OccupiedCentres(const OccupancyMap& map) {
+  std::vector<Eigen::Vector3d> out;
+  const auto& tree = map.tree();
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (tree.isNodeOccupied(*it)) out.emplace_back(it.getX(), it.getY(), it.getZ());
+  }
+  return out;
+}
+
+// Samples every segment 1 cm apart.
+template <typename F>
+void ForEachSample(const std::vector<Eigen::Vector3d>& w, F f) {
+  for (std::size_t i = 1; i < w.size(); ++i) {
+    const int n = std::max(1, static_cast<int>(std::ceil((w[i] - w[i - 1]).norm() / 0.01)));
+    for (int k = 0; k <= n; ++k) f(w[i - 1] + (w[i] - w[i - 1]) * (static_cast<double>(k) / n));
+  }
+}
+
+double MinClearance(const std::vector<Eigen::Vector3d>& w,
+                    const std::vector<Eigen::Vector3d>& occ) {
+  double best = 1e9;
+  ForEachSample(w, [&](const Eigen::Vector3d& p) {
+    for (const auto& o : occ) best = std::min(best, (p - o).norm());
+  });
+  return best;
+}
+
+bool CrossesOccupied(const std::vector<Eigen::Vector3d>& w, const OccupancyMap& map) {
+  bool hit = false;
+  ForEachSample(
+      w, [&](const Eigen::Vector3d& p) { hit = hit || map.occupancy(p) == Occupancy::kOccupied; });
+  return hit;
+}
+
+void ExpectEndpoints(const GlobalPath& path, const io::GlobalCase& c) {
+  ASSERT_GE(path.waypoints_W.size(), 2u);
+  EXPECT_EQ(path.waypoints_W.front(), c.start_W);
+  EXPECT_EQ(path.waypoints_W.back(), c.goal_W);
+  EXPECT_NEAR(path.length_m, PathLength(path.waypoints_W), 1e-9);
+  EXPECT_NEAR(path.cost, PathCost(path.waypoints_W, c.planner.k_length, c.planner.k_height), 1e-9);
+}
+
+TEST(GlobalPlanner, VariantNames) {
+  GlobalVariant v;
+  EXPECT_TRUE(ParseGlobalVariant("rrt_star_size_aware", &v));
+  EXPECT_EQ(v, GlobalVariant::kRrtStarSizeAware);
+  EXPECT_FALSE(ParseGlobalVariant("rrt", &v));
+  EXPECT_STREQ(ToString(GlobalVariant::kNaive), "naive");
+}
+
+TEST(GlobalPlanner, PathCostFormula) {
+  const std::vector<Eigen::Vector3d> w = {{0, 0, 0}, {1, 0, 1}, {2, 0, 2}};
+  EXPECT_NEAR(PathLength(w), 2 * std::sqrt(2.0), 1e-12);
+  // 2 * 2 sqrt 2 + 3 * (|2 - 0| + |2 - 1| + 0)
+  EXPECT_NEAR(PathCost(w, 2.0, 3.0), 4 * std::sqrt(2.0) + 9.0, 1e-12);
+}
+
+TEST(GlobalPlanner, NaiveIsTheStraightSegment) {
+  auto [c, map] = Load("wall.json", GlobalVariant::kNaive);
+  const auto planner = MakeGlobalPlanner(c.planner);
+  const GlobalPath path = planner->plan(map, c.start_W, c.goal_W);
+  ASSERT_TRUE(path.ok());
+  ASSERT_EQ(path.waypoints_W.size(), 2u);
+  ExpectEndpoints(path, c);
+  EXPECT_TRUE(CrossesOccupied(path.waypoints_W, map));  // straight through the wall: DWA's job
+  EXPECT_TRUE(planner->pathValid(map, path.waypoints_W));
+}
+
+TEST(GlobalPlanner, RrtStarAvoidsTheWall) {
+  for (GlobalVariant v : {GlobalVariant::kRrtStar, GlobalVariant::kRrtStarSizeAware}) {
+    auto [c, map] = Load("wall.json", v);
+    const auto planner = MakeGlobalPlanner(c.planner);
+    const GlobalPath path = planner->plan(map, c.start_W, c.goal_W);
+    ASSERT_TRUE(path.ok()) << ToString(v) << ": " << path.reason;
+    ExpectEndpoints(path, c);
+    EXPECT_FALSE(CrossesOccupied(path.waypoints_W, map)) << ToString(v);
+    EXPECT_TRUE(planner->pathValid(map, path.waypoints_W)) << ToString(v);
+    EXPECT_EQ(path.iterations, 3000u);
+  }
+}
+
+TEST(GlobalPlanner, SizeAwareKeepsSafetyDistanceAlongEverySegment) {
+  for (const char* name : {"wall.json", "narrow_gap.json", "narrow_gaps.json"}) {
+    for (std::uint32_t seed : {1u, 2u, 3u}) {
+      auto [c, map] = Load(name, GlobalVariant::kRrtStarSizeAware);
+      c.planner.seed = seed;
+      const GlobalPath path = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+      ASSERT_TRUE(path.ok()) << name << " seed " << seed << ": " << path.reason;
+      EXPECT_GE(MinClearance(path.waypoints_W, OccupiedCentres(map)), c.planner.safety_distance_m)
+          << name << " seed " << seed;
+    }
+  }
+}
+
+TEST(GlobalPlanner, SizeAwareNeverCrossesAGapNarrowerThanTwiceTheSafetyDistance) {
+  // The slot at y in [-0.2, 0.2] is 0.4 m wide < 2 x 0.3 m; the other opening is 1.2 m wide.
+  int not_aware_through_slot = 0;
+  for (std::uint32_t seed : {1u, 2u, 3u, 4u}) {
+    auto [c, map] = Load("narrow_gap.json", GlobalVariant::kRrtStarSizeAware);
+    c.planner.seed = seed;
+    GlobalPath path = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+    ASSERT_TRUE(path.ok()) << path.reason;
+    ForEachSample(path.waypoints_W, [&](const Eigen::Vector3d& p) {
+      if (std::abs(p.x()) <= 0.1) {
+        EXPECT_GT(p.y(), 1.8) << "seed " << seed;
+      }
+    });
+    c.planner.variant = GlobalVariant::kRrtStar;
+    path = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+    ASSERT_TRUE(path.ok()) << path.reason;
+    EXPECT_FALSE(CrossesOccupied(path.waypoints_W, map));
+    bool through_slot = false;
+    ForEachSample(path.waypoints_W, [&](const Eigen::Vector3d& p) {
+      through_slot = through_slot || (std::abs(p.x()) <= 0.1 && std::abs(p.y()) < 0.2);
+    });
+    not_aware_through_slot += through_slot ? 1 : 0;
+  }
+  // The not-size-aware planner may take the slot: the shortest way, and it does here.
+  EXPECT_GT(not_aware_through_slot, 0);
+}
+
+TEST(GlobalPlanner, ThroughTheRing) {
+  auto [c, map] = Load("ring.json", GlobalVariant::kRrtStarSizeAware);
+  c.planner.max_iterations = 10000;
+  const GlobalPath path = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+  ASSERT_TRUE(path.ok()) << path.reason;
+  ExpectEndpoints(path, c);
+  EXPECT_GE(MinClearance(path.waypoints_W, OccupiedCentres(map)), 0.2);
+  ForEachSample(path.waypoints_W, [&](const Eigen::Vector3d& p) {
+    if (std::abs(p.x()) <= 0.1) {
+      EXPECT_LT(std::hypot(p.y(), p.z() - 1.5), 0.5 - 0.2 + 0.05);
+    }
+  });
+}
+
+TEST(GlobalPlanner, GoalInsideAnObstacleIsNoPathPromptly) {
+  for (GlobalVariant v :
+       {GlobalVariant::kNaive, GlobalVariant::kRrtStar, GlobalVariant::kRrtStarSizeAware}) {
+    auto [c, map] = Load("wall.json", v);
+    const GlobalPath path = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, {-0.05, 0.05, 0.5});
+    EXPECT_FALSE(path.ok()) << ToString(v);
+    EXPECT_TRUE(path.waypoints_W.empty());
+    EXPECT_FALSE(path.reason.empty());
+    EXPECT_EQ(path.iterations, 0u) << "no search is run for an unreachable goal";
+  }
+}
+
+TEST(GlobalPlanner, StartOutsideTheBoundsIsAClearError) {
+  for (GlobalVariant v :
+       {GlobalVariant::kNaive, GlobalVariant::kRrtStar, GlobalVariant::kRrtStarSizeAware}) {
+    auto [c, map] = Load("wall.json", v);
+    const auto planner = MakeGlobalPlanner(c.planner);
+    try {
+      planner->plan(map, {-5.0, 0.0, 1.0}, c.goal_W);
+      FAIL() << "expected std::invalid_argument";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("start (-5, 0, 1) is outside the planning bounds"),
+                std::string::npos)
+          << e.what();
+    }
+    EXPECT_THROW(planner->plan(map, c.start_W, {0, 0, std::nan("")}), std::invalid_argument);
+  }
+}
+
+TEST(GlobalPlanner, InvalidParamsAreRejected) {
+  GlobalPlannerParams p;
+  p.bounds_W = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, -1, 1));
+  EXPECT_THROW(MakeGlobalPlanner(p), std::invalid_argument);
+  p = {};
+  p.time_limit_s = 0;
+  EXPECT_THROW(MakeGlobalPlanner(p), std::invalid_argument);
+  p = {};
+  p.k_length = p.k_height = 0;
+  EXPECT_THROW(MakeGlobalPlanner(p), std::invalid_argument);
+}
+
+double MaxHeightDeviation(const GlobalPath& path, double z_goal) {
+  double worst = 0;
+  ForEachSample(path.waypoints_W, [&](const Eigen::Vector3d& p) {
+    worst = std::max(worst, std::abs(p.z() - z_goal));
+  });
+  return worst;
+}
+
+TEST(GlobalPlanner, HeightTermKeepsThePathNearTheGoalHeight) {
+  // The wall is 1 m high between start and goal at 0.7 m: going over is as short as going round.
+  int over_without = 0;
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    auto [c, map] = Load("wall.json", GlobalVariant::kRrtStar);
+    c.planner.seed = seed;
+    c.planner.k_height = 0.0;
+    const GlobalPath free_height = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+    c.planner.k_height = 20.0;
+    const GlobalPath held = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+    ASSERT_TRUE(free_height.ok() && held.ok());
+    EXPECT_LT(MaxHeightDeviation(held, c.goal_W.z()), 0.15) << "seed " << seed;
+    over_without += MaxHeightDeviation(free_height, c.goal_W.z()) > 0.3 ? 1 : 0;
+  }
+  EXPECT_GT(over_without, 0) << "with k_height 0 the height is free to change";
+}
+
+TEST(GlobalPlanner, SolveClearSolveAgain) {
+  for (GlobalVariant v :
+       {GlobalVariant::kNaive, GlobalVariant::kRrtStar, GlobalVariant::kRrtStarSizeAware}) {
+    auto [c, map] = Load("narrow_gaps.json", v);
+    c.planner.max_iterations = 1500;
+    const auto planner = MakeGlobalPlanner(c.planner);
+    const GlobalPath first = planner->plan(map, c.start_W, c.goal_W);
+    planner->clear();
+    const GlobalPath second = planner->plan(map, c.start_W, c.goal_W);
+    ASSERT_TRUE(first.ok() && second.ok()) << ToString(v);
+    ExpectEndpoints(second, c);
+    EXPECT_TRUE(planner->pathValid(map, second.waypoints_W));
+    // Solving again without clear also works (it starts afresh for the map as it is now).
+    EXPECT_TRUE(planner->plan(map, c.goal_W, c.start_W).ok()) << ToString(v);
+  }
+}
+
+TEST(GlobalPlanner, TinyTimeBudgetIsHonoured) {
+  for (GlobalVariant v : {GlobalVariant::kRrtStar, GlobalVariant::kRrtStarSizeAware}) {
+    auto [c, map] = Load("narrow_gaps.json", v);
+    c.planner.max_iterations = 0;  // time only
+    c.planner.time_limit_s = 0.02;
+    const auto planner = MakeGlobalPlanner(c.planner);
+    const auto t0 = std::chrono::steady_clock::now();
+    const GlobalPath path = planner->plan(map, c.start_W, c.goal_W);
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_LT(elapsed, c.planner.time_limit_s + 0.1) << ToString(v);
+    EXPECT_LT(path.planning_time_s, c.planner.time_limit_s + 0.1) << ToString(v);
+  }
+}
+
+TEST(GlobalPlanner, UnknownSpaceSwitch) {
+  // Only a corridor is known free; with unknown not traversable the plan must stay inside it.
+  io::CaseMap m;
+  m.free_box_W =
+      Eigen::AlignedBox3d(Eigen::Vector3d(-2.5, -0.5, 0.5), Eigen::Vector3d(2.5, 0.5, 1.5));
+  const OccupancyMap map = io::BuildCaseMap(m);
+  GlobalPlannerParams p;
+  p.variant = GlobalVariant::kRrtStar;
+  p.max_iterations = 2000;
+  p.unknown_traversable = false;
+  const GlobalPath inside = MakeGlobalPlanner(p)->plan(map, {-2, 0, 1}, {2, 0, 1});
+  ASSERT_TRUE(inside.ok()) << inside.reason;
+  ForEachSample(inside.waypoints_W,
+                [&](const Eigen::Vector3d& q) { EXPECT_EQ(map.occupancy(q), Occupancy::kFree); });
+  EXPECT_FALSE(MakeGlobalPlanner(p)->plan(map, {-2, 0, 1}, {2, 2, 1}).ok());  // goal unknown
+  p.unknown_traversable = true;
+  EXPECT_TRUE(MakeGlobalPlanner(p)->plan(map, {-2, 0, 1}, {2, 2, 1}).ok());
+}
+
+}  // namespace
+}  // namespace dwa3d

@@ -1,0 +1,209 @@
+// Navigator on recorded-style inputs: a kinematic drone (each command held for T) flying in an
+// analytic box scene scanned by an OS0-like sensor, so every input is reproducible.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dwa3d/navigator.h"
+#include "support/box_scene.h"
+
+namespace dwa3d {
+namespace {
+
+using testing::BoxScene;
+using testing::PoseXYZYaw;
+
+constexpr double kT = 0.1;
+
+NavigatorParams Params(GlobalVariant variant, ReplanPolicy replan = ReplanPolicy::kNever) {
+  NavigatorParams p;
+  p.map.max_range_m = 6.0;
+  p.global.variant = variant;
+  p.global.max_iterations = 1500;
+  p.global.safety_distance_m = 0.4;
+  p.global.bounds_W =
+      Eigen::AlignedBox3d(Eigen::Vector3d(-2.9, -2.9, 0.1), Eigen::Vector3d(2.9, 2.9, 2.9));
+  p.replan = replan;
+  return p;
+}
+
+struct Record {
+  double t;
+  Eigen::Vector3d p_W;
+  double yaw_rad;
+  NavigatorOutput out;
+  std::vector<Eigen::Vector3d> path;
+};
+
+// Flies the mission for at most max_s simulated seconds; scans at 5 Hz. `before_cycle` may change
+// the scene (a new obstacle appears).
+template <typename Hook>
+std::vector<Record> Fly(Navigator& nav, BoxScene& scene, Pose start, double max_s,
+                        Hook before_cycle) {
+  // Takeoff: the column below the start was flown through, so it is free (the sim does the same).
+  nav.mutableMap().markFreeIfUnknown(start.p_W, nav.params().dwa.r_drone_m, 0.0, start.p_W.z());
+  Pose pose = start;
+  Twist v;
+  std::vector<Record> log;
+  for (int k = 0; k * kT <= max_s; ++k) {
+    const double t = k * kT;
+    before_cycle(t, scene);
+    const Eigen::Isometry3d X_WB = PoseXYZYaw(pose.p_W, pose.yaw_rad);
+    PointCloud cloud;
+    const bool scan = k % 2 == 0;  // 1024 columns as the OS0-32: sparser scans leave unknown
+                                   // holes that DWA-3D (unknown as obstacle) must respect
+    if (scan) {
+      cloud = scene.scan(PoseXYZYaw(pose.p_W + Eigen::Vector3d(0, 0, 0.1), pose.yaw_rad), 32, 1024,
+                         8.0);
+      cloud.stamp_s = t;
+    }
+    const NavigatorOutput out = nav.update(t, X_WB, v, scan ? &cloud : nullptr);
+    log.push_back({t, pose.p_W, pose.yaw_rad, out, nav.path()});
+    if (nav.missionComplete()) break;
+    v = out.command;
+    pose = PredictPose(pose, v, kT);
+  }
+  return log;
+}
+
+std::vector<Record> Fly(Navigator& nav, BoxScene& scene, Pose start, double max_s) {
+  return Fly(nav, scene, start, max_s, [](double, BoxScene&) {});
+}
+
+TEST(Navigator, RejectsBadMissions) {
+  EXPECT_THROW(Navigator(Params(GlobalVariant::kNaive), {}), std::invalid_argument);
+  EXPECT_THROW(Navigator(Params(GlobalVariant::kNaive), {{0, std::nan(""), 1}}),
+               std::invalid_argument);
+  NavigatorParams bad = Params(GlobalVariant::kNaive);
+  bad.acceptance_radius_m = 0;
+  EXPECT_THROW(Navigator(bad, {{1, 0, 1}}), std::invalid_argument);
+  bad = Params(GlobalVariant::kNaive);
+  bad.dwa.alpha = 0.9;
+  try {
+    Navigator(bad, {{1, 0, 1}});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("dwa.alpha+beta+gamma"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Navigator, WaitsForTheMapThenHoversAtTheGoal) {
+  BoxScene scene;
+  Navigator nav(Params(GlobalVariant::kNaive), {{1.5, 0.5, 1.2}});
+  const NavigatorOutput waiting = nav.update(0.0, PoseXYZYaw({-1.5, 0, 1}, 0), {}, nullptr);
+  EXPECT_EQ(waiting.state, NavigatorState::kWaitingForMap);
+  EXPECT_EQ(waiting.command.vx_mps, 0.0);
+  const auto log = Fly(nav, scene, {{-1.5, 0, 1}, 0.0}, 60.0);
+  ASSERT_TRUE(nav.missionComplete()) << "last position " << log.back().p_W.transpose();
+  EXPECT_EQ(log.back().out.state, NavigatorState::kGoalReached);
+  EXPECT_LE((log.back().p_W - Eigen::Vector3d(1.5, 0.5, 1.2)).norm(), 0.2);
+  // Once there, it hovers and stays reached.
+  for (int i = 1; i <= 5; ++i) {
+    const NavigatorOutput out =
+        nav.update(log.back().t + i * kT, PoseXYZYaw(log.back().p_W, 0.0), {}, nullptr);
+    EXPECT_EQ(out.state, NavigatorState::kGoalReached);
+    EXPECT_EQ(out.command.vx_mps, 0.0);
+    EXPECT_EQ(out.command.vz_mps, 0.0);
+    EXPECT_EQ(out.command.wz_radps, 0.0);
+  }
+  for (const Record& r : log) EXPECT_NE(r.out.state, NavigatorState::kEmergencyBrake) << r.t;
+}
+
+TEST(Navigator, TwoGoalMissionThereAndBack) {
+  BoxScene scene;
+  scene.obstacles.push_back({{-0.3, -0.3, 0.0}, {0.3, 0.3, 3.0}});  // a pillar on the way
+  const Eigen::Vector3d room(2.0, 0.0, 1.0), home(-2.0, 0.0, 1.0);
+  Navigator nav(Params(GlobalVariant::kRrtStarSizeAware), {room, home});
+  const auto log = Fly(nav, scene, {{-2.0, 0.0, 1.0}, 0.0}, 150.0);
+  ASSERT_TRUE(nav.missionComplete()) << "last position " << log.back().p_W.transpose();
+  // Goals are reached in order: the index only grows, and each goal was visited.
+  std::size_t index = 0;
+  bool visited_room = false;
+  for (const Record& r : log) {
+    EXPECT_GE(r.out.goal_index, index);
+    index = r.out.goal_index;
+    visited_room = visited_room || (r.p_W - room).norm() <= 0.2;
+    // The pillar is never touched: it is 0.3 m in half-width, the drone 0.4 m in radius.
+    EXPECT_GT(std::max(std::abs(r.p_W.x()), std::abs(r.p_W.y())), 0.3 + 0.4 - 0.1) << r.t;
+  }
+  EXPECT_TRUE(visited_room);
+  EXPECT_EQ(index, 2u);
+}
+
+TEST(Navigator, WaypointSwitching) {
+  BoxScene scene;
+  scene.obstacles.push_back({{-0.2, -0.8, 0.0}, {0.1, 0.7, 2.9}});  // wall to go round
+  Navigator nav(Params(GlobalVariant::kRrtStarSizeAware), {{2.0, 0.0, 1.0}});
+  const auto log = Fly(nav, scene, {{-2.0, 0.0, 1.0}, 0.0}, 80.0);
+  ASSERT_TRUE(nav.missionComplete());
+  const std::vector<Eigen::Vector3d>& path = log.front().path;
+  ASSERT_GE(path.size(), 3u) << "the wall needs at least one intermediate waypoint";
+  std::size_t switches = 0;
+  for (std::size_t i = 1; i < log.size(); ++i) {
+    const Record& r = log[i];
+    if (r.out.state == NavigatorState::kGoalReached) break;
+    ASSERT_EQ(r.path, path) << "no replanning with policy never";
+    const std::size_t prev = log[i - 1].out.waypoint_index;
+    ASSERT_GE(r.out.waypoint_index, prev);
+    EXPECT_EQ(r.out.subgoal_W, path[r.out.waypoint_index]);
+    for (std::size_t w = prev; w < r.out.waypoint_index; ++w) {
+      // Each switch: within the acceptance radius, or already closer to the next waypoint than
+      // the passed one is.
+      const bool reached = (r.p_W - path[w]).norm() <= 0.3;
+      const bool passed = (r.p_W - path[w + 1]).norm() < (path[w] - path[w + 1]).norm();
+      EXPECT_TRUE(reached || passed) << "switch past waypoint " << w << " at t " << r.t;
+      ++switches;
+    }
+  }
+  EXPECT_EQ(switches, path.size() - 2);  // from waypoint 1 to the last one
+}
+
+TEST(Navigator, ReplansWhenANewObstacleCutsThePath) {
+  for (ReplanPolicy policy : {ReplanPolicy::kWhenInvalid, ReplanPolicy::kNever}) {
+    BoxScene scene;
+    Navigator nav(Params(GlobalVariant::kRrtStar, policy), {{2.2, 0.0, 1.0}});
+    std::vector<Eigen::Vector3d> first_path;
+    bool replanned_after_wall = false;
+    const auto log = Fly(nav, scene, {{-2.2, 0.0, 1.0}, 0.0}, 90.0, [&](double t, BoxScene& s) {
+      if (t == 3.0) {
+        first_path = nav.path();
+        s.obstacles.push_back({{0.5, -1.2, 0.0}, {0.8, 1.2, 2.9}});  // a wall appears ahead
+      }
+    });
+    for (const Record& r : log) {
+      if (r.t > 3.0 && r.out.replanned) replanned_after_wall = true;
+    }
+    if (policy == ReplanPolicy::kNever) {
+      EXPECT_FALSE(replanned_after_wall);
+      continue;
+    }
+    ASSERT_TRUE(replanned_after_wall);
+    // The new path goes round the wall: no segment sample inside it.
+    const std::vector<Eigen::Vector3d>& path = nav.path().empty() ? log.back().path : nav.path();
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      for (int k = 0; k <= 100; ++k) {
+        const Eigen::Vector3d p = path[i - 1] + (path[i] - path[i - 1]) * (k / 100.0);
+        EXPECT_FALSE(p.x() > 0.5 && p.x() < 0.8 && std::abs(p.y()) < 1.2) << p.transpose();
+      }
+    }
+    EXPECT_NE(path, first_path);
+    EXPECT_TRUE(nav.missionComplete());
+  }
+}
+
+TEST(Navigator, NoPathHoversAndSaysSo) {
+  BoxScene scene;
+  scene.obstacles.push_back({{1.0, -3.0, 0.0}, {1.3, 3.0, 3.0}});  // wall across the room
+  Navigator nav(Params(GlobalVariant::kRrtStarSizeAware), {{2.2, 0.0, 1.0}});
+  nav.mutableMap().markFreeIfUnknown({-2, 0, 1}, 0.4, 0.0, 1.0);
+  PointCloud cloud = scene.scan(PoseXYZYaw({-2, 0, 1.1}, 0), 32, 256, 8.0);
+  NavigatorOutput out = nav.update(0.0, PoseXYZYaw({-2, 0, 1}, 0), {}, &cloud);
+  // The wall's face is seen but what lies behind it is unknown, so RRT* plans through unknown
+  // space... only if it can get there: it cannot pass the wall.
+  EXPECT_EQ(out.state, NavigatorState::kNoPath);
+  EXPECT_EQ(out.command.vx_mps, 0.0);
+  EXPECT_TRUE(nav.path().empty());
+}
+
+}  // namespace
+}  // namespace dwa3d

@@ -1,0 +1,61 @@
+// Global planning: time to a first solution and path cost after 1 s, for the wall and the narrow
+// gaps maps (tests/data/global), each RRT* variant. Seeds 1, 2, ... across iterations.
+//
+//   build/bin/bench_global
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "case_io.h"
+
+namespace {
+
+const std::filesystem::path kCases =
+    std::filesystem::path(DWA3D_SOURCE_DIR) / "tests" / "data" / "global";
+
+const char* const kMaps[] = {"wall.json", "narrow_gaps.json"};
+const dwa3d::GlobalVariant kVariants[] = {dwa3d::GlobalVariant::kRrtStar,
+                                          dwa3d::GlobalVariant::kRrtStarSizeAware};
+
+void Run(benchmark::State& state, bool first_solution) {
+  dwa3d::io::GlobalCase c = dwa3d::io::LoadGlobalCase(kCases / kMaps[state.range(0)]);
+  const dwa3d::OccupancyMap map = dwa3d::io::BuildCaseMap(c.map);
+  c.planner.variant = kVariants[state.range(1)];
+  c.planner.max_iterations = 0;
+  c.planner.time_limit_s = first_solution ? 10.0 : 1.0;
+  c.planner.stop_at_first_solution = first_solution;
+  double cost = 0, iterations = 0, solved = 0;
+  std::uint32_t seed = 0;
+  for (auto _ : state) {
+    c.planner.seed = ++seed;
+    const dwa3d::GlobalPath path =
+        dwa3d::MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+    state.SetIterationTime(path.planning_time_s);
+    cost += path.cost;
+    iterations += path.iterations;
+    solved += path.ok() ? 1 : 0;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["cost"] = cost / n;
+  state.counters["rrt_iterations"] = iterations / n;
+  state.counters["solved"] = solved / n;
+  state.SetLabel(std::string(kMaps[state.range(0)]) + " " + dwa3d::ToString(c.planner.variant));
+}
+
+void BM_TimeToFirstSolution(benchmark::State& s) { Run(s, true); }
+void BM_CostAfter1s(benchmark::State& s) { Run(s, false); }
+
+BENCHMARK(BM_TimeToFirstSolution)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->UseManualTime()
+    ->Iterations(20)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CostAfter1s)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->UseManualTime()
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
