@@ -14,4 +14,6 @@ dwa3d_target_options(dwa3d_sim_core)
 
 add_subdirectory(src/vehicle)
 add_subdirectory(src/sensors)
+add_subdirectory(src/world)
+add_subdirectory(src/run)
 add_subdirectory(apps)

@@ -22,3 +22,4 @@ endfunction()
 
 add_subdirectory(planner)
 add_subdirectory(sim)
+add_subdirectory(scenarios)

@@ -77,6 +77,9 @@ std::vector<std::string> NavigatorParams::Validate() const {
   positive("validity_check_period_s", validity_check_period_s);
   positive("acceptance_radius_m", acceptance_radius_m);
   positive("goal_tolerance_m", goal_tolerance_m);
+  if (!(std::isfinite(rangefinder_margin_m) && rangefinder_margin_m >= 0.0)) {
+    e.push_back("rangefinder_margin_m: must be finite and >= 0");
+  }
   return e;
 }
 
@@ -137,7 +140,7 @@ void Navigator::advanceWaypoint(const Eigen::Vector3d& p_W) {
 }
 
 NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, const Twist& velocity,
-                                  const PointCloud* cloud) {
+                                  const PointCloud* cloud, const RangeReading* range) {
   NavigatorOutput out;
   if (cloud) {
     const auto t0 = Clock::now();
@@ -151,6 +154,12 @@ NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, con
   if (params_.clear_own_volume && p_W.allFinite()) {
     const double half_h = 0.5 * params_.dwa.h_drone_m;
     map_.markFreeIfUnknown(p_W, params_.dwa.r_drone_m, p_W.z() - half_h, p_W.z() + half_h);
+  }
+  if (range && range->origin_W.allFinite() && std::isfinite(range->range_m)) {
+    const double bottom = range->origin_W.z() - range->range_m + params_.rangefinder_margin_m;
+    if (bottom < range->origin_W.z()) {
+      map_.markFreeIfUnknown(range->origin_W, params_.dwa.r_drone_m, bottom, range->origin_W.z());
+    }
   }
   if (!map_ready_) {
     out.state = NavigatorState::kWaitingForMap;

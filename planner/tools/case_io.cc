@@ -251,22 +251,25 @@ GlobalCase ParseGlobalCase(const json& j) {
   return c;
 }
 
-PlanningCase LoadCase(const std::filesystem::path& path) {
+namespace {
+
+// Parses a file with `parse`, prefixing its key errors with the file name.
+template <typename Case>
+Case LoadWith(const std::filesystem::path& path, Case (*parse)(const json&)) {
   const json j = LoadJson(path);
   try {
-    return ParseCase(j);
+    return parse(j);
   } catch (const CaseError& e) {
     throw CaseError(path.string() + ": " + e.what());
   }
 }
 
+}  // namespace
+
+PlanningCase LoadCase(const std::filesystem::path& path) { return LoadWith(path, &ParseCase); }
+
 GlobalCase LoadGlobalCase(const std::filesystem::path& path) {
-  const json j = LoadJson(path);
-  try {
-    return ParseGlobalCase(j);
-  } catch (const CaseError& e) {
-    throw CaseError(path.string() + ": " + e.what());
-  }
+  return LoadWith(path, &ParseGlobalCase);
 }
 
 OccupancyMap BuildCaseMap(const CaseMap& c) {

@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   dwa3d::sim::apps::AddFlyCommand(app, exit_code);
   dwa3d::sim::apps::AddLidarCommand(app, exit_code);
+  dwa3d::sim::apps::AddRunCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

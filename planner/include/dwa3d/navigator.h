@@ -43,6 +43,10 @@ struct NavigatorParams {
   // The space the drone's body occupies (cylinder R_drone x H_drone) is free by definition: each
   // update marks its unknown voxels free, so the volume flown through accumulates as free.
   bool clear_own_volume = true;
+  // The downward rangefinder sees straight down, inside the cone the OS0-32 never sees: a reading
+  // r marks the unknown voxels of the drone's footprint column (radius R_drone) free down to
+  // r - rangefinder_margin_m below the sensor. Observed voxels keep their state.
+  double rangefinder_margin_m = 0.15;
 
   std::vector<std::string> Validate() const;  // all sub-parameters too, prefixed "dwa.", ...
 };
@@ -85,9 +89,10 @@ class Navigator {
   ~Navigator();
 
   // One control cycle at time t_s. X_WB: the pose estimate; velocity: measured (v_x along the
-  // heading, v_z up, w_z); cloud: a new LiDAR frame (points in S with X_WS), or null.
+  // heading, v_z up, w_z); cloud: a new LiDAR frame (points in S with X_WS), or null; range: a
+  // new downward rangefinder reading, or null.
   NavigatorOutput update(double t_s, const Eigen::Isometry3d& X_WB, const Twist& velocity,
-                         const PointCloud* cloud);
+                         const PointCloud* cloud, const RangeReading* range = nullptr);
 
   const OccupancyMap& map() const { return map_; }
   OccupancyMap& mutableMap() { return map_; }  // e.g. to clear the drone's own volume

@@ -30,6 +30,13 @@ struct PointCloud {
   double stamp_s = 0.0;
 };
 
+// One reading of the downward 1D LiDAR: the sensor's position in W and the range measured along
+// its axis (straight down when the drone is level).
+struct RangeReading {
+  Eigen::Vector3d origin_W = Eigen::Vector3d::Zero();
+  double range_m = 0.0;
+};
+
 // Wraps an angle to [-pi, pi].
 double WrapAngle(double angle_rad);
 

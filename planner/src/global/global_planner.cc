@@ -214,6 +214,15 @@ class SeededSampler : public ob::RealVectorStateSampler {
   double plane_probability_;
 };
 
+// Marks `path` found along `waypoints_W` and fills its length and cost.
+void Finish(std::vector<Eigen::Vector3d> waypoints_W, const GlobalPlannerParams& p,
+            GlobalPath* path) {
+  path->status = GlobalPath::Status::kOk;
+  path->waypoints_W = std::move(waypoints_W);
+  path->length_m = PathLength(path->waypoints_W);
+  path->cost = PathCost(path->waypoints_W, p.k_length, p.k_height);
+}
+
 class NaivePlanner final : public GlobalPlanner {
  public:
   explicit NaivePlanner(const GlobalPlannerParams& p) : GlobalPlanner(p) {}
@@ -226,10 +235,7 @@ class NaivePlanner final : public GlobalPlanner {
       path.reason = "goal is inside an occupied voxel";
       return path;
     }
-    path.status = GlobalPath::Status::kOk;
-    path.waypoints_W = {start_W, goal_W};
-    path.length_m = PathLength(path.waypoints_W);
-    path.cost = PathCost(path.waypoints_W, params_.k_length, params_.k_height);
+    Finish({start_W, goal_W}, params_, &path);
     return path;
   }
   bool pathValid(const OccupancyMap&, const std::vector<Eigen::Vector3d>&) const override {
@@ -335,9 +341,7 @@ class RrtStarPlanner final : public GlobalPlanner {
     if (path.waypoints_W.back() != goal_W && validity.motion(path.waypoints_W.back(), goal_W)) {
       path.waypoints_W.push_back(goal_W);
     }
-    path.status = GlobalPath::Status::kOk;
-    path.length_m = PathLength(path.waypoints_W);
-    path.cost = PathCost(path.waypoints_W, params_.k_length, params_.k_height);
+    Finish(std::move(path.waypoints_W), params_, &path);
     return path;
   }
 

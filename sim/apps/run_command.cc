@@ -1,0 +1,111 @@
+// dwa3d-sim run SCENARIO.yaml --out DIR [--set key=value]... [--seed N]
+// Flies one scenario closed loop and writes its results (summary.json, trajectory.csv,
+// timing.csv, paths.json, world.xml, scenario.effective.yaml) into DIR.
+// Exit 0: the run passed its criteria; 1: it failed them; 2: bad input; 3: internal error.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "dwa3d/sim/mujoco_handle.h"
+#include "dwa3d/sim/run/criteria.h"
+#include "dwa3d/sim/run/recorder.h"
+#include "dwa3d/sim/world/world_builder.h"
+
+namespace dwa3d::sim::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunOptions {
+  std::string scenario;
+  std::string out;
+  std::vector<std::string> overrides;
+  std::optional<std::uint64_t> seed;
+  std::string vehicle =
+      (std::filesystem::path(DWA3D_SOURCE_DIR) / "models" / "hexarotor_f550.xml").string();
+};
+
+int Run(const RunOptions& o) {
+  world::Scenario scenario;
+  try {
+    scenario = world::LoadScenario(o.scenario);
+    for (const std::string& kv : o.overrides) world::ApplyOverride(&scenario, kv);
+    if (o.seed) world::ApplyOverride(&scenario, "seed=" + std::to_string(*o.seed));
+  } catch (const world::ScenarioError& e) {
+    std::cerr << "dwa3d-sim run: " << e.what() << "\n";
+    return 2;
+  }
+  const fs::path out = o.out;
+  try {
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (ec) {
+      std::cerr << "dwa3d-sim run: " << out.string() << ": cannot create the folder\n";
+      return 2;
+    }
+    const fs::path vehicle = o.vehicle;
+    const fs::path world_file = out / "world.xml";
+    run::WriteFileAtomically(world_file, world::BuildWorldMjcf(scenario, vehicle));
+    run::SimulationConfig config = world::ToSimulationConfig(scenario, world_file);
+
+    run::Simulation sim(config);
+    const run::RunResult result = sim.Run();
+
+    run::PassCriteria criteria = world::ToPassCriteria(scenario);
+    if (criteria.expected != run::Avoidance::kNone) {
+      const ModelPtr model = LoadModelFile(world_file);
+      const DataPtr data = MakeData(*model);
+      mj_forward(model.get(), data.get());
+      criteria.obstacle_box_W = run::GeomBox_W(*model, *data, scenario.criteria.avoidance_obstacle);
+    }
+    const run::Verdict verdict = run::Judge(criteria, result);
+
+    nlohmann::json extra;
+    extra["scenario"] = scenario.name;
+    extra["seed"] = scenario.seed;
+    extra["verdict"] = verdict.pass ? "pass" : "fail";
+    extra["failures"] = verdict.failures;
+    extra["avoidance"] = {{"expected", run::ToString(criteria.expected)},
+                          {"observed", run::ToString(verdict.observed)}};
+    extra["complete"] =
+        result.outcome != run::Outcome::kDiverged && result.outcome != run::Outcome::kError;
+    run::WriteRun(out, result,
+                  {{"scenario.effective.yaml", world::EffectiveScenarioYaml(scenario)}}, extra);
+
+    std::printf("%s: %s (%s)\n", scenario.name.c_str(), verdict.pass ? "PASS" : "FAIL",
+                run::ToString(result.outcome));
+    std::printf("  time to goal %.1f s, path %.2f m, mean speed %.2f m/s, min clearance %.3f m\n",
+                result.time_to_goal_s, result.path_length_m, result.mean_speed_xy_mps,
+                result.min_clearance_m);
+    std::printf("  avoidance expected %s, flown %s; emergency brakes %d, replans %d; rtf %.2f\n",
+                run::ToString(criteria.expected), run::ToString(verdict.observed),
+                result.emergency_brakes, result.replans, result.real_time_factor());
+    for (const std::string& f : verdict.failures) std::printf("  failed: %s\n", f.c_str());
+    std::printf("  results in %s\n", out.string().c_str());
+    return verdict.pass ? 0 : 1;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "dwa3d-sim run: " << o.scenario << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "dwa3d-sim run: internal error: " << e.what() << "\n";
+    return 3;
+  }
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand("run", "fly one scenario closed loop and judge it");
+  cmd->add_option("scenario", options->scenario, "scenario file (YAML)")->required();
+  cmd->add_option("--out", options->out, "results folder")->required();
+  cmd->add_option("--set", options->overrides, "override a scenario key: key.path=value");
+  cmd->add_option("--seed", options->seed, "override the scenario's seed");
+  cmd->add_option("--vehicle", options->vehicle, "vehicle MJCF model")->capture_default_str();
+  cmd->callback([options, &exit_code] { exit_code = Run(*options); });
+}
+
+}  // namespace dwa3d::sim::apps

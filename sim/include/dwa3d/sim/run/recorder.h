@@ -1,0 +1,35 @@
+// Writes a run's results into its folder, each file atomically (a temporary file in the same
+// folder, then rename), summary.json last: a folder whose summary.json exists holds a complete
+// run, and an interrupted run never leaves one that looks complete.
+//   summary.json    outcome, reason, metrics, stage times (mean, median, p95, max)
+//   trajectory.csv  one row per navigator cycle (see TrajectoryCsvHeader()); simulated quantities
+//                   only, so the same scenario and seed give a byte-identical file
+//   timing.csv      the wall-clock time of each cycle's stages (map insertion, global plan,
+//                   DWA-3D): kept apart because it differs from run to run
+//   paths.json      every global path and when it was made
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "dwa3d/sim/run/simulation.h"
+
+namespace dwa3d::sim::run {
+
+// Throws std::runtime_error naming the file when a file cannot be written.
+void WriteFileAtomically(const std::filesystem::path& path, const std::string& contents);
+
+std::string TrajectoryCsvHeader();
+std::string TrajectoryCsv(const RunResult& r);  // deterministic text: fixed precision
+std::string TimingCsv(const RunResult& r);
+nlohmann::json SummaryJson(const RunResult& r);
+nlohmann::json PathsJson(const RunResult& r);
+
+// Creates `out_dir` if needed and writes the files (and `extra` files first, e.g. the effective
+// scenario), summary.json last, with `summary_extra`'s keys (an object) added to it.
+void WriteRun(const std::filesystem::path& out_dir, const RunResult& r,
+              const std::vector<std::pair<std::string, std::string>>& extra = {},
+              const nlohmann::json& summary_extra = {});
+
+}  // namespace dwa3d::sim::run

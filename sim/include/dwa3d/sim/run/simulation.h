@@ -1,0 +1,120 @@
+// Simulation: the closed loop. The simulated hexarotor and OS0-32 feed the real planner library
+// (dwa3d::Navigator) in lockstep, in simulated time only:
+//   physics 1 kHz (the model's timestep) -> flight controller 250 Hz (vehicle::VehicleSim)
+//   OS0-32 frames at the lidar rate (10 Hz)  -> delivered to the navigator at its next cycle
+//   navigator every navigator_period_s (T = 0.1 s) -> velocity command held until the next cycle
+// The navigator sees only what a real drone has: the pose estimate, (v_x, v_z, w_z), and point
+// clouds in the sensor frame with the sensor pose.
+//
+// Unobserved space: the OS0-32's +-45 deg field of view never sees the cones above and below the
+// drone. The run starts with an initial hover (initial_hover_s) so the first scans are in the map
+// before the drone moves, marks the takeoff column below the start free (the drone came up
+// through it), the navigator marks the drone's own body volume free every cycle, and the
+// downward rangefinder (read every navigator cycle) clears the footprint column below.
+//
+// Clearance is the distance from the drone's collision geoms to every other geom, every physics
+// step (run/clearance.h); a collision is a MuJoCo contact between the drone and another geom.
+//
+// Not thread-safe; one Simulation per run. Non-copyable.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "dwa3d/navigator.h"
+#include "dwa3d/sim/sensors/lidar.h"
+#include "dwa3d/sim/sensors/rangefinder.h"
+#include "dwa3d/sim/vehicle/vehicle_sim.h"
+
+namespace dwa3d::sim::run {
+
+struct SimulationConfig {
+  std::filesystem::path world_mjcf;  // world + the vehicle model (e.g. through <include>)
+  std::string vehicle_body = "hexarotor";
+  std::string lidar_site = "lidar_os0";
+  Eigen::Vector3d start_p_W = Eigen::Vector3d(0, 0, 1);
+  double start_yaw_rad = 0.0;
+  double ground_z_m = 0.0;  // floor under the start: the takeoff column reaches down to it
+  std::vector<Eigen::Vector3d> goals_W;
+  NavigatorParams navigator;
+  vehicle::VehicleSimConfig vehicle;
+  sensors::Os0Config lidar;
+  // models/hexarotor_f550.xml's rangefinder site has its z axis pointing down: the ray is +z.
+  sensors::RangefinderConfig rangefinder = [] {
+    sensors::RangefinderConfig r;
+    r.direction_R = Eigen::Vector3d::UnitZ();
+    return r;
+  }();
+  std::string rangefinder_site = "rangefinder";
+  std::uint64_t seed = 1;
+
+  double navigator_period_s = 0.1;
+  double initial_hover_s = 1.0;
+  double time_limit_s = 120.0;
+  double clearance_range_m = 2.0;
+  // Stuck: the distance to the current goal has not improved by 0.1 m within this long.
+  double stuck_after_s = 30.0;
+
+  void Validate() const;  // throws std::invalid_argument naming the field
+};
+
+enum class Outcome { kSuccess, kCollision, kTimeout, kStuck, kDiverged, kError };
+const char* ToString(Outcome o);
+
+// One row per navigator cycle.
+struct TrajectorySample {
+  double t_s = 0.0;
+  vehicle::RigidBodyState truth;
+  Eigen::Isometry3d X_WB_estimate = Eigen::Isometry3d::Identity();
+  Twist command;
+  Twist executed;       // measured v_x, v_z, w_z
+  double vy_mps = 0.0;  // executed lateral velocity in the heading frame
+  Eigen::Vector3d subgoal_W = Eigen::Vector3d::Zero();
+  double clearance_m = 0.0;  // min over the cycle's physics steps
+  NavigatorState state = NavigatorState::kWaitingForMap;
+  StageTimes times;
+};
+
+struct PlannedPath {
+  double t_s = 0.0;
+  std::vector<Eigen::Vector3d> waypoints_W;
+};
+
+struct RunResult {
+  Outcome outcome = Outcome::kError;
+  std::string reason;
+  double sim_time_s = 0.0;
+  double time_to_goal_s = -1.0;  // of the last goal; -1 when not reached
+  double path_length_m = 0.0;
+  double mean_speed_xy_mps = 0.0;
+  double max_speed_xy_mps = 0.0;
+  double min_clearance_m = 0.0;
+  int contacts = 0;          // physics steps with a collision
+  int emergency_brakes = 0;  // navigator cycles in emergency brake
+  int replans = 0;
+  double wall_time_s = 0.0;  // for the real-time factor only
+  std::vector<TrajectorySample> trajectory;
+  std::vector<PlannedPath> paths;
+  double real_time_factor() const { return wall_time_s > 0 ? sim_time_s / wall_time_s : 0.0; }
+};
+
+class Simulation {
+ public:
+  // Loads the world, finds the vehicle and the lidar site, builds the Embree scene. Throws
+  // std::invalid_argument / MujocoError / SensorConfigError / SceneError with a clear message.
+  explicit Simulation(const SimulationConfig& config);
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+  ~Simulation();
+
+  RunResult Run();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace dwa3d::sim::run

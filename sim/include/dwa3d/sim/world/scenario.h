@@ -1,0 +1,199 @@
+// Scenario: one closed-loop experiment (world, mission, planner, sensors, wind, localization,
+// pass/fail criteria), read from a YAML file (scenarios/*.yaml) into validated plain structs.
+//
+// Frames: W (world, z up, the ground plane at z = 0 of the vehicle model). Units SI: metres,
+// seconds, radians (keys carry the unit: *_m, *_s, *_rad, *_mps). The YAML keys are the field
+// names below; the schema is in README.md ("Scenario files").
+//
+// Errors: every problem is a ScenarioError whose what() is exactly "file:line: key.path: reason"
+// (line 1-based; "--set:1: ..." for ApplyOverride). Relative file paths (meshes, MJCF includes,
+// Ouster metadata) resolve against the scenario file's folder and are stored absolute.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dwa3d/navigator.h"
+#include "dwa3d/sim/sensors/lidar.h"
+#include "dwa3d/sim/sensors/rangefinder.h"
+#include "dwa3d/sim/vehicle/vehicle_sim.h"
+
+namespace dwa3d::sim::world {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class ObstacleType { kBox, kCylinder, kSphere, kWall, kRing, kPipe, kSlope, kRoom, kMesh };
+const char* ToString(ObstacleType t);
+bool ParseObstacleType(const std::string& text, ObstacleType* out);
+
+enum class DoorSide { kPlusX, kMinusX, kPlusY, kMinusY };  // "+x", "-x", "+y", "-y"
+
+// A static obstacle. Only the fields of its type are read and written (others are unknown keys).
+struct Obstacle {
+  std::string name;  // unique among obstacles and moving obstacles; the MJCF geom name (prefix)
+  ObstacleType type = ObstacleType::kBox;
+  // Centre of the shape, except wall and room: centre of their base (floor level).
+  Eigen::Vector3d pos_W = Eigen::Vector3d::Zero();
+  double yaw_rad = 0.0;  // about W's z (box, cylinder, wall, slope, room, mesh)
+  // box: full extents (x, y, z) in the obstacle frame; slope: (length, width, thickness);
+  // room: inner extents (x, y, z).
+  Eigen::Vector3d size_m = Eigen::Vector3d::Ones();
+  double radius_m = 0.5;        // cylinder, sphere, pipe; ring: centre of the tube's circle
+  double height_m = 1.0;        // cylinder, wall
+  double length_m = 1.5;        // wall: along its local x (yaw_rad turns it)
+  double thickness_m = 0.3;     // wall; room: wall thickness
+  double tube_radius_m = 0.05;  // ring
+  Eigen::Vector3d axis_W = Eigen::Vector3d::UnitX();  // ring: normal of its plane (unit)
+  int segments = 24;                                  // ring: capsules around the circle
+  Eigen::Vector3d from_W = Eigen::Vector3d::Zero();   // pipe: axis end points
+  Eigen::Vector3d to_W = Eigen::Vector3d::UnitX();
+  double pitch_rad = 0.0;  // slope: rotation about its local y (positive: the +x end goes down)
+  // room: a door in one wall, centred along it with `door_offset_m`, from the floor up.
+  bool door = true;
+  DoorSide door_side = DoorSide::kMinusX;
+  double door_width_m = 1.0;
+  double door_height_m = 2.0;
+  double door_offset_m = 0.0;
+  bool ceiling = true;                              // room
+  std::filesystem::path file;                       // mesh (STL/OBJ/MSH), absolute after loading
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();  // mesh
+};
+
+enum class MoverStart { kAtTime, kWhenDroneMoves };      // "time", "drone_moves"
+enum class MoverStop { kOnArrival, kWhenBlockingPath };  // "arrival", "blocking_path"
+
+// A scripted moving obstacle: a MuJoCo mocap body named `name` that carries one geom of `shape`
+// (box, cylinder or sphere) along straight segments between waypoints at constant speed.
+struct MovingObstacle {
+  std::string name;
+  ObstacleType shape = ObstacleType::kCylinder;
+  Eigen::Vector3d size_m = Eigen::Vector3d::Ones();  // box
+  double radius_m = 0.25;                            // cylinder, sphere
+  double height_m = 1.0;                             // cylinder
+  std::vector<Eigen::Vector3d> waypoints_W;          // >= 2; the first is the initial position
+  double speed_mps = 0.3;                            // > 0
+  MoverStart start = MoverStart::kWhenDroneMoves;
+  double start_time_s = 0.0;  // kAtTime: simulated time; kWhenDroneMoves: delay after
+  // kWhenDroneMoves: the drone "moves" once its horizontal speed exceeds this.
+  double drone_moving_speed_mps = 0.1;
+  MoverStop stop = MoverStop::kOnArrival;
+  // kWhenBlockingPath: stop once the obstacle's centre is within this horizontal distance of the
+  // drone's straight line to its current goal (or on arrival, whichever comes first).
+  double blocking_distance_m = 0.2;
+};
+
+enum class ArenaType { kNone, kBox, kTunnel };  // "none", "box", "tunnel"
+
+// The flight volume, also the global planner's bounds. box: four walls and a ceiling around it
+// (the ground plane is the model's); tunnel: walls at y = min/max and a ceiling, open at x ends.
+struct Arena {
+  ArenaType type = ArenaType::kBox;
+  Eigen::Vector3d min_W = Eigen::Vector3d(-3, -3, 0);
+  Eigen::Vector3d max_W = Eigen::Vector3d(3, 3, 6);
+  double wall_thickness_m = 0.1;
+  bool ceiling = true;
+};
+
+struct World {
+  Arena arena;
+  std::vector<Obstacle> obstacles;
+  std::vector<MovingObstacle> moving_obstacles;
+  std::filesystem::path mjcf_include;  // optional extra MJCF (absolute after loading; empty: none)
+};
+
+struct StartPose {
+  Eigen::Vector3d pos_W = Eigen::Vector3d(0, 0, 1);  // body origin
+  double yaw_rad = 0.0;
+  double ground_z_m = 0.0;  // floor under the start
+};
+
+enum class DwaPreset { kLateral, kVertical };  // "lateral", "vertical" (Dwa3dParams presets)
+
+// NavigatorParams with the preset it started from. global.bounds_W is the arena's box and
+// global.seed the scenario seed (low 32 bits); neither is a key.
+struct PlannerConfig {
+  DwaPreset preset = DwaPreset::kLateral;
+  NavigatorParams navigator;  // navigator.dwa: the preset, then the `dwa:` overrides
+};
+
+struct SensorConfig {
+  sensors::Os0Config lidar;
+  std::filesystem::path beam_metadata;  // Ouster metadata JSON (absolute; empty: uniform beams)
+  // models/hexarotor_f550.xml's `rangefinder` site has its z axis pointing down: the ray is +z.
+  sensors::RangefinderConfig rangefinder = [] {
+    sensors::RangefinderConfig r;
+    r.direction_R = Eigen::Vector3d::UnitZ();
+    return r;
+  }();
+};
+
+enum class LocalizationMode { kGroundTruth, kDrift };  // "ground_truth", "drift"
+
+// kDrift: seeded random-walk drift of the LiDAR odometry; with height_fusion, the paper's
+// z_k = z_{k-1} + w (z_odo_k - z_odo_{k-1}) + (1 - w)(z_1D_k - z_1D_{k-1}).
+struct LocalizationConfig {
+  LocalizationMode mode = LocalizationMode::kGroundTruth;
+  double drift_xy_m_per_sqrt_s = 0.005;  // random-walk intensity, per axis
+  double drift_z_m_per_sqrt_s = 0.02;
+  double drift_yaw_rad_per_sqrt_s = 0.001;
+  bool height_fusion = true;
+  double fusion_weight = 0.3;  // w in [0, 1]
+};
+
+enum class AvoidanceSide { kNone, kOver, kUnder, kBeside };  // "none", "over", "under", "beside"
+
+struct Criteria {
+  double goal_radius_m = 0.3;  // final goal reached within this distance
+  bool no_collision = true;
+  double min_clearance_m = 0.0;  // true clearance must stay >= this
+  double time_limit_s = 120.0;   // the last goal by then (simulated); default: the run's
+  AvoidanceSide expected_avoidance = AvoidanceSide::kNone;
+  std::string avoidance_obstacle;  // a static obstacle's name, when expected_avoidance != none
+};
+
+struct Scenario {
+  std::string name;  // required
+  std::string description;
+  std::uint64_t seed = 1;
+  double time_limit_s = 120.0;        // the run stops (timeout) at this simulated time
+  double initial_hover_s = 1.0;       // hover scan before the mission starts
+  double stuck_after_s = 30.0;        // stuck: no 0.1 m progress to the current goal for this long
+  std::filesystem::path source_file;  // the file it was read from (not a key)
+  World world;
+  StartPose start;
+  std::vector<Eigen::Vector3d> goals_W;  // required: `mission.goal_W` or `mission.goals_W`
+  PlannerConfig planner;
+  SensorConfig sensors;
+  double controller_rate_hz = 250.0;  // vehicle: flight controller rate
+  vehicle::WindConfig wind;
+  LocalizationConfig localization;
+  Criteria criteria;
+};
+
+// Reads and validates a scenario file. Throws ScenarioError.
+Scenario LoadScenario(const std::filesystem::path& yaml_file);
+// The same from text; `source_name` stands for the file in messages and relative paths resolve
+// against `base_dir`.
+Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name,
+                       const std::filesystem::path& base_dir);
+
+// The scenario with every default filled in; ParseScenario of it gives an equal Scenario.
+std::string EffectiveScenarioYaml(const Scenario& scenario);
+
+// Equal when their effective YAML is equal (doubles are written with 17 digits).
+bool operator==(const Scenario& a, const Scenario& b);
+
+// "key.path=value" (e.g. "dwa.k_z=0.8", "world.obstacles.wall.pos_W=[0, 0.5, 0]": a list element
+// by index or by name). The value is YAML. "dwa.preset=..." resets every DWA-3D value to that
+// preset; "mission.goal_W=..." replaces the goal list. The result is validated as a whole file
+// would be; on error *scenario is unchanged and ScenarioError reads "--set:1: key.path: reason".
+void ApplyOverride(Scenario* scenario, const std::string& key_eq_value);
+
+}  // namespace dwa3d::sim::world

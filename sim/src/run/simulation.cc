@@ -1,0 +1,288 @@
+#include "dwa3d/sim/run/simulation.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+
+#include "dwa3d/sim/mujoco_handle.h"
+#include "dwa3d/sim/run/clearance.h"
+#include "dwa3d/sim/sensors/embree_scene.h"
+
+namespace dwa3d::sim::run {
+namespace {
+
+void Require(bool ok, const std::string& field, const std::string& reason) {
+  if (!ok) throw std::invalid_argument("SimulationConfig." + field + ": " + reason);
+}
+
+bool Positive(double v) { return std::isfinite(v) && v > 0.0; }
+
+double YawOf(const Eigen::Quaterniond& q) {
+  const Eigen::Matrix3d R = q.toRotationMatrix();
+  return std::atan2(R(1, 0), R(0, 0));
+}
+
+// A whole number of physics steps per period (the loop is lockstep on the physics clock).
+int StepsPer(double period_s, double timestep_s, const char* field) {
+  const double n = period_s / timestep_s;
+  const long r = std::lround(n);
+  Require(r >= 1 && std::abs(n - static_cast<double>(r)) < 1e-6, field,
+          "must be a whole number of physics steps");
+  return static_cast<int>(r);
+}
+
+}  // namespace
+
+const char* ToString(Outcome o) {
+  switch (o) {
+    case Outcome::kSuccess:
+      return "success";
+    case Outcome::kCollision:
+      return "collision";
+    case Outcome::kTimeout:
+      return "timeout";
+    case Outcome::kStuck:
+      return "stuck";
+    case Outcome::kDiverged:
+      return "diverged";
+    case Outcome::kError:
+      return "error";
+  }
+  return "?";
+}
+
+void SimulationConfig::Validate() const {
+  Require(!world_mjcf.empty(), "world_mjcf", "is empty");
+  Require(start_p_W.allFinite() && std::isfinite(start_yaw_rad), "start", "must be finite");
+  Require(std::isfinite(ground_z_m) && ground_z_m <= start_p_W.z(), "ground_z_m",
+          "must be finite and below the start");
+  Require(!goals_W.empty(), "goals_W", "the mission has no goal");
+  for (const auto& g : goals_W) Require(g.allFinite(), "goals_W", "must be finite");
+  Require(Positive(navigator_period_s), "navigator_period_s", "must be finite and > 0");
+  Require(std::isfinite(initial_hover_s) && initial_hover_s >= 0, "initial_hover_s",
+          "must be >= 0");
+  Require(Positive(time_limit_s), "time_limit_s", "must be finite and > 0");
+  Require(Positive(clearance_range_m), "clearance_range_m", "must be finite and > 0");
+  Require(Positive(stuck_after_s), "stuck_after_s", "must be finite and > 0");
+  const auto nav_errors = navigator.Validate();
+  Require(nav_errors.empty(), "navigator", nav_errors.empty() ? "" : nav_errors.front());
+  vehicle.Validate();
+  lidar.Validate();
+  rangefinder.Validate();
+}
+
+struct Simulation::Impl {
+  SimulationConfig config;
+  std::unique_ptr<vehicle::VehicleSim> vehicle;
+  std::unique_ptr<sensors::EmbreeScene> scene;
+  std::unique_ptr<sensors::LidarEmulator> lidar;
+  std::unique_ptr<sensors::Rangefinder> rangefinder;
+  int rangefinder_site = -1;
+  std::unique_ptr<Navigator> navigator;
+  std::unique_ptr<ClearanceProbe> clearance;
+  std::vector<char> is_drone_geom;
+  int physics_per_nav = 1;
+  int physics_per_lidar = 1;
+};
+
+Simulation::Simulation(const SimulationConfig& config) : impl_(std::make_unique<Impl>()) {
+  config.Validate();
+  Impl& s = *impl_;
+  s.config = config;
+  ModelPtr model = LoadModelFile(config.world_mjcf);
+  const int body = mj_name2id(model.get(), mjOBJ_BODY, config.vehicle_body.c_str());
+  Require(body >= 0, "vehicle_body", "no body '" + config.vehicle_body + "' in the world");
+  Require(mj_name2id(model.get(), mjOBJ_SITE, config.lidar_site.c_str()) >= 0, "lidar_site",
+          "no site '" + config.lidar_site + "' in the world");
+  s.is_drone_geom.assign(static_cast<size_t>(model->ngeom), 0);
+  for (int g = 0; g < model->ngeom; ++g) {
+    s.is_drone_geom[static_cast<size_t>(g)] = model->body_rootid[model->geom_bodyid[g]] == body;
+  }
+  s.vehicle = std::make_unique<vehicle::VehicleSim>(std::move(model), config.vehicle);
+  s.vehicle->ResetToHover(config.start_p_W, config.start_yaw_rad);
+  sensors::SceneConfig scene_config;
+  scene_config.excluded_root_body = config.vehicle_body;
+  s.scene = std::make_unique<sensors::EmbreeScene>(s.vehicle->model(), scene_config);
+  s.lidar = std::make_unique<sensors::LidarEmulator>(config.lidar, config.seed);
+  s.clearance = std::make_unique<ClearanceProbe>(s.vehicle->model(), body);
+  s.rangefinder = std::make_unique<sensors::Rangefinder>(config.rangefinder, config.seed);
+  s.rangefinder_site = mj_name2id(&s.vehicle->model(), mjOBJ_SITE, config.rangefinder_site.c_str());
+  Require(s.rangefinder_site >= 0, "rangefinder_site",
+          "no site '" + config.rangefinder_site + "' in the world");
+  SeedOmpl(static_cast<std::uint32_t>(config.seed));  // before any OMPL object exists
+  NavigatorParams nav = config.navigator;
+  nav.global.seed = static_cast<std::uint32_t>(config.seed);
+  s.navigator = std::make_unique<Navigator>(nav, config.goals_W);
+  const double dt = s.vehicle->timestep_s();
+  s.physics_per_nav = StepsPer(config.navigator_period_s, dt, "navigator_period_s");
+  s.physics_per_lidar = StepsPer(config.lidar.period_s(), dt, "lidar.rate_hz");
+}
+
+Simulation::~Simulation() = default;
+
+RunResult Simulation::Run() {
+  Impl& s = *impl_;
+  const SimulationConfig& c = s.config;
+  const auto wall_start = std::chrono::steady_clock::now();
+  RunResult r;
+  r.min_clearance_m = c.clearance_range_m;
+
+  // Takeoff: the drone came up through the column below its start.
+  s.navigator->mutableMap().markFreeIfUnknown(c.start_p_W, c.navigator.dwa.r_drone_m, c.ground_z_m,
+                                              c.start_p_W.z());
+
+  const mjModel& m = s.vehicle->model();
+  Twist command;
+  std::optional<PointCloud> pending_cloud;
+  double cycle_clearance = c.clearance_range_m;
+  double best_goal_distance = std::numeric_limits<double>::infinity();
+  double best_goal_t = 0.0;
+  std::size_t goal_index = 0;
+  Eigen::Vector3d last_p = c.start_p_W;
+  double speed_sum = 0.0;
+  int speed_samples = 0;
+  const long total_steps = std::lround(c.time_limit_s / s.vehicle->timestep_s());
+  auto finish = [&](Outcome o, std::string reason) {
+    r.outcome = o;
+    r.reason = std::move(reason);
+  };
+
+  // An exception inside the loop (a sensor or planner error) ends the run as "error" and keeps
+  // the trajectory so far.
+  try {
+    for (long step = 0;; ++step) {
+      const double t = s.vehicle->time_s();
+      const bool navigating = t >= c.initial_hover_s - 1e-9;
+
+      if (step % s.physics_per_lidar == 0) {
+        s.scene->Update(s.vehicle->data());
+        const auto frame =
+            s.lidar->Scan(*s.scene, sensors::SiteMotion(m, s.vehicle->data(), c.lidar_site), t);
+        if (frame) {
+          PointCloud cloud;
+          cloud.X_WS = frame->X_WS;
+          cloud.stamp_s = frame->stamp_s;
+          cloud.points_S.reserve(frame->points.size());
+          for (const auto& p : frame->points) cloud.points_S.push_back(p.p_S);
+          if (navigating) {
+            pending_cloud = std::move(cloud);
+          } else {
+            s.navigator->mutableMap().insertScan(cloud.points_S, cloud.X_WS);  // hover scan
+          }
+        }
+      }
+
+      if (step % s.physics_per_nav == 0) {
+        const vehicle::RigidBodyState x = s.vehicle->State();
+        const double yaw = YawOf(x.q_WB);
+        const double cy = std::cos(yaw), sy = std::sin(yaw);
+        Twist measured;
+        measured.vx_mps = cy * x.v_W.x() + sy * x.v_W.y();
+        measured.vz_mps = x.v_W.z();
+        measured.wz_radps = (x.q_WB * x.w_B).z();
+        Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+        X_WB.linear() = x.q_WB.toRotationMatrix();
+        X_WB.translation() = x.p_W;
+
+        TrajectorySample row;
+        row.t_s = t;
+        row.truth = x;
+        row.X_WB_estimate = X_WB;
+        row.executed = measured;
+        row.vy_mps = -sy * x.v_W.x() + cy * x.v_W.y();
+        row.clearance_m = cycle_clearance;
+        cycle_clearance = c.clearance_range_m;
+        if (navigating) {
+          const sensors::SensorMotion rf =
+              sensors::SiteMotion(m, s.vehicle->data(), c.rangefinder_site);
+          const std::optional<double> range = s.rangefinder->Measure(*s.scene, rf.X_WS, t);
+          RangeReading reading{rf.X_WS.translation(), range.value_or(0.0)};
+          const NavigatorOutput out =
+              s.navigator->update(t, X_WB, measured, pending_cloud ? &*pending_cloud : nullptr,
+                                  range ? &reading : nullptr);
+          pending_cloud.reset();
+          command = out.command;
+          row.subgoal_W = out.subgoal_W;
+          row.state = out.state;
+          row.times = out.times;
+          r.emergency_brakes += out.state == NavigatorState::kEmergencyBrake ? 1 : 0;
+          r.replans += out.replanned ? 1 : 0;
+          if (out.replanned && !s.navigator->path().empty() &&
+              (r.paths.empty() || r.paths.back().waypoints_W != s.navigator->path())) {
+            r.paths.push_back({t, s.navigator->path()});
+          }
+          if (out.goal_index != goal_index) {  // a new goal: progress is measured afresh
+            goal_index = out.goal_index;
+            best_goal_distance = std::numeric_limits<double>::infinity();
+          }
+          const double speed = std::hypot(x.v_W.x(), x.v_W.y());
+          speed_sum += speed;
+          ++speed_samples;
+          r.max_speed_xy_mps = std::max(r.max_speed_xy_mps, speed);
+          r.path_length_m += (x.p_W - last_p).norm();
+        }
+        last_p = x.p_W;
+        row.command = command;
+        r.trajectory.push_back(row);
+
+        if (s.navigator->missionComplete()) {
+          r.time_to_goal_s = t - c.initial_hover_s;
+          finish(Outcome::kSuccess, "every goal reached");
+          break;
+        }
+        // Stuck: no progress toward the current goal for stuck_after_s.
+        if (navigating) {
+          const std::size_t gi = std::min(s.navigator->goals().size() - 1, goal_index);
+          const double d = (x.p_W - s.navigator->goals()[gi]).norm();
+          if (d < best_goal_distance - 0.1) {
+            best_goal_distance = d;
+            best_goal_t = t;
+          } else if (t - best_goal_t > c.stuck_after_s) {
+            finish(Outcome::kStuck, "no progress toward goal " + std::to_string(gi) + " for " +
+                                        std::to_string(c.stuck_after_s) + " s");
+            break;
+          }
+        }
+        if (step >= total_steps) {
+          finish(Outcome::kTimeout, "time limit reached");
+          break;
+        }
+      }
+
+      if (!s.vehicle->Step({command.vx_mps, command.vz_mps, command.wz_radps})) {
+        finish(Outcome::kDiverged, s.vehicle->divergence_reason());
+        break;
+      }
+      // Clearance every step; a collision is MuJoCo's own contact between the drone and anything.
+      const mjData& d = s.vehicle->data();
+      const double clearance = s.clearance->Clearance(d, c.clearance_range_m);
+      cycle_clearance = std::min(cycle_clearance, clearance);
+      r.min_clearance_m = std::min(r.min_clearance_m, clearance);
+      bool touching = false;
+      for (int i = 0; i < d.ncon; ++i) {
+        const mjContact& con = d.contact[i];
+        const bool a = s.is_drone_geom[static_cast<size_t>(con.geom1)] != 0;
+        const bool b = s.is_drone_geom[static_cast<size_t>(con.geom2)] != 0;
+        touching = touching || (a != b && con.dist < 0);
+      }
+      if (touching) {
+        ++r.contacts;
+        finish(Outcome::kCollision,
+               "the drone touched an obstacle at t=" + std::to_string(s.vehicle->time_s()) + " s");
+        break;
+      }
+    }
+  } catch (const std::exception& e) {
+    finish(Outcome::kError, std::string("internal error at t=") +
+                                std::to_string(s.vehicle->time_s()) + " s: " + e.what());
+  }
+  r.sim_time_s = s.vehicle->time_s();
+  r.mean_speed_xy_mps = speed_samples > 0 ? speed_sum / speed_samples : 0.0;
+  r.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return r;
+}
+
+}  // namespace dwa3d::sim::run

@@ -1,0 +1,1062 @@
+// YAML <-> Scenario. One visitor per struct (Visit* below) lists every key once; the Reader (from
+// a YAML::Node, with line marks, unknown-key and type checks) and the Writer (the effective
+// scenario) both walk it, so parsing, writing and the round trip cannot drift apart.
+// GCC 12 reports a false -Wdangling-pointer inside yaml-cpp 0.7's inlined node code.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdangling-pointer"
+#include <yaml-cpp/yaml.h>
+#pragma GCC diagnostic pop
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "dwa3d/sim/world/scenario.h"
+
+namespace dwa3d::sim::world {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---- enums -------------------------------------------------------------------------------------
+
+template <class E>
+struct EnumName {
+  const char* name;
+  E value;
+};
+
+constexpr EnumName<ObstacleType> kObstacleTypes[] = {
+    {"box", ObstacleType::kBox},       {"cylinder", ObstacleType::kCylinder},
+    {"sphere", ObstacleType::kSphere}, {"wall", ObstacleType::kWall},
+    {"ring", ObstacleType::kRing},     {"pipe", ObstacleType::kPipe},
+    {"slope", ObstacleType::kSlope},   {"room", ObstacleType::kRoom},
+    {"mesh", ObstacleType::kMesh}};
+constexpr EnumName<DoorSide> kDoorSides[] = {{"+x", DoorSide::kPlusX},
+                                             {"-x", DoorSide::kMinusX},
+                                             {"+y", DoorSide::kPlusY},
+                                             {"-y", DoorSide::kMinusY}};
+constexpr EnumName<MoverStart> kMoverStarts[] = {{"time", MoverStart::kAtTime},
+                                                 {"drone_moves", MoverStart::kWhenDroneMoves}};
+constexpr EnumName<MoverStop> kMoverStops[] = {{"arrival", MoverStop::kOnArrival},
+                                               {"blocking_path", MoverStop::kWhenBlockingPath}};
+constexpr EnumName<ArenaType> kArenaTypes[] = {
+    {"none", ArenaType::kNone}, {"box", ArenaType::kBox}, {"tunnel", ArenaType::kTunnel}};
+constexpr EnumName<DwaPreset> kPresets[] = {{"lateral", DwaPreset::kLateral},
+                                            {"vertical", DwaPreset::kVertical}};
+constexpr EnumName<LocalizationMode> kLocModes[] = {
+    {"ground_truth", LocalizationMode::kGroundTruth}, {"drift", LocalizationMode::kDrift}};
+constexpr EnumName<AvoidanceSide> kSides[] = {{"none", AvoidanceSide::kNone},
+                                              {"over", AvoidanceSide::kOver},
+                                              {"under", AvoidanceSide::kUnder},
+                                              {"beside", AvoidanceSide::kBeside}};
+constexpr EnumName<GlobalVariant> kVariants[] = {
+    {"naive", GlobalVariant::kNaive},
+    {"rrt_star", GlobalVariant::kRrtStar},
+    {"rrt_star_size_aware", GlobalVariant::kRrtStarSizeAware}};
+constexpr EnumName<ReplanPolicy> kPolicies[] = {{"never", ReplanPolicy::kNever},
+                                                {"periodic", ReplanPolicy::kPeriodic},
+                                                {"when_invalid", ReplanPolicy::kWhenInvalid}};
+
+template <class E, std::size_t N>
+std::string EnumChoices(const EnumName<E> (&table)[N]) {
+  std::string s;
+  for (const auto& e : table) s += (s.empty() ? "" : ", ") + std::string(e.name);
+  return s;
+}
+
+std::string FormatDouble(double v) {
+  if (std::isnan(v)) return ".nan";
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  std::string s(buf, r.ptr);
+  // Keep it a float for readers that type scalars (1 -> 1.0).
+  if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+  return s;
+}
+
+// ---- errors ------------------------------------------------------------------------------------
+
+struct Context {
+  std::string source;  // file name in messages
+  fs::path base_dir;
+  bool override_mode = false;  // every message located at "--set:1"
+};
+
+[[noreturn]] void Throw(const Context& ctx, const YAML::Mark& mark, const std::string& key,
+                        const std::string& reason) {
+  const int line = ctx.override_mode || mark.is_null() ? 1 : mark.line + 1;
+  const std::string where = ctx.override_mode ? std::string("--set") : ctx.source;
+  throw ScenarioError(where + ":" + std::to_string(line) + ": " + key + ": " + reason);
+}
+
+std::string Join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+// The mark of `dotted` (keys and list indices) below `node`: a map entry's key, a list element,
+// or the deepest part that exists.
+YAML::Mark MarkAt(const YAML::Node& node, const std::string& dotted) {
+  YAML::Node cur = node;
+  YAML::Mark mark = node.Mark();
+  std::stringstream ss(dotted);
+  std::string part;
+  while (std::getline(ss, part, '.')) {
+    if (cur.IsMap()) {
+      bool found = false;
+      for (auto it = cur.begin(); it != cur.end(); ++it) {
+        if (it->first.IsScalar() && it->first.Scalar() == part) {
+          mark = it->first.Mark();
+          const YAML::Node next = it->second;
+          cur.reset(next);
+          found = true;
+          break;
+        }
+      }
+      if (!found) break;
+    } else if (cur.IsSequence()) {
+      std::size_t i = 0;
+      const auto r = std::from_chars(part.data(), part.data() + part.size(), i);
+      if (r.ec != std::errc() || i >= cur.size()) break;
+      const YAML::Node next = cur[i];
+      cur.reset(next);
+      mark = cur.Mark();
+    } else {
+      break;
+    }
+  }
+  return mark;
+}
+
+// ---- Reader ------------------------------------------------------------------------------------
+
+class Reader {
+ public:
+  static constexpr bool kReading = true;
+
+  Reader(const YAML::Node& node, std::string path, const Context* ctx)
+      : node_(node), path_(std::move(path)), ctx_(ctx) {
+    if (!node_.IsMap()) Throw(*ctx_, node_.Mark(), PathOr("(document)"), "must be a mapping");
+    std::set<std::string> seen;
+    for (auto it = node_.begin(); it != node_.end(); ++it) {
+      const YAML::Node& k = it->first;
+      if (!k.IsScalar()) Throw(*ctx_, k.Mark(), PathOr("(document)"), "keys must be scalars");
+      if (!seen.insert(k.Scalar()).second) {
+        Throw(*ctx_, k.Mark(), Join(path_, k.Scalar()), "duplicate key");
+      }
+      keys_.push_back({k.Scalar(), k.Mark()});
+    }
+  }
+
+  // Reports the first key that no visitor asked for.
+  void Finish() const {
+    for (const auto& [key, mark] : keys_) {
+      if (!used_.count(key)) Throw(*ctx_, mark, Join(path_, key), "unknown key");
+    }
+  }
+
+  bool Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+  std::string Key(const std::string& key) const { return Join(path_, key); }
+  YAML::Mark MarkOf(const std::string& key) const { return MarkAt(node_, key); }
+  [[noreturn]] void Fail(const std::string& key, const std::string& reason) const {
+    Throw(*ctx_, MarkOf(key), key.empty() ? path_ : Join(path_, key), reason);
+  }
+  void Check(bool ok, const std::string& key, const std::string& reason) const {
+    if (!ok) Fail(key, reason);
+  }
+  const Context& ctx() const { return *ctx_; }
+
+  void Field(const std::string& key, double* v, bool required = false) {
+    if (auto n = Get(key, required)) *v = ToDouble(n, key, false);
+  }
+  // A double that may be +-inf (never NaN).
+  void FieldInf(const std::string& key, double* v) {
+    if (auto n = Get(key, false)) *v = ToDouble(n, key, true);
+  }
+  void Field(const std::string& key, bool* v, bool required = false) {
+    if (auto n = Get(key, required)) {
+      const std::string s = Scalar(n, key);
+      if (s == "true") {
+        *v = true;
+      } else if (s == "false") {
+        *v = false;
+      } else {
+        Throw(*ctx_, n.Mark(), Key(key), "expected true or false, got '" + s + "'");
+      }
+    }
+  }
+  void Field(const std::string& key, int* v, bool required = false) {
+    if (auto n = Get(key, required)) {
+      *v = static_cast<int>(
+          ToInteger(n, key, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+    }
+  }
+  void Field(const std::string& key, std::uint32_t* v, bool required = false) {
+    if (auto n = Get(key, required)) {
+      *v = static_cast<std::uint32_t>(
+          ToInteger(n, key, 0, std::numeric_limits<std::uint32_t>::max()));
+    }
+  }
+  void Field(const std::string& key, std::uint64_t* v, bool required = false) {
+    if (auto n = Get(key, required)) {
+      const std::string s = Scalar(n, key);
+      std::uint64_t out = 0;
+      const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
+      if (r.ec != std::errc() || r.ptr != s.data() + s.size()) {
+        Throw(*ctx_, n.Mark(), Key(key), "expected a non-negative integer, got '" + s + "'");
+      }
+      *v = out;
+    }
+  }
+  void Field(const std::string& key, std::string* v, bool required = false) {
+    if (auto n = Get(key, required)) *v = Scalar(n, key);
+  }
+  void Field(const std::string& key, Eigen::Vector3d* v, bool required = false) {
+    if (auto n = Get(key, required)) *v = ToVector(n, key);
+  }
+  void Field(const std::string& key, std::vector<Eigen::Vector3d>* v, bool required = false) {
+    if (auto n = Get(key, required)) {
+      if (!n.IsSequence()) Throw(*ctx_, n.Mark(), Key(key), "expected a list of [x, y, z]");
+      v->clear();
+      for (std::size_t i = 0; i < n.size(); ++i) {
+        v->push_back(ToVector(n[i], key + "." + std::to_string(i)));
+      }
+    }
+  }
+  // A file path, resolved against the scenario's folder; must exist. "" means none.
+  void Path(const std::string& key, fs::path* v, bool required = false) {
+    if (auto n = Get(key, required)) {
+      const std::string s = Scalar(n, key);
+      if (s.empty()) {
+        if (required) Throw(*ctx_, n.Mark(), Key(key), "must not be empty");
+        *v = fs::path();
+        return;
+      }
+      fs::path p(s);
+      if (p.is_relative()) p = ctx_->base_dir / p;
+      p = p.lexically_normal();
+      std::error_code ec;
+      if (!fs::is_regular_file(p, ec)) {
+        Throw(*ctx_, n.Mark(), Key(key), "file not found: " + p.string());
+      }
+      *v = p;
+    }
+  }
+  template <class E, std::size_t N>
+  void Enum(const std::string& key, E* v, const EnumName<E> (&table)[N], bool required = false) {
+    if (auto n = Get(key, required)) {
+      const std::string s = Scalar(n, key);
+      for (const auto& e : table) {
+        if (s == e.name) {
+          *v = e.value;
+          return;
+        }
+      }
+      Throw(*ctx_, n.Mark(), Key(key),
+            "unknown value '" + s + "' (expected " + EnumChoices(table) + ")");
+    }
+  }
+  template <class F>
+  void Section(const std::string& key, F&& fn, bool required = false) {
+    if (auto n = Get(key, required)) {
+      Reader child(n, Key(key), ctx_);
+      fn(child);
+      child.Finish();
+    }
+  }
+  template <class T, class F>
+  void List(const std::string& key, std::vector<T>* v, F&& fn) {
+    if (auto n = Get(key, false)) {
+      if (!n.IsSequence()) Throw(*ctx_, n.Mark(), Key(key), "expected a list");
+      v->clear();
+      for (std::size_t i = 0; i < n.size(); ++i) {
+        Reader child(n[i], Key(key) + "." + std::to_string(i), ctx_);
+        v->emplace_back();
+        fn(child, v->back());
+        child.Finish();
+      }
+    }
+  }
+
+ private:
+  std::string PathOr(const std::string& fallback) const { return path_.empty() ? fallback : path_; }
+  YAML::Node Get(const std::string& key, bool required) {
+    used_.insert(key);
+    YAML::Node n = node_[key];
+    if (!n) {
+      if (required) Throw(*ctx_, node_.Mark(), Key(key), "missing required key");
+      return YAML::Node(YAML::NodeType::Undefined);
+    }
+    return n;
+  }
+  std::string Scalar(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) Throw(*ctx_, n.Mark(), Key(key), "expected a scalar");
+    return n.Scalar();
+  }
+  double ToDouble(const YAML::Node& n, const std::string& key, bool allow_inf) const {
+    const std::string s = Scalar(n, key);
+    double out = 0.0;
+    if (s == ".inf" || s == "+.inf" || s == ".Inf") {
+      out = std::numeric_limits<double>::infinity();
+    } else if (s == "-.inf" || s == "-.Inf") {
+      out = -std::numeric_limits<double>::infinity();
+    } else if (s == ".nan" || s == ".NaN") {
+      out = std::numeric_limits<double>::quiet_NaN();
+    } else {
+      const char* b = s.data();
+      if (!s.empty() && s[0] == '+') ++b;
+      const auto r = std::from_chars(b, s.data() + s.size(), out);
+      if (s.empty() || r.ec == std::errc::invalid_argument || r.ptr != s.data() + s.size()) {
+        Throw(*ctx_, n.Mark(), Key(key), "expected a number, got '" + s + "'");
+      }
+      if (r.ec == std::errc::result_out_of_range) {
+        Throw(*ctx_, n.Mark(), Key(key), "out of range: " + s);
+      }
+    }
+    if (std::isnan(out) || (!allow_inf && !std::isfinite(out))) {
+      Throw(*ctx_, n.Mark(), Key(key), allow_inf ? "must not be NaN" : "must be finite");
+    }
+    return out;
+  }
+  long long ToInteger(const YAML::Node& n, const std::string& key, long long lo,
+                      long long hi) const {
+    const std::string s = Scalar(n, key);
+    long long out = 0;
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
+    if (r.ec != std::errc() || r.ptr != s.data() + s.size()) {
+      Throw(*ctx_, n.Mark(), Key(key), "expected an integer, got '" + s + "'");
+    }
+    if (out < lo || out > hi) Throw(*ctx_, n.Mark(), Key(key), "out of range: " + s);
+    return out;
+  }
+  Eigen::Vector3d ToVector(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsSequence() || n.size() != 3) {
+      Throw(*ctx_, n.Mark(), Key(key), "expected [x, y, z]");
+    }
+    Eigen::Vector3d v;
+    for (int i = 0; i < 3; ++i) v[i] = ToDouble(n[i], key + "." + std::to_string(i), false);
+    return v;
+  }
+
+  YAML::Node node_;
+  std::string path_;
+  const Context* ctx_;
+  std::vector<std::pair<std::string, YAML::Mark>> keys_;
+  std::set<std::string> used_;
+};
+
+// ---- Writer ------------------------------------------------------------------------------------
+
+class Writer {
+ public:
+  static constexpr bool kReading = false;
+  explicit Writer(YAML::Emitter* out) : out_(out) {}
+
+  void Check(bool, const std::string&, const std::string&) const {}
+  bool Has(const std::string&) const { return true; }
+
+  void Field(const std::string& key, const double* v, bool = false) {
+    *out_ << YAML::Key << key << YAML::Value << FormatDouble(*v);
+  }
+  void FieldInf(const std::string& key, const double* v) { Field(key, v); }
+  void Field(const std::string& key, const bool* v, bool = false) {
+    *out_ << YAML::Key << key << YAML::Value << (*v ? "true" : "false");
+  }
+  template <class I>
+  requires std::is_integral_v<I>
+  void Field(const std::string& key, const I* v, bool = false) {
+    *out_ << YAML::Key << key << YAML::Value << std::to_string(*v);
+  }
+  void Field(const std::string& key, const std::string* v, bool = false) {
+    *out_ << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << *v;
+  }
+  void Field(const std::string& key, const Eigen::Vector3d* v, bool = false) {
+    *out_ << YAML::Key << key << YAML::Value;
+    Vector(*v);
+  }
+  void Field(const std::string& key, const std::vector<Eigen::Vector3d>* v, bool = false) {
+    *out_ << YAML::Key << key << YAML::Value;
+    if (v->empty()) *out_ << YAML::Flow;
+    *out_ << YAML::BeginSeq;
+    for (const auto& p : *v) Vector(p);
+    *out_ << YAML::EndSeq;
+  }
+  void Path(const std::string& key, const fs::path* v, bool = false) {
+    *out_ << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << v->string();
+  }
+  template <class E, std::size_t N>
+  void Enum(const std::string& key, const E* v, const EnumName<E> (&table)[N], bool = false) {
+    for (const auto& e : table) {
+      if (e.value == *v) *out_ << YAML::Key << key << YAML::Value << e.name;
+    }
+  }
+  template <class F>
+  void Section(const std::string& key, F&& fn, bool = false) {
+    *out_ << YAML::Key << key << YAML::Value << YAML::BeginMap;
+    fn(*this);
+    *out_ << YAML::EndMap;
+  }
+  template <class T, class F>
+  void List(const std::string& key, std::vector<T>* v, F&& fn) {
+    *out_ << YAML::Key << key << YAML::Value;
+    if (v->empty()) *out_ << YAML::Flow;
+    *out_ << YAML::BeginSeq;
+    for (auto& e : *v) {
+      *out_ << YAML::BeginMap;
+      fn(*this, e);
+      *out_ << YAML::EndMap;
+    }
+    *out_ << YAML::EndSeq;
+  }
+
+ private:
+  void Vector(const Eigen::Vector3d& v) {
+    *out_ << YAML::Flow << YAML::BeginSeq << FormatDouble(v.x()) << FormatDouble(v.y())
+          << FormatDouble(v.z()) << YAML::EndSeq;
+  }
+  YAML::Emitter* out_;
+};
+
+// ---- visitors (one list of keys per struct) ----------------------------------------------------
+
+template <class V>
+void CheckPositive(V& v, const std::string& key, double x) {
+  v.Check(x > 0.0, key, "must be > 0");
+}
+template <class V>
+void CheckPositive(V& v, const std::string& key, const Eigen::Vector3d& x) {
+  v.Check((x.array() > 0.0).all(), key, "every component must be > 0");
+}
+
+template <class V>
+void VisitObstacle(V& v, Obstacle& o) {
+  v.Field("name", &o.name, true);
+  v.Check(!o.name.empty(), "name", "must not be empty");
+  v.Enum("type", &o.type, kObstacleTypes, true);
+  using T = ObstacleType;
+  if (o.type == T::kPipe) {
+    v.Field("from_W", &o.from_W, true);
+    v.Field("to_W", &o.to_W, true);
+    v.Check((o.to_W - o.from_W).norm() > 1e-6, "to_W", "must differ from from_W");
+  } else {
+    v.Field("pos_W", &o.pos_W, true);
+  }
+  if (o.type != T::kSphere && o.type != T::kRing && o.type != T::kPipe) {
+    v.Field("yaw_rad", &o.yaw_rad);
+  }
+  switch (o.type) {
+    case T::kBox:
+      v.Field("size_m", &o.size_m, true);
+      CheckPositive(v, "size_m", o.size_m);
+      break;
+    case T::kCylinder:
+      v.Field("radius_m", &o.radius_m, true);
+      v.Field("height_m", &o.height_m, true);
+      CheckPositive(v, "radius_m", o.radius_m);
+      CheckPositive(v, "height_m", o.height_m);
+      break;
+    case T::kSphere:
+      v.Field("radius_m", &o.radius_m, true);
+      CheckPositive(v, "radius_m", o.radius_m);
+      break;
+    case T::kPipe:
+      v.Field("radius_m", &o.radius_m, true);
+      CheckPositive(v, "radius_m", o.radius_m);
+      break;
+    case T::kWall:
+      v.Field("length_m", &o.length_m, true);
+      v.Field("thickness_m", &o.thickness_m, true);
+      v.Field("height_m", &o.height_m, true);
+      CheckPositive(v, "length_m", o.length_m);
+      CheckPositive(v, "thickness_m", o.thickness_m);
+      CheckPositive(v, "height_m", o.height_m);
+      break;
+    case T::kRing:
+      v.Field("radius_m", &o.radius_m, true);
+      v.Field("tube_radius_m", &o.tube_radius_m, true);
+      v.Field("axis_W", &o.axis_W);
+      v.Field("segments", &o.segments);
+      CheckPositive(v, "tube_radius_m", o.tube_radius_m);
+      v.Check(o.radius_m > o.tube_radius_m, "radius_m", "must be > tube_radius_m");
+      v.Check(o.axis_W.norm() > 1e-6, "axis_W", "must not be zero");
+      v.Check(o.segments >= 6 && o.segments <= 360, "segments", "must be in [6, 360]");
+      break;
+    case T::kSlope:
+      v.Field("size_m", &o.size_m, true);
+      v.Field("pitch_rad", &o.pitch_rad, true);
+      CheckPositive(v, "size_m", o.size_m);
+      v.Check(std::abs(o.pitch_rad) < M_PI / 2, "pitch_rad", "must be in (-pi/2, pi/2)");
+      break;
+    case T::kRoom:
+      v.Field("size_m", &o.size_m, true);
+      v.Field("thickness_m", &o.thickness_m);
+      v.Field("ceiling", &o.ceiling);
+      v.Field("door", &o.door);
+      CheckPositive(v, "size_m", o.size_m);
+      CheckPositive(v, "thickness_m", o.thickness_m);
+      if (o.door) {
+        v.Enum("door_side", &o.door_side, kDoorSides);
+        v.Field("door_width_m", &o.door_width_m);
+        v.Field("door_height_m", &o.door_height_m);
+        v.Field("door_offset_m", &o.door_offset_m);
+        CheckPositive(v, "door_width_m", o.door_width_m);
+        CheckPositive(v, "door_height_m", o.door_height_m);
+        const bool along_y = o.door_side == DoorSide::kPlusX || o.door_side == DoorSide::kMinusX;
+        const double wall_len = along_y ? o.size_m.y() : o.size_m.x();
+        v.Check(std::abs(o.door_offset_m) + o.door_width_m / 2 <= wall_len / 2, "door_width_m",
+                "the door does not fit in its wall");
+        v.Check(o.door_height_m <= o.size_m.z(), "door_height_m", "must be <= the room height");
+      }
+      break;
+    case T::kMesh:
+      v.Path("file", &o.file, true);
+      v.Field("scale", &o.scale);
+      CheckPositive(v, "scale", o.scale);
+      break;
+  }
+}
+
+template <class V>
+void VisitMover(V& v, MovingObstacle& m) {
+  v.Field("name", &m.name, true);
+  v.Check(!m.name.empty(), "name", "must not be empty");
+  v.Enum("shape", &m.shape, kObstacleTypes, true);
+  v.Check(m.shape == ObstacleType::kBox || m.shape == ObstacleType::kCylinder ||
+              m.shape == ObstacleType::kSphere,
+          "shape", "must be box, cylinder or sphere");
+  if (m.shape == ObstacleType::kBox) {
+    v.Field("size_m", &m.size_m, true);
+    CheckPositive(v, "size_m", m.size_m);
+  } else {
+    v.Field("radius_m", &m.radius_m, true);
+    CheckPositive(v, "radius_m", m.radius_m);
+  }
+  if (m.shape == ObstacleType::kCylinder) {
+    v.Field("height_m", &m.height_m, true);
+    CheckPositive(v, "height_m", m.height_m);
+  }
+  v.Field("waypoints_W", &m.waypoints_W, true);
+  v.Check(m.waypoints_W.size() >= 2, "waypoints_W", "needs at least 2 waypoints");
+  v.Field("speed_mps", &m.speed_mps);
+  CheckPositive(v, "speed_mps", m.speed_mps);
+  v.Enum("start", &m.start, kMoverStarts);
+  v.Field("start_time_s", &m.start_time_s);
+  v.Check(m.start_time_s >= 0.0, "start_time_s", "must be >= 0");
+  v.Field("drone_moving_speed_mps", &m.drone_moving_speed_mps);
+  CheckPositive(v, "drone_moving_speed_mps", m.drone_moving_speed_mps);
+  v.Enum("stop", &m.stop, kMoverStops);
+  v.Field("blocking_distance_m", &m.blocking_distance_m);
+  CheckPositive(v, "blocking_distance_m", m.blocking_distance_m);
+}
+
+template <class V>
+void VisitArena(V& v, Arena& a) {
+  v.Enum("type", &a.type, kArenaTypes);
+  v.Field("min_W", &a.min_W);
+  v.Field("max_W", &a.max_W);
+  v.Field("wall_thickness_m", &a.wall_thickness_m);
+  v.Field("ceiling", &a.ceiling);
+  v.Check((a.max_W.array() > a.min_W.array()).all(), "max_W", "must exceed min_W in x, y and z");
+  CheckPositive(v, "wall_thickness_m", a.wall_thickness_m);
+}
+
+template <class V>
+void VisitDwa(V& v, Dwa3dParams& p) {
+  v.Field("alpha", &p.alpha);
+  v.Field("beta", &p.beta);
+  v.Field("gamma", &p.gamma);
+  v.Field("k_psi", &p.k_psi);
+  v.Field("k_z", &p.k_z);
+  v.Field("control_period_s", &p.control_period_s);
+  v.Field("prediction_dt_s", &p.prediction_dt_s);
+  v.Field("window_horizon_s", &p.window_horizon_s);
+  v.Field("r_search_m", &p.r_search_m);
+  v.Field("lambda_psi", &p.lambda_psi);
+  v.Field("lambda_theta", &p.lambda_theta);
+  v.Field("psi_max_beam_rad", &p.psi_max_beam_rad);
+  v.Field("theta_max_beam_rad", &p.theta_max_beam_rad);
+  v.Field("delta_psi_rad", &p.delta_psi_rad);
+  v.Field("delta_theta_rad", &p.delta_theta_rad);
+  v.Field("v_step_x", &p.v_step_x);
+  v.Field("v_step_z", &p.v_step_z);
+  v.Field("w_step_z", &p.w_step_z);
+  v.Field("v_max_x", &p.v_max_x);
+  v.Field("v_max_z", &p.v_max_z);
+  v.Field("w_max_z", &p.w_max_z);
+  v.Field("a_max_x", &p.a_max_x);
+  v.Field("a_max_z", &p.a_max_z);
+  v.Field("w_acc_max_z", &p.w_acc_max_z);
+  v.Field("r_drone_m", &p.r_drone_m);
+  v.Field("h_drone_m", &p.h_drone_m);
+  v.Field("unknown_is_obstacle", &p.unknown_is_obstacle);
+}
+
+template <class V>
+void VisitPlanner(V& v, NavigatorParams& n) {
+  v.Section("global", [&](V& g) {
+    GlobalPlannerParams& p = n.global;
+    g.Enum("variant", &p.variant, kVariants);
+    g.Field("max_iterations", &p.max_iterations);
+    g.Field("time_limit_s", &p.time_limit_s);
+    g.Field("stop_at_first_solution", &p.stop_at_first_solution);
+    g.Field("safety_distance_m", &p.safety_distance_m);
+    g.Field("k_length", &p.k_length);
+    g.Field("k_height", &p.k_height);
+    g.Field("unknown_traversable", &p.unknown_traversable);
+    g.Field("range_m", &p.range_m);
+    g.Field("goal_tolerance_m", &p.goal_tolerance_m);
+    g.Field("simplify", &p.simplify);
+  });
+  v.Enum("replan", &n.replan, kPolicies);
+  v.Field("replan_period_s", &n.replan_period_s);
+  v.Field("validity_check_period_s", &n.validity_check_period_s);
+  v.Field("acceptance_radius_m", &n.acceptance_radius_m);
+  v.Field("goal_tolerance_m", &n.goal_tolerance_m);
+  v.Field("clear_own_volume", &n.clear_own_volume);
+  v.Field("rangefinder_margin_m", &n.rangefinder_margin_m);
+  v.Section("map", [&](V& m) {
+    OccupancyMapParams& p = n.map;
+    m.Field("resolution_m", &p.resolution_m);
+    m.Field("max_range_m", &p.max_range_m);
+    m.Field("prob_hit", &p.prob_hit);
+    m.Field("prob_miss", &p.prob_miss);
+    m.Field("clamp_min", &p.clamp_min);
+    m.Field("clamp_max", &p.clamp_max);
+    m.Field("occupancy_threshold", &p.occupancy_threshold);
+  });
+}
+
+template <class V>
+void VisitLidar(V& v, SensorConfig& s) {
+  sensors::Os0Config& c = s.lidar;
+  v.Field("columns", &c.columns);
+  v.Field("rate_hz", &c.rate_hz);
+  v.Field("min_range_m", &c.min_range_m);
+  v.Field("max_range_m", &c.max_range_m);
+  v.Field("motion_distortion", &c.motion_distortion);
+  v.Path("beam_metadata", &s.beam_metadata);
+  v.Section("faults", [&](V& f) {
+    sensors::LidarFaults& p = c.faults;
+    f.Field("range_noise", &p.range_noise);
+    f.Field("range_sigma_m", &p.range_sigma_m);
+    f.Field("dropout_probability", &p.dropout_probability);
+    f.Field("grazing_angle_rad", &p.grazing_angle_rad);
+    f.Field("grazing_dropout_probability", &p.grazing_dropout_probability);
+    f.List("dust", &p.dust, [](V& d, sensors::DustVolume& e) {
+      d.Field("min_W", &e.min_W, true);
+      d.Field("max_W", &e.max_W, true);
+      d.Field("extinction_per_m", &e.extinction_per_m, true);
+      d.Check((e.max_W.array() > e.min_W.array()).all(), "max_W", "must exceed min_W");
+    });
+    f.List("outages", &p.outages, [](V& d, sensors::TimeInterval& e) {
+      d.Field("start_s", &e.start_s, true);
+      d.Field("end_s", &e.end_s, true);
+    });
+    f.List("reduced_rates", &p.reduced_rates, [](V& d, sensors::ReducedRate& e) {
+      d.Field("start_s", &e.start_s, true);
+      d.Field("end_s", &e.end_s, true);
+      d.Field("keep_every_n", &e.keep_every_n, true);
+    });
+  });
+}
+
+template <class V>
+void VisitRangefinder(V& v, sensors::RangefinderConfig& r) {
+  v.Field("min_range_m", &r.min_range_m);
+  v.Field("max_range_m", &r.max_range_m);
+  v.Field("direction_R", &r.direction_R);
+  v.Field("range_noise", &r.range_noise);
+  v.Field("range_sigma_m", &r.range_sigma_m);
+  v.Field("dropout_probability", &r.dropout_probability);
+}
+
+template <class V>
+void VisitWind(V& v, vehicle::WindConfig& w) {
+  v.Field("constant_W_mps", &w.constant_W_mps);
+  v.List("gusts", &w.gusts, [](V& g, vehicle::DiscreteGust& e) {
+    g.Field("start_s", &e.start_s, true);
+    g.Field("rise_s", &e.rise_s);
+    g.FieldInf("hold_s", &e.hold_s);
+    g.Field("amplitude_W_mps", &e.amplitude_W_mps, true);
+    if constexpr (V::kReading) {
+      try {
+        e.Validate();
+      } catch (const std::invalid_argument& ex) {
+        g.Fail("", ex.what());
+      }
+    }
+  });
+  v.Section("random", [&](V& r) {
+    vehicle::RandomGustConfig& p = w.random;
+    r.Field("enabled", &p.enabled);
+    r.Field("seed", &p.seed);
+    r.Field("speed_min_mps", &p.speed_min_mps);
+    r.Field("speed_max_mps", &p.speed_max_mps);
+    r.Field("rise_min_s", &p.rise_min_s);
+    r.Field("rise_max_s", &p.rise_max_s);
+    r.Field("hold_min_s", &p.hold_min_s);
+    r.Field("hold_max_s", &p.hold_max_s);
+    r.Field("gap_mean_s", &p.gap_mean_s);
+    if constexpr (V::kReading) {
+      try {
+        p.Validate();
+      } catch (const std::invalid_argument& ex) {
+        r.Fail("", ex.what());
+      }
+    }
+  });
+}
+
+template <class V>
+void VisitLocalization(V& v, LocalizationConfig& l) {
+  v.Enum("mode", &l.mode, kLocModes);
+  v.Field("drift_xy_m_per_sqrt_s", &l.drift_xy_m_per_sqrt_s);
+  v.Field("drift_z_m_per_sqrt_s", &l.drift_z_m_per_sqrt_s);
+  v.Field("drift_yaw_rad_per_sqrt_s", &l.drift_yaw_rad_per_sqrt_s);
+  v.Field("height_fusion", &l.height_fusion);
+  v.Field("fusion_weight", &l.fusion_weight);
+  v.Check(l.drift_xy_m_per_sqrt_s >= 0.0, "drift_xy_m_per_sqrt_s", "must be >= 0");
+  v.Check(l.drift_z_m_per_sqrt_s >= 0.0, "drift_z_m_per_sqrt_s", "must be >= 0");
+  v.Check(l.drift_yaw_rad_per_sqrt_s >= 0.0, "drift_yaw_rad_per_sqrt_s", "must be >= 0");
+  v.Check(l.fusion_weight >= 0.0 && l.fusion_weight <= 1.0, "fusion_weight", "must be in [0, 1]");
+}
+
+template <class V>
+void VisitCriteria(V& v, Criteria& c) {
+  v.Field("goal_radius_m", &c.goal_radius_m);
+  v.Field("no_collision", &c.no_collision);
+  v.Field("min_clearance_m", &c.min_clearance_m);
+  v.Field("time_limit_s", &c.time_limit_s);
+  v.Enum("expected_avoidance", &c.expected_avoidance, kSides);
+  v.Field("avoidance_obstacle", &c.avoidance_obstacle);
+  CheckPositive(v, "goal_radius_m", c.goal_radius_m);
+  v.Check(c.min_clearance_m >= 0.0, "min_clearance_m", "must be >= 0");
+  CheckPositive(v, "time_limit_s", c.time_limit_s);
+  v.Check(c.expected_avoidance == AvoidanceSide::kNone || !c.avoidance_obstacle.empty(),
+          "avoidance_obstacle", "required when expected_avoidance is not none");
+}
+
+bool Inside(const Arena& a, const Eigen::Vector3d& p) {
+  return (p.array() >= a.min_W.array()).all() && (p.array() <= a.max_W.array()).all();
+}
+
+template <class V>
+void VisitScenario(V& v, Scenario& s) {
+  v.Field("name", &s.name, true);
+  v.Check(!s.name.empty(), "name", "must not be empty");
+  v.Field("description", &s.description);
+  v.Field("seed", &s.seed);
+  v.Field("time_limit_s", &s.time_limit_s);
+  CheckPositive(v, "time_limit_s", s.time_limit_s);
+  v.Field("initial_hover_s", &s.initial_hover_s);
+  v.Check(s.initial_hover_s >= 0.0, "initial_hover_s", "must be >= 0");
+  v.Field("stuck_after_s", &s.stuck_after_s);
+  CheckPositive(v, "stuck_after_s", s.stuck_after_s);
+
+  v.Section("world", [&](V& w) {
+    w.Section("arena", [&](V& a) { VisitArena(a, s.world.arena); });
+    w.List("obstacles", &s.world.obstacles, [](V& o, Obstacle& e) { VisitObstacle(o, e); });
+    w.List("moving_obstacles", &s.world.moving_obstacles,
+           [](V& o, MovingObstacle& e) { VisitMover(o, e); });
+    w.Path("mjcf_include", &s.world.mjcf_include);
+    if constexpr (V::kReading) {
+      std::set<std::string> names;
+      for (std::size_t i = 0; i < s.world.obstacles.size(); ++i) {
+        if (!names.insert(s.world.obstacles[i].name).second) {
+          w.Fail("obstacles." + std::to_string(i) + ".name",
+                 "duplicate obstacle name '" + s.world.obstacles[i].name + "'");
+        }
+      }
+      for (std::size_t i = 0; i < s.world.moving_obstacles.size(); ++i) {
+        const std::string& name = s.world.moving_obstacles[i].name;
+        if (!names.insert(name).second) {
+          w.Fail("moving_obstacles." + std::to_string(i) + ".name",
+                 "duplicate obstacle name '" + name + "'");
+        }
+      }
+    }
+  });
+
+  v.Section("start", [&](V& st) {
+    st.Field("pos_W", &s.start.pos_W);
+    st.Field("yaw_rad", &s.start.yaw_rad);
+    st.Field("ground_z_m", &s.start.ground_z_m);
+    st.Check(Inside(s.world.arena, s.start.pos_W), "pos_W", "outside the arena");
+    st.Check(s.start.ground_z_m < s.start.pos_W.z(), "ground_z_m", "must be below pos_W");
+  });
+
+  v.Section(
+      "mission",
+      [&](V& m) {
+        if constexpr (V::kReading) {
+          m.Check(m.Has("goal_W") != m.Has("goals_W"), "goals_W",
+                  "give exactly one of goal_W and goals_W");
+          if (m.Has("goal_W")) {
+            Eigen::Vector3d g;
+            m.Field("goal_W", &g, true);
+            s.goals_W = {g};
+          } else {
+            m.Field("goals_W", &s.goals_W, true);
+          }
+          const std::string key = m.Has("goal_W") ? "goal_W" : "goals_W";
+          m.Check(!s.goals_W.empty(), key, "needs at least one goal");
+          for (const auto& g : s.goals_W)
+            m.Check(Inside(s.world.arena, g), key, "outside the arena");
+        } else {
+          m.Field("goals_W", &s.goals_W);
+        }
+      },
+      true);
+
+  NavigatorParams& nav = s.planner.navigator;
+  v.Section("planner", [&](V& p) { VisitPlanner(p, nav); });
+  v.Section("dwa", [&](V& d) {
+    const DwaPreset before = s.planner.preset;
+    d.Enum("preset", &s.planner.preset, kPresets);
+    if constexpr (V::kReading) {
+      // The preset first, then the listed overrides.
+      if (d.Has("preset") || before != s.planner.preset) {
+        nav.dwa = s.planner.preset == DwaPreset::kVertical ? Dwa3dParams::Vertical()
+                                                           : Dwa3dParams::Lateral();
+      }
+    }
+    VisitDwa(d, nav.dwa);
+  });
+
+  v.Section("sensors", [&](V& se) {
+    se.Section("lidar", [&](V& l) { VisitLidar(l, s.sensors); });
+    se.Section("rangefinder", [&](V& r) { VisitRangefinder(r, s.sensors.rangefinder); });
+  });
+  v.Section("vehicle", [&](V& ve) { ve.Field("controller_rate_hz", &s.controller_rate_hz); });
+  v.Section("wind", [&](V& w) { VisitWind(w, s.wind); });
+  v.Section("localization", [&](V& l) { VisitLocalization(l, s.localization); });
+  // The criteria's time limit defaults to the run's.
+  if constexpr (V::kReading) s.criteria.time_limit_s = s.time_limit_s;
+  v.Section("criteria", [&](V& c) {
+    VisitCriteria(c, s.criteria);
+    if constexpr (V::kReading) {
+      if (s.criteria.expected_avoidance != AvoidanceSide::kNone) {
+        bool found = false;
+        for (const auto& o : s.world.obstacles) found |= o.name == s.criteria.avoidance_obstacle;
+        c.Check(found, "avoidance_obstacle",
+                "no static obstacle named '" + s.criteria.avoidance_obstacle + "'");
+      }
+    }
+  });
+}
+
+// Fails at the line of the deepest key of `dotted` that the document has (the existing
+// validators' messages name fields, not lines).
+class RootReader {
+ public:
+  RootReader(const YAML::Node& doc, const Context* ctx) : doc_(doc), ctx_(ctx) {}
+  [[noreturn]] void Fail(const std::string& dotted, const std::string& reason) const {
+    Throw(*ctx_, MarkAt(doc_, dotted), dotted, reason);
+  }
+
+ private:
+  YAML::Node doc_;
+  const Context* ctx_;
+};
+
+Scenario ParseDocument(const YAML::Node& doc, const Context& ctx) {
+  Scenario s;
+  {
+    Reader root(doc, "", &ctx);
+    VisitScenario(root, s);
+    root.Finish();
+  }
+  const RootReader located(doc, &ctx);
+  NavigatorParams& nav = s.planner.navigator;
+  nav.global.bounds_W = Eigen::AlignedBox3d(s.world.arena.min_W, s.world.arena.max_W);
+  nav.global.seed = static_cast<std::uint32_t>(s.seed & 0xffffffffu);
+  for (const std::string& e : nav.Validate()) {
+    const auto colon = e.find(": ");
+    const std::string field = colon == std::string::npos ? std::string() : e.substr(0, colon);
+    const std::string reason = colon == std::string::npos ? e : e.substr(colon + 2);
+    std::string key;
+    if (field.rfind("dwa.", 0) == 0) {
+      key = field;
+    } else if (!field.empty()) {
+      key = "planner." + field;
+    } else {
+      key = "planner";
+    }
+    located.Fail(key, reason);
+  }
+  if (!s.sensors.beam_metadata.empty()) {
+    try {
+      s.sensors.lidar.beams = sensors::LoadOusterBeamIntrinsics(s.sensors.beam_metadata);
+    } catch (const sensors::SensorConfigError& e) {
+      located.Fail("sensors.lidar.beam_metadata", e.what());
+    }
+  }
+  try {
+    s.sensors.lidar.Validate();
+  } catch (const sensors::SensorConfigError& e) {
+    located.Fail("sensors.lidar", e.what());
+  }
+  try {
+    s.sensors.rangefinder.Validate();
+  } catch (const sensors::SensorConfigError& e) {
+    located.Fail("sensors.rangefinder", e.what());
+  }
+  vehicle::VehicleSimConfig vc;
+  vc.controller.rate_hz = s.controller_rate_hz;
+  vc.wind = s.wind;
+  try {
+    vc.controller.Validate();
+  } catch (const std::invalid_argument& e) {
+    located.Fail("vehicle.controller_rate_hz", e.what());
+  }
+  try {
+    vc.Validate();
+  } catch (const std::invalid_argument& e) {
+    located.Fail("wind", e.what());
+  }
+  return s;
+}
+
+YAML::Node LoadYaml(const std::string& text, const Context& ctx) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    Throw(ctx, e.mark, "(yaml)", e.msg);
+  }
+}
+
+}  // namespace
+
+const char* ToString(ObstacleType t) {
+  for (const auto& e : kObstacleTypes) {
+    if (e.value == t) return e.name;
+  }
+  return "?";
+}
+
+bool ParseObstacleType(const std::string& text, ObstacleType* out) {
+  for (const auto& e : kObstacleTypes) {
+    if (text == e.name) {
+      *out = e.value;
+      return true;
+    }
+  }
+  return false;
+}
+
+Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name,
+                       const std::filesystem::path& base_dir) {
+  Context ctx{source_name, base_dir, false};
+  const YAML::Node doc = LoadYaml(yaml_text, ctx);
+  Scenario s = ParseDocument(doc, ctx);
+  s.source_file = source_name;
+  return s;
+}
+
+Scenario LoadScenario(const std::filesystem::path& yaml_file) {
+  std::ifstream in(yaml_file, std::ios::binary);
+  if (!in) throw ScenarioError(yaml_file.string() + ":1: (file): cannot open");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  Scenario s = ParseScenario(ss.str(), yaml_file.string(), fs::absolute(yaml_file).parent_path());
+  s.source_file = yaml_file;
+  return s;
+}
+
+std::string EffectiveScenarioYaml(const Scenario& scenario) {
+  Scenario copy = scenario;
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  Writer w(&out);
+  VisitScenario(w, copy);
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+bool operator==(const Scenario& a, const Scenario& b) {
+  return EffectiveScenarioYaml(a) == EffectiveScenarioYaml(b);
+}
+
+void ApplyOverride(Scenario* scenario, const std::string& key_eq_value) {
+  Context ctx{"--set",
+              scenario->source_file.empty() ? fs::current_path()
+                                            : fs::absolute(scenario->source_file).parent_path(),
+              true};
+  const auto eq = key_eq_value.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    Throw(ctx, YAML::Mark::null_mark(), key_eq_value, "expected key.path=value");
+  }
+  const std::string key = key_eq_value.substr(0, eq);
+  const std::string value = key_eq_value.substr(eq + 1);
+  YAML::Node doc = YAML::Load(EffectiveScenarioYaml(*scenario));
+  YAML::Node value_node;
+  try {
+    value_node = YAML::Load(value);
+  } catch (const YAML::ParserException& e) {
+    Throw(ctx, e.mark, key, "bad value: " + e.msg);
+  }
+  // Walk to the parent; sequence elements by index or by their `name`.
+  std::vector<std::string> parts;
+  {
+    std::stringstream ss(key);
+    std::string part;
+    while (std::getline(ss, part, '.')) {
+      if (part.empty()) Throw(ctx, YAML::Mark::null_mark(), key, "empty key component");
+      parts.push_back(part);
+    }
+  }
+  YAML::Node cur = doc;
+  std::string walked;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string& part = parts[i];
+    walked = Join(walked, part);
+    const bool last = i + 1 == parts.size();
+    if (cur.IsSequence()) {
+      std::size_t index = cur.size();
+      const auto r = std::from_chars(part.data(), part.data() + part.size(), index);
+      if (r.ec != std::errc() || r.ptr != part.data() + part.size()) {
+        index = cur.size();
+        for (std::size_t k = 0; k < cur.size(); ++k) {
+          if (cur[k].IsMap() && cur[k]["name"] && cur[k]["name"].Scalar() == part) index = k;
+        }
+      }
+      if (index >= cur.size()) Throw(ctx, YAML::Mark::null_mark(), walked, "no such element");
+      if (last) {
+        cur[index] = value_node;
+      } else {
+        YAML::Node next = cur[index];
+        cur.reset(next);
+      }
+    } else if (cur.IsMap()) {
+      if (last) {
+        cur[part] = value_node;  // a new key is reported as unknown by the parser
+      } else {
+        if (!cur[part]) Throw(ctx, YAML::Mark::null_mark(), walked, "unknown key");
+        YAML::Node next = cur[part];
+        cur.reset(next);
+      }
+    } else {
+      Throw(ctx, YAML::Mark::null_mark(), walked, "not a mapping or list");
+    }
+  }
+  // A new preset replaces every DWA-3D value; a single goal replaces the list.
+  if (key == "dwa.preset") {
+    YAML::Node dwa(YAML::NodeType::Map);
+    dwa["preset"] = value_node;
+    doc["dwa"] = dwa;
+  } else if (key == "mission.goal_W") {
+    doc["mission"].remove("goals_W");
+  }
+  YAML::Emitter out;
+  out << doc;
+  const YAML::Node reparsed = YAML::Load(out.c_str());
+  Scenario s = ParseDocument(reparsed, ctx);
+  s.source_file = scenario->source_file;
+  *scenario = std::move(s);
+}
+
+}  // namespace dwa3d::sim::world

@@ -1,0 +1,343 @@
+#include "dwa3d/sim/world/world_builder.h"
+
+#include <Eigen/Geometry>
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+namespace dwa3d::sim::world {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Drone geoms assumed for the contact budget (models/hexarotor_f550.xml has 36), and the most
+// contacts one geom pair can report (box-box).
+constexpr int kDroneGeomBudget = 64;
+constexpr int kContactsPerPair = 8;
+
+std::string Num(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
+std::string Vec(const Eigen::Vector3d& v) {
+  return Num(v.x()) + " " + Num(v.y()) + " " + Num(v.z());
+}
+
+std::string Quat(const Eigen::Quaterniond& q) {
+  return Num(q.w()) + " " + Num(q.x()) + " " + Num(q.y()) + " " + Num(q.z());
+}
+
+std::string XmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+Eigen::Quaterniond Yaw(double yaw_rad) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()));
+}
+
+constexpr const char* kObstacleRgba = "0.75 0.25 0.2 1";
+constexpr const char* kMoverRgba = "0.9 0.6 0.1 1";
+constexpr const char* kShellRgba = "0.6 0.6 0.65 0.25";
+
+class Doc {
+ public:
+  // A box geom with centre c and half extents h in the current body frame.
+  void Box(const std::string& name, const Eigen::Vector3d& c, const Eigen::Vector3d& h,
+           const char* rgba) {
+    ++geoms_;
+    s_ << "      <geom name=\"" << XmlEscape(name) << "\" type=\"box\" pos=\"" << Vec(c)
+       << "\" size=\"" << Vec(h) << "\" rgba=\"" << rgba << "\"/>\n";
+  }
+  void Geom(const std::string& attrs) {
+    ++geoms_;
+    s_ << "      <geom " << attrs << "/>\n";
+  }
+  void BeginBody(const std::string& name, const Eigen::Vector3d& p, const Eigen::Quaterniond& q,
+                 bool mocap = false) {
+    s_ << "    <body name=\"" << XmlEscape(name) << "\" pos=\"" << Vec(p) << "\" quat=\"" << Quat(q)
+       << "\"" << (mocap ? " mocap=\"true\"" : "") << ">\n";
+  }
+  void EndBody() { s_ << "    </body>\n"; }
+  std::ostringstream& out() { return s_; }
+  int geoms() const { return geoms_; }
+
+ private:
+  std::ostringstream s_;
+  int geoms_ = 0;
+};
+
+std::string NameAttr(const std::string& name) { return "name=\"" + XmlEscape(name) + "\" "; }
+
+// Room walls with an optional door (split into two jambs and a lintel), in the room's frame:
+// origin at the floor centre, inner extents size, walls of thickness t outside them.
+void AddRoom(Doc* d, const Obstacle& o) {
+  const Eigen::Vector3d in = o.size_m;
+  const double t = o.thickness_m;
+  const double hz = in.z() / 2;
+  int k = 0;
+  auto next = [&]() { return o.name + "_" + std::to_string(k++); };
+  struct Side {
+    DoorSide side;
+    Eigen::Vector3d centre;  // wall centre
+    bool along_y;            // the wall runs along y
+    double length;           // outer length along the wall
+  };
+  const Side sides[] = {
+      {DoorSide::kPlusX, {in.x() / 2 + t / 2, 0, hz}, true, in.y() + 2 * t},
+      {DoorSide::kMinusX, {-in.x() / 2 - t / 2, 0, hz}, true, in.y() + 2 * t},
+      {DoorSide::kPlusY, {0, in.y() / 2 + t / 2, hz}, false, in.x()},
+      {DoorSide::kMinusY, {0, -in.y() / 2 - t / 2, hz}, false, in.x()},
+  };
+  for (const Side& s : sides) {
+    auto half = [&](double along, double z_half) {
+      return s.along_y ? Eigen::Vector3d(t / 2, along, z_half)
+                       : Eigen::Vector3d(along, t / 2, z_half);
+    };
+    auto at = [&](double along, double z) {
+      Eigen::Vector3d c = s.centre;
+      (s.along_y ? c.y() : c.x()) += along;
+      c.z() = z;
+      return c;
+    };
+    if (!o.door || o.door_side != s.side) {
+      d->Box(next(), s.centre, half(s.length / 2, hz), kObstacleRgba);
+      continue;
+    }
+    const double lo = -s.length / 2, hi = s.length / 2;
+    const double d0 = o.door_offset_m - o.door_width_m / 2,
+                 d1 = o.door_offset_m + o.door_width_m / 2;
+    if (d0 - lo > 1e-9)
+      d->Box(next(), at((lo + d0) / 2, hz), half((d0 - lo) / 2, hz), kObstacleRgba);
+    if (hi - d1 > 1e-9)
+      d->Box(next(), at((d1 + hi) / 2, hz), half((hi - d1) / 2, hz), kObstacleRgba);
+    const double lintel = in.z() - o.door_height_m;
+    if (lintel > 1e-9) {
+      d->Box(next(), at(o.door_offset_m, o.door_height_m + lintel / 2),
+             half(o.door_width_m / 2, lintel / 2), kObstacleRgba);
+    }
+  }
+  if (o.ceiling) {
+    d->Box(next(), {0, 0, in.z() + t / 2}, {in.x() / 2 + t, in.y() / 2 + t, t / 2}, kObstacleRgba);
+  }
+}
+
+void AddRing(Doc* d, const Obstacle& o) {
+  const Eigen::Vector3d n = o.axis_W.normalized();
+  const Eigen::Vector3d u = n.unitOrthogonal();
+  const Eigen::Vector3d v = n.cross(u);
+  for (int k = 0; k < o.segments; ++k) {
+    const double a0 = 2 * M_PI * k / o.segments, a1 = 2 * M_PI * (k + 1) / o.segments;
+    const Eigen::Vector3d p0 = o.radius_m * (std::cos(a0) * u + std::sin(a0) * v);
+    const Eigen::Vector3d p1 = o.radius_m * (std::cos(a1) * u + std::sin(a1) * v);
+    d->Geom(NameAttr(o.name + "_" + std::to_string(k)) + "type=\"capsule\" fromto=\"" + Vec(p0) +
+            " " + Vec(p1) + "\" size=\"" + Num(o.tube_radius_m) + "\" rgba=\"" + kObstacleRgba +
+            "\"");
+  }
+}
+
+void AddObstacle(Doc* d, std::ostringstream* assets, const Obstacle& o) {
+  using T = ObstacleType;
+  const std::string rgba = std::string(" rgba=\"") + kObstacleRgba + "\"";
+  switch (o.type) {
+    case T::kBox:
+      d->BeginBody(o.name, o.pos_W, Yaw(o.yaw_rad));
+      d->Box(o.name, Eigen::Vector3d::Zero(), o.size_m / 2, kObstacleRgba);
+      break;
+    case T::kCylinder:
+      d->BeginBody(o.name, o.pos_W, Yaw(o.yaw_rad));
+      d->Geom(NameAttr(o.name) + "type=\"cylinder\" size=\"" + Num(o.radius_m) + " " +
+              Num(o.height_m / 2) + "\"" + rgba);
+      break;
+    case T::kSphere:
+      d->BeginBody(o.name, o.pos_W, Eigen::Quaterniond::Identity());
+      d->Geom(NameAttr(o.name) + "type=\"sphere\" size=\"" + Num(o.radius_m) + "\"" + rgba);
+      break;
+    case T::kWall:
+      d->BeginBody(o.name, o.pos_W, Yaw(o.yaw_rad));
+      d->Box(o.name, Eigen::Vector3d(0, 0, o.height_m / 2),
+             Eigen::Vector3d(o.length_m / 2, o.thickness_m / 2, o.height_m / 2), kObstacleRgba);
+      break;
+    case T::kRing:
+      d->BeginBody(o.name, o.pos_W, Eigen::Quaterniond::Identity());
+      AddRing(d, o);
+      break;
+    case T::kPipe:
+      d->BeginBody(o.name, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+      d->Geom(NameAttr(o.name) + "type=\"cylinder\" fromto=\"" + Vec(o.from_W) + " " + Vec(o.to_W) +
+              "\" size=\"" + Num(o.radius_m) + "\"" + rgba);
+      break;
+    case T::kSlope: {
+      const Eigen::Quaterniond q = Yaw(o.yaw_rad) * Eigen::Quaterniond(Eigen::AngleAxisd(
+                                                        o.pitch_rad, Eigen::Vector3d::UnitY()));
+      d->BeginBody(o.name, o.pos_W, q);
+      d->Box(o.name, Eigen::Vector3d::Zero(), o.size_m / 2, kObstacleRgba);
+      break;
+    }
+    case T::kRoom:
+      d->BeginBody(o.name, o.pos_W, Yaw(o.yaw_rad));
+      AddRoom(d, o);
+      break;
+    case T::kMesh:
+      *assets << "    <mesh name=\"" << XmlEscape(o.name) << "_mesh\" file=\""
+              << XmlEscape(fs::absolute(o.file).string()) << "\" scale=\"" << Vec(o.scale)
+              << "\"/>\n";
+      d->BeginBody(o.name, o.pos_W, Yaw(o.yaw_rad));
+      d->Geom(NameAttr(o.name) + "type=\"mesh\" mesh=\"" + XmlEscape(o.name) + "_mesh\"" + rgba);
+      break;
+  }
+  d->EndBody();
+}
+
+void AddMover(Doc* d, const MovingObstacle& m) {
+  d->BeginBody(m.name, m.waypoints_W.front(), Eigen::Quaterniond::Identity(), true);
+  const std::string rgba = std::string(" rgba=\"") + kMoverRgba + "\"";
+  switch (m.shape) {
+    case ObstacleType::kBox:
+      d->Box(m.name, Eigen::Vector3d::Zero(), m.size_m / 2, kMoverRgba);
+      break;
+    case ObstacleType::kSphere:
+      d->Geom(NameAttr(m.name) + "type=\"sphere\" size=\"" + Num(m.radius_m) + "\"" + rgba);
+      break;
+    default:
+      d->Geom(NameAttr(m.name) + "type=\"cylinder\" size=\"" + Num(m.radius_m) + " " +
+              Num(m.height_m / 2) + "\"" + rgba);
+  }
+  d->EndBody();
+}
+
+void AddArena(Doc* d, const Arena& a) {
+  if (a.type == ArenaType::kNone) return;
+  const Eigen::Vector3d c = (a.min_W + a.max_W) / 2, h = (a.max_W - a.min_W) / 2;
+  const double t = a.wall_thickness_m;
+  d->BeginBody("arena", Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+  if (a.type == ArenaType::kBox) {
+    d->Box("arena_+x", {a.max_W.x() + t / 2, c.y(), c.z()}, {t / 2, h.y() + t, h.z()}, kShellRgba);
+    d->Box("arena_-x", {a.min_W.x() - t / 2, c.y(), c.z()}, {t / 2, h.y() + t, h.z()}, kShellRgba);
+  }
+  d->Box("arena_+y", {c.x(), a.max_W.y() + t / 2, c.z()}, {h.x(), t / 2, h.z()}, kShellRgba);
+  d->Box("arena_-y", {c.x(), a.min_W.y() - t / 2, c.z()}, {h.x(), t / 2, h.z()}, kShellRgba);
+  if (a.ceiling) {
+    const double hx = a.type == ArenaType::kBox ? h.x() + t : h.x();
+    d->Box("arena_ceiling", {c.x(), c.y(), a.max_W.z() + t / 2}, {hx, h.y() + t, t / 2},
+           kShellRgba);
+  }
+  d->EndBody();
+}
+
+// MuJoCo 2.2 prepends the including model's folder to every <include file>, even an absolute
+// one. Climbing to the root first ("../" beyond "/" stays at "/") makes an absolute path work
+// from any folder up to kMaxDepth deep, for files and for LoadModelString alike.
+constexpr int kMaxDepth = 48;
+std::string IncludePath(const fs::path& file) {
+  std::string up;
+  for (int i = 0; i < kMaxDepth; ++i) up += "../";
+  return up + fs::absolute(file).lexically_normal().relative_path().string();
+}
+
+}  // namespace
+
+std::string BuildWorldMjcf(const Scenario& scenario, const fs::path& vehicle_model_file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(vehicle_model_file, ec)) {
+    throw ScenarioError(scenario.source_file.string() +
+                        ":1: vehicle_model: file not found: " + vehicle_model_file.string());
+  }
+  Doc body;
+  std::ostringstream assets;
+  AddArena(&body, scenario.world.arena);
+  for (const Obstacle& o : scenario.world.obstacles) AddObstacle(&body, &assets, o);
+  for (const MovingObstacle& m : scenario.world.moving_obstacles) AddMover(&body, m);
+
+  // Every drone geom may see every world geom (and the ground, and an include's geoms, counted
+  // generously) within the runner's 2 m clearance margin.
+  const int world_geoms = body.geoms() + 1 + (scenario.world.mjcf_include.empty() ? 0 : 64);
+  const int nconmax = kDroneGeomBudget * kContactsPerPair * world_geoms;
+  // Rows only for active contacts (real collisions); efc_AR is njmax^2 doubles in MuJoCo 2.2.
+  const int njmax = 1000;
+
+  std::ostringstream s;
+  s << "<!-- Generated by dwa3d::sim::world::BuildWorldMjcf from scenario \""
+    << XmlEscape(scenario.name) << "\". -->\n";
+  s << "<mujoco model=\"" << XmlEscape(scenario.name) << "\">\n";
+  s << "  <include file=\"" << XmlEscape(IncludePath(vehicle_model_file)) << "\"/>\n";
+  if (!scenario.world.mjcf_include.empty()) {
+    s << "  <include file=\"" << XmlEscape(IncludePath(scenario.world.mjcf_include)) << "\"/>\n";
+  }
+  s << "  <size nconmax=\"" << nconmax << "\" njmax=\"" << njmax << "\"/>\n";
+  if (!assets.str().empty()) s << "  <asset>\n" << assets.str() << "  </asset>\n";
+  s << "  <worldbody>\n" << body.out().str() << "  </worldbody>\n";
+  s << "</mujoco>\n";
+  return s.str();
+}
+
+run::SimulationConfig ToSimulationConfig(const Scenario& scenario,
+                                         const fs::path& world_mjcf_file) {
+  run::SimulationConfig c;
+  c.world_mjcf = world_mjcf_file;
+  c.start_p_W = scenario.start.pos_W;
+  c.start_yaw_rad = scenario.start.yaw_rad;
+  c.ground_z_m = scenario.start.ground_z_m;
+  c.goals_W = scenario.goals_W;
+  c.navigator = scenario.planner.navigator;
+  c.navigator.global.bounds_W =
+      Eigen::AlignedBox3d(scenario.world.arena.min_W, scenario.world.arena.max_W);
+  c.navigator.global.seed = static_cast<std::uint32_t>(scenario.seed & 0xffffffffu);
+  c.vehicle.controller.rate_hz = scenario.controller_rate_hz;
+  c.vehicle.wind = scenario.wind;
+  c.lidar = scenario.sensors.lidar;
+  c.rangefinder = scenario.sensors.rangefinder;
+  c.initial_hover_s = scenario.initial_hover_s;
+  c.stuck_after_s = scenario.stuck_after_s;
+  c.seed = scenario.seed;
+  c.navigator_period_s = scenario.planner.navigator.dwa.control_period_s;
+  c.time_limit_s = scenario.time_limit_s;
+  return c;
+}
+
+run::PassCriteria ToPassCriteria(const Scenario& scenario) {
+  run::PassCriteria p;
+  p.goal_radius_m = scenario.criteria.goal_radius_m;
+  if (!scenario.goals_W.empty()) p.last_goal_W = scenario.goals_W.back();
+  p.no_collision = scenario.criteria.no_collision;
+  p.min_clearance_m = scenario.criteria.min_clearance_m;
+  p.time_limit_s = scenario.criteria.time_limit_s;
+  switch (scenario.criteria.expected_avoidance) {
+    case AvoidanceSide::kNone:
+      p.expected = run::Avoidance::kNone;
+      break;
+    case AvoidanceSide::kOver:
+      p.expected = run::Avoidance::kOver;
+      break;
+    case AvoidanceSide::kUnder:
+      p.expected = run::Avoidance::kUnder;
+      break;
+    case AvoidanceSide::kBeside:
+      p.expected = run::Avoidance::kBeside;
+      break;
+  }
+  p.drone_half_height_m = scenario.planner.navigator.dwa.h_drone_m / 2;
+  return p;
+}
+
+}  // namespace dwa3d::sim::world

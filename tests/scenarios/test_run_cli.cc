@@ -1,0 +1,79 @@
+// dwa3d-sim run as a user runs it: exit codes, the results folder, determinism across processes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "../planner/support/run_command.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using dwa3d::testing::CommandResult;
+using dwa3d::testing::RunCommand;
+using dwa3d::testing::Slurp;
+
+const fs::path kExe = fs::path(DWA3D_BIN_DIR) / "dwa3d-sim";
+const fs::path kScenarios = fs::path(DWA3D_SOURCE_DIR) / "scenarios";
+const fs::path kBad = fs::path(DWA3D_SOURCE_DIR) / "tests" / "data" / "scenarios" / "bad";
+
+fs::path OutDir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("dwa3d_run_cli_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+TEST(RunCli, BadScenarioFilesExit2WithFileAndLineAndWriteNothing) {
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(kBad)) {
+    if (e.path().extension() != ".yaml") continue;
+    ++files;
+    const fs::path out = OutDir("bad");
+    const CommandResult r = RunCommand(kExe, "run " + e.path().string() + " --out " + out.string());
+    EXPECT_EQ(r.exit_code, 2) << e.path() << ": " << r.err;
+    EXPECT_NE(r.err.find(e.path().string() + ":"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out / "summary.json")) << e.path();
+  }
+  EXPECT_GE(files, 20);
+}
+
+TEST(RunCli, BadOverrideExits2) {
+  const CommandResult r =
+      RunCommand(kExe, "run " + (kScenarios / "wall_lateral.yaml").string() + " --out " +
+                           OutDir("set").string() + " --set dwa.k_z=1.5");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--set:1: dwa"), std::string::npos) << r.err;
+}
+
+TEST(RunCli, FailedCriteriaExit1WithACompleteResultsFolder) {
+  // Three simulated seconds cannot reach the goal: a timeout, judged as failed.
+  const fs::path out = OutDir("timeout");
+  const CommandResult r = RunCommand(kExe, "run " + (kScenarios / "wall_lateral.yaml").string() +
+                                               " --out " + out.string() + " --set time_limit_s=3");
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  for (const char* f : {"summary.json", "trajectory.csv", "timing.csv", "paths.json", "world.xml",
+                        "scenario.effective.yaml"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  const auto summary = nlohmann::json::parse(Slurp(out / "summary.json"));
+  EXPECT_EQ(summary["outcome"], "timeout");
+  EXPECT_EQ(summary["verdict"], "fail");
+  EXPECT_TRUE(summary["complete"].get<bool>());
+  // The effective scenario reproduces the run: it carries the override.
+  EXPECT_NE(Slurp(out / "scenario.effective.yaml").find("time_limit_s: 3"), std::string::npos);
+}
+
+TEST(RunCli, SameScenarioAndSeedGiveByteIdenticalTrajectoriesInTwoProcesses) {
+  const std::string args = "run " + (kScenarios / "wall_lateral.yaml").string() +
+                           " --set time_limit_s=5 --set sensors.lidar.faults.range_noise=true";
+  const fs::path a = OutDir("det_a"), b = OutDir("det_b"), c = OutDir("det_c");
+  ASSERT_EQ(RunCommand(kExe, args + " --out " + a.string()).exit_code, 1);
+  ASSERT_EQ(RunCommand(kExe, args + " --out " + b.string()).exit_code, 1);
+  ASSERT_EQ(RunCommand(kExe, args + " --seed 9 --out " + c.string()).exit_code, 1);
+  const std::string ta = Slurp(a / "trajectory.csv");
+  EXPECT_GT(ta.size(), 1000u);
+  EXPECT_TRUE(ta == Slurp(b / "trajectory.csv"));
+  EXPECT_FALSE(ta == Slurp(c / "trajectory.csv")) << "another seed, other LiDAR noise";
+}
+
+}  // namespace

@@ -1,0 +1,78 @@
+// ClearanceProbe against distances worked out by hand for the F550 model.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "dwa3d/sim/mujoco_handle.h"
+#include "dwa3d/sim/run/clearance.h"
+
+namespace dwa3d::sim::run {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct World {
+  ModelPtr model;
+  DataPtr data;
+  int body = -1;
+};
+
+// The hexarotor at (0, 0, 1), level, with `obstacles` (MJCF geoms).
+World Make(const std::string& obstacles, double yaw = 0.0) {
+  const fs::path model = fs::path(DWA3D_SOURCE_DIR) / "models" / "hexarotor_f550.xml";
+  const fs::path file = fs::temp_directory_path() / "dwa3d_clearance_world.xml";
+  std::ofstream(file) << "<mujoco><include file=\""
+                      << fs::relative(model, file.parent_path()).string() << "\"/><worldbody>"
+                      << obstacles << "</worldbody></mujoco>";
+  World w;
+  w.model = LoadModelFile(file);
+  w.data = MakeData(*w.model);
+  w.body = mj_name2id(w.model.get(), mjOBJ_BODY, "hexarotor");
+  const int q = w.model->jnt_qposadr[w.model->body_jntadr[w.body]];
+  w.data->qpos[q + 2] = 1.0;
+  w.data->qpos[q + 3] = std::cos(yaw / 2);
+  w.data->qpos[q + 6] = std::sin(yaw / 2);
+  mj_forward(w.model.get(), w.data.get());
+  return w;
+}
+
+// Prop 1 tip: hub at (0.238157, 0.1375), radius 0.125; its far point along +x is at
+// x = 0.238157 + 0.125 = 0.363157 (the disc's own point nearest a wall at x > 0).
+constexpr double kPropTipX = 0.238157 + 0.125;
+
+TEST(ClearanceProbe, BoxWallAhead) {
+  World w = Make("<geom type='box' pos='1.5 0 1' size='0.5 2 2'/>");
+  const ClearanceProbe probe(*w.model, w.body);
+  EXPECT_GT(probe.probe_count(), 100u);
+  EXPECT_NEAR(probe.Clearance(*w.data, 5.0), 1.0 - kPropTipX, 0.01);
+}
+
+TEST(ClearanceProbe, GroundBelowTheSkids) {
+  World w = Make("");  // only the model's ground plane
+  const ClearanceProbe probe(*w.model, w.body);
+  EXPECT_NEAR(probe.Clearance(*w.data, 5.0), 1.0 - 0.15, 0.005);  // skid bottom at z = -0.15
+  EXPECT_DOUBLE_EQ(probe.Clearance(*w.data, 0.5), 0.5);           // capped at the range
+}
+
+TEST(ClearanceProbe, SphereCylinderCapsuleAndPenetration) {
+  // A sphere above the LiDAR (its top at z = 1 + 0.113 + 0.037 = 1.15): 0.2 m gap.
+  World w = Make("<geom type='sphere' pos='0 0 1.45' size='0.1'/>");
+  EXPECT_NEAR(ClearanceProbe(*w.model, w.body).Clearance(*w.data, 5.0), 0.2, 0.02);
+  // A vertical cylinder beside prop 2 (hub at y = 0.275, tip at 0.4): 0.3 m gap.
+  w = Make("<geom type='cylinder' pos='0 0.8 1' size='0.1 1'/>");
+  EXPECT_NEAR(ClearanceProbe(*w.model, w.body).Clearance(*w.data, 5.0), 0.3, 0.01);
+  // A capsule through the hub: negative.
+  w = Make("<geom type='capsule' fromto='-1 0 1 1 0 1' size='0.02'/>");
+  EXPECT_LT(ClearanceProbe(*w.model, w.body).Clearance(*w.data, 5.0), 0.0);
+}
+
+TEST(ClearanceProbe, FollowsTheDronesYaw) {
+  // Turned 30 deg, prop 6's hub (azimuth -30 deg) points straight at the wall: its tip is at
+  // 0.275 + 0.125 = 0.4 m.
+  World w = Make("<geom type='box' pos='1.5 0 1' size='0.5 2 2'/>", 30.0 * M_PI / 180.0);
+  EXPECT_NEAR(ClearanceProbe(*w.model, w.body).Clearance(*w.data, 5.0), 1.0 - 0.4, 0.01);
+}
+
+}  // namespace
+}  // namespace dwa3d::sim::run

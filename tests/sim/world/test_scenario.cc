@@ -1,0 +1,274 @@
+// Scenario files: the paper's wall scenarios, defaults, the effective-YAML round trip, overrides,
+// and every kind of bad file giving ScenarioError "file:line: key.path: reason".
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include "dwa3d/sim/world/scenario.h"
+
+namespace dwa3d::sim::world {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kSource = DWA3D_SOURCE_DIR;
+
+std::string Message(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "(no ScenarioError)";
+}
+
+// Every kind of scenario feature set to a non-default value.
+const char* kFull = R"(name: full
+description: "every key: \"quoted\""
+seed: 12345678901
+initial_hover_s: 2
+stuck_after_s: 20
+time_limit_s: 90.5
+world:
+  arena: {type: tunnel, min_W: [-10, -2, 0], max_W: [30, 2, 4], wall_thickness_m: 0.2, ceiling: false}
+  obstacles:
+    - {name: b, type: box, pos_W: [1, 0, 0.5], yaw_rad: 0.3, size_m: [1, 0.5, 1]}
+    - {name: c, type: cylinder, pos_W: [2, 1, 0.5], radius_m: 0.2, height_m: 1}
+    - {name: s, type: sphere, pos_W: [3, 0, 2], radius_m: 0.3}
+    - {name: w, type: wall, pos_W: [4, 0, 0], length_m: 1.5, thickness_m: 0.3, height_m: 1}
+    - {name: r, type: ring, pos_W: [5, 0, 1.5], radius_m: 0.7, tube_radius_m: 0.05, axis_W: [1, 0, 0], segments: 16}
+    - {name: p, type: pipe, from_W: [6, -1, 0.1], to_W: [6, 1, 0.1], radius_m: 0.1}
+    - {name: sl, type: slope, pos_W: [8, 0, 0.2], size_m: [4, 3, 0.1], pitch_rad: -0.1}
+    - {name: room, type: room, pos_W: [20, 0, 0], size_m: [4, 3, 2.5], thickness_m: 0.2, door_side: "+y", door_width_m: 1, door_height_m: 2, door_offset_m: 0.5, ceiling: true}
+  moving_obstacles:
+    - {name: robot, shape: cylinder, radius_m: 0.2, height_m: 1.2, waypoints_W: [[3, 1.5, 0.6], [3, -1.5, 0.6]], speed_mps: 0.3, start: time, start_time_s: 2, stop: blocking_path, blocking_distance_m: 0.3}
+start: {pos_W: [-8, 0, 1], yaw_rad: 0.1, ground_z_m: 0}
+mission: {goals_W: [[25, 0, 1.5], [-8, 0, 1]]}
+planner:
+  global: {variant: rrt_star_size_aware, safety_distance_m: 0.2, max_iterations: 5000}
+  replan: when_invalid
+  replan_period_s: 3
+  map: {resolution_m: 0.1, max_range_m: 8}
+dwa: {preset: vertical, r_search_m: 1.0, v_max_x: 0.75}
+sensors:
+  lidar:
+    columns: 512
+    rate_hz: 20
+    faults:
+      range_noise: true
+      dropout_probability: 0.01
+      dust: [{min_W: [0, -2, 0], max_W: [5, 2, 0.5], extinction_per_m: 0.5}]
+      outages: [{start_s: 1, end_s: 1.5}]
+      reduced_rates: [{start_s: 2, end_s: 3, keep_every_n: 2}]
+  rangefinder: {max_range_m: 8, range_noise: true}
+vehicle: {controller_rate_hz: 500}
+wind:
+  constant_W_mps: [0.5, 0, 0]
+  gusts: [{start_s: 10, rise_s: 1, hold_s: .inf, amplitude_W_mps: [0, 2, 0]}]
+  random: {enabled: true, seed: 7}
+localization: {mode: drift, height_fusion: false, fusion_weight: 0.4}
+criteria: {goal_radius_m: 0.5, min_clearance_m: 0.1, time_limit_s: 80, expected_avoidance: under, avoidance_obstacle: p}
+)";
+
+TEST(Scenario, WallScenariosMatchThePaper) {
+  for (const char* name : {"wall_vertical", "wall_lateral"}) {
+    const Scenario s = LoadScenario(kSource / "scenarios" / (std::string(name) + ".yaml"));
+    EXPECT_EQ(s.name, name);
+    EXPECT_EQ(s.world.arena.type, ArenaType::kBox);
+    EXPECT_EQ(s.world.arena.max_W - s.world.arena.min_W, Eigen::Vector3d(6, 6, 6));
+    ASSERT_EQ(s.world.obstacles.size(), 1u);
+    const Obstacle& w = s.world.obstacles[0];
+    EXPECT_EQ(w.type, ObstacleType::kWall);
+    EXPECT_DOUBLE_EQ(w.height_m, 1.0);
+    EXPECT_DOUBLE_EQ(w.length_m, 1.5);
+    EXPECT_DOUBLE_EQ(w.thickness_m, 0.3);
+    // Between start and goal.
+    ASSERT_EQ(s.goals_W.size(), 1u);
+    EXPECT_LT(s.start.pos_W.x(), w.pos_W.x());
+    EXPECT_GT(s.goals_W[0].x(), w.pos_W.x());
+    EXPECT_EQ(s.planner.navigator.global.variant, GlobalVariant::kNaive);
+    EXPECT_EQ(s.planner.navigator.replan, ReplanPolicy::kNever);
+    EXPECT_EQ(s.criteria.avoidance_obstacle, "wall");
+    const bool vertical = std::string(name) == "wall_vertical";
+    EXPECT_DOUBLE_EQ(s.planner.navigator.dwa.k_psi, vertical ? 0.8 : 0.2);
+    EXPECT_DOUBLE_EQ(s.planner.navigator.dwa.k_z, vertical ? 0.2 : 0.8);
+    EXPECT_EQ(s.criteria.expected_avoidance,
+              vertical ? AvoidanceSide::kOver : AvoidanceSide::kBeside);
+    // Derived: the planning volume is the arena.
+    EXPECT_EQ(s.planner.navigator.global.bounds_W.min(), s.world.arena.min_W);
+    EXPECT_EQ(s.planner.navigator.global.bounds_W.max(), s.world.arena.max_W);
+  }
+}
+
+TEST(Scenario, DefaultsAreTheLibrariesDefaults) {
+  const Scenario s = ParseScenario("name: x\nmission: {goal_W: [1, 0, 1]}\n", "x.yaml", ".");
+  const Dwa3dParams lateral = Dwa3dParams::Lateral();
+  EXPECT_DOUBLE_EQ(s.planner.navigator.dwa.k_psi, lateral.k_psi);
+  EXPECT_DOUBLE_EQ(s.planner.navigator.dwa.r_search_m, lateral.r_search_m);
+  EXPECT_EQ(s.sensors.lidar.columns, sensors::Os0Config().columns);
+  EXPECT_EQ(s.localization.mode, LocalizationMode::kGroundTruth);
+  EXPECT_EQ(s.world.arena.type, ArenaType::kBox);
+  EXPECT_TRUE(s.world.obstacles.empty());
+  const Scenario t =
+      ParseScenario("name: x\ntime_limit_s: 30\nmission: {goal_W: [1, 0, 1]}\n", "x.yaml", ".");
+  EXPECT_DOUBLE_EQ(t.criteria.time_limit_s, 30.0);  // the run's limit
+}
+
+TEST(Scenario, PresetThenOverrides) {
+  const Scenario s = ParseScenario(
+      "name: x\nmission: {goal_W: [1, 0, 1]}\ndwa: {preset: vertical, r_search_m: 1.0}\n", "x.yaml",
+      ".");
+  EXPECT_DOUBLE_EQ(s.planner.navigator.dwa.k_psi, 0.8);
+  EXPECT_DOUBLE_EQ(s.planner.navigator.dwa.r_search_m, 1.0);
+  EXPECT_EQ(s.planner.preset, DwaPreset::kVertical);
+}
+
+TEST(Scenario, FullFileReadsEveryFeature) {
+  const Scenario s = ParseScenario(kFull, "full.yaml", ".");
+  EXPECT_EQ(s.seed, 12345678901u);
+  EXPECT_EQ(s.description, "every key: \"quoted\"");
+  EXPECT_EQ(s.world.arena.type, ArenaType::kTunnel);
+  ASSERT_EQ(s.world.obstacles.size(), 8u);
+  EXPECT_EQ(s.world.obstacles[4].segments, 16);
+  EXPECT_EQ(s.world.obstacles[7].door_side, DoorSide::kPlusY);
+  ASSERT_EQ(s.world.moving_obstacles.size(), 1u);
+  EXPECT_EQ(s.world.moving_obstacles[0].start, MoverStart::kAtTime);
+  EXPECT_EQ(s.world.moving_obstacles[0].stop, MoverStop::kWhenBlockingPath);
+  ASSERT_EQ(s.goals_W.size(), 2u);
+  EXPECT_EQ(s.planner.navigator.global.variant, GlobalVariant::kRrtStarSizeAware);
+  EXPECT_EQ(s.planner.navigator.global.max_iterations, 5000);
+  EXPECT_EQ(s.planner.navigator.replan, ReplanPolicy::kWhenInvalid);
+  EXPECT_DOUBLE_EQ(s.planner.navigator.dwa.v_max_x, 0.75);
+  EXPECT_DOUBLE_EQ(s.planner.navigator.map.max_range_m, 8.0);
+  EXPECT_EQ(s.sensors.lidar.columns, 512);
+  ASSERT_EQ(s.sensors.lidar.faults.dust.size(), 1u);
+  EXPECT_EQ(s.sensors.lidar.faults.reduced_rates[0].keep_every_n, 2);
+  EXPECT_TRUE(s.sensors.rangefinder.range_noise);
+  EXPECT_DOUBLE_EQ(s.controller_rate_hz, 500.0);
+  ASSERT_EQ(s.wind.gusts.size(), 1u);
+  EXPECT_TRUE(std::isinf(s.wind.gusts[0].hold_s));
+  EXPECT_TRUE(s.wind.random.enabled);
+  EXPECT_EQ(s.localization.mode, LocalizationMode::kDrift);
+  EXPECT_FALSE(s.localization.height_fusion);
+  EXPECT_EQ(s.criteria.expected_avoidance, AvoidanceSide::kUnder);
+  EXPECT_DOUBLE_EQ(s.initial_hover_s, 2.0);
+  EXPECT_DOUBLE_EQ(s.stuck_after_s, 20.0);
+}
+
+TEST(Scenario, EffectiveYamlRoundTrips) {
+  for (const std::string& text :
+       {std::string(kFull), std::string("name: minimal\nmission: {goal_W: [1, 0, 1]}\n")}) {
+    const Scenario s = ParseScenario(text, "a.yaml", ".");
+    const std::string yaml = EffectiveScenarioYaml(s);
+    const Scenario back = ParseScenario(yaml, "effective.yaml", ".");
+    EXPECT_TRUE(back == s) << yaml;
+    EXPECT_EQ(EffectiveScenarioYaml(back), yaml);
+    // Spot checks beyond the textual comparison.
+    EXPECT_EQ(back.seed, s.seed);
+    EXPECT_EQ(back.goals_W, s.goals_W);
+    EXPECT_EQ(back.planner.navigator.dwa.k_psi, s.planner.navigator.dwa.k_psi);
+    EXPECT_EQ(back.world.obstacles.size(), s.world.obstacles.size());
+    EXPECT_EQ(back.wind.gusts.size(), s.wind.gusts.size());
+  }
+  // The wall file: every default appears in the effective YAML.
+  const Scenario wall = LoadScenario(kSource / "scenarios/wall_vertical.yaml");
+  const std::string yaml = EffectiveScenarioYaml(wall);
+  for (const char* key : {"r_search_m:", "resolution_m:", "columns:", "fusion_weight:",
+                          "controller_rate_hz:", "goal_radius_m:", "safety_distance_m:"}) {
+    EXPECT_NE(yaml.find(key), std::string::npos) << key;
+  }
+  EXPECT_TRUE(ParseScenario(yaml, "effective.yaml", ".") == wall);
+}
+
+TEST(Scenario, DoublesRoundTripExactly) {
+  Scenario s =
+      ParseScenario("name: x\nmission: {goal_W: [0.1, 0.2, 0.30000000000000004]}\n", "x.yaml", ".");
+  const Scenario back = ParseScenario(EffectiveScenarioYaml(s), "e.yaml", ".");
+  EXPECT_EQ(back.goals_W[0].z(), 0.30000000000000004);
+  EXPECT_EQ(back.goals_W[0].x(), 0.1);
+}
+
+TEST(Scenario, Overrides) {
+  Scenario s = LoadScenario(kSource / "scenarios/wall_vertical.yaml");
+  ApplyOverride(&s, "dwa.r_search_m=1.0");
+  EXPECT_DOUBLE_EQ(s.planner.navigator.dwa.r_search_m, 1.0);
+  EXPECT_DOUBLE_EQ(s.planner.navigator.dwa.k_psi, 0.8);  // the rest kept
+  ApplyOverride(&s, "planner.global.variant=rrt_star");
+  EXPECT_EQ(s.planner.navigator.global.variant, GlobalVariant::kRrtStar);
+  ApplyOverride(&s, "world.obstacles.wall.height_m=1.2");  // by name
+  EXPECT_DOUBLE_EQ(s.world.obstacles[0].height_m, 1.2);
+  ApplyOverride(&s, "world.obstacles.0.pos_W=[0, 0.5, 0]");  // by index, a vector
+  EXPECT_EQ(s.world.obstacles[0].pos_W, Eigen::Vector3d(0, 0.5, 0));
+  ApplyOverride(&s, "seed=42");
+  EXPECT_EQ(s.seed, 42u);
+  EXPECT_EQ(s.planner.navigator.global.seed, 42u);
+  ApplyOverride(&s, "mission.goals_W=[[2, 1, 1]]");
+  EXPECT_EQ(s.goals_W.front(), Eigen::Vector3d(2, 1, 1));
+
+  ApplyOverride(&s, "dwa.preset=lateral");  // the preset's values, not the old ones
+  EXPECT_DOUBLE_EQ(s.planner.navigator.dwa.k_psi, 0.2);
+  EXPECT_DOUBLE_EQ(s.planner.navigator.dwa.r_search_m, Dwa3dParams::Lateral().r_search_m);
+  ApplyOverride(&s, "mission.goal_W=[2, -1, 1]");
+  EXPECT_EQ(s.goals_W, std::vector<Eigen::Vector3d>{Eigen::Vector3d(2, -1, 1)});
+
+  const Scenario before = s;
+  EXPECT_EQ(Message([&] { ApplyOverride(&s, "dwa.k_zz=0.8"); }), "--set:1: dwa.k_zz: unknown key");
+  EXPECT_EQ(Message([&] { ApplyOverride(&s, "dwa.v_max_x=fast"); }),
+            "--set:1: dwa.v_max_x: expected a number, got 'fast'");
+  EXPECT_EQ(Message([&] { ApplyOverride(&s, "nope.k_z=1"); }), "--set:1: nope: unknown key");
+  EXPECT_EQ(Message([&] { ApplyOverride(&s, "dwa.k_z"); }),
+            "--set:1: dwa.k_z: expected key.path=value");
+  EXPECT_EQ(Message([&] { ApplyOverride(&s, "world.obstacles.9.height_m=1"); }),
+            "--set:1: world.obstacles.9: no such element");
+  const std::string m = Message([&] { ApplyOverride(&s, "dwa.k_z=0.9"); });  // k_psi + k_z != 1
+  EXPECT_EQ(m.rfind("--set:1: dwa.", 0), 0u) << m;
+  EXPECT_TRUE(s == before);  // unchanged after every failure
+}
+
+// tests/data/scenarios/bad/*.yaml: line 1 is "# expect: <line> <key.path>".
+TEST(Scenario, BadFilesGiveFileLineKey) {
+  const fs::path dir = kSource / "tests/data/scenarios/bad";
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    std::ifstream in(entry.path());
+    std::string header;
+    std::getline(in, header);
+    std::istringstream h(header);
+    std::string hash, expect, key;
+    int line = 0;
+    h >> hash >> expect >> line >> key;
+    ASSERT_EQ(expect, "expect:") << entry.path();
+    const std::string want = entry.path().string() + ":" + std::to_string(line) + ": " + key + ": ";
+    const std::string got = Message([&] { LoadScenario(entry.path()); });
+    EXPECT_EQ(got.substr(0, want.size()), want) << entry.path().filename() << "\n  got: " << got;
+    EXPECT_GT(got.size(), want.size()) << "no reason given: " << got;
+  }
+  EXPECT_GE(files, 20);
+}
+
+TEST(Scenario, MissingFileIsAnError) {
+  const std::string m = Message([] { LoadScenario("/nonexistent/x.yaml"); });
+  EXPECT_EQ(m, "/nonexistent/x.yaml:1: (file): cannot open");
+}
+
+TEST(Scenario, RelativePathsResolveAgainstTheFile) {
+  const fs::path dir = fs::temp_directory_path() / "dwa3d_test_scenario_paths";
+  fs::create_directories(dir / "sub");
+  { std::ofstream(dir / "sub" / "extra.xml") << "<mujoco/>\n"; }
+  {
+    std::ofstream(dir / "s.yaml") << "name: x\nworld: {mjcf_include: sub/extra.xml}\n"
+                                     "mission: {goal_W: [1, 0, 1]}\n";
+  }
+  const Scenario s = LoadScenario(dir / "s.yaml");
+  EXPECT_TRUE(s.world.mjcf_include.is_absolute());
+  EXPECT_TRUE(fs::equivalent(s.world.mjcf_include, dir / "sub" / "extra.xml"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace dwa3d::sim::world
