@@ -26,6 +26,7 @@ add_library(dwa3d_planner
   src/global/clearance_grid.cc
   src/global/global_planner.cc
   src/navigator.cc
+  src/localization/height_fusion.cc
 )
 add_library(dwa3d::planner ALIAS dwa3d_planner)
 target_include_directories(dwa3d_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

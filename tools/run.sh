@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The main job: build, then run DWA-3D on a shipped planning case and print its decision.
+# The main job: install, build, then fly the scenario suite (scenarios/*.yaml) headless and print
+# its table; results in runs/ (one folder per scenario, junit.xml, suite.json).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/build.sh
-build/bin/dwa3d-plan --case tests/data/cases/wall_ahead_vertical.json
+build/bin/dwa3d-sim suite scenarios --out runs

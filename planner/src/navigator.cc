@@ -133,8 +133,17 @@ void Navigator::advanceWaypoint(const Eigen::Vector3d& p_W) {
     const Eigen::Vector3d& next = w[waypoint_index_ + 1];
     const bool reached = (p_W - current).norm() <= params_.acceptance_radius_m;
     // Already closer to the next waypoint than the current one is: the current one is behind.
-    const bool passed = (p_W - next).norm() < (current - next).norm();
-    if (!reached && !passed) break;
+    const bool closer_to_next = (p_W - next).norm() < (current - next).norm();
+    // Past the end of the segment being flown, measured along it: DWA-3D may keep the drone well
+    // away from a waypoint placed near an obstacle (a path that is not size-aware), yet the drone
+    // has made the progress the waypoint stood for.
+    bool past_segment = false;
+    if (waypoint_index_ > 0) {
+      const Eigen::Vector3d d = current - w[waypoint_index_ - 1];
+      past_segment =
+          d.squaredNorm() > 0 && (p_W - w[waypoint_index_ - 1]).dot(d) >= d.squaredNorm();
+    }
+    if (!reached && !closer_to_next && !past_segment) break;
     ++waypoint_index_;
   }
 }

@@ -10,5 +10,6 @@ namespace dwa3d::sim::apps {
 void AddFlyCommand(CLI::App& app, int& exit_code);
 void AddLidarCommand(CLI::App& app, int& exit_code);
 void AddRunCommand(CLI::App& app, int& exit_code);
+void AddSuiteCommand(CLI::App& app, int& exit_code);
 
 }  // namespace dwa3d::sim::apps

@@ -1,8 +1,6 @@
 // `dwa3d-sim fly`: flies piecewise-constant velocity commands from hover at 1 m and writes the
 // true state at 100 Hz. Exit 0 flown, 1 diverged (the state up to divergence is still written),
 // 2 bad input (nothing written).
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -11,10 +9,12 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "commands.h"
+#include "dwa3d/sim/atomic_file.h"
 #include "dwa3d/sim/mujoco_handle.h"
 #include "dwa3d/sim/vehicle/command_file.h"
 #include "dwa3d/sim/vehicle/vehicle_sim.h"
@@ -140,23 +140,14 @@ int Fly(const FlyOptions& o) {
   }
 
   const fs::path out_path(o.out);
-  const fs::path dir = out_path.has_parent_path() ? out_path.parent_path() : fs::path(".");
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) {
+  if (!fs::is_directory(out_path.has_parent_path() ? out_path.parent_path() : fs::path("."), ec)) {
     std::cerr << "dwa3d-sim fly: " << o.out << ": the directory does not exist\n";
-    return 2;
+    return 2;  // before flying, not after
   }
-  // Written beside the target and renamed into place: readers never see a partial file.
-  const fs::path tmp_path =
-      dir / ("." + out_path.filename().string() + ".tmp" + std::to_string(::getpid()));
-  std::ofstream out(tmp_path, std::ios::trunc);
-  if (!out) {
-    std::cerr << "dwa3d-sim fly: " << tmp_path.string() << ": cannot write\n";
-    return 2;
-  }
+  std::ostringstream out;
   out << "t,x,y,z,roll,pitch,yaw,vx,vy,vz,wz,thrust_1,thrust_2,thrust_3,thrust_4,thrust_5,"
          "thrust_6\n";
-
   sim->ResetToHover(Eigen::Vector3d(0.0, 0.0, 1.0), 0.0);
   WriteRow(out, *sim);
   const long steps = std::lround(schedule.end_s / dt);
@@ -164,16 +155,10 @@ int Fly(const FlyOptions& o) {
     if (!sim->Step(schedule.At((k - 1) * dt))) break;
     if (k % per_sample == 0) WriteRow(out, *sim);
   }
-  out.close();
-  if (!out) {
-    std::cerr << "dwa3d-sim fly: " << tmp_path.string() << ": write failed\n";
-    fs::remove(tmp_path, ec);
-    return 2;
-  }
-  fs::rename(tmp_path, out_path, ec);
-  if (ec) {
-    std::cerr << "dwa3d-sim fly: " << o.out << ": " << ec.message() << "\n";
-    fs::remove(tmp_path, ec);
+  try {
+    WriteFileAtomically(o.out, out.str());
+  } catch (const std::runtime_error& e) {
+    std::cerr << "dwa3d-sim fly: " << e.what() << "\n";
     return 2;
   }
   if (sim->diverged()) {

@@ -1,8 +1,6 @@
 // dwa3d-sim lidar: casts one OS0-32 frame from a given sensor pose on an MJCF model's geoms and
 // writes the point cloud (sensor frame) as CSV. Bad input: a message on stderr and exit code 2,
 // with no output file written.
-#include <unistd.h>
-
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +13,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "dwa3d/sim/atomic_file.h"
 #include "dwa3d/sim/mujoco_handle.h"
 #include "dwa3d/sim/sensors/embree_scene.h"
 #include "dwa3d/sim/sensors/lidar.h"
@@ -41,29 +40,12 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Writes `text` to `path` through a temporary file in the same folder and a rename, so that a
-// reader never sees a half-written file.
+// Atomic write; a file that cannot be written is bad input (a wrong --out).
 void WriteAtomically(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) {
-    throw InputError(path.string() + ": the output folder does not exist");
-  }
-  const std::filesystem::path tmp =
-      dir / ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()));
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.close();
-    if (!f) {
-      std::filesystem::remove(tmp, ec);
-      throw InputError(path.string() + ": cannot write the file");
-    }
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path.string() + ": cannot write the file");
+  try {
+    WriteFileAtomically(path, text);
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
   }
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "dwa3d/sim/atomic_file.h"
 #include "dwa3d/sim/mujoco_handle.h"
 #include "dwa3d/sim/run/criteria.h"
 #include "dwa3d/sim/run/recorder.h"
@@ -48,7 +49,7 @@ int Run(const RunOptions& o) {
     }
     const fs::path vehicle = o.vehicle;
     const fs::path world_file = out / "world.xml";
-    run::WriteFileAtomically(world_file, world::BuildWorldMjcf(scenario, vehicle));
+    WriteFileAtomically(world_file, world::BuildWorldMjcf(scenario, vehicle));
     run::SimulationConfig config = world::ToSimulationConfig(scenario, world_file);
 
     run::Simulation sim(config);

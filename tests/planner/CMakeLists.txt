@@ -5,6 +5,7 @@ dwa3d_add_gtest(test_dwa3d_params LABEL unit SOURCES test_params.cc LIBS dwa3d_p
 dwa3d_add_gtest(test_occupancy_map LABEL unit SOURCES test_occupancy_map.cc LIBS dwa3d_planner)
 dwa3d_add_gtest(test_dwa3d_planner LABEL unit SOURCES test_dwa3d_planner.cc LIBS dwa3d_planner)
 dwa3d_add_gtest(test_navigator LABEL integration SOURCES test_navigator.cc LIBS dwa3d_planner)
+dwa3d_add_gtest(test_height_fusion LABEL unit SOURCES test_height_fusion.cc LIBS dwa3d_planner)
 
 # The JSON tools and their tests (built when nlohmann-json and CLI11 are present).
 if(TARGET dwa3d_planner_io)

@@ -146,12 +146,14 @@ TEST(Navigator, WaypointSwitching) {
     const std::size_t prev = log[i - 1].out.waypoint_index;
     ASSERT_GE(r.out.waypoint_index, prev);
     EXPECT_EQ(r.out.subgoal_W, path[r.out.waypoint_index]);
-    for (std::size_t w = prev; w < r.out.waypoint_index; ++w) {
-      // Each switch: within the acceptance radius, or already closer to the next waypoint than
-      // the passed one is.
+    for (std::size_t w = std::max<std::size_t>(prev, 1); w < r.out.waypoint_index; ++w) {
+      // Each switch: within the acceptance radius, already closer to the next waypoint than the
+      // passed one is, or beyond the end of the segment leading to it.
       const bool reached = (r.p_W - path[w]).norm() <= 0.3;
       const bool passed = (r.p_W - path[w + 1]).norm() < (path[w] - path[w + 1]).norm();
-      EXPECT_TRUE(reached || passed) << "switch past waypoint " << w << " at t " << r.t;
+      const Eigen::Vector3d d = path[w] - path[w - 1];
+      const bool beyond = (r.p_W - path[w - 1]).dot(d) >= d.squaredNorm();
+      EXPECT_TRUE(reached || passed || beyond) << "switch past waypoint " << w << " at t " << r.t;
       ++switches;
     }
   }

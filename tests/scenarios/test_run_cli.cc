@@ -77,3 +77,25 @@ TEST(RunCli, SameScenarioAndSeedGiveByteIdenticalTrajectoriesInTwoProcesses) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(SuiteCli, TableJunitAndExitCode) {
+  const fs::path in = OutDir("suite_in"), out = OutDir("suite_out");
+  fs::create_directories(in);
+  fs::copy_file(kScenarios / "wall_lateral.yaml", in / "wall_lateral.yaml");
+  fs::copy_file(kBad / "negative_radius.yaml", in / "negative_radius.yaml");
+  const CommandResult r =
+      RunCommand(kExe, "suite " + in.string() + " --out " + out.string() + " --set time_limit_s=2");
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("2 scenarios: 0 passed, 2 failed"), std::string::npos) << r.out;
+  const std::string junit = Slurp(out / "junit.xml");
+  EXPECT_NE(junit.find("tests=\"2\" failures=\"2\""), std::string::npos) << junit;
+  EXPECT_NE(junit.find("name=\"wall_lateral\""), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "wall_lateral" / "summary.json"));
+  EXPECT_TRUE(fs::exists(out / "wall_lateral" / "run.log"));
+  EXPECT_EQ(nlohmann::json::parse(Slurp(out / "suite.json")).size(), 2u);
+  EXPECT_EQ(RunCommand(kExe, "suite /nonexistent --out " + out.string()).exit_code, 2);
+}
+
+}  // namespace

@@ -1,12 +1,12 @@
 #include "dwa3d/sim/run/recorder.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
+
+#include "dwa3d/sim/atomic_file.h"
 
 namespace dwa3d::sim::run {
 namespace {
@@ -37,29 +37,6 @@ nlohmann::json ToJson(const Stats& s) {
 }
 
 }  // namespace
-
-void WriteFileAtomically(const std::filesystem::path& path, const std::string& contents) {
-  // GCC 12 warns falsely (-Wrestrict) on "literal" + std::string; append instead.
-  std::string name = std::string(".").append(path.filename().string()).append(".tmp");
-  name.append(std::to_string(::getpid()));
-  const std::filesystem::path tmp = path.parent_path() / name;
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << contents;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw std::runtime_error(path.string() + ": cannot write");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(path.string() + ": cannot move the finished file into place");
-  }
-}
 
 std::string TrajectoryCsvHeader() {
   return "t,x,y,z,roll,pitch,yaw,est_x,est_y,est_z,est_yaw,cmd_vx,cmd_vz,cmd_wz,vx,vy,vz,wz,"

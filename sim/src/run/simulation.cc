@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "dwa3d/localization/height_fusion.h"
 #include "dwa3d/sim/mujoco_handle.h"
 #include "dwa3d/sim/run/clearance.h"
 #include "dwa3d/sim/sensors/embree_scene.h"
@@ -31,6 +32,14 @@ int StepsPer(double period_s, double timestep_s, const char* field) {
   Require(r >= 1 && std::abs(n - static_cast<double>(r)) < 1e-6, field,
           "must be a whole number of physics steps");
   return static_cast<int>(r);
+}
+
+// Height of the body origin above the floor point hit by the rangefinder ray (m), from the range
+// and the rangefinder pose X_WR; roll and pitch are the IMU's, i.e. true.
+double BodyHeightAboveFloor(double range_m, const Eigen::Vector3d& direction_R,
+                            const Eigen::Isometry3d& X_WR, const Eigen::Vector3d& p_WB) {
+  const Eigen::Vector3d d_W = X_WR.linear() * direction_R;
+  return -range_m * d_W.z() + (p_WB.z() - X_WR.translation().z());
 }
 
 }  // namespace
@@ -71,6 +80,7 @@ void SimulationConfig::Validate() const {
   vehicle.Validate();
   lidar.Validate();
   rangefinder.Validate();
+  localization.Validate();
 }
 
 struct Simulation::Impl {
@@ -82,6 +92,9 @@ struct Simulation::Impl {
   int rangefinder_site = -1;
   std::unique_ptr<Navigator> navigator;
   std::unique_ptr<ClearanceProbe> clearance;
+  bool drift = false;  // localization.mode == kDrift
+  std::unique_ptr<sensors::OdometryEmulator> odometry;
+  std::optional<HeightFusion> height_fusion;
   std::vector<char> is_drone_geom;
   int physics_per_nav = 1;
   int physics_per_lidar = 1;
@@ -111,6 +124,15 @@ Simulation::Simulation(const SimulationConfig& config) : impl_(std::make_unique<
   s.rangefinder_site = mj_name2id(&s.vehicle->model(), mjOBJ_SITE, config.rangefinder_site.c_str());
   Require(s.rangefinder_site >= 0, "rangefinder_site",
           "no site '" + config.rangefinder_site + "' in the world");
+  s.drift = config.localization.mode == sensors::LocalizationMode::kDrift;
+  if (s.drift) {
+    s.odometry = std::make_unique<sensors::OdometryEmulator>(config.localization, config.seed);
+    if (config.localization.height_fusion) {
+      HeightFusionParams fusion;
+      fusion.odometry_weight = config.localization.fusion_weight;
+      s.height_fusion.emplace(fusion);
+    }
+  }
   SeedOmpl(static_cast<std::uint32_t>(config.seed));  // before any OMPL object exists
   NavigatorParams nav = config.navigator;
   nav.global.seed = static_cast<std::uint32_t>(config.seed);
@@ -166,7 +188,7 @@ RunResult Simulation::Run() {
           cloud.stamp_s = frame->stamp_s;
           cloud.points_S.reserve(frame->points.size());
           for (const auto& p : frame->points) cloud.points_S.push_back(p.p_S);
-          if (navigating) {
+          if (navigating || s.drift) {  // drift: inserted at the cycle, from the estimate
             pending_cloud = std::move(cloud);
           } else {
             s.navigator->mutableMap().insertScan(cloud.points_S, cloud.X_WS);  // hover scan
@@ -189,18 +211,45 @@ RunResult Simulation::Run() {
         TrajectorySample row;
         row.t_s = t;
         row.truth = x;
-        row.X_WB_estimate = X_WB;
         row.executed = measured;
         row.vy_mps = -sy * x.v_W.x() + cy * x.v_W.y();
         row.clearance_m = cycle_clearance;
         cycle_clearance = c.clearance_range_m;
+        std::optional<sensors::SensorMotion> rf;
+        std::optional<double> range;
         if (navigating) {
-          const sensors::SensorMotion rf =
-              sensors::SiteMotion(m, s.vehicle->data(), c.rangefinder_site);
-          const std::optional<double> range = s.rangefinder->Measure(*s.scene, rf.X_WS, t);
-          RangeReading reading{rf.X_WS.translation(), range.value_or(0.0)};
+          rf = sensors::SiteMotion(m, s.vehicle->data(), c.rangefinder_site);
+          range = s.rangefinder->Measure(*s.scene, rf->X_WS, t);
+        }
+        // Ground truth: the true poses as they are (byte-identical runs); drift: the estimate and
+        // its correction C_W applied to every sensor pose the navigator sees.
+        Eigen::Isometry3d X_WB_nav = X_WB;
+        Eigen::Isometry3d C_W = Eigen::Isometry3d::Identity();
+        if (s.drift) {
+          s.odometry->AdvanceTo(t);
+          X_WB_nav = s.odometry->Estimate(X_WB);
+          if (s.height_fusion) {
+            std::optional<double> height_m;
+            if (range) {
+              height_m = BodyHeightAboveFloor(*range, c.rangefinder.direction_R, rf->X_WS, x.p_W);
+            }
+            X_WB_nav.translation().z() =
+                s.height_fusion->Update(X_WB_nav.translation().z(), height_m);
+          }
+          C_W = X_WB_nav * X_WB.inverse();
+          if (pending_cloud) pending_cloud->X_WS = C_W * pending_cloud->X_WS;
+          if (!navigating && pending_cloud) {  // hover scan
+            s.navigator->mutableMap().insertScan(pending_cloud->points_S, pending_cloud->X_WS);
+            pending_cloud.reset();
+          }
+        }
+        row.X_WB_estimate = X_WB_nav;
+        if (navigating) {
+          const Eigen::Vector3d p_WR = s.drift ? Eigen::Vector3d(C_W * rf->X_WS.translation())
+                                               : Eigen::Vector3d(rf->X_WS.translation());
+          RangeReading reading{p_WR, range.value_or(0.0)};
           const NavigatorOutput out =
-              s.navigator->update(t, X_WB, measured, pending_cloud ? &*pending_cloud : nullptr,
+              s.navigator->update(t, X_WB_nav, measured, pending_cloud ? &*pending_cloud : nullptr,
                                   range ? &reading : nullptr);
           pending_cloud.reset();
           command = out.command;

@@ -4,6 +4,7 @@ add_library(dwa3d_sim_sensors
   faults.cc
   lidar.cc
   lidar_json.cc
+  odometry.cc
   rangefinder.cc
 )
 target_link_libraries(dwa3d_sim_sensors PUBLIC dwa3d_sim_core embree nlohmann_json::nlohmann_json)

@@ -905,6 +905,11 @@ Scenario ParseDocument(const YAML::Node& doc, const Context& ctx) {
   } catch (const sensors::SensorConfigError& e) {
     located.Fail("sensors.rangefinder", e.what());
   }
+  try {
+    s.localization.Validate();  // the run module's own check (e.g. infinite intensities)
+  } catch (const sensors::SensorConfigError& e) {
+    located.Fail("localization", e.what());
+  }
   vehicle::VehicleSimConfig vc;
   vc.controller.rate_hz = s.controller_rate_hz;
   vc.wind = s.wind;

@@ -307,6 +307,7 @@ run::SimulationConfig ToSimulationConfig(const Scenario& scenario,
   c.vehicle.wind = scenario.wind;
   c.lidar = scenario.sensors.lidar;
   c.rangefinder = scenario.sensors.rangefinder;
+  c.localization = scenario.localization;
   c.initial_hover_s = scenario.initial_hover_s;
   c.stuck_after_s = scenario.stuck_after_s;
   c.seed = scenario.seed;

@@ -1,5 +1,6 @@
 // ClearanceProbe against distances worked out by hand for the F550 model.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -21,7 +22,9 @@ struct World {
 // The hexarotor at (0, 0, 1), level, with `obstacles` (MJCF geoms).
 World Make(const std::string& obstacles, double yaw = 0.0) {
   const fs::path model = fs::path(DWA3D_SOURCE_DIR) / "models" / "hexarotor_f550.xml";
-  const fs::path file = fs::temp_directory_path() / "dwa3d_clearance_world.xml";
+  // One file per process: ctest runs these test cases in parallel.
+  const fs::path file =
+      fs::temp_directory_path() / ("dwa3d_clearance_world_" + std::to_string(::getpid()) + ".xml");
   std::ofstream(file) << "<mujoco><include file=\""
                       << fs::relative(model, file.parent_path()).string() << "\"/><worldbody>"
                       << obstacles << "</worldbody></mujoco>";

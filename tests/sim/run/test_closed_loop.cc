@@ -2,6 +2,7 @@
 // through the paper's wall scene. The vertical preset must fly over the wall, the lateral one
 // beside it (section "Wall Scenario"), without touching anything.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -20,7 +21,9 @@ namespace fs = std::filesystem;
 // between start and goal, and the hexarotor.
 fs::path WriteWallWorld() {
   const fs::path model = fs::path(DWA3D_SOURCE_DIR) / "models" / "hexarotor_f550.xml";
-  const fs::path file = fs::temp_directory_path() / "dwa3d_wall_world.xml";
+  // One file per process: ctest runs these test cases in parallel.
+  const fs::path file =
+      fs::temp_directory_path() / ("dwa3d_wall_world_" + std::to_string(::getpid()) + ".xml");
   // MuJoCo 2.2 resolves <include> against the including file's folder, even absolute paths.
   std::ofstream(file) << R"(<mujoco model="wall_world">
   <include file=")" << fs::relative(model, file.parent_path()).string()

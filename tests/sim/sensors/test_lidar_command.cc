@@ -1,5 +1,6 @@
 // `dwa3d-sim lidar` end to end: the CSV it writes, and exit code 2 with no output on bad input.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <cmath>
@@ -16,7 +17,8 @@ namespace fs = std::filesystem;
 class LidarCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / "lidar_command";
+    // One folder per process: ctest runs these test cases in parallel.
+    dir_ = fs::path(::testing::TempDir()) / ("lidar_command_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     // Room of 10 x 8 x 3 m with a drone (excluded) at the sensor.

@@ -251,6 +251,19 @@ TEST_F(WorldBuilder, SimulationConfigFromScenario) {
   EXPECT_TRUE(c.navigator.Validate().empty());
   EXPECT_NO_THROW(c.vehicle.Validate());
   EXPECT_NO_THROW(c.lidar.Validate());
+  EXPECT_EQ(c.localization.mode, sensors::LocalizationMode::kGroundTruth);
+
+  // The localization section reaches the runner unchanged.
+  ApplyOverride(&s,
+                "localization={mode: drift, drift_z_m_per_sqrt_s: 0.05, height_fusion: false, "
+                "fusion_weight: 0.6}");
+  const run::SimulationConfig d = ToSimulationConfig(s, dir_ / "world.xml");
+  EXPECT_EQ(d.localization.mode, sensors::LocalizationMode::kDrift);
+  EXPECT_DOUBLE_EQ(d.localization.drift_z_m_per_sqrt_s, 0.05);
+  EXPECT_DOUBLE_EQ(d.localization.drift_xy_m_per_sqrt_s, 0.005);
+  EXPECT_FALSE(d.localization.height_fusion);
+  EXPECT_DOUBLE_EQ(d.localization.fusion_weight, 0.6);
+  EXPECT_THROW(ApplyOverride(&s, "localization.drift_z_m_per_sqrt_s=.inf"), ScenarioError);
 
   const run::PassCriteria p = ToPassCriteria(s);
   EXPECT_EQ(p.expected, run::Avoidance::kOver);

@@ -17,16 +17,14 @@
 
 namespace dwa3d::sim::run {
 
-// Throws std::runtime_error naming the file when a file cannot be written.
-void WriteFileAtomically(const std::filesystem::path& path, const std::string& contents);
-
 std::string TrajectoryCsvHeader();
 std::string TrajectoryCsv(const RunResult& r);  // deterministic text: fixed precision
 std::string TimingCsv(const RunResult& r);
 nlohmann::json SummaryJson(const RunResult& r);
 nlohmann::json PathsJson(const RunResult& r);
 
-// Creates `out_dir` if needed and writes the files (and `extra` files first, e.g. the effective
+// Creates `out_dir` if needed and writes (each atomically; std::runtime_error naming the file
+// when one cannot be written) the files (and `extra` files first, e.g. the effective
 // scenario), summary.json last, with `summary_extra`'s keys (an object) added to it.
 void WriteRun(const std::filesystem::path& out_dir, const RunResult& r,
               const std::vector<std::pair<std::string, std::string>>& extra = {},

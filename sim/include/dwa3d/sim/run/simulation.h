@@ -12,6 +12,17 @@
 // through it), the navigator marks the drone's own body volume free every cycle, and the
 // downward rangefinder (read every navigator cycle) clears the footprint column below.
 //
+// Localization (config.localization): ground_truth gives the navigator the true pose. drift gives
+// it the LiDAR odometry emulator's pose (sensors/odometry.h), its z replaced, with height_fusion,
+// by the paper's fusion (dwa3d/localization/height_fusion.h) of the odometry's z with the
+// rangefinder height read every navigator cycle (none during the initial hover: odometry only).
+// Every navigator cycle the estimate's correction C_W = X_WB_estimate * X_WB^-1 (X_WB true) is
+// applied to the sensor poses given to the navigator (the cloud's X_WS, the rangefinder origin),
+// so the map is built from the estimated pose and drift corrupts it as in the paper's
+// blocked-door figure. In drift mode the hover scans too wait for the next navigator cycle
+// (one frame per cycle, as while navigating). Velocities, clearance, metrics and stuck detection
+// stay true.
+//
 // Clearance is the distance from the drone's collision geoms to every other geom, every physics
 // step (run/clearance.h); a collision is a MuJoCo contact between the drone and another geom.
 //
@@ -26,6 +37,7 @@
 
 #include "dwa3d/navigator.h"
 #include "dwa3d/sim/sensors/lidar.h"
+#include "dwa3d/sim/sensors/odometry.h"
 #include "dwa3d/sim/sensors/rangefinder.h"
 #include "dwa3d/sim/vehicle/vehicle_sim.h"
 
@@ -49,6 +61,7 @@ struct SimulationConfig {
     return r;
   }();
   std::string rangefinder_site = "rangefinder";
+  sensors::LocalizationConfig localization;  // ground truth by default
   std::uint64_t seed = 1;
 
   double navigator_period_s = 0.1;

@@ -19,6 +19,7 @@
 
 #include "dwa3d/navigator.h"
 #include "dwa3d/sim/sensors/lidar.h"
+#include "dwa3d/sim/sensors/odometry.h"
 #include "dwa3d/sim/sensors/rangefinder.h"
 #include "dwa3d/sim/vehicle/vehicle_sim.h"
 
@@ -134,18 +135,9 @@ struct SensorConfig {
   }();
 };
 
-enum class LocalizationMode { kGroundTruth, kDrift };  // "ground_truth", "drift"
-
-// kDrift: seeded random-walk drift of the LiDAR odometry; with height_fusion, the paper's
-// z_k = z_{k-1} + w (z_odo_k - z_odo_{k-1}) + (1 - w)(z_1D_k - z_1D_{k-1}).
-struct LocalizationConfig {
-  LocalizationMode mode = LocalizationMode::kGroundTruth;
-  double drift_xy_m_per_sqrt_s = 0.005;  // random-walk intensity, per axis
-  double drift_z_m_per_sqrt_s = 0.02;
-  double drift_yaw_rad_per_sqrt_s = 0.001;
-  bool height_fusion = true;
-  double fusion_weight = 0.3;  // w in [0, 1]
-};
+// The localization section is the run module's config (sensors/odometry.h), parsed here.
+using LocalizationMode = sensors::LocalizationMode;
+using LocalizationConfig = sensors::LocalizationConfig;
 
 enum class AvoidanceSide { kNone, kOver, kUnder, kBeside };  // "none", "over", "under", "beside"
 

@@ -1,0 +1,177 @@
+// dwa3d-sim suite DIR --out RUNS: every DIR/*.yaml flown by `dwa3d-sim run` in its own child
+// process (a crash in one cannot take the others down; its summary goes to RUNS/NAME/run.log), a
+// table of outcomes and key metrics on stdout, RUNS/suite.json and RUNS/junit.xml. Exit 0 only if
+// every scenario passes; 2 for bad input.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "dwa3d/sim/atomic_file.h"
+
+namespace dwa3d::sim::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SuiteOptions {
+  std::string dir;
+  std::string out;
+  std::vector<std::string> overrides;
+};
+
+// Runs this program's `run` subcommand as a child; returns its exit status (128 + signal when
+// it was killed by one).
+int RunChild(const fs::path& scenario, const fs::path& out, const std::vector<std::string>& sets) {
+  std::vector<std::string> args = {"dwa3d-sim", "run", scenario.string(), "--out", out.string()};
+  for (const std::string& s : sets) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) return 3;
+  if (pid == 0) {
+    // The run's own one-screen summary goes to its folder; its errors stay on stderr.
+    std::FILE* log = std::fopen((out / "run.log").c_str(), "w");
+    if (log) ::dup2(::fileno(log), STDOUT_FILENO);
+    ::execv("/proc/self/exe", argv.data());
+    std::_Exit(3);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+  }
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 3;
+}
+
+std::string XmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+int Suite(const SuiteOptions& o) {
+  std::error_code ec;
+  if (!fs::is_directory(o.dir, ec)) {
+    std::cerr << "dwa3d-sim suite: " << o.dir << ": no such folder\n";
+    return 2;
+  }
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(o.dir)) {
+    if (e.is_regular_file() && e.path().extension() == ".yaml") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) {
+    std::cerr << "dwa3d-sim suite: " << o.dir << ": no scenario (*.yaml) in it\n";
+    return 2;
+  }
+  fs::create_directories(o.out, ec);
+  if (ec) {
+    std::cerr << "dwa3d-sim suite: " << o.out << ": cannot create the folder\n";
+    return 2;
+  }
+
+  nlohmann::json rows = nlohmann::json::array();
+  std::ostringstream cases;
+  int failures = 0;
+  double total_s = 0;
+  std::printf("%-28s %-5s %-10s %8s %8s %8s %9s %9s %9s %6s\n", "scenario", "", "outcome", "time_s",
+              "dist_m", "v_mps", "clear_m", "dwa_med", "dwa_max", "rtf");
+  for (const fs::path& file : files) {
+    const std::string name = file.stem().string();
+    const fs::path out = fs::path(o.out) / name;
+    fs::create_directories(out, ec);
+    const int rc = RunChild(file, out, o.overrides);
+    nlohmann::json s;
+    std::ifstream in(out / "summary.json");
+    if (in) s = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    const bool have = s.is_object() && s.contains("outcome");
+    const bool pass = rc == 0 && have && s.value("verdict", "") == "pass";
+    failures += pass ? 0 : 1;
+    auto num = [&s, have](const char* k) {
+      return have && s[k].is_number() ? s[k].get<double>() : std::nan("");
+    };
+    const double dwa_med = have ? s["cycle_time_s"]["dwa3d"]["median"].get<double>() : std::nan("");
+    const double dwa_max = have ? s["cycle_time_s"]["dwa3d"]["max"].get<double>() : std::nan("");
+    const std::string outcome =
+        have ? s["outcome"].get<std::string>() : "exit " + std::to_string(rc);
+    std::printf("%-28s %-5s %-10s %8.1f %8.2f %8.2f %9.3f %9.4f %9.4f %6.2f\n", name.c_str(),
+                pass ? "PASS" : "FAIL", outcome.c_str(), num("time_to_goal_s"),
+                num("path_length_m"), num("mean_speed_xy_mps"), num("min_clearance_m"), dwa_med,
+                dwa_max, num("real_time_factor"));
+    std::fflush(stdout);
+    rows.push_back({{"scenario", name}, {"exit_code", rc}, {"pass", pass}, {"summary", s}});
+    const double sim_s = have ? num("sim_time_s") : 0.0;
+    total_s += sim_s;
+    cases << "    <testcase classname=\"dwa3d.scenario\" name=\"" << XmlEscape(name) << "\" time=\""
+          << sim_s << "\">";
+    if (!pass) {
+      std::string why = have ? s.value("reason", "") : "dwa3d-sim run exited " + std::to_string(rc);
+      if (have && s.contains("failures")) {
+        for (const auto& f : s["failures"]) why += "; " + f.get<std::string>();
+      }
+      cases << "<failure message=\"" << XmlEscape(why) << "\"/>";
+    }
+    cases << "</testcase>\n";
+  }
+  std::ostringstream junit;
+  junit
+      << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"dwa3d-sim "
+         "suite\" tests=\""
+      << files.size() << "\" failures=\"" << failures << "\" time=\"" << total_s << "\">\n"
+      << cases.str() << "  </testsuite>\n</testsuites>\n";
+  try {
+    WriteFileAtomically(fs::path(o.out) / "suite.json", rows.dump(2) + "\n");
+    WriteFileAtomically(fs::path(o.out) / "junit.xml", junit.str());
+  } catch (const std::runtime_error& e) {
+    std::cerr << "dwa3d-sim suite: " << e.what() << "\n";
+    return 2;
+  }
+  std::printf("%zu scenarios: %zu passed, %d failed (JUnit: %s)\n", files.size(),
+              files.size() - static_cast<std::size_t>(failures), failures,
+              (fs::path(o.out) / "junit.xml").string().c_str());
+  return failures == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+void AddSuiteCommand(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<SuiteOptions>();
+  CLI::App* cmd = app.add_subcommand("suite", "fly every scenario in a folder and judge them");
+  cmd->add_option("dir", options->dir, "folder of scenario files (*.yaml)")->required();
+  cmd->add_option("--out", options->out, "results folder (one subfolder per scenario)")->required();
+  cmd->add_option("--set", options->overrides, "override a key in every scenario: key.path=value");
+  cmd->callback([options, &exit_code] { exit_code = Suite(*options); });
+}
+
+}  // namespace dwa3d::sim::apps
