@@ -17,6 +17,7 @@
 
 #include "commands.h"
 #include "dwa3d/sim/atomic_file.h"
+#include "dwa3d/sim/world/world_builder.h"
 
 namespace dwa3d::sim::apps {
 namespace {
@@ -55,29 +56,6 @@ int RunChild(const fs::path& scenario, const fs::path& out, const std::vector<st
   }
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 3;
-}
-
-std::string XmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 int Suite(const SuiteOptions& o) {
@@ -133,14 +111,14 @@ int Suite(const SuiteOptions& o) {
     rows.push_back({{"scenario", name}, {"exit_code", rc}, {"pass", pass}, {"summary", s}});
     const double sim_s = have ? num("sim_time_s") : 0.0;
     total_s += sim_s;
-    cases << "    <testcase classname=\"dwa3d.scenario\" name=\"" << XmlEscape(name) << "\" time=\""
-          << sim_s << "\">";
+    cases << "    <testcase classname=\"dwa3d.scenario\" name=\"" << world::XmlEscape(name)
+          << "\" time=\"" << sim_s << "\">";
     if (!pass) {
       std::string why = have ? s.value("reason", "") : "dwa3d-sim run exited " + std::to_string(rc);
       if (have && s.contains("failures")) {
         for (const auto& f : s["failures"]) why += "; " + f.get<std::string>();
       }
-      cases << "<failure message=\"" << XmlEscape(why) << "\"/>";
+      cases << "<failure message=\"" << world::XmlEscape(why) << "\"/>";
     }
     cases << "</testcase>\n";
   }

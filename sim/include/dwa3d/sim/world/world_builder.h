@@ -39,4 +39,7 @@ run::SimulationConfig ToSimulationConfig(const Scenario& scenario,
 // criteria.avoidance_obstacle, in the compiled world; drone half height = dwa.h_drone_m / 2).
 run::PassCriteria ToPassCriteria(const Scenario& scenario);
 
+// `text` with &, <, > and " escaped for an XML attribute value.
+std::string XmlEscape(const std::string& text);
+
 }  // namespace dwa3d::sim::world
