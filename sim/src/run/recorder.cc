@@ -63,16 +63,15 @@ std::string TrajectoryCsv(const RunResult& r) {
     const double roll = std::atan2(R(2, 1), R(2, 2));
     const double pitch = -std::asin(std::clamp(R(2, 0), -1.0, 1.0));
     const double yaw = std::atan2(R(1, 0), R(0, 0));
-    const Eigen::Matrix3d R_est = s.X_WB_estimate.rotation();
     std::snprintf(line, sizeof line,
                   "%.3f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.5f,%.5f,"
                   "%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%s\n",
                   s.t_s, s.truth.p_W.x(), s.truth.p_W.y(), s.truth.p_W.z(), roll, pitch, yaw,
                   s.X_WB_estimate.translation().x(), s.X_WB_estimate.translation().y(),
-                  s.X_WB_estimate.translation().z(), std::atan2(R_est(1, 0), R_est(0, 0)),
-                  s.command.vx_mps, s.command.vz_mps, s.command.wz_radps, s.executed.vx_mps,
-                  s.vy_mps, s.executed.vz_mps, s.executed.wz_radps, s.subgoal_W.x(),
-                  s.subgoal_W.y(), s.subgoal_W.z(), s.clearance_m, ToString(s.state));
+                  s.X_WB_estimate.translation().z(), YawOf(s.X_WB_estimate), s.command.vx_mps,
+                  s.command.vz_mps, s.command.wz_radps, s.executed.vx_mps, s.vy_mps,
+                  s.executed.vz_mps, s.executed.wz_radps, s.subgoal_W.x(), s.subgoal_W.y(),
+                  s.subgoal_W.z(), s.clearance_m, ToString(s.state));
     out += line;
   }
   return out;

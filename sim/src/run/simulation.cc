@@ -20,11 +20,6 @@ void Require(bool ok, const std::string& field, const std::string& reason) {
 
 bool Positive(double v) { return std::isfinite(v) && v > 0.0; }
 
-double YawOf(const Eigen::Quaterniond& q) {
-  const Eigen::Matrix3d R = q.toRotationMatrix();
-  return std::atan2(R(1, 0), R(0, 0));
-}
-
 // A whole number of physics steps per period (the loop is lockstep on the physics clock).
 int StepsPer(double period_s, double timestep_s, const char* field) {
   const double n = period_s / timestep_s;
@@ -198,15 +193,15 @@ RunResult Simulation::Run() {
 
       if (step % s.physics_per_nav == 0) {
         const vehicle::RigidBodyState x = s.vehicle->State();
-        const double yaw = YawOf(x.q_WB);
+        Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+        X_WB.linear() = x.q_WB.toRotationMatrix();
+        X_WB.translation() = x.p_W;
+        const double yaw = YawOf(X_WB);
         const double cy = std::cos(yaw), sy = std::sin(yaw);
         Twist measured;
         measured.vx_mps = cy * x.v_W.x() + sy * x.v_W.y();
         measured.vz_mps = x.v_W.z();
         measured.wz_radps = (x.q_WB * x.w_B).z();
-        Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-        X_WB.linear() = x.q_WB.toRotationMatrix();
-        X_WB.translation() = x.p_W;
 
         TrajectorySample row;
         row.t_s = t;
