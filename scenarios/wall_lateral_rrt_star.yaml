@@ -23,5 +23,4 @@ criteria:
   goal_radius_m: 0.3
   no_collision: true
   time_limit_s: 60
-  expected_avoidance: beside
-  avoidance_obstacle: wall
+  avoidance: [{obstacle: wall, side: beside}]

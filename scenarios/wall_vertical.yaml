@@ -21,5 +21,4 @@ criteria:
   goal_radius_m: 0.3
   no_collision: true
   time_limit_s: 60
-  expected_avoidance: over
-  avoidance_obstacle: wall
+  avoidance: [{obstacle: wall, side: over}]

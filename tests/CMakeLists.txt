@@ -4,7 +4,8 @@ include(GoogleTest)
 
 # dwa3d_add_gtest(NAME LABEL <label> SOURCES <files...> LIBS <targets...> [TIMEOUT s])
 function(dwa3d_add_gtest name)
-  cmake_parse_arguments(ARG "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  # FIXTURE: a ctest fixture every discovered test requires (runs after its setup tests).
+  cmake_parse_arguments(ARG "" "LABEL;TIMEOUT;FIXTURE" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_LABEL MATCHES "^(unit|integration|scenario|render)$")
     message(FATAL_ERROR "${name}: LABEL must be unit, integration, scenario or render")
   endif()
@@ -16,8 +17,12 @@ function(dwa3d_add_gtest name)
   target_compile_definitions(${name} PRIVATE
     DWA3D_SOURCE_DIR="${DWA3D_SOURCE_DIR}" DWA3D_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   dwa3d_target_options(${name})
+  set(fixture)
+  if(ARG_FIXTURE)
+    set(fixture FIXTURES_REQUIRED ${ARG_FIXTURE})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT})
+    PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT} ${fixture})
 endfunction()
 
 add_subdirectory(planner)

@@ -1,5 +1,6 @@
 #include "dwa3d/navigator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -227,7 +228,21 @@ NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, con
   out.subgoal_W = path_.waypoints_W[waypoint_index_];
 
   const auto t0 = Clock::now();
-  out.dwa = dwa_.plan({p_W, YawOf(X_WB)}, velocity, out.subgoal_W, map_);
+  const bool final_approach =
+      params_.goal_horizon && waypoint_index_ + 1 == path_.waypoints_W.size();
+  if (final_approach) {
+    const Eigen::Vector3d goal_W = out.subgoal_W;
+    const double r_drone_m = params_.dwa.r_drone_m;
+    const bool unknown_blocks = params_.dwa.unknown_is_obstacle;
+    const RayCastFn cast = [&](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double len) {
+      const double horizon_m = std::min(len, (goal_W - o).norm() + r_drone_m);
+      const RayHit hit = map_.castRay(o, d, horizon_m, unknown_blocks);
+      return hit.hit() ? hit.distance_m : -1.0;
+    };
+    out.dwa = dwa_.plan({p_W, YawOf(X_WB)}, velocity, out.subgoal_W, cast);
+  } else {
+    out.dwa = dwa_.plan({p_W, YawOf(X_WB)}, velocity, out.subgoal_W, map_);
+  }
   out.times.dwa_s = Seconds(t0);
   out.command = out.dwa.command;
   if (out.dwa.emergency_brake) {

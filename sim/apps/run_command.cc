@@ -56,11 +56,11 @@ int Run(const RunOptions& o) {
     const run::RunResult result = sim.Run();
 
     run::PassCriteria criteria = world::ToPassCriteria(scenario);
-    if (criteria.expected != run::Avoidance::kNone) {
+    if (!criteria.avoidance.empty()) {
       const ModelPtr model = LoadModelFile(world_file);
       const DataPtr data = MakeData(*model);
       mj_forward(model.get(), data.get());
-      criteria.obstacle_box_W = run::GeomBox_W(*model, *data, scenario.criteria.avoidance_obstacle);
+      for (auto& a : criteria.avoidance) a.box_W = run::GeomBox_W(*model, *data, a.obstacle);
     }
     const run::Verdict verdict = run::Judge(criteria, result);
 
@@ -69,8 +69,22 @@ int Run(const RunOptions& o) {
     extra["seed"] = scenario.seed;
     extra["verdict"] = verdict.pass ? "pass" : "fail";
     extra["failures"] = verdict.failures;
-    extra["avoidance"] = {{"expected", run::ToString(criteria.expected)},
-                          {"observed", run::ToString(verdict.observed)}};
+    std::string avoidance_line;
+    extra["avoidance"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < criteria.avoidance.size(); ++i) {
+      const char* expected = run::ToString(criteria.avoidance[i].expected);
+      const char* observed = run::ToString(verdict.observed[i]);
+      extra["avoidance"].push_back({{"obstacle", criteria.avoidance[i].obstacle},
+                                    {"expected", expected},
+                                    {"observed", observed}});
+      avoidance_line.append(i == 0 ? "" : ", ")
+          .append(criteria.avoidance[i].obstacle)
+          .append(": ")
+          .append(expected)
+          .append(" expected, ")
+          .append(observed)
+          .append(" flown");
+    }
     extra["complete"] =
         result.outcome != run::Outcome::kDiverged && result.outcome != run::Outcome::kError;
     run::WriteRun(out, result,
@@ -81,9 +95,9 @@ int Run(const RunOptions& o) {
     std::printf("  time to goal %.1f s, path %.2f m, mean speed %.2f m/s, min clearance %.3f m\n",
                 result.time_to_goal_s, result.path_length_m, result.mean_speed_xy_mps,
                 result.min_clearance_m);
-    std::printf("  avoidance expected %s, flown %s; emergency brakes %d, replans %d; rtf %.2f\n",
-                run::ToString(criteria.expected), run::ToString(verdict.observed),
-                result.emergency_brakes, result.replans, result.real_time_factor());
+    if (!avoidance_line.empty()) std::printf("  avoidance: %s\n", avoidance_line.c_str());
+    std::printf("  emergency brakes %d, replans %d; rtf %.2f\n", result.emergency_brakes,
+                result.replans, result.real_time_factor());
     for (const std::string& f : verdict.failures) std::printf("  failed: %s\n", f.c_str());
     std::printf("  results in %s\n", out.string().c_str());
     return verdict.pass ? 0 : 1;

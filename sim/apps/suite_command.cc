@@ -83,8 +83,12 @@ int Suite(const SuiteOptions& o) {
   std::ostringstream cases;
   int failures = 0;
   double total_s = 0;
-  std::printf("%-28s %-5s %-10s %8s %8s %8s %9s %9s %9s %6s\n", "scenario", "", "outcome", "time_s",
-              "dist_m", "v_mps", "clear_m", "dwa_med", "dwa_max", "rtf");
+  int width = 8;  // the longest scenario name
+  for (const fs::path& file : files) {
+    width = std::max(width, static_cast<int>(file.stem().string().size()));
+  }
+  std::printf("%-*s %-5s %-10s %8s %8s %8s %9s %9s %9s %6s\n", width, "scenario", "", "outcome",
+              "time_s", "dist_m", "v_mps", "clear_m", "dwa_med_s", "dwa_max_s", "rtf");
   for (const fs::path& file : files) {
     const std::string name = file.stem().string();
     const fs::path out = fs::path(o.out) / name;
@@ -103,7 +107,7 @@ int Suite(const SuiteOptions& o) {
     const double dwa_max = have ? s["cycle_time_s"]["dwa3d"]["max"].get<double>() : std::nan("");
     const std::string outcome =
         have ? s["outcome"].get<std::string>() : "exit " + std::to_string(rc);
-    std::printf("%-28s %-5s %-10s %8.1f %8.2f %8.2f %9.3f %9.4f %9.4f %6.2f\n", name.c_str(),
+    std::printf("%-*s %-5s %-10s %8.1f %8.2f %8.2f %9.3f %9.4f %9.4f %6.2f\n", width, name.c_str(),
                 pass ? "PASS" : "FAIL", outcome.c_str(), num("time_to_goal_s"),
                 num("path_length_m"), num("mean_speed_xy_mps"), num("min_clearance_m"), dwa_med,
                 dwa_max, num("real_time_factor"));

@@ -6,8 +6,13 @@ foreach(scenario ${DWA3D_SCENARIOS})
   get_filename_component(name ${scenario} NAME_WE)
   add_test(NAME scenario.${name}
     COMMAND dwa3d-sim run ${scenario} --out ${CMAKE_BINARY_DIR}/runs/${name})
-  set_tests_properties(scenario.${name} PROPERTIES LABELS scenario TIMEOUT 900)
+  set_tests_properties(scenario.${name} PROPERTIES LABELS scenario TIMEOUT 900
+    FIXTURES_SETUP scenario_runs)
 endforeach()
+
+# Scenario-specific checks on those results (build/runs/<name>/summary.json, trajectory.csv).
+dwa3d_add_gtest(test_scenario_results LABEL scenario FIXTURE scenario_runs
+  SOURCES test_scenario_results.cc LIBS nlohmann_json::nlohmann_json)
 
 dwa3d_add_gtest(test_run_cli LABEL integration SOURCES test_run_cli.cc
   LIBS nlohmann_json::nlohmann_json)

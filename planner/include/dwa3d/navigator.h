@@ -47,6 +47,13 @@ struct NavigatorParams {
   // r marks the unknown voxels of the drone's footprint column (radius R_drone) free down to
   // r - rangefinder_margin_m below the sensor. Observed voxels keep their state.
   double rangefinder_margin_m = 0.15;
+  // Final approach: while the tracked waypoint is the mission goal itself, DWA-3D's beam rays
+  // end at |goal - ray origin| + R_drone. Obstacles beyond that cannot lie between the drone and
+  // the goal where it will stop, yet the paper's Dist term would reward turning the beam away
+  // from them: with the vertical preset, a climb in place (theta_beam = 90 deg, an empty beam)
+  // outscored hovering in front of an arena wall 1.2 m beyond the goal, and the drone hovered
+  // above the goal instead of reaching it. Off: the paper's beam everywhere.
+  bool goal_horizon = true;
 
   std::vector<std::string> Validate() const;  // all sub-parameters too, prefixed "dwa.", ...
 };

@@ -15,12 +15,14 @@ const char* ToString(Avoidance a) {
       return "under";
     case Avoidance::kBeside:
       return "beside";
+    case Avoidance::kThrough:
+      return "through";
   }
   return "?";
 }
 
 Avoidance ObservedAvoidance(const RunResult& r, const Eigen::AlignedBox3d& box, double half_h) {
-  bool above_footprint = false, all_over = true, all_under = true;
+  bool above_footprint = false, all_over = true, all_under = true, inside = false;
   // Beside: the drone was on both sides of the obstacle along x or y, never over its footprint.
   bool below_x = false, beyond_x = false, below_y = false, beyond_y = false;
   for (const TrajectorySample& s : r.trajectory) {
@@ -32,13 +34,16 @@ Avoidance ObservedAvoidance(const RunResult& r, const Eigen::AlignedBox3d& box, 
     const bool in_footprint = p.x() >= box.min().x() && p.x() <= box.max().x() &&
                               p.y() >= box.min().y() && p.y() <= box.max().y();
     if (!in_footprint) continue;
+    inside = inside || (p.z() >= box.min().z() && p.z() <= box.max().z());
     above_footprint = true;
     all_over = all_over && p.z() - half_h > box.max().z();
     all_under = all_under && p.z() + half_h < box.min().z();
   }
+  const bool crossed = (below_x && beyond_x) || (below_y && beyond_y);
+  if (inside && crossed) return Avoidance::kThrough;
   if (above_footprint)
     return all_over ? Avoidance::kOver : all_under ? Avoidance::kUnder : Avoidance::kNone;
-  return (below_x && beyond_x) || (below_y && beyond_y) ? Avoidance::kBeside : Avoidance::kNone;
+  return crossed ? Avoidance::kBeside : Avoidance::kNone;
 }
 
 Verdict Judge(const PassCriteria& c, const RunResult& r) {
@@ -62,11 +67,16 @@ Verdict Judge(const PassCriteria& c, const RunResult& r) {
     v.failures.push_back("time to goal " + std::to_string(r.time_to_goal_s) + " s > " +
                          std::to_string(c.time_limit_s) + " s");
   }
-  if (c.expected != Avoidance::kNone && c.obstacle_box_W) {
-    v.observed = ObservedAvoidance(r, *c.obstacle_box_W, c.drone_half_height_m);
-    if (v.observed != c.expected) {
-      v.failures.push_back(std::string("expected to pass ") + ToString(c.expected) +
-                           " the obstacle, flew " + ToString(v.observed));
+  for (const PassCriteria::AvoidanceCheck& a : c.avoidance) {
+    if (!a.box_W) {
+      v.observed.push_back(Avoidance::kNone);
+      v.failures.push_back("no obstacle '" + a.obstacle + "' to judge the avoidance of");
+      continue;
+    }
+    v.observed.push_back(ObservedAvoidance(r, *a.box_W, c.drone_half_height_m));
+    if (v.observed.back() != a.expected) {
+      v.failures.push_back(std::string("expected to pass ") + ToString(a.expected) + " " +
+                           a.obstacle + ", flew " + ToString(v.observed.back()));
     }
   }
   v.pass = v.failures.empty();

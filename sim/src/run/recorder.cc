@@ -94,6 +94,22 @@ nlohmann::json SummaryJson(const RunResult& r) {
   j["mean_speed_xy_mps"] = r.mean_speed_xy_mps;
   j["max_speed_xy_mps"] = r.max_speed_xy_mps;
   j["min_clearance_m"] = r.min_clearance_m;
+  nlohmann::json below = nlohmann::json::object();
+  for (std::size_t k = 0; k < r.time_below_clearance_s.size(); ++k) {
+    char key[32];
+    std::snprintf(key, sizeof key, "%.2f", kClearanceThresholds_m[k]);
+    below[key] = r.time_below_clearance_s[k];
+  }
+  j["time_below_clearance_s"] = below;
+  j["moving_obstacles"] = nlohmann::json::array();
+  for (const RunResult::MoverRecord& m : r.movers) {
+    j["moving_obstacles"].push_back(
+        {{"name", m.body},
+         {"start_t_s", m.start_t_s >= 0 ? nlohmann::json(m.start_t_s) : nlohmann::json()},
+         {"stopped", m.stopped},
+         {"final_W", {m.final_W.x(), m.final_W.y(), m.final_W.z()}},
+         {"min_distance_xy_m", m.min_distance_xy_m}});
+  }
   j["contacts"] = r.contacts;
   j["emergency_brakes"] = r.emergency_brakes;
   j["replans"] = r.replans;

@@ -1,7 +1,9 @@
 #include "dwa3d/sim/run/simulation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -76,6 +78,7 @@ void SimulationConfig::Validate() const {
   lidar.Validate();
   rangefinder.Validate();
   localization.Validate();
+  for (const auto& m : movers) m.script.Validate();
 }
 
 struct Simulation::Impl {
@@ -91,6 +94,8 @@ struct Simulation::Impl {
   std::unique_ptr<sensors::OdometryEmulator> odometry;
   std::optional<HeightFusion> height_fusion;
   std::vector<char> is_drone_geom;
+  std::vector<Mover> movers;
+  std::vector<int> mover_mocap_ids;
   int physics_per_nav = 1;
   int physics_per_lidar = 1;
 };
@@ -107,6 +112,13 @@ Simulation::Simulation(const SimulationConfig& config) : impl_(std::make_unique<
   s.is_drone_geom.assign(static_cast<size_t>(model->ngeom), 0);
   for (int g = 0; g < model->ngeom; ++g) {
     s.is_drone_geom[static_cast<size_t>(g)] = model->body_rootid[model->geom_bodyid[g]] == body;
+  }
+  for (const auto& mb : config.movers) {
+    const int id = mj_name2id(model.get(), mjOBJ_BODY, mb.body.c_str());
+    Require(id >= 0 && model->body_mocapid[id] >= 0, "movers",
+            "no mocap body '" + mb.body + "' in the world");
+    s.movers.emplace_back(mb.script);
+    s.mover_mocap_ids.push_back(model->body_mocapid[id]);
   }
   s.vehicle = std::make_unique<vehicle::VehicleSim>(std::move(model), config.vehicle);
   s.vehicle->ResetToHover(config.start_p_W, config.start_yaw_rad);
@@ -145,6 +157,11 @@ RunResult Simulation::Run() {
   const auto wall_start = std::chrono::steady_clock::now();
   RunResult r;
   r.min_clearance_m = c.clearance_range_m;
+  r.time_below_clearance_s.assign(std::size(kClearanceThresholds_m), 0.0);
+  for (const auto& mb : c.movers) {
+    r.movers.push_back({mb.body, -1.0, false, mb.script.waypoints_W.front(),
+                        std::numeric_limits<double>::infinity()});
+  }
 
   // Takeoff: the drone came up through the column below its start.
   s.navigator->mutableMap().markFreeIfUnknown(c.start_p_W, c.navigator.dwa.r_drone_m, c.ground_z_m,
@@ -295,6 +312,21 @@ RunResult Simulation::Run() {
         }
       }
 
+      if (!s.movers.empty()) {
+        const vehicle::RigidBodyState x = s.vehicle->State();
+        const std::size_t gi = std::min(s.navigator->goals().size() - 1, goal_index);
+        for (std::size_t k = 0; k < s.movers.size(); ++k) {
+          const Eigen::Vector3d& p =
+              s.movers[k].Advance(s.vehicle->time_s(), x.p_W, std::hypot(x.v_W.x(), x.v_W.y()),
+                                  s.navigator->goals()[gi]);
+          s.vehicle->SetMocapPosition(s.mover_mocap_ids[k], p);
+          RunResult::MoverRecord& rec = r.movers[k];
+          rec.start_t_s = s.movers[k].started() ? s.movers[k].start_time_s() : -1.0;
+          rec.stopped = s.movers[k].stopped();
+          rec.final_W = p;
+          rec.min_distance_xy_m = std::min(rec.min_distance_xy_m, (p - x.p_W).head<2>().norm());
+        }
+      }
       if (!s.vehicle->Step({command.vx_mps, command.vz_mps, command.wz_radps})) {
         finish(Outcome::kDiverged, s.vehicle->divergence_reason());
         break;
@@ -304,6 +336,9 @@ RunResult Simulation::Run() {
       const double clearance = s.clearance->Clearance(d, c.clearance_range_m);
       cycle_clearance = std::min(cycle_clearance, clearance);
       r.min_clearance_m = std::min(r.min_clearance_m, clearance);
+      for (std::size_t k = 0; k < r.time_below_clearance_s.size(); ++k) {
+        if (clearance < kClearanceThresholds_m[k]) r.time_below_clearance_s[k] += m.opt.timestep;
+      }
       bool touching = false;
       for (int i = 0; i < d.ncon; ++i) {
         const mjContact& con = d.contact[i];

@@ -140,6 +140,14 @@ void VehicleSim::Diverge(const std::string& reason) {
   divergence_reason_ = when + reason;
 }
 
+void VehicleSim::SetMocapPosition(int mocap_id, const Eigen::Vector3d& p_W) {
+  if (mocap_id < 0 || mocap_id >= model_->nmocap) {
+    throw std::out_of_range("VehicleSim::SetMocapPosition: no mocap body " +
+                            std::to_string(mocap_id));
+  }
+  for (int k = 0; k < 3; ++k) data_->mocap_pos[3 * mocap_id + k] = p_W[k];
+}
+
 bool VehicleSim::Step(const VelocityCommand& command) {
   if (diverged()) return false;
   if (!command.AllFinite()) {

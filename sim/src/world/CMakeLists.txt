@@ -3,6 +3,6 @@ add_library(dwa3d_sim_world STATIC
   scenario_yaml.cc
   world_builder.cc
 )
-target_link_libraries(dwa3d_sim_world PUBLIC dwa3d_sim_vehicle dwa3d_sim_sensors dwa3d::planner
+target_link_libraries(dwa3d_sim_world PUBLIC dwa3d_sim_run dwa3d_sim_vehicle dwa3d_sim_sensors dwa3d::planner
   PRIVATE yaml-cpp)
 dwa3d_target_options(dwa3d_sim_world)

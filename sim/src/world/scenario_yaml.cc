@@ -52,7 +52,8 @@ constexpr EnumName<LocalizationMode> kLocModes[] = {
 constexpr EnumName<AvoidanceSide> kSides[] = {{"none", AvoidanceSide::kNone},
                                               {"over", AvoidanceSide::kOver},
                                               {"under", AvoidanceSide::kUnder},
-                                              {"beside", AvoidanceSide::kBeside}};
+                                              {"beside", AvoidanceSide::kBeside},
+                                              {"through", AvoidanceSide::kThrough}};
 constexpr EnumName<GlobalVariant> kVariants[] = {
     {"naive", GlobalVariant::kNaive},
     {"rrt_star", GlobalVariant::kRrtStar},
@@ -539,18 +540,18 @@ void VisitMover(V& v, MovingObstacle& m) {
     v.Field("height_m", &m.height_m, true);
     CheckPositive(v, "height_m", m.height_m);
   }
-  v.Field("waypoints_W", &m.waypoints_W, true);
-  v.Check(m.waypoints_W.size() >= 2, "waypoints_W", "needs at least 2 waypoints");
-  v.Field("speed_mps", &m.speed_mps);
-  CheckPositive(v, "speed_mps", m.speed_mps);
-  v.Enum("start", &m.start, kMoverStarts);
-  v.Field("start_time_s", &m.start_time_s);
-  v.Check(m.start_time_s >= 0.0, "start_time_s", "must be >= 0");
-  v.Field("drone_moving_speed_mps", &m.drone_moving_speed_mps);
-  CheckPositive(v, "drone_moving_speed_mps", m.drone_moving_speed_mps);
-  v.Enum("stop", &m.stop, kMoverStops);
-  v.Field("blocking_distance_m", &m.blocking_distance_m);
-  CheckPositive(v, "blocking_distance_m", m.blocking_distance_m);
+  v.Field("waypoints_W", &m.script.waypoints_W, true);
+  v.Check(m.script.waypoints_W.size() >= 2, "waypoints_W", "needs at least 2 waypoints");
+  v.Field("speed_mps", &m.script.speed_mps);
+  CheckPositive(v, "speed_mps", m.script.speed_mps);
+  v.Enum("start", &m.script.start, kMoverStarts);
+  v.Field("start_time_s", &m.script.start_time_s);
+  v.Check(m.script.start_time_s >= 0.0, "start_time_s", "must be >= 0");
+  v.Field("drone_moving_speed_mps", &m.script.drone_moving_speed_mps);
+  CheckPositive(v, "drone_moving_speed_mps", m.script.drone_moving_speed_mps);
+  v.Enum("stop", &m.script.stop, kMoverStops);
+  v.Field("blocking_distance_m", &m.script.blocking_distance_m);
+  CheckPositive(v, "blocking_distance_m", m.script.blocking_distance_m);
 }
 
 template <class V>
@@ -618,6 +619,7 @@ void VisitPlanner(V& v, NavigatorParams& n) {
   v.Field("goal_tolerance_m", &n.goal_tolerance_m);
   v.Field("clear_own_volume", &n.clear_own_volume);
   v.Field("rangefinder_margin_m", &n.rangefinder_margin_m);
+  v.Field("goal_horizon", &n.goal_horizon);
   v.Section("map", [&](V& m) {
     OccupancyMapParams& p = n.map;
     m.Field("resolution_m", &p.resolution_m);
@@ -731,13 +733,14 @@ void VisitCriteria(V& v, Criteria& c) {
   v.Field("no_collision", &c.no_collision);
   v.Field("min_clearance_m", &c.min_clearance_m);
   v.Field("time_limit_s", &c.time_limit_s);
-  v.Enum("expected_avoidance", &c.expected_avoidance, kSides);
-  v.Field("avoidance_obstacle", &c.avoidance_obstacle);
+  v.List("avoidance", &c.avoidance, [](V& a, ExpectedAvoidance& e) {
+    a.Field("obstacle", &e.obstacle, true);
+    a.Enum("side", &e.side, kSides, true);
+    a.Check(e.side != AvoidanceSide::kNone, "side", "must be over, under, beside or through");
+  });
   CheckPositive(v, "goal_radius_m", c.goal_radius_m);
   v.Check(c.min_clearance_m >= 0.0, "min_clearance_m", "must be >= 0");
   CheckPositive(v, "time_limit_s", c.time_limit_s);
-  v.Check(c.expected_avoidance == AvoidanceSide::kNone || !c.avoidance_obstacle.empty(),
-          "avoidance_obstacle", "required when expected_avoidance is not none");
 }
 
 bool Inside(const Arena& a, const Eigen::Vector3d& p) {
@@ -839,11 +842,12 @@ void VisitScenario(V& v, Scenario& s) {
   v.Section("criteria", [&](V& c) {
     VisitCriteria(c, s.criteria);
     if constexpr (V::kReading) {
-      if (s.criteria.expected_avoidance != AvoidanceSide::kNone) {
+      for (std::size_t i = 0; i < s.criteria.avoidance.size(); ++i) {
+        const std::string& name = s.criteria.avoidance[i].obstacle;
         bool found = false;
-        for (const auto& o : s.world.obstacles) found |= o.name == s.criteria.avoidance_obstacle;
-        c.Check(found, "avoidance_obstacle",
-                "no static obstacle named '" + s.criteria.avoidance_obstacle + "'");
+        for (const auto& o : s.world.obstacles) found |= o.name == name;
+        c.Check(found, "avoidance." + std::to_string(i) + ".obstacle",
+                "no static obstacle named '" + name + "'");
       }
     }
   });

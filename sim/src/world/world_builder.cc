@@ -187,7 +187,7 @@ void AddObstacle(Doc* d, std::ostringstream* assets, const Obstacle& o) {
 }
 
 void AddMover(Doc* d, const MovingObstacle& m) {
-  d->BeginBody(m.name, m.waypoints_W.front(), Eigen::Quaterniond::Identity(), true);
+  d->BeginBody(m.name, m.script.waypoints_W.front(), Eigen::Quaterniond::Identity(), true);
   const std::string rgba = std::string(" rgba=\"") + kMoverRgba + "\"";
   switch (m.shape) {
     case ObstacleType::kBox:
@@ -313,6 +313,9 @@ run::SimulationConfig ToSimulationConfig(const Scenario& scenario,
   c.seed = scenario.seed;
   c.navigator_period_s = scenario.planner.navigator.dwa.control_period_s;
   c.time_limit_s = scenario.time_limit_s;
+  for (const MovingObstacle& m : scenario.world.moving_obstacles) {
+    c.movers.push_back({m.name, m.script});
+  }
   return c;
 }
 
@@ -323,19 +326,8 @@ run::PassCriteria ToPassCriteria(const Scenario& scenario) {
   p.no_collision = scenario.criteria.no_collision;
   p.min_clearance_m = scenario.criteria.min_clearance_m;
   p.time_limit_s = scenario.criteria.time_limit_s;
-  switch (scenario.criteria.expected_avoidance) {
-    case AvoidanceSide::kNone:
-      p.expected = run::Avoidance::kNone;
-      break;
-    case AvoidanceSide::kOver:
-      p.expected = run::Avoidance::kOver;
-      break;
-    case AvoidanceSide::kUnder:
-      p.expected = run::Avoidance::kUnder;
-      break;
-    case AvoidanceSide::kBeside:
-      p.expected = run::Avoidance::kBeside;
-      break;
+  for (const ExpectedAvoidance& a : scenario.criteria.avoidance) {
+    p.avoidance.push_back({a.obstacle, a.side, std::nullopt});
   }
   p.drone_half_height_m = scenario.planner.navigator.dwa.h_drone_m / 2;
   return p;

@@ -70,7 +70,7 @@ wind:
   gusts: [{start_s: 10, rise_s: 1, hold_s: .inf, amplitude_W_mps: [0, 2, 0]}]
   random: {enabled: true, seed: 7}
 localization: {mode: drift, height_fusion: false, fusion_weight: 0.4}
-criteria: {goal_radius_m: 0.5, min_clearance_m: 0.1, time_limit_s: 80, expected_avoidance: under, avoidance_obstacle: p}
+criteria: {goal_radius_m: 0.5, min_clearance_m: 0.1, time_limit_s: 80, avoidance: [{obstacle: p, side: under}]}
 )";
 
 TEST(Scenario, WallScenariosMatchThePaper) {
@@ -91,11 +91,12 @@ TEST(Scenario, WallScenariosMatchThePaper) {
     EXPECT_GT(s.goals_W[0].x(), w.pos_W.x());
     EXPECT_EQ(s.planner.navigator.global.variant, GlobalVariant::kNaive);
     EXPECT_EQ(s.planner.navigator.replan, ReplanPolicy::kNever);
-    EXPECT_EQ(s.criteria.avoidance_obstacle, "wall");
+    ASSERT_EQ(s.criteria.avoidance.size(), 1u);
+    EXPECT_EQ(s.criteria.avoidance[0].obstacle, "wall");
     const bool vertical = std::string(name) == "wall_vertical";
     EXPECT_DOUBLE_EQ(s.planner.navigator.dwa.k_psi, vertical ? 0.8 : 0.2);
     EXPECT_DOUBLE_EQ(s.planner.navigator.dwa.k_z, vertical ? 0.2 : 0.8);
-    EXPECT_EQ(s.criteria.expected_avoidance,
+    EXPECT_EQ(s.criteria.avoidance[0].side,
               vertical ? AvoidanceSide::kOver : AvoidanceSide::kBeside);
     // Derived: the planning volume is the arena.
     EXPECT_EQ(s.planner.navigator.global.bounds_W.min(), s.world.arena.min_W);
@@ -135,8 +136,8 @@ TEST(Scenario, FullFileReadsEveryFeature) {
   EXPECT_EQ(s.world.obstacles[4].segments, 16);
   EXPECT_EQ(s.world.obstacles[7].door_side, DoorSide::kPlusY);
   ASSERT_EQ(s.world.moving_obstacles.size(), 1u);
-  EXPECT_EQ(s.world.moving_obstacles[0].start, MoverStart::kAtTime);
-  EXPECT_EQ(s.world.moving_obstacles[0].stop, MoverStop::kWhenBlockingPath);
+  EXPECT_EQ(s.world.moving_obstacles[0].script.start, MoverStart::kAtTime);
+  EXPECT_EQ(s.world.moving_obstacles[0].script.stop, MoverStop::kWhenBlockingPath);
   ASSERT_EQ(s.goals_W.size(), 2u);
   EXPECT_EQ(s.planner.navigator.global.variant, GlobalVariant::kRrtStarSizeAware);
   EXPECT_EQ(s.planner.navigator.global.max_iterations, 5000);
@@ -153,7 +154,8 @@ TEST(Scenario, FullFileReadsEveryFeature) {
   EXPECT_TRUE(s.wind.random.enabled);
   EXPECT_EQ(s.localization.mode, LocalizationMode::kDrift);
   EXPECT_FALSE(s.localization.height_fusion);
-  EXPECT_EQ(s.criteria.expected_avoidance, AvoidanceSide::kUnder);
+  ASSERT_EQ(s.criteria.avoidance.size(), 1u);
+  EXPECT_EQ(s.criteria.avoidance[0].side, AvoidanceSide::kUnder);
   EXPECT_DOUBLE_EQ(s.initial_hover_s, 2.0);
   EXPECT_DOUBLE_EQ(s.stuck_after_s, 20.0);
 }

@@ -266,7 +266,9 @@ TEST_F(WorldBuilder, SimulationConfigFromScenario) {
   EXPECT_THROW(ApplyOverride(&s, "localization.drift_z_m_per_sqrt_s=.inf"), ScenarioError);
 
   const run::PassCriteria p = ToPassCriteria(s);
-  EXPECT_EQ(p.expected, run::Avoidance::kOver);
+  ASSERT_EQ(p.avoidance.size(), 1u);
+  EXPECT_EQ(p.avoidance[0].expected, run::Avoidance::kOver);
+  EXPECT_FALSE(p.avoidance[0].box_W);
   EXPECT_DOUBLE_EQ(p.time_limit_s, 60.0);
   EXPECT_DOUBLE_EQ(p.drone_half_height_m, 0.15);
 }

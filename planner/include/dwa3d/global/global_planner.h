@@ -30,9 +30,9 @@ struct GlobalPlannerParams {
   int max_iterations = 0;
   double time_limit_s = 1.0;
   bool stop_at_first_solution = false;  // end the search as soon as any path is found
-  // Size-aware only: the free sphere every waypoint needs and every segment sweeps (the paper:
-  // r_search / 2 = 0.75 m with the Table's r_search; the rings scenes use 0.2 m).
-  double safety_distance_m = 0.75;
+  // Size-aware only: the free sphere every waypoint needs and every segment sweeps. The paper's
+  // value is 0.5 m ("Rings": "reduced to 0.2 m instead of 0.5 m").
+  double safety_distance_m = 0.5;
   // Objective: k_length * sum of segment lengths + k_height * sum over waypoints |z_goal - z_i|.
   double k_length = 1.0;
   double k_height = 0.0;

@@ -1,4 +1,4 @@
-# expect: 11 criteria.avoidance_obstacle
+# expect: 11 criteria.avoidance.0.obstacle
 name: bad
 world:
   arena: {type: box, min_W: [-3, -3, 0], max_W: [3, 3, 6]}
@@ -7,5 +7,5 @@ world:
 start: {pos_W: [-2, 0, 1]}
 mission: {goal_W: [2, 0, 1]}
 criteria:
-  expected_avoidance: over
-  avoidance_obstacle: tower #<
+  avoidance:
+    - {obstacle: tower, side: over} #<

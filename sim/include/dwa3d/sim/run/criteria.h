@@ -1,5 +1,5 @@
 // Pass/fail of a finished run against a scenario's criteria, and the avoidance actually flown
-// around a named obstacle (over, under, beside), judged from the true trajectory.
+// around a named obstacle (over, under, beside, through), judged from the true trajectory.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -13,7 +13,7 @@
 
 namespace dwa3d::sim::run {
 
-enum class Avoidance { kNone, kOver, kUnder, kBeside };
+enum class Avoidance { kNone, kOver, kUnder, kBeside, kThrough };
 const char* ToString(Avoidance a);
 
 struct PassCriteria {
@@ -22,20 +22,26 @@ struct PassCriteria {
   bool no_collision = true;
   double min_clearance_m = 0.0;
   double time_limit_s = 120.0;  // to the last goal, from the start of navigation
-  Avoidance expected = Avoidance::kNone;
-  std::optional<Eigen::AlignedBox3d> obstacle_box_W;  // the named obstacle, when expected != none
-  double drone_half_height_m = 0.15;                  // body origin to the drone's bottom / top
+  struct AvoidanceCheck {
+    std::string obstacle;
+    Avoidance expected = Avoidance::kBeside;
+    std::optional<Eigen::AlignedBox3d> box_W;  // the obstacle's; a check without one fails
+  };
+  std::vector<AvoidanceCheck> avoidance;
+  double drone_half_height_m = 0.15;  // body origin to the drone's bottom / top
 };
 
 struct Verdict {
   bool pass = false;
   std::vector<std::string> failures;  // one line per criterion not met
-  Avoidance observed = Avoidance::kNone;
+  std::vector<Avoidance> observed;    // per criteria.avoidance entry
 };
 
-// Over: above the obstacle's footprint the drone's bottom stayed above its top (and it was
-// above the footprint at some time); under: its top stayed below the obstacle's bottom there;
-// beside: it never was above or below the footprint; none: it never came near.
+// Through: the drone's centre entered the obstacle's bounding box (a ring, a window's frame) and
+// it was on both sides of the box along one axis. Otherwise over: above the obstacle's footprint
+// the drone's bottom stayed above its top (and it was above the footprint at some time); under: its
+// top stayed below the obstacle's bottom there; beside: it never was above or below the footprint;
+// none: it never came near.
 Avoidance ObservedAvoidance(const RunResult& r, const Eigen::AlignedBox3d& box_W,
                             double drone_half_height_m);
 

@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "dwa3d/navigator.h"
+#include "dwa3d/sim/run/mover.h"
 #include "dwa3d/sim/sensors/lidar.h"
 #include "dwa3d/sim/sensors/odometry.h"
 #include "dwa3d/sim/sensors/rangefinder.h"
@@ -62,6 +63,13 @@ struct SimulationConfig {
   }();
   std::string rangefinder_site = "rangefinder";
   sensors::LocalizationConfig localization;  // ground truth by default
+  // Scripted obstacles: each moves the mocap body of that name (run/mover.h) every physics step,
+  // seen by the LiDAR and the clearance probe where it is.
+  struct MovingBody {
+    std::string body;
+    MoverScript script;
+  };
+  std::vector<MovingBody> movers;
   std::uint64_t seed = 1;
 
   double navigator_period_s = 0.1;
@@ -96,6 +104,8 @@ struct PlannedPath {
   std::vector<Eigen::Vector3d> waypoints_W;
 };
 
+inline constexpr double kClearanceThresholds_m[] = {0.1, 0.2, 0.3, 0.5};
+
 struct RunResult {
   Outcome outcome = Outcome::kError;
   std::string reason;
@@ -108,6 +118,16 @@ struct RunResult {
   int contacts = 0;          // physics steps with a collision
   int emergency_brakes = 0;  // navigator cycles in emergency brake
   int replans = 0;
+  // Simulated seconds with the true clearance below each threshold (kClearanceThresholds_m).
+  std::vector<double> time_below_clearance_s;
+  struct MoverRecord {
+    std::string body;
+    double start_t_s = -1.0;  // when it started moving; -1: never
+    bool stopped = false;     // arrived, or stopped on the drone's path
+    Eigen::Vector3d final_W = Eigen::Vector3d::Zero();
+    double min_distance_xy_m = 0.0;  // closest horizontal approach of the drone's centre
+  };
+  std::vector<MoverRecord> movers;
   double wall_time_s = 0.0;  // for the real-time factor only
   std::vector<TrajectorySample> trajectory;
   std::vector<PlannedPath> paths;

@@ -49,6 +49,10 @@ class VehicleSim {
   // One physics step under `command`. Returns false once the run has diverged.
   bool Step(const VelocityCommand& command);
 
+  // Places a mocap body (a scripted obstacle) at p_W; the next Step() moves it there.
+  // Throws std::out_of_range for an id outside [0, model.nmocap).
+  void SetMocapPosition(int mocap_id, const Eigen::Vector3d& p_W);
+
   bool diverged() const { return !divergence_reason_.empty(); }
   // Why the run diverged, with the simulated time; empty while it has not.
   const std::string& divergence_reason() const { return divergence_reason_; }

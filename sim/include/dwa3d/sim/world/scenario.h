@@ -18,6 +18,8 @@
 #include <vector>
 
 #include "dwa3d/navigator.h"
+#include "dwa3d/sim/run/criteria.h"
+#include "dwa3d/sim/run/mover.h"
 #include "dwa3d/sim/sensors/lidar.h"
 #include "dwa3d/sim/sensors/odometry.h"
 #include "dwa3d/sim/sensors/rangefinder.h"
@@ -67,27 +69,20 @@ struct Obstacle {
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();  // mesh
 };
 
-enum class MoverStart { kAtTime, kWhenDroneMoves };      // "time", "drone_moves"
-enum class MoverStop { kOnArrival, kWhenBlockingPath };  // "arrival", "blocking_path"
+using MoverStart = run::MoverStart;  // "time", "drone_moves"
+using MoverStop = run::MoverStop;    // "arrival", "blocking_path"
 
 // A scripted moving obstacle: a MuJoCo mocap body named `name` that carries one geom of `shape`
-// (box, cylinder or sphere) along straight segments between waypoints at constant speed.
+// (box, cylinder or sphere); its motion is run/mover.h's script, whose fields are keys of the
+// moving obstacle itself (waypoints_W, speed_mps, start, start_time_s, drone_moving_speed_mps,
+// stop, blocking_distance_m).
 struct MovingObstacle {
   std::string name;
   ObstacleType shape = ObstacleType::kCylinder;
   Eigen::Vector3d size_m = Eigen::Vector3d::Ones();  // box
   double radius_m = 0.25;                            // cylinder, sphere
   double height_m = 1.0;                             // cylinder
-  std::vector<Eigen::Vector3d> waypoints_W;          // >= 2; the first is the initial position
-  double speed_mps = 0.3;                            // > 0
-  MoverStart start = MoverStart::kWhenDroneMoves;
-  double start_time_s = 0.0;  // kAtTime: simulated time; kWhenDroneMoves: delay after
-  // kWhenDroneMoves: the drone "moves" once its horizontal speed exceeds this.
-  double drone_moving_speed_mps = 0.1;
-  MoverStop stop = MoverStop::kOnArrival;
-  // kWhenBlockingPath: stop once the obstacle's centre is within this horizontal distance of the
-  // drone's straight line to its current goal (or on arrival, whichever comes first).
-  double blocking_distance_m = 0.2;
+  run::MoverScript script;
 };
 
 enum class ArenaType { kNone, kBox, kTunnel };  // "none", "box", "tunnel"
@@ -139,15 +134,21 @@ struct SensorConfig {
 using LocalizationMode = sensors::LocalizationMode;
 using LocalizationConfig = sensors::LocalizationConfig;
 
-enum class AvoidanceSide { kNone, kOver, kUnder, kBeside };  // "none", "over", "under", "beside"
+using AvoidanceSide = run::Avoidance;  // "none", "over", "under", "beside", "through"
+
+// The way the drone must pass a named static obstacle, judged from the true trajectory
+// (run::ObservedAvoidance).
+struct ExpectedAvoidance {
+  std::string obstacle;                         // a static obstacle's name
+  AvoidanceSide side = AvoidanceSide::kBeside;  // over, under, beside or through (not none)
+};
 
 struct Criteria {
   double goal_radius_m = 0.3;  // final goal reached within this distance
   bool no_collision = true;
   double min_clearance_m = 0.0;  // true clearance must stay >= this
   double time_limit_s = 120.0;   // the last goal by then (simulated); default: the run's
-  AvoidanceSide expected_avoidance = AvoidanceSide::kNone;
-  std::string avoidance_obstacle;  // a static obstacle's name, when expected_avoidance != none
+  std::vector<ExpectedAvoidance> avoidance;  // key `avoidance: [{obstacle: wall, side: over}]`
 };
 
 struct Scenario {

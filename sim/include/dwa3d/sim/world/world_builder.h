@@ -35,8 +35,8 @@ std::string BuildWorldMjcf(const Scenario& scenario,
 run::SimulationConfig ToSimulationConfig(const Scenario& scenario,
                                          const std::filesystem::path& world_mjcf_file);
 
-// The criteria (obstacle_box_W is left empty: run::GeomBox_W finds the named obstacle,
-// criteria.avoidance_obstacle, in the compiled world; drone half height = dwa.h_drone_m / 2).
+// The criteria (each avoidance check's box_W is left empty: run::GeomBox_W finds the named
+// obstacle in the compiled world; drone half height = dwa.h_drone_m / 2).
 run::PassCriteria ToPassCriteria(const Scenario& scenario);
 
 // `text` with &, <, > and " escaped for an XML attribute value.
