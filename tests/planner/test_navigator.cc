@@ -109,6 +109,40 @@ TEST(Navigator, WaitsForTheMapThenHoversAtTheGoal) {
   for (const Record& r : log) EXPECT_NE(r.out.state, NavigatorState::kEmergencyBrake) << r.t;
 }
 
+// The vertical preset hovering 0.31 m before a goal that lies 1 m before a wall (the
+// wall_vertical_rrt_star_size_aware finding): with the paper's full beam, climbing in place (an
+// empty, upward beam, Dist = 1) outscores hovering in front of the wall, and the drone rose above
+// the goal; with the goal horizon it does not climb, and it flies on to the goal.
+TEST(Navigator, GoalHorizonKeepsTheVerticalPresetFromClimbingAwayFromTheGoal) {
+  const Eigen::Vector3d goal(2.0, 0, 1.0);
+  const Eigen::Vector3d p_W = goal - Eigen::Vector3d(0.31, 0, 0);
+  for (const bool horizon : {true, false}) {
+    SCOPED_TRACE(horizon ? "goal_horizon on" : "goal_horizon off");
+    BoxScene scene;  // the room's +x wall is at x = 3
+    NavigatorParams p = Params(GlobalVariant::kNaive);
+    p.dwa = Dwa3dParams::Vertical();
+    p.goal_horizon = horizon;
+    Navigator nav(p, {goal});
+    // The space around it was flown through and seen on the way (the OS0-32's +-45 deg leaves the
+    // cone above unobserved from here).
+    nav.mutableMap().markFreeIfUnknown(p_W, 1.2, 0.2, 2.5);
+    NavigatorOutput out;
+    for (int k = 0; k < 5; ++k) {  // hovering there, scanning
+      PointCloud cloud =
+          scene.scan(PoseXYZYaw(p_W + Eigen::Vector3d(0, 0, 0.1), 0.0), 32, 1024, 8.0);
+      cloud.stamp_s = k * kT;
+      out = nav.update(k * kT, PoseXYZYaw(p_W, 0.0), {}, &cloud);
+    }
+    ASSERT_FALSE(out.dwa.emergency_brake);
+    if (horizon) {
+      EXPECT_LE(out.command.vz_mps, 0.0);
+      EXPECT_GT(out.command.vx_mps, 0.0);
+    } else {
+      EXPECT_GT(out.command.vz_mps, 0.0);  // the paper's beam: climb in place
+    }
+  }
+}
+
 TEST(Navigator, TwoGoalMissionThereAndBack) {
   BoxScene scene;
   scene.obstacles.push_back({{-0.3, -0.3, 0.0}, {0.3, 0.3, 3.0}});  // a pillar on the way

@@ -50,6 +50,11 @@ void WindConfig::Validate() const {
   Require(constant_W_mps.allFinite(), "wind: constant wind must be finite");
   for (const DiscreteGust& g : gusts) g.Validate();
   random.Validate();
+  if (region.enabled) {
+    Require(region.min_W.allFinite() && region.max_W.allFinite() &&
+                (region.min_W.array() < region.max_W.array()).all(),
+            "wind.region: min_W must be finite and below max_W");
+  }
 }
 
 WindModel::WindModel(const WindConfig& config) : config_(config), rng_(config.random.seed) {

@@ -58,9 +58,9 @@ void FlightControllerConfig::Validate() const {
   RequirePositive(vel_z_p, "vel_z_p");
   RequireNonNegative(vel_z_i, "vel_z_i");
   RequireNonNegative(vel_z_i_limit_mps2, "vel_z_i_limit_mps2");
-  if (!(vel_xy_setpoint_weight >= 0.0 && vel_xy_setpoint_weight <= 1.0) ||
-      !(vel_z_setpoint_weight >= 0.0 && vel_z_setpoint_weight <= 1.0)) {
-    throw std::invalid_argument("controller.vel_*_setpoint_weight must be in [0, 1]");
+  RequireNonNegative(vel_xy_setpoint_tau_s, "vel_xy_setpoint_tau_s");
+  if (!(vel_z_setpoint_weight >= 0.0 && vel_z_setpoint_weight <= 1.0)) {
+    throw std::invalid_argument("controller.vel_z_setpoint_weight must be in [0, 1]");
   }
   RequirePositive(accel_xy_max_mps2, "accel_xy_max_mps2");
   RequirePositive(accel_up_max_mps2, "accel_up_max_mps2");
@@ -100,6 +100,10 @@ FlightController::FlightController(const FlightControllerConfig& config,
 void FlightController::Reset(const RigidBodyState& state) {
   yaw_ref_rad_ = YawOf(state.q_WB);
   vel_xy_integral_.setZero();
+  {
+    const double yaw = YawOf(state.q_WB);
+    vx_filtered_mps_ = std::cos(yaw) * state.v_W.x() + std::sin(yaw) * state.v_W.y();
+  }
   vel_z_integral_ = 0.0;
   rate_integral_.setZero();
   previous_w_B_ = state.w_B;
@@ -112,11 +116,21 @@ ControlOutput FlightController::Update(const RigidBodyState& state,
   const double g = airframe_.gravity_mps2;
   ControlOutput out;
 
-  // Velocity setpoint in the world: forward along the current heading, no sideways motion.
+  // Velocity setpoint in the world: the filtered forward speed along the current heading, no
+  // sideways motion; a_ff_xy is its derivative (speed change along the heading, and the heading
+  // turning at the measured yaw rate).
   const double yaw = YawOf(state.q_WB);
   const Eigen::Vector2d heading(std::cos(yaw), std::sin(yaw));
-  const Eigen::Vector2d v_sp_xy = command.vx_mps * heading;
+  const Eigen::Vector2d left(-heading.y(), heading.x());
+  const double k =
+      c.vel_xy_setpoint_tau_s > 0 ? 1.0 - std::exp(-dt_s_ / c.vel_xy_setpoint_tau_s) : 1.0;
+  const double dvx = k * (command.vx_mps - vx_filtered_mps_);
+  vx_filtered_mps_ += dvx;
+  const double yaw_rate = (state.q_WB * state.w_B).z();
   const Eigen::Vector2d v_xy = state.v_W.head<2>();
+  const Eigen::Vector2d v_sp_xy = vx_filtered_mps_ * heading;
+  // The turn term keeps the velocity the vehicle has turning with its heading.
+  const Eigen::Vector2d a_ff_xy = (dvx / dt_s_) * heading + heading.dot(v_xy) * yaw_rate * left;
 
   // Vertical first: it sets how much tilt the horizontal acceleration may use (PX4 order).
   const double e_z = command.vz_mps - state.v_W.z();
@@ -130,8 +144,7 @@ ControlOutput FlightController::Update(const RigidBodyState& state,
   a_z = a_z_clamped;
 
   const Eigen::Vector2d e_xy = v_sp_xy - v_xy;
-  const Eigen::Vector2d a_xy_raw =
-      c.vel_xy_p * (c.vel_xy_setpoint_weight * v_sp_xy - v_xy) + c.vel_xy_i * vel_xy_integral_;
+  const Eigen::Vector2d a_xy_raw = a_ff_xy + c.vel_xy_p * e_xy + c.vel_xy_i * vel_xy_integral_;
   const double a_xy_max = std::min(c.accel_xy_max_mps2, (g + a_z) * std::tan(c.max_tilt_rad));
   const Eigen::Vector2d a_xy = ClampNorm(a_xy_raw, a_xy_max);
   if (a_xy_raw.norm() <= a_xy_max || a_xy_raw.dot(e_xy) < 0.0) {

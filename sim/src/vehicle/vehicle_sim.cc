@@ -162,7 +162,8 @@ bool VehicleSim::Step(const VelocityCommand& command) {
       allocation_ = mixer_.Allocate(control_.wrench);
     }
     motors_.Step(allocation_.thrusts_N, model_->opt.timestep);
-    wind_W_ = wind_.Velocity_W(data_->time);
+    wind_W_ = wind_.Velocity_W(data_->time);  // queried every step: the gust train is in time
+    if (!config_.wind.region.Contains(State().p_W)) wind_W_.setZero();
     ApplyForces();
     mj_step2(model_.get(), data_.get());
   } catch (const MujocoError& e) {

@@ -695,7 +695,6 @@ void VisitWind(V& v, vehicle::WindConfig& w) {
   v.Section("random", [&](V& r) {
     vehicle::RandomGustConfig& p = w.random;
     r.Field("enabled", &p.enabled);
-    r.Field("seed", &p.seed);
     r.Field("speed_min_mps", &p.speed_min_mps);
     r.Field("speed_max_mps", &p.speed_max_mps);
     r.Field("rise_min_s", &p.rise_min_s);
@@ -710,6 +709,13 @@ void VisitWind(V& v, vehicle::WindConfig& w) {
         r.Fail("", ex.what());
       }
     }
+  });
+  v.Section("region", [&](V& r) {
+    r.Field("enabled", &w.region.enabled);
+    r.Field("min_W", &w.region.min_W);
+    r.Field("max_W", &w.region.max_W);
+    r.Check(!w.region.enabled || (w.region.min_W.array() < w.region.max_W.array()).all(), "max_W",
+            "must be above min_W in every component");
   });
 }
 

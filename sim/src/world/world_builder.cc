@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "dwa3d/sim/sensors/faults.h"
+
 namespace dwa3d::sim::world {
 namespace {
 
@@ -305,6 +307,8 @@ run::SimulationConfig ToSimulationConfig(const Scenario& scenario,
   c.navigator.global.seed = static_cast<std::uint32_t>(scenario.seed & 0xffffffffu);
   c.vehicle.controller.rate_hz = scenario.controller_rate_hz;
   c.vehicle.wind = scenario.wind;
+  // The random gust train is one more stream of the scenario seed.
+  c.vehicle.wind.random.seed = sensors::StreamSeed(scenario.seed, "wind", 0.0);
   c.lidar = scenario.sensors.lidar;
   c.rangefinder = scenario.sensors.rangefinder;
   c.localization = scenario.localization;

@@ -163,6 +163,30 @@ TEST_F(VehicleFlight, YawRateStepTrackedAfterOneSecond) {
   EXPECT_GT(t[1] + t[3] + t[5], t[0] + t[2] + t[4] + 1.0);
 }
 
+// DWA-3D predicts that the velocity turns with the heading (no sideways motion): a coordinated
+// turn at the narrow-gaps speed and the full yaw rate must keep the sideways velocity small.
+TEST_F(VehicleFlight, VelocityTurnsWithTheHeadingInATurn) {
+  Make();
+  Fly(VelocityCommand{}, 1.0);
+  Fly(VelocityCommand{0.75, 0.0, 0.0}, 4.0);
+  Fly(VelocityCommand{0.75, 0.0, 45.0 * kDeg}, 4.0);
+  double vy_peak = 0.0, vy_steady = 0.0, vx_min = 1.0;
+  for (const Sample& s : trace_) {
+    if (s.t_s < 5.0) continue;
+    vy_peak = std::max(vy_peak, std::abs(s.vy_H));
+    if (s.t_s >= 6.0) vy_steady = std::max(vy_steady, std::abs(s.vy_H));
+    vx_min = std::min(vx_min, s.vx_H);
+  }
+  std::printf(
+      "[figure] turn at 0.75 m/s and 45 deg/s: sideways peak %.3f m/s, after 1 s %.3f m/s, "
+      "min forward %.3f m/s\n",
+      vy_peak, vy_steady, vx_min);
+  // Without the turn feedforward the heading-frame setpoint alone left 0.28 m/s sideways.
+  EXPECT_LT(vy_peak, 0.08);
+  EXPECT_LT(vy_steady, 0.08);
+  EXPECT_GT(vx_min, 0.7);
+}
+
 TEST_F(VehicleFlight, NarrowGapsSpeedStepNeverTiltsPast25Degrees) {
   Make();
   Fly(VelocityCommand{}, 1.0);
@@ -233,6 +257,24 @@ TEST_F(VehicleFlight, ConstantWindIsHeldAgainst) {
   const Eigen::Vector3d z_B = sim_->State().q_WB.toRotationMatrix().col(2);
   EXPECT_LT(z_B.x(), -0.01);
   EXPECT_GT(z_B.y(), 0.01);
+}
+
+TEST_F(VehicleFlight, WindBlowsOnlyInsideItsRegion) {
+  VehicleSimConfig config;
+  config.wind.constant_W_mps = Eigen::Vector3d(0.0, 2.0, 0.0);
+  config.wind.region.enabled = true;
+  config.wind.region.min_W = Eigen::Vector3d(2.0, -2.0, 0.0);  // ahead of the drone at x = 0
+  config.wind.region.max_W = Eigen::Vector3d(4.0, 2.0, 3.0);
+  Make(config);
+  Fly(VelocityCommand{}, 3.0);  // hovering outside: calm
+  EXPECT_EQ(sim_->Wind_W(), Eigen::Vector3d::Zero());
+  EXPECT_LT(sim_->State().v_W.norm(), 1e-6);
+  Fly(VelocityCommand{0.5, 0.0, 0.0}, 6.0);  // into the region at x = 2 after about 4.5 s
+  EXPECT_GT(sim_->State().p_W.x(), 2.0);
+  EXPECT_EQ(sim_->Wind_W(), Eigen::Vector3d(0.0, 2.0, 0.0));
+  double vy_max = 0.0;
+  for (const Sample& s : trace_) vy_max = std::max(vy_max, std::abs(s.vy_H));
+  EXPECT_GT(vy_max, 0.05);  // the gust at the region's edge pushed it sideways
 }
 
 TEST_F(VehicleFlight, SeededGustsAreReproducible) {

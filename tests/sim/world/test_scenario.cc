@@ -68,7 +68,8 @@ vehicle: {controller_rate_hz: 500}
 wind:
   constant_W_mps: [0.5, 0, 0]
   gusts: [{start_s: 10, rise_s: 1, hold_s: .inf, amplitude_W_mps: [0, 2, 0]}]
-  random: {enabled: true, seed: 7}
+  random: {enabled: true}
+  region: {enabled: true, min_W: [-1, -2, 0], max_W: [1, 2, 3]}
 localization: {mode: drift, height_fusion: false, fusion_weight: 0.4}
 criteria: {goal_radius_m: 0.5, min_clearance_m: 0.1, time_limit_s: 80, avoidance: [{obstacle: p, side: under}]}
 )";
@@ -152,6 +153,8 @@ TEST(Scenario, FullFileReadsEveryFeature) {
   ASSERT_EQ(s.wind.gusts.size(), 1u);
   EXPECT_TRUE(std::isinf(s.wind.gusts[0].hold_s));
   EXPECT_TRUE(s.wind.random.enabled);
+  EXPECT_TRUE(s.wind.region.enabled);
+  EXPECT_DOUBLE_EQ(s.wind.region.max_W.z(), 3.0);
   EXPECT_EQ(s.localization.mode, LocalizationMode::kDrift);
   EXPECT_FALSE(s.localization.height_fusion);
   ASSERT_EQ(s.criteria.avoidance.size(), 1u);

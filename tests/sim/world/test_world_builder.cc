@@ -238,6 +238,7 @@ TEST_F(WorldBuilder, SimulationConfigFromScenario) {
   EXPECT_EQ(c.goals_W, s.goals_W);
   EXPECT_EQ(c.seed, 7u);
   EXPECT_EQ(c.navigator.global.seed, 7u);
+  EXPECT_EQ(c.vehicle.wind.random.seed, sensors::StreamSeed(7, "wind", 0.0));
   EXPECT_EQ(c.navigator.global.variant, GlobalVariant::kNaive);
   EXPECT_DOUBLE_EQ(c.navigator.dwa.k_psi, 0.8);
   EXPECT_EQ(c.navigator.global.bounds_W.min(), Eigen::Vector3d(-3, -3, 0));

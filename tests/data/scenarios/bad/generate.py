@@ -46,6 +46,7 @@ cases = {
  'arena_inverted': ("name: bad\nworld:\n  arena: {type: box, min_W: [3, -3, 0], max_W: [-3, 3, 6]} #<\nstart: {pos_W: [0, 0, 1]}\nmission: {goal_W: [0, 0, 2]}\n", 'world.arena.max_W'),
  'not_a_mapping': ("- name: bad #<\n- seed: 1\n", '(document)'),
  'wind_gust_validator': (base() + "wind:\n  gusts:\n    - {start_s: 1, rise_s: 0.5, hold_s: -1, amplitude_W_mps: [1, 0, 0]} #<\n", 'wind.gusts.0'),
+ 'wind_region_inverted': (base() + "wind:\n  region: {enabled: true, min_W: [0, 0, 0], max_W: [1, -1, 2]} #<\n", 'wind.region.max_W'),
  'wind_random_validator': (base() + "wind:\n  random: {enabled: true, speed_min_mps: 3, speed_max_mps: 1} #<\n", 'wind.random'),
 }
 for f in os.listdir(D):

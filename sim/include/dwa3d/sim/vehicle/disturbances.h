@@ -41,10 +41,23 @@ struct RandomGustConfig {
   void Validate() const;
 };
 
+// Where the wind blows: only while the vehicle's body origin is inside [min_W, max_W] (the
+// tunnel's gusts at the junction with the main tunnel); everywhere when not enabled.
+struct WindRegion {
+  bool enabled = false;
+  Eigen::Vector3d min_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max_W = Eigen::Vector3d::Zero();
+  bool Contains(const Eigen::Vector3d& p_W) const {
+    return !enabled ||
+           ((p_W.array() >= min_W.array()).all() && (p_W.array() <= max_W.array()).all());
+  }
+};
+
 struct WindConfig {
   Eigen::Vector3d constant_W_mps = Eigen::Vector3d::Zero();
   std::vector<DiscreteGust> gusts;  // scripted; they add up
   RandomGustConfig random;
+  WindRegion region;
   void Validate() const;  // throws std::invalid_argument naming the field
 };
 

@@ -7,9 +7,13 @@
 //   forward) -> body-rate loop (PID, angular acceleration) -> torques (J alpha + w x J w).
 // Yaw: while wz != 0 the heading setpoint follows the vehicle and wz is fed forward (PX4's
 // offboard yaw-rate mode); with wz == 0 the last heading is held.
-// The velocity loop weights the setpoint in its proportional term (a = Kp (b r - v) + Ki int e):
-// integral gain high enough to reject a 2 m/s gust in < 3 s would otherwise overshoot a step;
-// PX4 gets the same effect from its setpoint smoothing.
+// Horizontal velocity loop: the forward speed command passes a first-order setpoint filter
+// (vel_xy_setpoint_tau_s; an integral gain high enough to reject a 2 m/s gust in < 3 s would
+// otherwise overshoot a step, PX4 gets the same from its setpoint smoothing), then
+// a = a_ff + Kp (v_sp - v) + Ki int(v_sp - v), with v_sp = v_f * heading and a_ff its time
+// derivative, which includes the centripetal term v_f * w_z: in a turn the velocity turns with
+// the heading, as DWA-3D's motion model assumes, instead of drifting sideways. The vertical loop
+// weights its setpoint in the proportional term (a = Kp (b r - v) + Ki int e).
 //
 // Frames: world W z up; body B x forward, y left, z up; heading frame H = W rotated by the yaw.
 // Not thread-safe (it holds integrators); one per vehicle.
@@ -46,7 +50,7 @@ struct FlightControllerConfig {
   // Velocity loop: a = p (w r - v) + i int(r - v), 1/s and 1/s^2; integral limited to i_limit.
   double vel_xy_p = 3.0;
   double vel_xy_i = 3.0;
-  double vel_xy_setpoint_weight = 0.6;
+  double vel_xy_setpoint_tau_s = 0.3;
   double vel_xy_i_limit_mps2 = 3.0;
   double vel_z_p = 4.0;
   double vel_z_i = 4.0;
@@ -111,6 +115,7 @@ class FlightController {
   double dt_s_;
   double yaw_ref_rad_ = 0.0;
   Eigen::Vector2d vel_xy_integral_ = Eigen::Vector2d::Zero();
+  double vx_filtered_mps_ = 0.0;  // the setpoint filter's forward speed
   double vel_z_integral_ = 0.0;
   Eigen::Vector3d rate_integral_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d previous_w_B_ = Eigen::Vector3d::Zero();
