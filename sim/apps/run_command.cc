@@ -85,8 +85,6 @@ int Run(const RunOptions& o) {
           .append(observed)
           .append(" flown");
     }
-    extra["complete"] =
-        result.outcome != run::Outcome::kDiverged && result.outcome != run::Outcome::kError;
     run::WriteRun(out, result,
                   {{"scenario.effective.yaml", world::EffectiveScenarioYaml(scenario)}}, extra);
 

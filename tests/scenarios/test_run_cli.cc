@@ -1,6 +1,7 @@
 // dwa3d-sim run as a user runs it: exit codes, the results folder, determinism across processes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -61,6 +62,30 @@ TEST(RunCli, FailedCriteriaExit1WithACompleteResultsFolder) {
   EXPECT_TRUE(summary["complete"].get<bool>());
   // The effective scenario reproduces the run: it carries the override.
   EXPECT_NE(Slurp(out / "scenario.effective.yaml").find("time_limit_s: 3"), std::string::npos);
+}
+
+// The physics blows up mid-flight (tests/data/scenarios/faults/diverging_world.xml): the run is
+// reported as diverged, exits 1, and keeps its partial trajectory in a folder marked incomplete.
+TEST(RunCli, ADivergingRunIsReportedWithItsPartialTrajectoryMarkedIncomplete) {
+  const fs::path out = OutDir("diverged");
+  const CommandResult r = RunCommand(
+      kExe,
+      "run " +
+          (fs::path(DWA3D_SOURCE_DIR) / "tests/data/scenarios/faults/diverging.yaml").string() +
+          " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("FAIL (diverged)"), std::string::npos) << r.out;
+  const auto summary = nlohmann::json::parse(Slurp(out / "summary.json"));
+  EXPECT_EQ(summary["outcome"], "diverged");
+  EXPECT_NE(summary["reason"].get<std::string>().find("mjWARN_BADQACC"), std::string::npos);
+  EXPECT_FALSE(summary["complete"].get<bool>());
+  const double t_end = summary["sim_time_s"].get<double>();
+  EXPECT_GT(t_end, 1.5);  // mid-flight, after the initial hover
+  EXPECT_LT(t_end, 20.0);
+  // The trajectory up to the divergence: one row per 0.1 s cycle.
+  const std::string csv = Slurp(out / "trajectory.csv");
+  const auto rows = std::count(csv.begin(), csv.end(), '\n') - 1;
+  EXPECT_NEAR(static_cast<double>(rows), t_end / 0.1, 2.0);
 }
 
 TEST(RunCli, SameScenarioAndSeedGiveByteIdenticalTrajectoriesInTwoProcesses) {

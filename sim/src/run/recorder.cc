@@ -87,6 +87,8 @@ nlohmann::json SummaryJson(const RunResult& r) {
   }
   nlohmann::json j;
   j["outcome"] = ToString(r.outcome);
+  // Diverged and error runs stopped early: their files hold the trajectory up to that point.
+  j["complete"] = r.outcome != Outcome::kDiverged && r.outcome != Outcome::kError;
   j["reason"] = r.reason;
   j["sim_time_s"] = r.sim_time_s;
   j["time_to_goal_s"] = r.time_to_goal_s >= 0 ? nlohmann::json(r.time_to_goal_s) : nlohmann::json();

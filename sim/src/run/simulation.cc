@@ -174,6 +174,7 @@ RunResult Simulation::Run() {
   double best_goal_distance = std::numeric_limits<double>::infinity();
   double best_goal_t = 0.0;
   std::size_t goal_index = 0;
+  double t_good = 0.0;  // simulated time after the last step that did not diverge
   Eigen::Vector3d last_p = c.start_p_W;
   double speed_sum = 0.0;
   int speed_samples = 0;
@@ -331,6 +332,7 @@ RunResult Simulation::Run() {
         finish(Outcome::kDiverged, s.vehicle->divergence_reason());
         break;
       }
+      t_good = s.vehicle->time_s();
       // Clearance every step; a collision is MuJoCo's own contact between the drone and anything.
       const mjData& d = s.vehicle->data();
       const double clearance = s.clearance->Clearance(d, c.clearance_range_m);
@@ -357,7 +359,8 @@ RunResult Simulation::Run() {
     finish(Outcome::kError, std::string("internal error at t=") +
                                 std::to_string(s.vehicle->time_s()) + " s: " + e.what());
   }
-  r.sim_time_s = s.vehicle->time_s();
+  // MuJoCo resets mjData (time included) on the instabilities that end a diverged run.
+  r.sim_time_s = r.outcome == Outcome::kDiverged ? t_good : s.vehicle->time_s();
   r.mean_speed_xy_mps = speed_samples > 0 ? speed_sum / speed_samples : 0.0;
   r.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -1,6 +1,8 @@
 // The run's files: names, headers, atomic writes, summary last.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -55,6 +57,28 @@ TEST(Recorder, WritesEveryFileAndNoTemporaries) {
   EXPECT_EQ(summary["outcome"], "success");
   EXPECT_DOUBLE_EQ(summary["cycle_time_s"]["dwa3d"]["max"].get<double>(), 0.02);  // hover excluded
   EXPECT_EQ(nlohmann::json::parse(Read(dir / "paths.json")).size(), 1u);
+  fs::remove_all(dir);
+}
+
+// A run ended by an internal error (an exception inside the loop) or a divergence keeps the
+// trajectory flown so far and says it is incomplete; finished runs say complete.
+TEST(Recorder, ErrorAndDivergedRunsKeepTheirTrajectoryMarkedIncomplete) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("dwa3d_recorder_error_" + std::to_string(::getpid()));
+  for (const Outcome o : {Outcome::kError, Outcome::kDiverged, Outcome::kTimeout, Outcome::kStuck,
+                          Outcome::kCollision, Outcome::kSuccess}) {
+    fs::remove_all(dir);
+    RunResult r = SmallRun();
+    r.outcome = o;
+    r.reason = "internal error at t=0.2 s: boom";
+    WriteRun(dir, r, {});
+    const auto summary = nlohmann::json::parse(Read(dir / "summary.json"));
+    EXPECT_EQ(summary["outcome"], ToString(o));
+    EXPECT_EQ(summary["complete"].get<bool>(), o != Outcome::kError && o != Outcome::kDiverged)
+        << ToString(o);
+    const std::string csv = Read(dir / "trajectory.csv");
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4) << ToString(o);
+  }
   fs::remove_all(dir);
 }
 
