@@ -66,7 +66,7 @@ TEST(ScenarioResults, EveryRunHasItsFilesAndConsistentClearanceTimes) {
     }
     ++seen;
   }
-  EXPECT_GE(seen, 14);
+  EXPECT_GE(seen, 15);
 }
 
 }  // namespace

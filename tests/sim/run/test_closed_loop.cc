@@ -116,13 +116,16 @@ TEST(ClosedLoop, SameSeedGivesTheSameTrajectory) {
   SimulationConfig c = WallConfig(Dwa3dParams::Lateral());
   c.time_limit_s = 6.0;
   c.lidar.faults.range_noise = true;  // seeded: the same seed gives the same noise
+  // Seeded odometry drift too: it reaches trajectory.csv directly (the estimated pose), whereas
+  // range noise need not change any DWA-3D decision in a short run.
+  c.localization.mode = sensors::LocalizationMode::kDrift;
   const RunResult a = Simulation(c).Run();
   const RunResult b = Simulation(c).Run();
   ASSERT_EQ(a.outcome, Outcome::kTimeout) << a.reason;
   EXPECT_TRUE(TrajectoryCsv(a) == TrajectoryCsv(b));
   c.seed = 4;
   EXPECT_FALSE(TrajectoryCsv(Simulation(c).Run()) == TrajectoryCsv(a))
-      << "another seed, other noise";
+      << "another seed, other noise and drift";
 }
 
 TEST(ClosedLoop, BadConfigIsRejected) {

@@ -116,7 +116,15 @@ enum class DwaPreset { kLateral, kVertical };  // "lateral", "vertical" (Dwa3dPa
 // global.seed the scenario seed (low 32 bits); neither is a key.
 struct PlannerConfig {
   DwaPreset preset = DwaPreset::kLateral;
-  NavigatorParams navigator;  // navigator.dwa: the preset, then the `dwa:` overrides
+  // navigator.dwa: the preset, then the `dwa:` overrides. The global search ends after an
+  // iteration budget (reproducible in any process and under any load); the wall-clock limit is
+  // only a safety net far above it, so that only simulated quantities decide a run.
+  NavigatorParams navigator = [] {
+    NavigatorParams n;
+    n.global.max_iterations = 3000;
+    n.global.time_limit_s = 30.0;
+    return n;
+  }();
 };
 
 struct SensorConfig {

@@ -3,7 +3,9 @@
 # Size-aware RRT* (0.5 m safety distance) with k_height 5 (the global preference follows the
 # lateral preset's). The global path is planned once at the start (no replanning) while `hidden`
 # is occluded by the middle column of the first row, so DWA-3D must dodge it when it appears,
-# then thread the second row's gaps. Columns: radius 0.2 m, 2.5 m tall.
+# then thread the second row's gaps. Columns: radius 0.2 m, 2.5 m tall. r_search 1 m, the low end
+# of the Table's 1-1.5 m ("lower r_search values allow passing through narrower gaps"): with
+# 1.5 m the beam sees the first row's columns from the start and hovering is DWA-3D's best choice.
 name: narrow_gaps
 description: Narrow gaps (1.3 m) between sparse columns, one hidden from the start; plan once, v_max_x 0.75 m/s
 seed: 1
