@@ -11,5 +11,9 @@ void AddFlyCommand(CLI::App& app, int& exit_code);
 void AddLidarCommand(CLI::App& app, int& exit_code);
 void AddRunCommand(CLI::App& app, int& exit_code);
 void AddSuiteCommand(CLI::App& app, int& exit_code);
+void AddSweepCommand(CLI::App& app, int& exit_code);
+void AddMergeCommand(CLI::App& app, int& exit_code);
+// Test only (hidden): crashes or hangs on purpose, for the sweep tests.
+void AddTestFaultCommand(CLI::App& app, int& exit_code);
 
 }  // namespace dwa3d::sim::apps

@@ -11,6 +11,9 @@ int main(int argc, char** argv) {
   dwa3d::sim::apps::AddLidarCommand(app, exit_code);
   dwa3d::sim::apps::AddRunCommand(app, exit_code);
   dwa3d::sim::apps::AddSuiteCommand(app, exit_code);
+  dwa3d::sim::apps::AddSweepCommand(app, exit_code);
+  dwa3d::sim::apps::AddMergeCommand(app, exit_code);
+  dwa3d::sim::apps::AddTestFaultCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,10 +1,8 @@
 // dwa3d-sim suite DIR --out RUNS: every DIR/*.yaml flown by `dwa3d-sim run` in its own child
-// process (a crash in one cannot take the others down; its summary goes to RUNS/NAME/run.log), a
-// table of outcomes and key metrics on stdout, RUNS/suite.json and RUNS/junit.xml. Exit 0 only if
-// every scenario passes; 2 for bad input.
-#include <sys/wait.h>
-#include <unistd.h>
-
+// process (batch::Child: a crash in one cannot take the others down; its summary goes to
+// RUNS/NAME/run.log, its stderr to RUNS/NAME/stderr.log), a table of outcomes and key metrics on
+// stdout, RUNS/suite.json and RUNS/junit.xml. Exit 0 only if every scenario passes; 2 for bad
+// input.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +15,7 @@
 
 #include "commands.h"
 #include "dwa3d/sim/atomic_file.h"
+#include "dwa3d/sim/batch/child_process.h"
 #include "dwa3d/sim/world/world_builder.h"
 
 namespace dwa3d::sim::apps {
@@ -28,34 +27,44 @@ struct SuiteOptions {
   std::string dir;
   std::string out;
   std::vector<std::string> overrides;
+  double timeout_s = 0.0;  // wall clock per scenario; 0: none
 };
 
-// Runs this program's `run` subcommand as a child; returns its exit status (128 + signal when
-// it was killed by one).
-int RunChild(const fs::path& scenario, const fs::path& out, const std::vector<std::string>& sets) {
-  std::vector<std::string> args = {"dwa3d-sim", "run", scenario.string(), "--out", out.string()};
+// Runs this program's `run` subcommand as a child (stdout to RUNS/NAME/run.log, stderr to
+// RUNS/NAME/stderr.log, whose tail is echoed when it fails); returns its exit status (128 + signal
+// when it was killed by one, 3 when it could not start, 124 when the watchdog stopped it).
+int RunChild(const fs::path& scenario, const fs::path& out, const std::vector<std::string>& sets,
+             double timeout_s) {
+  batch::ChildSpec spec;
+  spec.args = {"dwa3d-sim", "run", scenario.string(), "--out", out.string()};
   for (const std::string& s : sets) {
-    args.push_back("--set");
-    args.push_back(s);
+    spec.args.push_back("--set");
+    spec.args.push_back(s);
   }
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::fflush(nullptr);
-  const pid_t pid = ::fork();
-  if (pid < 0) return 3;
-  if (pid == 0) {
-    // The run's own one-screen summary goes to its folder; its errors stay on stderr.
-    std::FILE* log = std::fopen((out / "run.log").c_str(), "w");
-    if (log) ::dup2(::fileno(log), STDOUT_FILENO);
-    ::execv("/proc/self/exe", argv.data());
-    std::_Exit(3);
+  spec.stdout_file = out / "run.log";
+  spec.stderr_file = out / "stderr.log";
+  spec.timeout_s = timeout_s;
+  const batch::ChildOutcome r = batch::RunChild(spec);
+  int rc = 3;
+  switch (r.end) {
+    case batch::ChildEnd::kExited:
+      rc = r.exit_code;
+      break;
+    case batch::ChildEnd::kSignaled:
+      rc = 128 + r.signal;
+      break;
+    case batch::ChildEnd::kTimedOut:
+      rc = 124;
+      break;
+    case batch::ChildEnd::kNotStarted:
+      std::cerr << "dwa3d-sim suite: " << r.error << "\n";
+      break;
   }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
+  if (rc != 0 && rc != 1 && !r.stderr_tail.empty()) {
+    std::cerr << scenario.string() << ": exit " << rc << "; the end of its stderr:\n"
+              << r.stderr_tail;
   }
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 3;
+  return rc;
 }
 
 int Suite(const SuiteOptions& o) {
@@ -93,7 +102,7 @@ int Suite(const SuiteOptions& o) {
     const std::string name = file.stem().string();
     const fs::path out = fs::path(o.out) / name;
     fs::create_directories(out, ec);
-    const int rc = RunChild(file, out, o.overrides);
+    const int rc = RunChild(file, out, o.overrides, o.timeout_s);
     nlohmann::json s;
     std::ifstream in(out / "summary.json");
     if (in) s = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
@@ -153,6 +162,8 @@ void AddSuiteCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("dir", options->dir, "folder of scenario files (*.yaml)")->required();
   cmd->add_option("--out", options->out, "results folder (one subfolder per scenario)")->required();
   cmd->add_option("--set", options->overrides, "override a key in every scenario: key.path=value");
+  cmd->add_option("--timeout-s", options->timeout_s,
+                  "wall-clock limit per scenario in seconds, then it is killed (0: none)");
   cmd->callback([options, &exit_code] { exit_code = Suite(*options); });
 }
 

@@ -1,0 +1,602 @@
+// Sweep files (yaml-cpp, with line marks), their expansion into a manifest, shards.
+// GCC 12 reports a false -Wdangling-pointer inside yaml-cpp 0.7's inlined node code.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdangling-pointer"
+#include <yaml-cpp/yaml.h>
+#pragma GCC diagnostic pop
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "dwa3d/sim/batch/sweep.h"
+
+namespace dwa3d::sim::batch {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kManifestFormat = "dwa3d-sweep-manifest/1";
+
+struct Context {
+  std::string source;
+  fs::path base_dir;
+};
+
+int LineOf(const YAML::Node& n) { return n.Mark().is_null() ? 1 : n.Mark().line + 1; }
+
+[[noreturn]] void Fail(const Context& ctx, int line, const std::string& key,
+                       const std::string& reason) {
+  throw SweepError(ctx.source + ":" + std::to_string(line) + ": " + key + ": " + reason);
+}
+
+std::string Join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+// The entries of a mapping, in file order, rejecting non-scalar and duplicate keys.
+std::vector<std::pair<YAML::Node, YAML::Node>> Entries(const Context& ctx, const YAML::Node& map,
+                                                       const std::string& path) {
+  if (!map.IsMap()) Fail(ctx, LineOf(map), path.empty() ? "(document)" : path, "must be a mapping");
+  std::vector<std::pair<YAML::Node, YAML::Node>> out;
+  std::set<std::string> seen;
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    if (!it->first.IsScalar()) Fail(ctx, LineOf(it->first), path, "keys must be scalars");
+    if (!seen.insert(it->first.Scalar()).second) {
+      Fail(ctx, LineOf(it->first), Join(path, it->first.Scalar()), "duplicate key");
+    }
+    out.emplace_back(it->first, it->second);
+  }
+  return out;
+}
+
+std::string Scalar(const Context& ctx, const YAML::Node& n, const std::string& key) {
+  if (!n.IsScalar()) Fail(ctx, LineOf(n), key, "expected a scalar");
+  return n.Scalar();
+}
+
+std::uint64_t ToUint64(const Context& ctx, const YAML::Node& n, const std::string& key) {
+  const std::string s = Scalar(ctx, n, key);
+  std::uint64_t v = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) {
+    Fail(ctx, LineOf(n), key, "expected a non-negative integer, got '" + s + "'");
+  }
+  return v;
+}
+
+// --set's value text: scalars as written, lists and maps in flow style.
+std::string ValueText(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter e;
+  e.SetMapFormat(YAML::Flow);
+  e.SetSeqFormat(YAML::Flow);
+  e << n;
+  return e.c_str();
+}
+
+SweepValue Value(const Context& ctx, const YAML::Node& n, const std::string& key) {
+  if (!n.IsDefined() || n.IsNull()) Fail(ctx, LineOf(n), key, "a value is required");
+  return {ValueText(n), LineOf(n)};
+}
+
+// key.path as --set takes it: dot-separated, no empty part, no '=' and no spaces.
+void CheckKeyPath(const Context& ctx, const YAML::Node& k, const std::string& where) {
+  const std::string& s = k.Scalar();
+  bool ok = !s.empty() && s.front() != '.' && s.back() != '.' &&
+            s.find("..") == std::string::npos && s.find_first_of("= \t") == std::string::npos;
+  if (!ok) Fail(ctx, LineOf(k), where, "'" + s + "' is not a key.path");
+}
+
+SweepFile ParseDocument(const YAML::Node& doc, const Context& ctx) {
+  SweepFile sw;
+  bool have_name = false, have_scenarios = false;
+  std::set<std::string> keys_used;  // across `set:` and every axis
+  auto claim = [&](const YAML::Node& k, const std::string& where) {
+    CheckKeyPath(ctx, k, where);
+    if (k.Scalar() == "seed") Fail(ctx, LineOf(k), where, "runs take their seeds from seeds:");
+    if (!keys_used.insert(k.Scalar()).second) {
+      Fail(ctx, LineOf(k), where, "'" + k.Scalar() + "' is set twice in this sweep");
+    }
+  };
+  for (const auto& [k, v] : Entries(ctx, doc, "")) {
+    const std::string key = k.Scalar();
+    if (key == "name") {
+      sw.name = Scalar(ctx, v, key);
+      if (sw.name.empty() || sw.name.find_first_of("/ \t") != std::string::npos) {
+        Fail(ctx, LineOf(v), key, "must be a non-empty word (no '/', no spaces)");
+      }
+      have_name = true;
+    } else if (key == "description") {
+      sw.description = Scalar(ctx, v, key);
+    } else if (key == "scenarios") {
+      if (!v.IsSequence() || v.size() == 0) {
+        Fail(ctx, LineOf(v), key, "expected a non-empty list of scenario files");
+      }
+      std::set<std::string> seen;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const std::string where = Join(key, std::to_string(i));
+        SweepScenario s{Scalar(ctx, v[i], where), {}, LineOf(v[i])};
+        s.file = (ctx.base_dir / s.path).lexically_normal();
+        std::error_code ec;
+        if (!fs::is_regular_file(s.file, ec)) {
+          Fail(ctx, s.line, where,
+               s.path + ": no such file (relative to " + ctx.base_dir.string() + ")");
+        }
+        if (!seen.insert(s.file.string()).second) Fail(ctx, s.line, where, "listed twice");
+        sw.scenarios.push_back(std::move(s));
+      }
+      have_scenarios = true;
+    } else if (key == "set") {
+      for (const auto& [sk, sv] : Entries(ctx, v, key)) {
+        const std::string where = Join(key, sk.Scalar());
+        claim(sk, where);
+        sw.fixed.emplace_back(sk.Scalar(), Value(ctx, sv, where));
+      }
+    } else if (key == "grid") {
+      if (!v.IsSequence()) Fail(ctx, LineOf(v), key, "expected a list of axes");
+      for (std::size_t a = 0; a < v.size(); ++a) {
+        const std::string apath = Join(key, std::to_string(a));
+        SweepAxis axis;
+        const auto entries = Entries(ctx, v[a], apath);
+        if (entries.empty()) Fail(ctx, LineOf(v[a]), apath, "an axis needs a key");
+        for (const auto& [ak, av] : entries) {
+          const std::string where = Join(apath, ak.Scalar());
+          claim(ak, where);
+          if (!av.IsSequence() || av.size() == 0) {
+            Fail(ctx, LineOf(av), where, "expected a non-empty list of values");
+          }
+          if (!axis.values.empty() && av.size() != axis.size()) {
+            Fail(ctx, LineOf(av), where,
+                 "zipped with " + axis.keys.front() + ": " + std::to_string(av.size()) +
+                     " values, expected " + std::to_string(axis.size()));
+          }
+          std::vector<SweepValue> values;
+          for (std::size_t i = 0; i < av.size(); ++i) {
+            values.push_back(Value(ctx, av[i], Join(where, std::to_string(i))));
+          }
+          axis.keys.push_back(ak.Scalar());
+          axis.values.push_back(std::move(values));
+        }
+        sw.grid.push_back(std::move(axis));
+      }
+    } else if (key == "seeds") {
+      sw.seeds.clear();
+      if (v.IsSequence()) {
+        if (v.size() == 0) Fail(ctx, LineOf(v), key, "expected at least one seed");
+        std::set<std::uint64_t> seen;
+        for (std::size_t i = 0; i < v.size(); ++i) {
+          const std::string where = Join(key, std::to_string(i));
+          const std::uint64_t seed = ToUint64(ctx, v[i], where);
+          if (!seen.insert(seed).second) Fail(ctx, LineOf(v[i]), where, "repeated seed");
+          sw.seeds.push_back(seed);
+        }
+      } else if (v.IsMap()) {
+        std::uint64_t first = 1, count = 0;
+        bool have_count = false;
+        for (const auto& [sk, sv] : Entries(ctx, v, key)) {
+          const std::string where = Join(key, sk.Scalar());
+          if (sk.Scalar() == "first") {
+            first = ToUint64(ctx, sv, where);
+          } else if (sk.Scalar() == "count") {
+            count = ToUint64(ctx, sv, where);
+            if (count == 0 || count > 1000000) Fail(ctx, LineOf(sv), where, "must be in [1, 1e6]");
+            have_count = true;
+          } else {
+            Fail(ctx, LineOf(sk), where, "unknown key (expected first, count)");
+          }
+        }
+        if (!have_count) Fail(ctx, LineOf(v), Join(key, "count"), "required");
+        if (first > std::numeric_limits<std::uint64_t>::max() - count) {
+          Fail(ctx, LineOf(v), key, "seeds overflow");
+        }
+        for (std::uint64_t i = 0; i < count; ++i) sw.seeds.push_back(first + i);
+      } else {
+        Fail(ctx, LineOf(v), key, "expected a list of seeds or {first, count}");
+      }
+    } else if (key == "timeout_s") {
+      const std::string s = Scalar(ctx, v, key);
+      double t = 0;
+      const auto r = std::from_chars(s.data(), s.data() + s.size(), t);
+      if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(t) || t <= 0) {
+        Fail(ctx, LineOf(v), key, "expected a positive number of seconds, got '" + s + "'");
+      }
+      sw.timeout_s = t;
+    } else {
+      Fail(ctx, LineOf(k), key,
+           "unknown key (expected name, description, scenarios, set, grid, seeds, timeout_s)");
+    }
+  }
+  if (!have_name) Fail(ctx, LineOf(doc), "name", "required");
+  if (!have_scenarios) Fail(ctx, LineOf(doc), "scenarios", "required");
+  return sw;
+}
+
+std::string ReadFile(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error(file.string() + ": cannot open");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::pair<std::string, std::string> SplitSet(const std::string& kv) {
+  const auto eq = kv.find('=');
+  if (eq == std::string::npos) return {kv, ""};
+  return {kv.substr(0, eq), kv.substr(eq + 1)};
+}
+
+// Throws the error that ApplyOverride gives for `kv` alone (ApplySets' walk mirrors its own, so
+// where one fails the other does).
+[[noreturn]] void OverrideError(const world::Scenario& scenario, const std::string& kv) {
+  world::Scenario copy = scenario;
+  world::ApplyOverride(&copy, kv);
+  throw world::ScenarioError("--set:1: " + SplitSet(kv).first +
+                             ": cannot be applied together with the other keys of its section");
+}
+
+// The sweep file's line and key path for a scenario error that names `error_key`.
+struct Located {
+  int line;
+  std::string key;
+};
+
+}  // namespace
+
+SweepFile ParseSweepFile(const std::string& yaml_text, const std::string& source_name,
+                         const fs::path& base_dir) {
+  const Context ctx{source_name, base_dir};
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    Fail(ctx, e.mark.is_null() ? 1 : e.mark.line + 1, "(yaml)", e.msg);
+  }
+  SweepFile sw = ParseDocument(doc, ctx);
+  sw.file = source_name;
+  sw.content_hash = ContentHash(yaml_text);
+  return sw;
+}
+
+SweepFile LoadSweepFile(const fs::path& file) {
+  std::string text;
+  try {
+    text = ReadFile(file);
+  } catch (const std::runtime_error&) {
+    throw SweepError(file.string() + ":1: (file): cannot open");
+  }
+  return ParseSweepFile(text, file.string(), fs::absolute(file).parent_path());
+}
+
+std::string ContentHash(const std::string& bytes) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string FileContentHash(const fs::path& file) { return ContentHash(ReadFile(file)); }
+
+world::Scenario ApplySets(world::Scenario scenario, const std::vector<std::string>& sets) {
+  // Sets are grouped by their top-level section (dwa, world, ...); a section with several goes in
+  // as one override of the whole section, edited here, so that it is validated once. One set
+  // alone goes through ApplyOverride unchanged.
+  std::vector<std::pair<std::string, std::vector<std::string>>> groups;
+  for (const std::string& kv : sets) {
+    const std::string key = SplitSet(kv).first;
+    const std::string section = key.substr(0, key.find('.'));
+    auto it = std::find_if(groups.begin(), groups.end(),
+                           [&](const auto& g) { return g.first == section; });
+    if (it == groups.end()) {
+      groups.push_back({section, {}});
+      it = std::prev(groups.end());
+    }
+    it->second.push_back(kv);
+  }
+  for (const auto& [section_key, group] : groups) {
+    if (group.size() == 1) {
+      world::ApplyOverride(&scenario, group.front());
+      continue;
+    }
+    const YAML::Node doc = YAML::Load(world::EffectiveScenarioYaml(scenario));
+    if (!doc[section_key]) {  // not a section: ApplyOverride gives the usual message
+      for (const std::string& kv : group) world::ApplyOverride(&scenario, kv);
+      continue;
+    }
+    YAML::Node section = YAML::Clone(doc[section_key]);
+    for (const std::string& kv : group) {
+      if (kv.find('=') == std::string::npos) OverrideError(scenario, kv);
+      const auto [key, value] = SplitSet(kv);
+      YAML::Node value_node;
+      try {
+        value_node = YAML::Load(value);
+      } catch (const YAML::ParserException&) {
+        OverrideError(scenario, kv);  // "bad value"
+      }
+      std::vector<std::string> parts;
+      std::stringstream ss(key);
+      for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
+      if (parts.size() == 1) {
+        section = value_node;
+        continue;
+      }
+      // The two rules of ApplyOverride for whole-section keys.
+      if (key == "dwa.preset") {
+        section = YAML::Node(YAML::NodeType::Map);
+        section["preset"] = value_node;
+        continue;
+      }
+      if (key == "mission.goal_W") section.remove("goals_W");
+      // Walk as ApplyOverride does: maps by key, lists by index or by element name.
+      YAML::Node cur = section;
+      for (std::size_t i = 1; i < parts.size(); ++i) {
+        const bool last = i + 1 == parts.size();
+        if (cur.IsSequence()) {
+          std::size_t index = cur.size();
+          const std::string& p = parts[i];
+          const auto r = std::from_chars(p.data(), p.data() + p.size(), index);
+          if (r.ec != std::errc() || r.ptr != p.data() + p.size()) {
+            index = cur.size();
+            for (std::size_t k = 0; k < cur.size(); ++k) {
+              if (cur[k].IsMap() && cur[k]["name"] && cur[k]["name"].Scalar() == p) index = k;
+            }
+          }
+          if (index >= cur.size()) OverrideError(scenario, kv);  // "no such element"
+          if (last) {
+            cur[index] = value_node;
+          } else {
+            YAML::Node next = cur[index];
+            cur.reset(next);
+          }
+        } else if (cur.IsMap()) {
+          if (last) {
+            cur[parts[i]] = value_node;
+          } else {
+            if (!cur[parts[i]]) OverrideError(scenario, kv);  // "unknown key"
+            YAML::Node next = cur[parts[i]];
+            cur.reset(next);
+          }
+        } else {
+          OverrideError(scenario, kv);  // "not a mapping or list"
+        }
+      }
+    }
+    world::ApplyOverride(&scenario, section_key + "=" + ValueText(section));
+  }
+  return scenario;
+}
+
+Manifest BuildManifest(const SweepFile& sweep, const std::string& program_version) {
+  const Context ctx{sweep.file.string(), {}};
+  Manifest m;
+  m.sweep_name = sweep.name;
+  m.sweep_file = sweep.file.string();
+  m.sweep_hash = sweep.content_hash;
+  m.program_version = program_version;
+  m.timeout_s = sweep.timeout_s;
+  std::size_t steps = 1;
+  for (const SweepAxis& axis : sweep.grid) {
+    for (const std::string& k : axis.keys) m.param_keys.push_back(k);
+    steps *= axis.size();
+  }
+  std::vector<std::string> fixed_sets;
+  for (const auto& [k, v] : sweep.fixed) fixed_sets.push_back(k + "=" + v.text);
+
+  for (std::size_t si = 0; si < sweep.scenarios.size(); ++si) {
+    const SweepScenario& sc = sweep.scenarios[si];
+    const std::string where = "scenarios." + std::to_string(si);
+    world::Scenario base;
+    std::string hash;
+    try {
+      base = world::LoadScenario(sc.file);
+      hash = FileContentHash(sc.file);
+    } catch (const world::ScenarioError& e) {
+      throw SweepError(std::string(e.what()) + " (scenario " + where + " of " + ctx.source + ":" +
+                       std::to_string(sc.line) + ")");
+    } catch (const std::runtime_error& e) {
+      Fail(ctx, sc.line, where, e.what());
+    }
+    for (std::size_t step = 0; step < steps; ++step) {
+      // Cartesian: the last axis fastest.
+      std::vector<std::pair<std::string, std::string>> params;
+      std::vector<Located> located;
+      std::vector<std::string> sets = fixed_sets;
+      for (const auto& [k, v] : sweep.fixed) located.push_back({v.line, "set." + k});
+      std::size_t rest = step;
+      std::vector<std::size_t> at(sweep.grid.size());
+      for (std::size_t a = sweep.grid.size(); a-- > 0;) {
+        at[a] = rest % sweep.grid[a].size();
+        rest /= sweep.grid[a].size();
+      }
+      for (std::size_t a = 0; a < sweep.grid.size(); ++a) {
+        const SweepAxis& axis = sweep.grid[a];
+        for (std::size_t k = 0; k < axis.keys.size(); ++k) {
+          const SweepValue& v = axis.values[k][at[a]];
+          params.emplace_back(axis.keys[k], v.text);
+          sets.push_back(axis.keys[k] + "=" + v.text);
+          located.push_back({v.line, "grid." + std::to_string(a) + "." + axis.keys[k] + "." +
+                                         std::to_string(at[a])});
+        }
+      }
+      try {
+        ApplySets(base, sets);
+      } catch (const world::ScenarioError& e) {
+        // "--set:1: key.path: reason": point at the sweep value whose key it names.
+        std::string msg = e.what();
+        const std::string prefix = "--set:1: ";
+        if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
+        const std::string error_key = msg.substr(0, msg.find(':'));
+        Located at_line{sc.line, where};
+        bool found = false;
+        for (int pass = 0; pass < 2 && !found; ++pass) {
+          for (std::size_t i = 0; i < sets.size() && !found; ++i) {
+            const std::string set_key = SplitSet(sets[i]).first;
+            const std::string section = set_key.substr(0, set_key.find('.'));
+            found = pass == 0 ? error_key == set_key || error_key.rfind(set_key + ".", 0) == 0 ||
+                                    set_key.rfind(error_key + ".", 0) == 0
+                              : error_key.rfind(section + ".", 0) == 0;
+            if (found) at_line = located[i];
+          }
+        }
+        Fail(ctx, at_line.line, at_line.key, sc.path + " does not accept it: " + msg);
+      }
+      for (const std::uint64_t seed : sweep.seeds) {
+        PlannedRun r;
+        r.index = m.runs.size();
+        char id[32];
+        std::snprintf(id, sizeof id, "%04zu", r.index);
+        r.id = std::string(id) + "-" + sc.file.stem().string() + "-s" + std::to_string(seed);
+        r.scenario = sc.path;
+        r.scenario_hash = hash;
+        r.point = si * steps + step;
+        r.params = params;
+        r.seed = seed;
+        r.sets = sets;
+        m.runs.push_back(std::move(r));
+      }
+    }
+  }
+  return m;
+}
+
+world::Scenario ResolveScenario(const SweepFile& sweep, const PlannedRun& run) {
+  for (const SweepScenario& sc : sweep.scenarios) {
+    if (sc.path != run.scenario) continue;
+    std::vector<std::string> sets = run.sets;
+    sets.push_back("seed=" + std::to_string(run.seed));
+    world::Scenario s = world::LoadScenario(sc.file);
+    std::string hash;
+    try {
+      hash = FileContentHash(sc.file);
+    } catch (const std::runtime_error&) {
+      throw world::ScenarioError(sc.file.string() + ":1: (file): cannot open");
+    }
+    if (hash != run.scenario_hash) {
+      throw world::ScenarioError(sc.file.string() +
+                                 ":1: (file): changed since the manifest was written");
+    }
+    return ApplySets(std::move(s), sets);
+  }
+  throw world::ScenarioError(sweep.file.string() + ":1: scenarios: " + run.scenario +
+                             ": not in this sweep");
+}
+
+nlohmann::json ToJson(const Manifest& m, const Shard& shard) {
+  nlohmann::json runs = nlohmann::json::array();
+  for (const PlannedRun& r : m.runs) {
+    runs.push_back({{"index", r.index},
+                    {"id", r.id},
+                    {"scenario", r.scenario},
+                    {"scenario_hash", r.scenario_hash},
+                    {"point", r.point},
+                    {"params", r.params},
+                    {"seed", r.seed},
+                    {"sets", r.sets}});
+  }
+  return {{"format", kManifestFormat},
+          {"sweep", {{"name", m.sweep_name}, {"file", m.sweep_file}, {"hash", m.sweep_hash}}},
+          {"program_version", m.program_version},
+          {"shard", std::to_string(shard.index) + "/" + std::to_string(shard.count)},
+          {"timeout_s", m.timeout_s},
+          {"param_keys", m.param_keys},
+          {"runs", runs}};
+}
+
+Manifest ManifestFromJson(const nlohmann::json& j, const std::string& source, Shard* shard) {
+  try {
+    if (!j.is_object() || j.value("format", "") != kManifestFormat) {
+      throw SweepError(source + ": not a sweep manifest (" + kManifestFormat + ")");
+    }
+    Manifest m;
+    m.sweep_name = j.at("sweep").at("name").get<std::string>();
+    m.sweep_file = j.at("sweep").at("file").get<std::string>();
+    m.sweep_hash = j.at("sweep").at("hash").get<std::string>();
+    m.program_version = j.at("program_version").get<std::string>();
+    m.timeout_s = j.at("timeout_s").get<double>();
+    try {
+      const Shard sh = ParseShard(j.at("shard").get<std::string>());
+      if (shard) *shard = sh;
+    } catch (const std::invalid_argument& e) {
+      throw SweepError(source + ": not a sweep manifest: shard: " + e.what());
+    }
+    m.param_keys = j.at("param_keys").get<std::vector<std::string>>();
+    for (const auto& jr : j.at("runs")) {
+      PlannedRun r;
+      r.index = jr.at("index").get<std::size_t>();
+      r.id = jr.at("id").get<std::string>();
+      r.scenario = jr.at("scenario").get<std::string>();
+      r.scenario_hash = jr.at("scenario_hash").get<std::string>();
+      r.point = jr.at("point").get<std::size_t>();
+      r.params = jr.at("params").get<std::vector<std::pair<std::string, std::string>>>();
+      r.seed = jr.at("seed").get<std::uint64_t>();
+      r.sets = jr.at("sets").get<std::vector<std::string>>();
+      if (r.index != m.runs.size()) throw SweepError(source + ": runs out of order at " + r.id);
+      m.runs.push_back(std::move(r));
+    }
+    return m;
+  } catch (const nlohmann::json::exception& e) {
+    throw SweepError(source + ": not a sweep manifest: " + e.what());
+  }
+}
+
+Manifest LoadManifest(const fs::path& file, Shard* shard) {
+  std::ifstream in(file);
+  if (!in) throw SweepError(file.string() + ": cannot open");
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) throw SweepError(file.string() + ": not JSON");
+  return ManifestFromJson(j, file.string(), shard);
+}
+
+bool SamePlan(const Manifest& a, const Manifest& b, std::string* why) {
+  auto differ = [why](const std::string& what) {
+    if (why) *why = what;
+    return false;
+  };
+  if (a.sweep_name != b.sweep_name)
+    return differ("sweep name " + a.sweep_name + " vs " + b.sweep_name);
+  if (a.sweep_hash != b.sweep_hash) return differ("the sweep file's contents differ");
+  if (a.program_version != b.program_version) {
+    return differ("program version " + a.program_version + " vs " + b.program_version);
+  }
+  if (a.timeout_s != b.timeout_s) return differ("timeout_s differs");
+  if (a.param_keys != b.param_keys) return differ("the swept keys differ");
+  if (a.runs.size() != b.runs.size()) {
+    return differ(std::to_string(a.runs.size()) + " runs vs " + std::to_string(b.runs.size()));
+  }
+  for (std::size_t i = 0; i < a.runs.size(); ++i) {
+    if (a.runs[i] == b.runs[i]) continue;
+    if (a.runs[i].id == b.runs[i].id && a.runs[i].scenario_hash != b.runs[i].scenario_hash) {
+      return differ("run " + a.runs[i].id + ": scenario " + a.runs[i].scenario +
+                    " changed since the manifest was written");
+    }
+    return differ("run " + a.runs[i].id + " differs");
+  }
+  return true;
+}
+
+Shard ParseShard(const std::string& text) {
+  const auto slash = text.find('/');
+  Shard s;
+  auto parse = [](const std::string& p, std::size_t* v) {
+    const auto r = std::from_chars(p.data(), p.data() + p.size(), *v);
+    return !p.empty() && r.ec == std::errc() && r.ptr == p.data() + p.size();
+  };
+  if (slash == std::string::npos || !parse(text.substr(0, slash), &s.index) ||
+      !parse(text.substr(slash + 1), &s.count) || s.count == 0 || s.index == 0 ||
+      s.index > s.count) {
+    throw std::invalid_argument("--shard " + text + ": expected K/N with 1 <= K <= N");
+  }
+  return s;
+}
+
+}  // namespace dwa3d::sim::batch
