@@ -128,6 +128,7 @@ Decision Dwa3dPlanner::plan(const Pose& pose, const Twist& current,
   decision.score = best_g;
   decision.terms = best_terms;
   decision.dist_min_m = best->dist_min_m;
+  decision.predicted = best->predicted;
   return decision;
 }
 

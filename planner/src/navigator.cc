@@ -160,6 +160,7 @@ NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, con
     map_changed_ = true;
   }
   out.goal_index = goal_index_;
+  last_decision_.reset();
   const Eigen::Vector3d p_W = X_WB.translation();
   if (params_.clear_own_volume && p_W.allFinite()) {
     const double half_h = 0.5 * params_.dwa.h_drone_m;
@@ -228,29 +229,38 @@ NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, con
   out.subgoal_W = path_.waypoints_W[waypoint_index_];
 
   const auto t0 = Clock::now();
-  const bool final_approach =
-      params_.goal_horizon && waypoint_index_ + 1 == path_.waypoints_W.size();
-  if (final_approach) {
-    const Eigen::Vector3d goal_W = out.subgoal_W;
-    const double r_drone_m = params_.dwa.r_drone_m;
-    const bool unknown_blocks = params_.dwa.unknown_is_obstacle;
-    const RayCastFn cast = [&](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double len) {
-      const double horizon_m = std::min(len, (goal_W - o).norm() + r_drone_m);
-      const RayHit hit = map_.castRay(o, d, horizon_m, unknown_blocks);
-      return hit.hit() ? hit.distance_m : -1.0;
-    };
-    out.dwa = dwa_.plan({p_W, YawOf(X_WB)}, velocity, out.subgoal_W, cast);
-  } else {
-    out.dwa = dwa_.plan({p_W, YawOf(X_WB)}, velocity, out.subgoal_W, map_);
-  }
+  final_approach_ = params_.goal_horizon && waypoint_index_ + 1 == path_.waypoints_W.size();
+  approach_goal_W_ = out.subgoal_W;
+  out.dwa = dwa_.plan({p_W, YawOf(X_WB)}, velocity, out.subgoal_W, beamCast());
   out.times.dwa_s = Seconds(t0);
   out.command = out.dwa.command;
+  last_decision_ = out.dwa;
   if (out.dwa.emergency_brake) {
     out.state = NavigatorState::kEmergencyBrake;
   } else {
     out.state = out.replanned ? NavigatorState::kPlanning : NavigatorState::kTracking;
   }
   return out;
+}
+
+RayCastFn Navigator::beamCast() const {
+  const bool unknown_blocks = params_.dwa.unknown_is_obstacle;
+  // While the tracked waypoint is the mission goal, rays end just past it: what lies beyond the
+  // goal must not make hovering at it score worse than flying past.
+  const double r_drone_m = params_.dwa.r_drone_m;
+  const bool limit = final_approach_;
+  const Eigen::Vector3d goal_W = approach_goal_W_;
+  return [this, unknown_blocks, limit, goal_W, r_drone_m](const Eigen::Vector3d& o,
+                                                          const Eigen::Vector3d& d, double len) {
+    const double length_m = limit ? std::min(len, (goal_W - o).norm() + r_drone_m) : len;
+    const RayHit hit = map_.castRay(o, d, length_m, unknown_blocks);
+    return hit.hit() ? hit.distance_m : -1.0;
+  };
+}
+
+std::vector<BeamRay> Navigator::chosenBeam() const {
+  if (!last_decision_ || last_decision_->emergency_brake) return {};
+  return BeamRays(last_decision_->predicted, last_decision_->command, params_.dwa, beamCast());
 }
 
 }  // namespace dwa3d

@@ -101,6 +101,17 @@ BeamResult CastBeam(const Pose& predicted, const Twist& v, const Dwa3dParams& p,
   return r;
 }
 
+std::vector<BeamRay> BeamRays(const Pose& predicted, const Twist& v, const Dwa3dParams& p,
+                              const RayCastFn& cast) {
+  std::vector<BeamRay> rays;
+  CastBeam(predicted, v, p, [&](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double len) {
+    const double hit = cast(o, d, len);
+    rays.push_back({o, d, len, hit});
+    return hit;
+  });
+  return rays;
+}
+
 double DistanceTerm(double dist_min_m, const Dwa3dParams& p) {
   return std::max(0.0, (dist_min_m - p.r_drone_m) / (p.r_search_m - p.r_drone_m));
 }

@@ -10,6 +10,7 @@ namespace dwa3d::sim::apps {
 void AddFlyCommand(CLI::App& app, int& exit_code);
 void AddLidarCommand(CLI::App& app, int& exit_code);
 void AddRunCommand(CLI::App& app, int& exit_code);
+void AddRenderCommand(CLI::App& app, int& exit_code);
 void AddSuiteCommand(CLI::App& app, int& exit_code);
 void AddSweepCommand(CLI::App& app, int& exit_code);
 void AddMergeCommand(CLI::App& app, int& exit_code);

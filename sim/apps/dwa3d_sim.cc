@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   dwa3d::sim::apps::AddFlyCommand(app, exit_code);
   dwa3d::sim::apps::AddLidarCommand(app, exit_code);
   dwa3d::sim::apps::AddRunCommand(app, exit_code);
+  dwa3d::sim::apps::AddRenderCommand(app, exit_code);
   dwa3d::sim::apps::AddSuiteCommand(app, exit_code);
   dwa3d::sim::apps::AddSweepCommand(app, exit_code);
   dwa3d::sim::apps::AddMergeCommand(app, exit_code);

@@ -1,16 +1,20 @@
-// dwa3d-sim run SCENARIO.yaml --out DIR [--set key=value]... [--seed N]
+// dwa3d-sim run SCENARIO.yaml --out DIR [--set key=value]... [--seed N] [--snapshots]
+//                [--video [--video-fps F]]
 // Flies one scenario closed loop and writes its results (summary.json, trajectory.csv,
-// timing.csv, paths.json, world.xml, scenario.effective.yaml) into DIR.
+// timing.csv, paths.json, world.xml, scenario.effective.yaml, and with --snapshots or the
+// scenario's snapshots section snapshots/, with --video video.mp4) into DIR.
 // Exit 0: the run passed its criteria; 1: it failed them; 2: bad input; 3: internal error.
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "commands.h"
 #include "dwa3d/sim/atomic_file.h"
 #include "dwa3d/sim/mujoco_handle.h"
+#include "dwa3d/sim/render/run_renderer.h"
 #include "dwa3d/sim/run/criteria.h"
 #include "dwa3d/sim/run/recorder.h"
 #include "dwa3d/sim/world/world_builder.h"
@@ -25,6 +29,9 @@ struct RunOptions {
   std::string out;
   std::vector<std::string> overrides;
   std::optional<std::uint64_t> seed;
+  bool snapshots = false;
+  bool video = false;
+  std::optional<double> video_fps;
   std::string vehicle =
       (std::filesystem::path(DWA3D_SOURCE_DIR) / "models" / "hexarotor_f550.xml").string();
 };
@@ -35,6 +42,9 @@ int Run(const RunOptions& o) {
     scenario = world::LoadScenario(o.scenario);
     for (const std::string& kv : o.overrides) world::ApplyOverride(&scenario, kv);
     if (o.seed) world::ApplyOverride(&scenario, "seed=" + std::to_string(*o.seed));
+    if (o.snapshots) world::ApplyOverride(&scenario, "snapshots.enabled=true");
+    if (o.video) world::ApplyOverride(&scenario, "video.enabled=true");
+    if (o.video_fps) world::ApplyOverride(&scenario, "video.fps=" + std::to_string(*o.video_fps));
   } catch (const world::ScenarioError& e) {
     std::cerr << "dwa3d-sim run: " << e.what() << "\n";
     return 2;
@@ -52,12 +62,17 @@ int Run(const RunOptions& o) {
     WriteFileAtomically(world_file, world::BuildWorldMjcf(scenario, vehicle));
     run::SimulationConfig config = world::ToSimulationConfig(scenario, world_file);
 
+    const ModelPtr model = LoadModelFile(world_file);
+    render::CheckRenderConfig(*model, scenario.snapshots, scenario.video, config.vehicle_body);
     run::Simulation sim(config);
-    const run::RunResult result = sim.Run();
+    std::optional<render::RunRenderer> renderer;
+    if (scenario.snapshots.enabled || scenario.video.enabled) {
+      renderer.emplace(scenario.snapshots, scenario.video, out);
+    }
+    const run::RunResult result = sim.Run(renderer ? &*renderer : nullptr);
 
     run::PassCriteria criteria = world::ToPassCriteria(scenario);
     if (!criteria.avoidance.empty()) {
-      const ModelPtr model = LoadModelFile(world_file);
       const DataPtr data = MakeData(*model);
       mj_forward(model.get(), data.get());
       for (auto& a : criteria.avoidance) a.box_W = run::GeomBox_W(*model, *data, a.obstacle);
@@ -85,6 +100,7 @@ int Run(const RunOptions& o) {
           .append(observed)
           .append(" flown");
     }
+    if (renderer) extra.update(renderer->Report());
     run::WriteRun(out, result,
                   {{"scenario.effective.yaml", world::EffectiveScenarioYaml(scenario)}}, extra);
 
@@ -96,6 +112,23 @@ int Run(const RunOptions& o) {
     if (!avoidance_line.empty()) std::printf("  avoidance: %s\n", avoidance_line.c_str());
     std::printf("  emergency brakes %d, replans %d; rtf %.2f\n", result.emergency_brakes,
                 result.replans, result.real_time_factor());
+    if (renderer) {
+      const nlohmann::json report = renderer->Report();
+      for (const char* what : {"snapshots", "video"}) {
+        const nlohmann::json& r = report[what];
+        const std::string status = r["status"].get<std::string>();
+        if (status == "produced" && std::string(what) == "snapshots") {
+          std::printf("  snapshots: %d images (%s)\n", r["count"].get<int>(),
+                      r["gl"]["renderer"].get<std::string>().c_str());
+        } else if (status == "produced") {
+          std::printf("  video: %d frames at %g fps\n", r["frames"].get<int>(),
+                      r["fps"].get<double>());
+        } else if (r["reason"] != "not requested") {
+          std::printf("  %s %s: %s\n", what, status.c_str(),
+                      r["reason"].get<std::string>().c_str());
+        }
+      }
+    }
     for (const std::string& f : verdict.failures) std::printf("  failed: %s\n", f.c_str());
     std::printf("  results in %s\n", out.string().c_str());
     return verdict.pass ? 0 : 1;
@@ -117,6 +150,10 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", options->out, "results folder")->required();
   cmd->add_option("--set", options->overrides, "override a scenario key: key.path=value");
   cmd->add_option("--seed", options->seed, "override the scenario's seed");
+  cmd->add_flag("--snapshots", options->snapshots,
+                "render snapshots (the scenario's snapshots section, or its defaults)");
+  cmd->add_flag("--video", options->video, "record video.mp4 of the video camera (ffmpeg)");
+  cmd->add_option("--video-fps", options->video_fps, "video frame rate (simulated time)");
   cmd->add_option("--vehicle", options->vehicle, "vehicle MJCF model")->capture_default_str();
   cmd->callback([options, &exit_code] { exit_code = Run(*options); });
 }

@@ -143,6 +143,33 @@ TEST(Navigator, GoalHorizonKeepsTheVerticalPresetFromClimbingAwayFromTheGoal) {
   }
 }
 
+TEST(Navigator, ChosenBeamIsTheBeamOfTheChosenCommand) {
+  BoxScene scene;  // the room's +x wall is at x = 3
+  Navigator nav(Params(GlobalVariant::kNaive), {Eigen::Vector3d(2.5, 0, 1.0)});
+  EXPECT_TRUE(nav.chosenBeam().empty());  // no update yet
+  const Eigen::Vector3d p_W(1.6, 0, 1.0);
+  NavigatorOutput out;
+  for (int k = 0; k < 3; ++k) {
+    PointCloud cloud = scene.scan(PoseXYZYaw(p_W, 0.0), 32, 1024, 8.0);
+    cloud.stamp_s = k * kT;
+    out = nav.update(k * kT, PoseXYZYaw(p_W, 0.0), {}, &cloud);
+  }
+  ASSERT_EQ(out.state, NavigatorState::kTracking);
+  const std::vector<BeamRay> beam = nav.chosenBeam();
+  const Dwa3dParams& d = nav.params().dwa;
+  EXPECT_EQ(beam.size(), BeamAngles(d.psi_max_beam_rad, d.delta_psi_rad).size() *
+                             BeamAngles(d.theta_max_beam_rad, d.delta_theta_rad).size());
+  // Its nearest hit is the decision's dist_min, and every ray starts at the predicted pose.
+  double nearest = d.r_search_m;
+  for (const BeamRay& r : beam) {
+    EXPECT_TRUE(r.origin_W.isApprox(out.dwa.predicted.p_W));
+    EXPECT_NEAR(r.dir_W.norm(), 1.0, 1e-12);
+    if (r.hit_m >= 0) nearest = std::min(nearest, r.hit_m);
+  }
+  EXPECT_DOUBLE_EQ(nearest, out.dwa.dist_min_m);
+  EXPECT_LT(nearest, d.r_search_m);  // the wall 1.4 m ahead is within the beam's reach
+}
+
 TEST(Navigator, TwoGoalMissionThereAndBack) {
   BoxScene scene;
   scene.obstacles.push_back({{-0.3, -0.3, 0.0}, {0.3, 0.3, 3.0}});  // a pillar on the way

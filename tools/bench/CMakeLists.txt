@@ -20,3 +20,8 @@ if(TARGET dwa3d_planner_io)
   target_compile_definitions(bench_global PRIVATE DWA3D_SOURCE_DIR="${DWA3D_SOURCE_DIR}")
   dwa3d_target_options(bench_global)
 endif()
+# Offscreen rendering: ms per 1280 x 720 frame with and without the voxel overlay.
+add_executable(bench_render bench_render.cc)
+target_link_libraries(bench_render PRIVATE dwa3d_sim_render dwa3d_sim_world benchmark::benchmark)
+target_compile_definitions(bench_render PRIVATE DWA3D_SOURCE_DIR="${DWA3D_SOURCE_DIR}")
+dwa3d_target_options(bench_render)

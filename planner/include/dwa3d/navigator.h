@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -108,6 +109,11 @@ class Navigator {
   bool missionComplete() const { return goal_index_ >= goals_.size(); }
   const NavigatorParams& params() const { return params_; }
 
+  // The beam of the command chosen by the last update(), cast again on the map as it is now
+  // (rays that met something have hit_m >= 0); empty when that update chose no command (no
+  // map, no path, an emergency brake). For display: it costs one beam, only when asked.
+  std::vector<BeamRay> chosenBeam() const;
+
  private:
   bool planTo(double t_s, const Eigen::Vector3d& p_W, NavigatorOutput* out);
   void advanceWaypoint(const Eigen::Vector3d& p_W);
@@ -126,6 +132,11 @@ class Navigator {
   double last_plan_t_s_ = 0.0;
   double last_check_t_s_ = 0.0;
   bool map_changed_ = false;
+  // The ray cast DWA-3D used in the last update (the final approach limits it to the goal).
+  RayCastFn beamCast() const;
+  bool final_approach_ = false;
+  Eigen::Vector3d approach_goal_W_ = Eigen::Vector3d::Zero();
+  std::optional<Decision> last_decision_;
 };
 
 // Yaw of a pose about W's z axis.

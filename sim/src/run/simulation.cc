@@ -59,6 +59,31 @@ const char* ToString(Outcome o) {
   return "?";
 }
 
+namespace {
+constexpr std::pair<unsigned, const char*> kEventNames[] = {
+    {kEventStart, "start"},
+    {kEventFirstObstacle, "first_obstacle"},
+    {kEventEmergencyBrake, "emergency_brake"},
+    {kEventCollision, "collision"},
+    {kEventGoalReached, "goal_reached"},
+    {kEventEnd, "end"}};
+}  // namespace
+
+std::vector<std::string> EventNames(unsigned events) {
+  std::vector<std::string> names;
+  for (const auto& [bit, name] : kEventNames) {
+    if (events & bit) names.push_back(name);
+  }
+  return names;
+}
+
+unsigned EventFromName(const std::string& name) {
+  for (const auto& [bit, n] : kEventNames) {
+    if (name == n) return bit;
+  }
+  return 0;
+}
+
 void SimulationConfig::Validate() const {
   Require(!world_mjcf.empty(), "world_mjcf", "is empty");
   Require(start_p_W.allFinite() && std::isfinite(start_yaw_rad), "start", "must be finite");
@@ -151,7 +176,7 @@ Simulation::Simulation(const SimulationConfig& config) : impl_(std::make_unique<
 
 Simulation::~Simulation() = default;
 
-RunResult Simulation::Run() {
+RunResult Simulation::Run(RunObserver* observer) {
   Impl& s = *impl_;
   const SimulationConfig& c = s.config;
   const auto wall_start = std::chrono::steady_clock::now();
@@ -183,6 +208,21 @@ RunResult Simulation::Run() {
     r.outcome = o;
     r.reason = std::move(reason);
   };
+  // Observer state: the latest frame (true sensor pose) and the events still to report.
+  std::optional<PointCloud> observed_cloud;
+  unsigned events = 0;
+  bool started = false, obstacle_seen = false, braking = false;
+  auto observe = [&](unsigned ev) {
+    RunView view;
+    view.t_s = s.vehicle->time_s();
+    view.model = &m;
+    view.data = &s.vehicle->data();
+    view.navigator = s.navigator.get();
+    view.trajectory = &r.trajectory;
+    view.last_cloud = observed_cloud ? &*observed_cloud : nullptr;
+    view.events = ev;
+    observer->Observe(view);
+  };
 
   // An exception inside the loop (a sensor or planner error) ends the run as "error" and keeps
   // the trajectory so far.
@@ -201,6 +241,7 @@ RunResult Simulation::Run() {
           cloud.stamp_s = frame->stamp_s;
           cloud.points_S.reserve(frame->points.size());
           for (const auto& p : frame->points) cloud.points_S.push_back(p.p_S);
+          if (observer) observed_cloud = cloud;
           if (navigating || s.drift) {  // drift: inserted at the cycle, from the estimate
             pending_cloud = std::move(cloud);
           } else {
@@ -275,7 +316,21 @@ RunResult Simulation::Run() {
               (r.paths.empty() || r.paths.back().waypoints_W != s.navigator->path())) {
             r.paths.push_back({t, s.navigator->path()});
           }
+          if (!started) events |= kEventStart;
+          started = true;
+          const bool dwa_ran = out.state == NavigatorState::kTracking ||
+                               out.state == NavigatorState::kPlanning ||
+                               out.state == NavigatorState::kEmergencyBrake;
+          const bool brake = out.state == NavigatorState::kEmergencyBrake;
+          if (dwa_ran && !obstacle_seen &&
+              (brake || out.dwa.dist_min_m < c.navigator.dwa.r_search_m)) {
+            obstacle_seen = true;
+            events |= kEventFirstObstacle;
+          }
+          if (brake && !braking) events |= kEventEmergencyBrake;
+          braking = brake;
           if (out.goal_index != goal_index) {  // a new goal: progress is measured afresh
+            if (out.goal_index < c.goals_W.size()) events |= kEventGoalReached;
             goal_index = out.goal_index;
             best_goal_distance = std::numeric_limits<double>::infinity();
           }
@@ -313,6 +368,10 @@ RunResult Simulation::Run() {
         }
       }
 
+      if (observer && (events != 0 || s.vehicle->time_s() >= observer->NextTime_s() - 1e-9)) {
+        observe(events);
+        events = 0;
+      }
       if (!s.movers.empty()) {
         const vehicle::RigidBodyState x = s.vehicle->State();
         const std::size_t gi = std::min(s.navigator->goals().size() - 1, goal_index);
@@ -358,6 +417,17 @@ RunResult Simulation::Run() {
   } catch (const std::exception& e) {
     finish(Outcome::kError, std::string("internal error at t=") +
                                 std::to_string(s.vehicle->time_s()) + " s: " + e.what());
+  }
+  if (observer) {
+    if (r.outcome == Outcome::kSuccess) events |= kEventGoalReached;
+    if (r.outcome == Outcome::kCollision) events |= kEventCollision;
+    try {
+      observe(events | kEventEnd);
+    } catch (const std::exception& e) {
+      if (r.outcome != Outcome::kError) {
+        finish(Outcome::kError, std::string("internal error in the run's observer: ") + e.what());
+      }
+    }
   }
   // MuJoCo resets mjData (time included) on the instabilities that end a diverged run.
   r.sim_time_s = r.outcome == Outcome::kDiverged ? t_good : s.vehicle->time_s();

@@ -228,6 +228,24 @@ class Reader {
       }
     }
   }
+  void Field(const std::string& key, std::vector<double>* v, bool required = false) {
+    if (auto n = Get(key, required)) {
+      if (!n.IsSequence()) Throw(*ctx_, n.Mark(), Key(key), "expected a list of numbers");
+      v->clear();
+      for (std::size_t i = 0; i < n.size(); ++i) {
+        v->push_back(ToDouble(n[i], key + "." + std::to_string(i), false));
+      }
+    }
+  }
+  void Field(const std::string& key, std::vector<std::string>* v, bool required = false) {
+    if (auto n = Get(key, required)) {
+      if (!n.IsSequence()) Throw(*ctx_, n.Mark(), Key(key), "expected a list of names");
+      v->clear();
+      for (std::size_t i = 0; i < n.size(); ++i) {
+        v->push_back(Scalar(n[i], key + "." + std::to_string(i)));
+      }
+    }
+  }
   // A file path, resolved against the scenario's folder; must exist. "" means none.
   void Path(const std::string& key, fs::path* v, bool required = false) {
     if (auto n = Get(key, required)) {
@@ -384,6 +402,16 @@ class Writer {
     if (v->empty()) *out_ << YAML::Flow;
     *out_ << YAML::BeginSeq;
     for (const auto& p : *v) Vector(p);
+    *out_ << YAML::EndSeq;
+  }
+  void Field(const std::string& key, const std::vector<double>* v, bool = false) {
+    *out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (double x : *v) *out_ << FormatDouble(x);
+    *out_ << YAML::EndSeq;
+  }
+  void Field(const std::string& key, const std::vector<std::string>* v, bool = false) {
+    *out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const auto& x : *v) *out_ << YAML::DoubleQuoted << x;
     *out_ << YAML::EndSeq;
   }
   void Path(const std::string& key, const fs::path* v, bool = false) {
@@ -749,6 +777,84 @@ void VisitCriteria(V& v, Criteria& c) {
   CheckPositive(v, "time_limit_s", c.time_limit_s);
 }
 
+template <class V>
+void VisitOverlays(V& v, render::OverlayToggles& o) {
+  v.Field("trajectory", &o.trajectory);
+  v.Field("global_path", &o.global_path);
+  v.Field("subgoal", &o.subgoal);
+  v.Field("goals", &o.goals);
+  v.Field("voxels", &o.voxels);
+  v.Field("lidar", &o.lidar);
+  v.Field("beam", &o.beam);
+}
+
+template <class V>
+void CheckImageSize(V& v, int width, int height, bool even) {
+  v.Check(width >= 16 && width <= 8192, "width", "must be in [16, 8192] pixels");
+  v.Check(height >= 16 && height <= 8192, "height", "must be in [16, 8192] pixels");
+  v.Check(!even || width % 2 == 0, "width", "must be even (H.264, 4:2:0)");
+  v.Check(!even || height % 2 == 0, "height", "must be even (H.264, 4:2:0)");
+}
+
+// A camera name a frame can use: built in, or one of the world's (any name when an MJCF
+// include may define it; the run checks the model before it starts).
+template <class V>
+void CheckCamera(V& v, const std::string& key, const std::string& name, const World& world) {
+  bool known = render::IsBuiltInCamera(name) || !world.mjcf_include.empty();
+  for (const NamedCamera& c : world.cameras) known = known || c.name == name;
+  v.Check(known, key,
+          "no camera named '" + name +
+              "' (expected chase, top, side, forward or a world.cameras "
+              "name)");
+}
+
+template <class V>
+void VisitSnapshots(V& v, render::SnapshotConfig& c, const World& world) {
+  v.Field("enabled", &c.enabled);
+  v.Field("cameras", &c.cameras);
+  v.Field("times_s", &c.times_s);
+  v.Field("every_s", &c.every_s);
+  v.Field("events", &c.events);
+  v.Field("width", &c.width);
+  v.Field("height", &c.height);
+  v.Field("max_images", &c.max_images);
+  v.Field("contact_sheet_columns", &c.contact_sheet_columns);
+  v.Field("contact_sheet_thumb_width", &c.contact_sheet_thumb_width);
+  v.Section("overlays", [&](V& o) { VisitOverlays(o, c.overlays); });
+  v.Check(!c.cameras.empty(), "cameras", "needs at least one camera");
+  for (std::size_t i = 0; i < c.cameras.size(); ++i) {
+    CheckCamera(v, "cameras." + std::to_string(i), c.cameras[i], world);
+  }
+  for (std::size_t i = 0; i < c.times_s.size(); ++i) {
+    v.Check(c.times_s[i] >= 0.0, "times_s." + std::to_string(i), "must be >= 0");
+  }
+  v.Check(c.every_s >= 0.0, "every_s", "must be >= 0 (0: never)");
+  for (std::size_t i = 0; i < c.events.size(); ++i) {
+    v.Check(run::EventFromName(c.events[i]) != 0, "events." + std::to_string(i),
+            "unknown event '" + c.events[i] +
+                "' (expected start, first_obstacle, emergency_brake, collision, goal_reached or "
+                "end)");
+  }
+  CheckImageSize(v, c.width, c.height, false);
+  v.Check(c.max_images >= 1, "max_images", "must be >= 1");
+  v.Check(c.contact_sheet_columns >= 1, "contact_sheet_columns", "must be >= 1");
+  v.Check(c.contact_sheet_thumb_width >= 16 && c.contact_sheet_thumb_width <= 4096,
+          "contact_sheet_thumb_width", "must be in [16, 4096] pixels");
+}
+
+template <class V>
+void VisitVideo(V& v, render::VideoConfig& c, const World& world) {
+  v.Field("enabled", &c.enabled);
+  v.Field("camera", &c.camera);
+  v.Field("fps", &c.fps);
+  v.Field("width", &c.width);
+  v.Field("height", &c.height);
+  v.Section("overlays", [&](V& o) { VisitOverlays(o, c.overlays); });
+  CheckCamera(v, "camera", c.camera, world);
+  v.Check(c.fps > 0.0 && c.fps <= 240.0, "fps", "must be in (0, 240]");
+  CheckImageSize(v, c.width, c.height, true);
+}
+
 bool Inside(const Arena& a, const Eigen::Vector3d& p) {
   return (p.array() >= a.min_W.array()).all() && (p.array() <= a.max_W.array()).all();
 }
@@ -772,7 +878,24 @@ void VisitScenario(V& v, Scenario& s) {
     w.List("moving_obstacles", &s.world.moving_obstacles,
            [](V& o, MovingObstacle& e) { VisitMover(o, e); });
     w.Path("mjcf_include", &s.world.mjcf_include);
+    w.List("cameras", &s.world.cameras, [](V& c, NamedCamera& e) {
+      c.Field("name", &e.name, true);
+      c.Field("pos_W", &e.pos_W, true);
+      c.Field("lookat_W", &e.lookat_W, true);
+      c.Field("fovy_deg", &e.fovy_deg);
+      c.Check(!e.name.empty() && !render::IsBuiltInCamera(e.name) && e.name != "fpv", "name",
+              "must be a new name (chase, top, side, forward and fpv are taken)");
+      c.Check((e.lookat_W - e.pos_W).norm() > 1e-6, "lookat_W", "must differ from pos_W");
+      c.Check(e.fovy_deg > 0.0 && e.fovy_deg < 180.0, "fovy_deg", "must be in (0, 180)");
+    });
     if constexpr (V::kReading) {
+      std::set<std::string> cameras;
+      for (std::size_t i = 0; i < s.world.cameras.size(); ++i) {
+        if (!cameras.insert(s.world.cameras[i].name).second) {
+          w.Fail("cameras." + std::to_string(i) + ".name",
+                 "duplicate camera name '" + s.world.cameras[i].name + "'");
+        }
+      }
       std::set<std::string> names;
       for (std::size_t i = 0; i < s.world.obstacles.size(); ++i) {
         if (!names.insert(s.world.obstacles[i].name).second) {
@@ -857,6 +980,8 @@ void VisitScenario(V& v, Scenario& s) {
       }
     }
   });
+  v.Section("snapshots", [&](V& sn) { VisitSnapshots(sn, s.snapshots, s.world); });
+  v.Section("video", [&](V& vi) { VisitVideo(vi, s.video, s.world); });
 }
 
 // Fails at the line of the deepest key of `dotted` that the document has (the existing

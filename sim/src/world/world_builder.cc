@@ -1,6 +1,7 @@
 #include "dwa3d/sim/world/world_builder.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -287,8 +288,24 @@ std::string BuildWorldMjcf(const Scenario& scenario, const fs::path& vehicle_mod
     s << "  <include file=\"" << XmlEscape(IncludePath(scenario.world.mjcf_include)) << "\"/>\n";
   }
   s << "  <size nconmax=\"" << nconmax << "\" njmax=\"" << njmax << "\"/>\n";
+  // The offscreen buffer holds the largest frame the scenario asks for (at least 1280 x 720).
+  const int offwidth = std::max({1280, scenario.snapshots.width, scenario.video.width});
+  const int offheight = std::max({720, scenario.snapshots.height, scenario.video.height});
+  s << "  <visual>\n    <global offwidth=\"" << offwidth << "\" offheight=\"" << offheight
+    << "\"/>\n  </visual>\n";
   if (!assets.str().empty()) s << "  <asset>\n" << assets.str() << "  </asset>\n";
-  s << "  <worldbody>\n" << body.out().str() << "  </worldbody>\n";
+  s << "  <worldbody>\n" << body.out().str();
+  for (const NamedCamera& c : scenario.world.cameras) {
+    // MuJoCo cameras look along their -z with y up: x = forward x up_W, y = x x forward.
+    const Eigen::Vector3d f = (c.lookat_W - c.pos_W).normalized();
+    Eigen::Vector3d x = f.cross(Eigen::Vector3d::UnitZ());
+    if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitX();  // looking straight up or down
+    x.normalize();
+    const Eigen::Vector3d y = x.cross(f);
+    s << "    <camera name=\"" << XmlEscape(c.name) << "\" pos=\"" << Vec(c.pos_W) << "\" xyaxes=\""
+      << Vec(x) << " " << Vec(y) << "\" fovy=\"" << Num(c.fovy_deg) << "\"/>\n";
+  }
+  s << "  </worldbody>\n";
   s << "</mujoco>\n";
   return s.str();
 }

@@ -222,6 +222,35 @@ TEST_F(WorldBuilder, IncludesTheScenarioMjcf) {
   EXPECT_TRUE(GeomPos(c, "pillar").isApprox(Eigen::Vector3d(1, 1, 1)));
 }
 
+TEST_F(WorldBuilder, ScenarioCamerasAndTheOffscreenBuffer) {
+  const Scenario s = ParseScenario(R"(name: cams
+world:
+  cameras:
+    - {name: corner, pos_W: [2, -2, 3], lookat_W: [0, 0, 1], fovy_deg: 50}
+    - {name: overhead, pos_W: [0, 0, 5], lookat_W: [0, 0, 0]}
+mission: {goal_W: [1, 0, 1]}
+snapshots: {enabled: true, cameras: [corner, top], width: 1920, height: 1080, every_s: 2}
+video: {camera: overhead, width: 640, height: 480, fps: 30}
+)",
+                                   "cams.yaml", ".");
+  EXPECT_TRUE(ParseScenario(EffectiveScenarioYaml(s), "e.yaml", ".") == s);
+  EXPECT_EQ(s.snapshots.cameras, (std::vector<std::string>{"corner", "top"}));
+  EXPECT_DOUBLE_EQ(s.video.fps, 30.0);
+  const Compiled c = Compile(s, dir_ / "cams");
+  EXPECT_EQ(c.model->vis.global.offwidth, 1920);  // the largest frame asked for
+  EXPECT_EQ(c.model->vis.global.offheight, 1080);
+  for (const auto& cam : s.world.cameras) {
+    const int id = mj_name2id(c.model.get(), mjOBJ_CAMERA, cam.name.c_str());
+    ASSERT_GE(id, 0) << cam.name;
+    // A MuJoCo camera looks along its -z axis: toward lookat_W.
+    const double* R = c.data->cam_xmat + 9 * id;
+    const Eigen::Vector3d minus_z(-R[2], -R[5], -R[8]);
+    EXPECT_TRUE(minus_z.isApprox((cam.lookat_W - cam.pos_W).normalized(), 1e-9)) << cam.name;
+    EXPECT_TRUE(Eigen::Map<const Eigen::Vector3d>(c.data->cam_xpos + 3 * id).isApprox(cam.pos_W));
+    EXPECT_NEAR(c.model->cam_fovy[id], cam.fovy_deg, 1e-9);
+  }
+}
+
 TEST_F(WorldBuilder, MissingVehicleModelIsAnError) {
   const Scenario s = ParseScenario("name: x\nmission: {goal_W: [1, 0, 1]}\n", "x.yaml", dir_);
   EXPECT_THROW(BuildWorldMjcf(s, dir_ / "nope.xml"), ScenarioError);

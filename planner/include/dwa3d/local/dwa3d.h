@@ -49,6 +49,7 @@ struct Decision {
   double score = 0.0;            // G of the chosen command (0 on emergency brake)
   Terms terms;                   // of the chosen command
   double dist_min_m = 0.0;       // of the chosen command's beam
+  Pose predicted;                // the chosen command's predicted pose (its beam's origin)
   std::size_t candidates = 0;    // |V_s and V_d|
   std::size_t admissible = 0;    // |V_r|
   std::size_t rays_cast = 0;     // over all candidates

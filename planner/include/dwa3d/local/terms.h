@@ -55,6 +55,18 @@ struct BeamResult {
 BeamResult CastBeam(const Pose& predicted, const Twist& v, const Dwa3dParams& p,
                     const RayCastFn& cast);
 
+// One ray of a beam and what it met, for display and inspection.
+struct BeamRay {
+  Eigen::Vector3d origin_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d dir_W = Eigen::Vector3d::UnitX();  // unit
+  double length_m = 0.0;                             // L_ij
+  double hit_m = -1.0;                               // distance to what it met; < 0: nothing
+};
+
+// The rays CastBeam casts (same order, same cast), each with its result.
+std::vector<BeamRay> BeamRays(const Pose& predicted, const Twist& v, const Dwa3dParams& p,
+                              const RayCastFn& cast);
+
 // Dist = max(0, (dist_min - R_drone) / (r_search - R_drone)).
 double DistanceTerm(double dist_min_m, const Dwa3dParams& p);
 

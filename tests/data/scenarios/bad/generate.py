@@ -47,6 +47,11 @@ cases = {
  'not_a_mapping': ("- name: bad #<\n- seed: 1\n", '(document)'),
  'wind_gust_validator': (base() + "wind:\n  gusts:\n    - {start_s: 1, rise_s: 0.5, hold_s: -1, amplitude_W_mps: [1, 0, 0]} #<\n", 'wind.gusts.0'),
  'wind_region_inverted': (base() + "wind:\n  region: {enabled: true, min_W: [0, 0, 0], max_W: [1, -1, 2]} #<\n", 'wind.region.max_W'),
+ 'snapshot_unknown_camera': (base() + "snapshots:\n  enabled: true\n  cameras: [chase, drone_eye] #<\n", 'snapshots.cameras.1'),
+ 'snapshot_unknown_event': (base() + "snapshots:\n  events: [start, landing] #<\n", 'snapshots.events.1'),
+ 'snapshot_negative_time': (base() + "snapshots:\n  times_s: [1, -2] #<\n", 'snapshots.times_s.1'),
+ 'video_odd_width': (base() + "video:\n  width: 641 #<\n", 'video.width'),
+ 'camera_looks_at_itself': (base(world_extra="  cameras:\n    - {name: corner, pos_W: [1, 1, 1], lookat_W: [1, 1, 1]} #<\n"), 'world.cameras.0.lookat_W'),
  'wind_random_validator': (base() + "wind:\n  random: {enabled: true, speed_min_mps: 3, speed_max_mps: 1} #<\n", 'wind.random'),
 }
 for f in os.listdir(D):

@@ -134,6 +134,42 @@ struct RunResult {
   double real_time_factor() const { return wall_time_s > 0 ? sim_time_s / wall_time_s : 0.0; }
 };
 
+// What happened in a run, for observers (bit flags).
+enum RunEvent : unsigned {
+  kEventStart = 1u << 0,           // the first navigator cycle after the initial hover
+  kEventFirstObstacle = 1u << 1,   // the first cycle DWA-3D's beam met something
+  kEventEmergencyBrake = 1u << 2,  // a cycle entering an emergency brake
+  kEventCollision = 1u << 3,
+  kEventGoalReached = 1u << 4,  // each mission goal, the last one included
+  kEventEnd = 1u << 5,          // the run is over (whatever its outcome)
+};
+// Names of the events in `events` ("start", "first_obstacle", "emergency_brake", "collision",
+// "goal_reached", "end"), in that order.
+std::vector<std::string> EventNames(unsigned events);
+// The bit of one name above; 0 for an unknown name.
+unsigned EventFromName(const std::string& name);
+
+// A read-only view of the run at one physics step, for observers (e.g. the snapshot renderer).
+struct RunView {
+  double t_s = 0.0;
+  const mjModel* model = nullptr;
+  const mjData* data = nullptr;  // the true state
+  const Navigator* navigator = nullptr;
+  const std::vector<TrajectorySample>* trajectory = nullptr;  // so far
+  const PointCloud* last_cloud = nullptr;  // the latest LiDAR frame, true X_WS; null before one
+  unsigned events = 0;                     // RunEvent bits
+};
+
+// Watches a run without changing it: it must not throw (an exception ends the run as an error).
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  // The simulated time of the next look it wants: the loop calls Observe at the first physics
+  // step at or after it, at every event, and once at the end (kEventEnd).
+  virtual double NextTime_s() const = 0;
+  virtual void Observe(const RunView& view) = 0;
+};
+
 class Simulation {
  public:
   // Loads the world, finds the vehicle and the lidar site, builds the Embree scene. Throws
@@ -143,7 +179,8 @@ class Simulation {
   Simulation& operator=(const Simulation&) = delete;
   ~Simulation();
 
-  RunResult Run();
+  // Flies the run. `observer` (optional, not owned) sees it as it goes.
+  RunResult Run(RunObserver* observer = nullptr);
 
  private:
   struct Impl;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "dwa3d/navigator.h"
+#include "dwa3d/sim/render/render_config.h"
 #include "dwa3d/sim/run/criteria.h"
 #include "dwa3d/sim/run/mover.h"
 #include "dwa3d/sim/sensors/lidar.h"
@@ -97,11 +98,20 @@ struct Arena {
   bool ceiling = true;
 };
 
+// A camera placed in the world (an MJCF <camera>), for snapshots and `dwa3d-sim render`.
+struct NamedCamera {
+  std::string name;  // unique; not chase, top, side or forward
+  Eigen::Vector3d pos_W = Eigen::Vector3d(0, -4, 3);
+  Eigen::Vector3d lookat_W = Eigen::Vector3d(0, 0, 1);
+  double fovy_deg = 60.0;
+};
+
 struct World {
   Arena arena;
   std::vector<Obstacle> obstacles;
   std::vector<MovingObstacle> moving_obstacles;
   std::filesystem::path mjcf_include;  // optional extra MJCF (absolute after loading; empty: none)
+  std::vector<NamedCamera> cameras;
 };
 
 struct StartPose {
@@ -176,6 +186,8 @@ struct Scenario {
   vehicle::WindConfig wind;
   LocalizationConfig localization;
   Criteria criteria;
+  render::SnapshotConfig snapshots;  // section `snapshots:`
+  render::VideoConfig video;         // section `video:`
 };
 
 // Reads and validates a scenario file. Throws ScenarioError.
