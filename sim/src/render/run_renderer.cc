@@ -335,7 +335,11 @@ RunRenderer::RunRenderer(const SnapshotConfig& snapshots, const VideoConfig& vid
     std::sort(s.times.begin(), s.times.end());
     if (s.snap.every_s > 0) s.next_periodic = 0.0;
   }
-  if (s.video.enabled) s.next_frame = 0.0;
+  if (s.video.enabled) {
+    s.next_frame = 0.0;
+    std::error_code ec;
+    fs::remove(out_dir / "video.mp4", ec);  // nor a stale video
+  }
   if (!s.snap.enabled) s.reason = "not requested";
 }
 

@@ -119,6 +119,7 @@ struct Simulation::Impl {
   std::unique_ptr<sensors::OdometryEmulator> odometry;
   std::optional<HeightFusion> height_fusion;
   std::vector<char> is_drone_geom;
+  std::vector<char> is_obstacle_geom;  // not the drone, the ground plane or the arena shell
   std::vector<Mover> movers;
   std::vector<int> mover_mocap_ids;
   int physics_per_nav = 1;
@@ -135,8 +136,13 @@ Simulation::Simulation(const SimulationConfig& config) : impl_(std::make_unique<
   Require(mj_name2id(model.get(), mjOBJ_SITE, config.lidar_site.c_str()) >= 0, "lidar_site",
           "no site '" + config.lidar_site + "' in the world");
   s.is_drone_geom.assign(static_cast<size_t>(model->ngeom), 0);
+  s.is_obstacle_geom.assign(static_cast<size_t>(model->ngeom), 0);
+  const int arena = mj_name2id(model.get(), mjOBJ_BODY, "arena");
   for (int g = 0; g < model->ngeom; ++g) {
-    s.is_drone_geom[static_cast<size_t>(g)] = model->body_rootid[model->geom_bodyid[g]] == body;
+    const int root = model->body_rootid[model->geom_bodyid[g]];
+    s.is_drone_geom[static_cast<size_t>(g)] = root == body;
+    s.is_obstacle_geom[static_cast<size_t>(g)] =
+        root != body && model->geom_bodyid[g] != arena && model->geom_type[g] != mjGEOM_PLANE;
   }
   for (const auto& mb : config.movers) {
     const int id = mj_name2id(model.get(), mjOBJ_BODY, mb.body.c_str());
@@ -241,7 +247,14 @@ RunResult Simulation::Run(RunObserver* observer) {
           cloud.stamp_s = frame->stamp_s;
           cloud.points_S.reserve(frame->points.size());
           for (const auto& p : frame->points) cloud.points_S.push_back(p.p_S);
-          if (observer) observed_cloud = cloud;
+          if (observer) {
+            observed_cloud = cloud;
+            for (const auto& p : frame->points) {
+              if (obstacle_seen) break;
+              obstacle_seen = p.geom_id >= 0 && s.is_obstacle_geom[static_cast<size_t>(p.geom_id)];
+              if (obstacle_seen) events |= kEventFirstObstacle;
+            }
+          }
           if (navigating || s.drift) {  // drift: inserted at the cycle, from the estimate
             pending_cloud = std::move(cloud);
           } else {
@@ -318,15 +331,7 @@ RunResult Simulation::Run(RunObserver* observer) {
           }
           if (!started) events |= kEventStart;
           started = true;
-          const bool dwa_ran = out.state == NavigatorState::kTracking ||
-                               out.state == NavigatorState::kPlanning ||
-                               out.state == NavigatorState::kEmergencyBrake;
           const bool brake = out.state == NavigatorState::kEmergencyBrake;
-          if (dwa_ran && !obstacle_seen &&
-              (brake || out.dwa.dist_min_m < c.navigator.dwa.r_search_m)) {
-            obstacle_seen = true;
-            events |= kEventFirstObstacle;
-          }
           if (brake && !braking) events |= kEventEmergencyBrake;
           braking = brake;
           if (out.goal_index != goal_index) {  // a new goal: progress is measured afresh

@@ -241,7 +241,8 @@ std::optional<LidarFrame> LidarEmulator::Scan(const EmbreeScene& scene, const Se
       const Eigen::Vector3d p_S = BeamOrigin_S(c) + (range_m - n) * d_S;
       frame.points.push_back({p_S.cast<float>(), static_cast<float>(range_m),
                               static_cast<std::uint16_t>(r), static_cast<std::uint16_t>(c),
-                              static_cast<float>(t_offset_s)});
+                              static_cast<float>(t_offset_s),
+                              from_dust || !hit ? -1 : static_cast<std::int32_t>(hit->geom_id)});
       frame.range_image_m[static_cast<size_t>(r) * static_cast<size_t>(columns) +
                           static_cast<size_t>(c)] = static_cast<float>(range_m);
     }

@@ -45,7 +45,7 @@ TEST(SnapshotsCli, RunWithSnapshotsAndVideoProducesThemAll) {
   EXPECT_EQ(index["status"], "produced");
   EXPECT_FALSE(index["gl"]["renderer"].get<std::string>().empty());
   std::set<std::string> events;
-  std::set<double> scheduled;
+  std::set<double> scheduled;  // every image's time (a scheduled one may carry events)
   for (const auto& im : index["images"]) {
     const fs::path file = out / "snapshots" / im["file"].get<std::string>();
     ASSERT_TRUE(fs::exists(file)) << file;
@@ -55,7 +55,7 @@ TEST(SnapshotsCli, RunWithSnapshotsAndVideoProducesThemAll) {
     EXPECT_GT(dwa3d::sim::render::LuminanceStdDev(png), 5.0) << file;
     EXPECT_EQ(im["renderer"], index["gl"]["renderer"]);
     for (const auto& e : im["events"]) events.insert(e.get<std::string>());
-    if (im["events"].empty()) scheduled.insert(std::round(im["t_s"].get<double>() * 1e3) / 1e3);
+    scheduled.insert(std::round(im["t_s"].get<double>() * 1e3) / 1e3);
   }
   for (const char* e : {"start", "first_obstacle", "goal_reached", "end"}) {
     EXPECT_TRUE(events.count(e)) << "no snapshot on " << e;

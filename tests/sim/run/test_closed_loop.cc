@@ -19,22 +19,29 @@ namespace fs = std::filesystem;
 
 // The 6 x 6 x 6 m arena (its nets as thin walls), the wall 1 m high x 1.5 m long x 0.3 m wide
 // between start and goal, and the hexarotor.
-fs::path WriteWallWorld() {
+fs::path WriteWallWorld(bool wall = true, const char* nets_body = "nets") {
   const fs::path model = fs::path(DWA3D_SOURCE_DIR) / "models" / "hexarotor_f550.xml";
   // One file per process: ctest runs these test cases in parallel.
   const fs::path file =
       fs::temp_directory_path() / ("dwa3d_wall_world_" + std::to_string(::getpid()) + ".xml");
   // MuJoCo 2.2 resolves <include> against the including file's folder, even absolute paths.
-  std::ofstream(file) << R"(<mujoco model="wall_world">
-  <include file=")" << fs::relative(model, file.parent_path()).string()
-                      << R"("/>
+  std::ofstream(file)
+      << R"(<mujoco model="wall_world">
+  <include file=")"
+      << fs::relative(model, file.parent_path()).string() << R"("/>
   <size nconmax="2000" njmax="4000"/>
   <worldbody>
-    <geom name="wall" type="box" pos="0 0 0.5" size="0.15 0.75 0.5" rgba="0.8 0.2 0.2 1"/>
-    <geom name="net_n" type="box" pos="0 3.05 3" size="3.1 0.05 3"/>
-    <geom name="net_s" type="box" pos="0 -3.05 3" size="3.1 0.05 3"/>
-    <geom name="net_e" type="box" pos="3.05 0 3" size="0.05 3 3"/>
-    <geom name="net_w" type="box" pos="-3.05 0 3" size="0.05 3 3"/>
+)"
+      << (wall
+              ? R"(    <geom name="wall" type="box" pos="0 0 0.5" size="0.15 0.75 0.5" rgba="0.8 0.2 0.2 1"/>
+)"
+              : "")
+      << "    <body name=\"" << nets_body << R"(">
+      <geom name="net_n" type="box" pos="0 3.05 3" size="3.1 0.05 3"/>
+      <geom name="net_s" type="box" pos="0 -3.05 3" size="3.1 0.05 3"/>
+      <geom name="net_e" type="box" pos="3.05 0 3" size="0.05 3 3"/>
+      <geom name="net_w" type="box" pos="-3.05 0 3" size="0.05 3 3"/>
+    </body>
   </worldbody>
 </mujoco>
 )";
@@ -126,6 +133,62 @@ TEST(ClosedLoop, SameSeedGivesTheSameTrajectory) {
   c.seed = 4;
   EXPECT_FALSE(TrajectoryCsv(Simulation(c).Run()) == TrajectoryCsv(a))
       << "another seed, other noise and drift";
+}
+
+// Records every look: when, and which events.
+struct EventLog : RunObserver {
+  double next = 0.0;
+  std::vector<std::pair<double, unsigned>> looks;
+  double NextTime_s() const override { return next; }
+  void Observe(const RunView& view) override {
+    looks.emplace_back(view.t_s, view.events);
+    while (next <= view.t_s + 1e-9) next += 0.5;
+  }
+  std::vector<double> TimesOf(unsigned event) const {
+    std::vector<double> t;
+    for (const auto& [time, events] : looks) {
+      if (events & event) t.push_back(time);
+    }
+    return t;
+  }
+};
+
+TEST(ClosedLoop, ObserverSeesTheEventsAndChangesNothing) {
+  SimulationConfig c = WallConfig(Dwa3dParams::Lateral());
+  c.time_limit_s = 3.0;
+  EventLog log;
+  const RunResult watched = Simulation(c).Run(&log);
+  EXPECT_TRUE(TrajectoryCsv(watched) == TrajectoryCsv(Simulation(c).Run()));
+  // The wall is in the first LiDAR frame; navigation starts after the 1 s hover; the run ends
+  // on its time limit, seen last.
+  ASSERT_EQ(log.TimesOf(kEventFirstObstacle).size(), 1u);
+  EXPECT_LT(log.TimesOf(kEventFirstObstacle)[0], 0.15);
+  ASSERT_EQ(log.TimesOf(kEventStart).size(), 1u);
+  EXPECT_NEAR(log.TimesOf(kEventStart)[0], c.initial_hover_s, 1e-6);
+  ASSERT_EQ(log.TimesOf(kEventEnd).size(), 1u);
+  EXPECT_EQ(log.looks.back().second & kEventEnd, kEventEnd);
+  EXPECT_NEAR(log.looks.back().first, 3.0, 1e-6);
+  EXPECT_TRUE(log.TimesOf(kEventGoalReached).empty());
+  EXPECT_TRUE(log.TimesOf(kEventCollision).empty());
+  // The looks it asked for: t = 0, 0.5, ..., 3 (the last with the end).
+  int scheduled = 0;
+  for (const auto& [t, events] : log.looks) {
+    scheduled += std::abs(t / 0.5 - std::round(t / 0.5)) < 1e-6 ? 1 : 0;
+  }
+  EXPECT_EQ(scheduled, 7);
+  EXPECT_EQ(EventNames(kEventStart | kEventEnd), (std::vector<std::string>{"start", "end"}));
+  EXPECT_EQ(EventFromName("goal_reached"), static_cast<unsigned>(kEventGoalReached));
+  EXPECT_EQ(EventFromName("landing"), 0u);
+
+  // The arena shell and the floor are not obstacles.
+  c.world_mjcf = WriteWallWorld(false, "arena");
+  EventLog empty;
+  Simulation(c).Run(&empty);
+  EXPECT_TRUE(empty.TimesOf(kEventFirstObstacle).empty());
+  c.world_mjcf = WriteWallWorld(false, "nets");  // the same nets, not named arena: obstacles
+  EventLog nets;
+  Simulation(c).Run(&nets);
+  EXPECT_EQ(nets.TimesOf(kEventFirstObstacle).size(), 1u);
 }
 
 TEST(ClosedLoop, BadConfigIsRejected) {

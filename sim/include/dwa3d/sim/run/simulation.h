@@ -136,8 +136,10 @@ struct RunResult {
 
 // What happened in a run, for observers (bit flags).
 enum RunEvent : unsigned {
-  kEventStart = 1u << 0,           // the first navigator cycle after the initial hover
-  kEventFirstObstacle = 1u << 1,   // the first cycle DWA-3D's beam met something
+  kEventStart = 1u << 0,  // the first navigator cycle after the initial hover
+  // The first LiDAR frame with a return from an obstacle: any geom but the drone's, the ground
+  // plane and the arena shell (body "arena").
+  kEventFirstObstacle = 1u << 1,
   kEventEmergencyBrake = 1u << 2,  // a cycle entering an emergency brake
   kEventCollision = 1u << 3,
   kEventGoalReached = 1u << 4,  // each mission goal, the last one included

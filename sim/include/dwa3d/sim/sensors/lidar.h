@@ -85,6 +85,9 @@ struct LidarPoint {
   std::uint16_t ring;
   std::uint16_t column;
   float t_offset_s;  // column time after the frame stamp
+  // Ground truth for the testbed (never given to the planner): the MuJoCo geom that returned
+  // it; -1 for a dust return.
+  std::int32_t geom_id = -1;
 };
 
 struct LidarFrame {
