@@ -32,8 +32,9 @@ Stats Summarise(std::vector<double> v) {
   return s;
 }
 
-nlohmann::json ToJson(const Stats& s) {
-  return {{"mean", s.mean}, {"median", s.median}, {"p95", s.p95}, {"max", s.max}};
+nlohmann::json ToJson(const Stats& s, std::size_t cycles) {
+  return {
+      {"mean", s.mean}, {"median", s.median}, {"p95", s.p95}, {"max", s.max}, {"cycles", cycles}};
 }
 
 }  // namespace
@@ -78,12 +79,14 @@ std::string TrajectoryCsv(const RunResult& r) {
 }
 
 nlohmann::json SummaryJson(const RunResult& r) {
+  // Each stage over the cycles it ran in (a time of exactly 0 means it did not run: no new
+  // frame, no plan, no DWA-3D cycle), so a plan made once is not averaged with zeros.
   std::vector<double> insert, global, dwa;
   for (const TrajectorySample& s : r.trajectory) {
     if (s.state == NavigatorState::kWaitingForMap) continue;
-    insert.push_back(s.times.map_insert_s);
-    global.push_back(s.times.global_plan_s);
-    dwa.push_back(s.times.dwa_s);
+    if (s.times.map_insert_s > 0) insert.push_back(s.times.map_insert_s);
+    if (s.times.global_plan_s > 0) global.push_back(s.times.global_plan_s);
+    if (s.times.dwa_s > 0) dwa.push_back(s.times.dwa_s);
   }
   nlohmann::json j;
   j["outcome"] = ToString(r.outcome);
@@ -115,9 +118,9 @@ nlohmann::json SummaryJson(const RunResult& r) {
   j["contacts"] = r.contacts;
   j["emergency_brakes"] = r.emergency_brakes;
   j["replans"] = r.replans;
-  j["cycle_time_s"] = {{"map_insertion", ToJson(Summarise(insert))},
-                       {"global_plan", ToJson(Summarise(global))},
-                       {"dwa3d", ToJson(Summarise(dwa))}};
+  j["cycle_time_s"] = {{"map_insertion", ToJson(Summarise(insert), insert.size())},
+                       {"global_plan", ToJson(Summarise(global), global.size())},
+                       {"dwa3d", ToJson(Summarise(dwa), dwa.size())}};
   j["real_time_factor"] = r.real_time_factor();
   return j;
 }

@@ -25,6 +25,7 @@ RunResult SmallRun() {
     s.truth.p_W = {0.1 * i, 0, 1};
     s.state = i == 0 ? NavigatorState::kWaitingForMap : NavigatorState::kTracking;
     s.times.dwa_s = 0.01 * i;
+    s.times.global_plan_s = i == 1 ? 0.5 : 0.0;  // planned once
     r.trajectory.push_back(s);
   }
   r.paths.push_back({0.1, {{0, 0, 1}, {1, 0, 1}}});
@@ -56,6 +57,12 @@ TEST(Recorder, WritesEveryFileAndNoTemporaries) {
   const auto summary = nlohmann::json::parse(Read(dir / "summary.json"));
   EXPECT_EQ(summary["outcome"], "success");
   EXPECT_DOUBLE_EQ(summary["cycle_time_s"]["dwa3d"]["max"].get<double>(), 0.02);  // hover excluded
+  // A stage's statistics cover the cycles it ran in: the one plan, not zeros around it.
+  EXPECT_DOUBLE_EQ(summary["cycle_time_s"]["global_plan"]["median"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(summary["cycle_time_s"]["global_plan"]["mean"].get<double>(), 0.5);
+  EXPECT_EQ(summary["cycle_time_s"]["global_plan"]["cycles"], 1);
+  EXPECT_EQ(summary["cycle_time_s"]["dwa3d"]["cycles"], 2);
+  EXPECT_EQ(summary["cycle_time_s"]["map_insertion"]["cycles"], 0);
   EXPECT_EQ(nlohmann::json::parse(Read(dir / "paths.json")).size(), 1u);
   fs::remove_all(dir);
 }
