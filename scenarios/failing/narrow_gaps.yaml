@@ -16,8 +16,9 @@ world:
     - {name: a_right, type: cylinder, pos_W: [-1.0, -1.7, 1.25], radius_m: 0.2, height_m: 2.5}
     - {name: a_middle, type: cylinder, pos_W: [-1.0, 0, 1.25], radius_m: 0.2, height_m: 2.5}
     - {name: a_left, type: cylinder, pos_W: [-1.0, 1.7, 1.25], radius_m: 0.2, height_m: 2.5}
-    # Directly behind a_middle as seen from the start.
-    - {name: hidden, type: cylinder, pos_W: [0.4, 0, 1.25], radius_m: 0.2, height_m: 2.5}
+    # Directly behind a_middle as seen from the start, and 1.28 m from b_right's surface (at
+    # x = 0.4 it left a 0.91 m diagonal passage, far below the paper's 1.25 m).
+    - {name: hidden, type: cylinder, pos_W: [-0.05, 0, 1.25], radius_m: 0.2, height_m: 2.5}
     - {name: b_far_right, type: cylinder, pos_W: [1.4, -2.55, 1.25], radius_m: 0.2, height_m: 2.5}
     - {name: b_right, type: cylinder, pos_W: [1.4, -0.85, 1.25], radius_m: 0.2, height_m: 2.5}
     - {name: b_left, type: cylinder, pos_W: [1.4, 0.85, 1.25], radius_m: 0.2, height_m: 2.5}
