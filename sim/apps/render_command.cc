@@ -47,11 +47,9 @@ class FrameAtEnd : public run::RunObserver {
     try {
       const auto gl = render::EglContext::Create();
       render::Renderer renderer(*view.model, *gl);
-      char label[64];
-      std::snprintf(label, sizeof label, "t = %.2f s  |  ", view.t_s);
       const render::RgbImage image =
           renderer.Render(*view.data, o_.camera, o_.width, o_.height, render::OverlaysOf(view, on_),
-                          std::string(label) + o_.camera);
+                          render::FrameLabel(view.t_s, o_.camera));
       render::WritePng(o_.out, image);
       gl_renderer = gl->info().renderer;
     } catch (const render::RenderUnavailable& e) {

@@ -100,7 +100,8 @@ int Run(const RunOptions& o) {
           .append(observed)
           .append(" flown");
     }
-    if (renderer) extra.update(renderer->Report());
+    const nlohmann::json render_report = renderer ? renderer->Report() : nlohmann::json::object();
+    extra.update(render_report);
     run::WriteRun(out, result,
                   {{"scenario.effective.yaml", world::EffectiveScenarioYaml(scenario)}}, extra);
 
@@ -113,9 +114,8 @@ int Run(const RunOptions& o) {
     std::printf("  emergency brakes %d, replans %d; rtf %.2f\n", result.emergency_brakes,
                 result.replans, result.real_time_factor());
     if (renderer) {
-      const nlohmann::json report = renderer->Report();
       for (const char* what : {"snapshots", "video"}) {
-        const nlohmann::json& r = report[what];
+        const nlohmann::json& r = render_report[what];
         const std::string status = r["status"].get<std::string>();
         if (status == "produced" && std::string(what) == "snapshots") {
           std::printf("  snapshots: %d images (%s)\n", r["count"].get<int>(),

@@ -1,9 +1,6 @@
 // Sweep files (yaml-cpp, with line marks), their expansion into a manifest, shards.
-// GCC 12 reports a false -Wdangling-pointer inside yaml-cpp 0.7's inlined node code.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wdangling-pointer"
-#include <yaml-cpp/yaml.h>
-#pragma GCC diagnostic pop
+
+#include "dwa3d/sim/batch/sweep.h"
 
 #include <algorithm>
 #include <charconv>
@@ -15,7 +12,7 @@
 #include <set>
 #include <sstream>
 
-#include "dwa3d/sim/batch/sweep.h"
+#include "../yaml_cpp.h"
 
 namespace dwa3d::sim::batch {
 namespace {
@@ -36,10 +33,6 @@ int LineOf(const YAML::Node& n) { return n.Mark().is_null() ? 1 : n.Mark().line 
   throw SweepError(ctx.source + ":" + std::to_string(line) + ": " + key + ": " + reason);
 }
 
-std::string Join(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-
 // The entries of a mapping, in file order, rejecting non-scalar and duplicate keys.
 std::vector<std::pair<YAML::Node, YAML::Node>> Entries(const Context& ctx, const YAML::Node& map,
                                                        const std::string& path) {
@@ -49,7 +42,7 @@ std::vector<std::pair<YAML::Node, YAML::Node>> Entries(const Context& ctx, const
   for (auto it = map.begin(); it != map.end(); ++it) {
     if (!it->first.IsScalar()) Fail(ctx, LineOf(it->first), path, "keys must be scalars");
     if (!seen.insert(it->first.Scalar()).second) {
-      Fail(ctx, LineOf(it->first), Join(path, it->first.Scalar()), "duplicate key");
+      Fail(ctx, LineOf(it->first), JoinKey(path, it->first.Scalar()), "duplicate key");
     }
     out.emplace_back(it->first, it->second);
   }
@@ -121,7 +114,7 @@ SweepFile ParseDocument(const YAML::Node& doc, const Context& ctx) {
       }
       std::set<std::string> seen;
       for (std::size_t i = 0; i < v.size(); ++i) {
-        const std::string where = Join(key, std::to_string(i));
+        const std::string where = JoinKey(key, std::to_string(i));
         SweepScenario s{Scalar(ctx, v[i], where), {}, LineOf(v[i])};
         s.file = (ctx.base_dir / s.path).lexically_normal();
         std::error_code ec;
@@ -135,19 +128,19 @@ SweepFile ParseDocument(const YAML::Node& doc, const Context& ctx) {
       have_scenarios = true;
     } else if (key == "set") {
       for (const auto& [sk, sv] : Entries(ctx, v, key)) {
-        const std::string where = Join(key, sk.Scalar());
+        const std::string where = JoinKey(key, sk.Scalar());
         claim(sk, where);
         sw.fixed.emplace_back(sk.Scalar(), Value(ctx, sv, where));
       }
     } else if (key == "grid") {
       if (!v.IsSequence()) Fail(ctx, LineOf(v), key, "expected a list of axes");
       for (std::size_t a = 0; a < v.size(); ++a) {
-        const std::string apath = Join(key, std::to_string(a));
+        const std::string apath = JoinKey(key, std::to_string(a));
         SweepAxis axis;
         const auto entries = Entries(ctx, v[a], apath);
         if (entries.empty()) Fail(ctx, LineOf(v[a]), apath, "an axis needs a key");
         for (const auto& [ak, av] : entries) {
-          const std::string where = Join(apath, ak.Scalar());
+          const std::string where = JoinKey(apath, ak.Scalar());
           claim(ak, where);
           if (!av.IsSequence() || av.size() == 0) {
             Fail(ctx, LineOf(av), where, "expected a non-empty list of values");
@@ -159,7 +152,7 @@ SweepFile ParseDocument(const YAML::Node& doc, const Context& ctx) {
           }
           std::vector<SweepValue> values;
           for (std::size_t i = 0; i < av.size(); ++i) {
-            values.push_back(Value(ctx, av[i], Join(where, std::to_string(i))));
+            values.push_back(Value(ctx, av[i], JoinKey(where, std::to_string(i))));
           }
           axis.keys.push_back(ak.Scalar());
           axis.values.push_back(std::move(values));
@@ -172,7 +165,7 @@ SweepFile ParseDocument(const YAML::Node& doc, const Context& ctx) {
         if (v.size() == 0) Fail(ctx, LineOf(v), key, "expected at least one seed");
         std::set<std::uint64_t> seen;
         for (std::size_t i = 0; i < v.size(); ++i) {
-          const std::string where = Join(key, std::to_string(i));
+          const std::string where = JoinKey(key, std::to_string(i));
           const std::uint64_t seed = ToUint64(ctx, v[i], where);
           if (!seen.insert(seed).second) Fail(ctx, LineOf(v[i]), where, "repeated seed");
           sw.seeds.push_back(seed);
@@ -181,7 +174,7 @@ SweepFile ParseDocument(const YAML::Node& doc, const Context& ctx) {
         std::uint64_t first = 1, count = 0;
         bool have_count = false;
         for (const auto& [sk, sv] : Entries(ctx, v, key)) {
-          const std::string where = Join(key, sk.Scalar());
+          const std::string where = JoinKey(key, sk.Scalar());
           if (sk.Scalar() == "first") {
             first = ToUint64(ctx, sv, where);
           } else if (sk.Scalar() == "count") {
@@ -192,7 +185,7 @@ SweepFile ParseDocument(const YAML::Node& doc, const Context& ctx) {
             Fail(ctx, LineOf(sk), where, "unknown key (expected first, count)");
           }
         }
-        if (!have_count) Fail(ctx, LineOf(v), Join(key, "count"), "required");
+        if (!have_count) Fail(ctx, LineOf(v), JoinKey(key, "count"), "required");
         if (first > std::numeric_limits<std::uint64_t>::max() - count) {
           Fail(ctx, LineOf(v), key, "seeds overflow");
         }
@@ -224,21 +217,6 @@ std::string ReadFile(const fs::path& file) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
-}
-
-std::pair<std::string, std::string> SplitSet(const std::string& kv) {
-  const auto eq = kv.find('=');
-  if (eq == std::string::npos) return {kv, ""};
-  return {kv.substr(0, eq), kv.substr(eq + 1)};
-}
-
-// Throws the error that ApplyOverride gives for `kv` alone (ApplySets' walk mirrors its own, so
-// where one fails the other does).
-[[noreturn]] void OverrideError(const world::Scenario& scenario, const std::string& kv) {
-  world::Scenario copy = scenario;
-  world::ApplyOverride(&copy, kv);
-  throw world::ScenarioError("--set:1: " + SplitSet(kv).first +
-                             ": cannot be applied together with the other keys of its section");
 }
 
 // The sweep file's line and key path for a scenario error that names `error_key`.
@@ -288,91 +266,7 @@ std::string ContentHash(const std::string& bytes) {
 std::string FileContentHash(const fs::path& file) { return ContentHash(ReadFile(file)); }
 
 world::Scenario ApplySets(world::Scenario scenario, const std::vector<std::string>& sets) {
-  // Sets are grouped by their top-level section (dwa, world, ...); a section with several goes in
-  // as one override of the whole section, edited here, so that it is validated once. One set
-  // alone goes through ApplyOverride unchanged.
-  std::vector<std::pair<std::string, std::vector<std::string>>> groups;
-  for (const std::string& kv : sets) {
-    const std::string key = SplitSet(kv).first;
-    const std::string section = key.substr(0, key.find('.'));
-    auto it = std::find_if(groups.begin(), groups.end(),
-                           [&](const auto& g) { return g.first == section; });
-    if (it == groups.end()) {
-      groups.push_back({section, {}});
-      it = std::prev(groups.end());
-    }
-    it->second.push_back(kv);
-  }
-  for (const auto& [section_key, group] : groups) {
-    if (group.size() == 1) {
-      world::ApplyOverride(&scenario, group.front());
-      continue;
-    }
-    const YAML::Node doc = YAML::Load(world::EffectiveScenarioYaml(scenario));
-    if (!doc[section_key]) {  // not a section: ApplyOverride gives the usual message
-      for (const std::string& kv : group) world::ApplyOverride(&scenario, kv);
-      continue;
-    }
-    YAML::Node section = YAML::Clone(doc[section_key]);
-    for (const std::string& kv : group) {
-      if (kv.find('=') == std::string::npos) OverrideError(scenario, kv);
-      const auto [key, value] = SplitSet(kv);
-      YAML::Node value_node;
-      try {
-        value_node = YAML::Load(value);
-      } catch (const YAML::ParserException&) {
-        OverrideError(scenario, kv);  // "bad value"
-      }
-      std::vector<std::string> parts;
-      std::stringstream ss(key);
-      for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
-      if (parts.size() == 1) {
-        section = value_node;
-        continue;
-      }
-      // The two rules of ApplyOverride for whole-section keys.
-      if (key == "dwa.preset") {
-        section = YAML::Node(YAML::NodeType::Map);
-        section["preset"] = value_node;
-        continue;
-      }
-      if (key == "mission.goal_W") section.remove("goals_W");
-      // Walk as ApplyOverride does: maps by key, lists by index or by element name.
-      YAML::Node cur = section;
-      for (std::size_t i = 1; i < parts.size(); ++i) {
-        const bool last = i + 1 == parts.size();
-        if (cur.IsSequence()) {
-          std::size_t index = cur.size();
-          const std::string& p = parts[i];
-          const auto r = std::from_chars(p.data(), p.data() + p.size(), index);
-          if (r.ec != std::errc() || r.ptr != p.data() + p.size()) {
-            index = cur.size();
-            for (std::size_t k = 0; k < cur.size(); ++k) {
-              if (cur[k].IsMap() && cur[k]["name"] && cur[k]["name"].Scalar() == p) index = k;
-            }
-          }
-          if (index >= cur.size()) OverrideError(scenario, kv);  // "no such element"
-          if (last) {
-            cur[index] = value_node;
-          } else {
-            YAML::Node next = cur[index];
-            cur.reset(next);
-          }
-        } else if (cur.IsMap()) {
-          if (last) {
-            cur[parts[i]] = value_node;
-          } else {
-            if (!cur[parts[i]]) OverrideError(scenario, kv);  // "unknown key"
-            YAML::Node next = cur[parts[i]];
-            cur.reset(next);
-          }
-        } else {
-          OverrideError(scenario, kv);  // "not a mapping or list"
-        }
-      }
-    }
-    world::ApplyOverride(&scenario, section_key + "=" + ValueText(section));
-  }
+  world::ApplyOverrides(&scenario, sets);
   return scenario;
 }
 
@@ -440,7 +334,7 @@ Manifest BuildManifest(const SweepFile& sweep, const std::string& program_versio
         bool found = false;
         for (int pass = 0; pass < 2 && !found; ++pass) {
           for (std::size_t i = 0; i < sets.size() && !found; ++i) {
-            const std::string set_key = SplitSet(sets[i]).first;
+            const std::string set_key = sets[i].substr(0, sets[i].find('='));
             const std::string section = set_key.substr(0, set_key.find('.'));
             found = pass == 0 ? error_key == set_key || error_key.rfind(set_key + ".", 0) == 0 ||
                                     set_key.rfind(error_key + ".", 0) == 0

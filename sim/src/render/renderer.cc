@@ -1,5 +1,6 @@
 #include "dwa3d/sim/render/renderer.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -8,7 +9,6 @@
 #include <stdexcept>
 
 #include "dwa3d/sim/mujoco_handle.h"
-#include "dwa3d/sim/render/render_config.h"
 
 namespace dwa3d::sim::render {
 namespace {
@@ -31,7 +31,6 @@ std::array<float, 4> ScaleColor(double t) {
   return c;
 }
 
-const std::vector<std::string> kBuiltIn(std::begin(kBuiltInCameras), std::end(kBuiltInCameras));
 constexpr const char* kForwardCamera = "fpv";
 
 }  // namespace
@@ -65,6 +64,7 @@ struct Renderer::Impl {
   mjrContext con;
   mjvOption opt;
   int vehicle_body = -1;
+  std::string vehicle_name;
   std::optional<mjvGLCamera> last_camera;
   int last_w = 0, last_h = 0;
 
@@ -83,9 +83,8 @@ struct Renderer::Impl {
   }
 
   // The axis-aligned box around every geom that is neither the drone nor a plane.
-  void WorldBox(Eigen::Vector3d* lo, Eigen::Vector3d* hi) const {
-    *lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-    *hi = -*lo;
+  Eigen::AlignedBox3d WorldBox() const {
+    Eigen::AlignedBox3d box;  // empty
     for (int g = 0; g < m.ngeom; ++g) {
       if (IsVehicleGeom(g) || m.geom_type[g] == mjGEOM_PLANE) continue;
       const mjtNum* s = m.geom_size + 3 * g;
@@ -113,13 +112,13 @@ struct Renderer::Impl {
       const Eigen::Vector3d extent = R.cwiseAbs() * half;
       const Eigen::Vector3d p(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1],
                               d->geom_xpos[3 * g + 2]);
-      *lo = lo->cwiseMin(p - extent);
-      *hi = hi->cwiseMax(p + extent);
+      box.extend(p - extent);
+      box.extend(p + extent);
     }
-    if (!lo->allFinite() || !hi->allFinite()) {  // nothing but the drone and the ground
-      *lo = Eigen::Vector3d(-3, -3, 0);
-      *hi = Eigen::Vector3d(3, 3, 3);
+    if (box.isEmpty()) {  // nothing but the drone and the ground
+      box = Eigen::AlignedBox3d(Eigen::Vector3d(-3, -3, 0), Eigen::Vector3d(3, 3, 3));
     }
+    return box;
   }
 
   // The distance at which a box of half extents (ha horizontally, hb vertically in the image)
@@ -129,7 +128,7 @@ struct Renderer::Impl {
     return 1.08 * std::max(hb / t, ha / (t * aspect));
   }
 
-  mjvCamera Camera(const std::string& name, double aspect) const {
+  mjvCamera Camera(const std::string& name, double aspect, const Eigen::AlignedBox3d& world) const {
     mjvCamera cam;
     mjv_defaultCamera(&cam);
     if (name == "chase" || name == "top" || name == "side") {
@@ -149,13 +148,11 @@ struct Renderer::Impl {
         cam.distance = hit >= 0 ? std::clamp(0.5 + hit - 0.2, 0.8, 2.5) : 2.5;
         return cam;
       }
-      Eigen::Vector3d lo, hi;
-      WorldBox(&lo, &hi);
-      const Eigen::Vector3d c = 0.5 * (lo + hi), h = 0.5 * (hi - lo);
+      const Eigen::Vector3d c = world.center(), h = 0.5 * world.sizes();
       cam.azimuth = 90.0;  // image right = +x
       if (name == "top") {
         for (int k = 0; k < 2; ++k) cam.lookat[k] = c[k];
-        cam.lookat[2] = lo.z();
+        cam.lookat[2] = world.min().z();
         cam.elevation = -90.0;  // image up = +y
         cam.distance = 2.0 * h.z() + FitDistance(h.x(), h.y(), aspect);
       } else {
@@ -179,14 +176,13 @@ struct Renderer::Impl {
   // Voxels that would hide the view: for top, the ceiling (the world's top 0.5 m); for side,
   // the near wall (the world's -y 0.5 m); otherwise those within 0.5 m of the camera.
   std::function<bool(const Eigen::Vector3d&)> VoxelCull(const std::string& camera,
-                                                        const mjvCamera& cam) const {
-    if (camera == "top" || camera == "side") {
-      Eigen::Vector3d lo, hi;
-      WorldBox(&lo, &hi);
-      if (camera == "top") {
-        return [z = hi.z() - 0.5](const Eigen::Vector3d& p) { return p.z() > z; };
-      }
-      return [y = lo.y() + 0.5](const Eigen::Vector3d& p) { return p.y() < y; };
+                                                        const mjvCamera& cam,
+                                                        const Eigen::AlignedBox3d& world) const {
+    if (camera == "top") {
+      return [z = world.max().z() - 0.5](const Eigen::Vector3d& p) { return p.z() > z; };
+    }
+    if (camera == "side") {
+      return [y = world.min().y() + 0.5](const Eigen::Vector3d& p) { return p.y() < y; };
     }
     Eigen::Vector3d eye;
     if (cam.type == mjCAMERA_FREE) {
@@ -266,6 +262,7 @@ Renderer::Renderer(const mjModel& model, const EglContext& gl, const std::string
     : gl_(gl), impl_(std::make_unique<Impl>(model)) {
   gl_.MakeCurrent();
   impl_->vehicle_body = mj_name2id(&model, mjOBJ_BODY, vehicle_body.c_str());
+  impl_->vehicle_name = vehicle_body;
   try {
     mjr_makeContext(&model, &impl_->con, mjFONTSCALE_100);
   } catch (const MujocoError& e) {
@@ -279,8 +276,6 @@ Renderer::Renderer(const mjModel& model, const EglContext& gl, const std::string
 }
 
 Renderer::~Renderer() = default;
-
-const std::vector<std::string>& Renderer::BuiltInCameras() { return kBuiltIn; }
 
 int Renderer::buffer_width() const { return impl_->con.offWidth; }
 int Renderer::buffer_height() const { return impl_->con.offHeight; }
@@ -310,9 +305,7 @@ void CheckCameraName(const mjModel& m, const std::string& camera, const std::str
 }
 
 void Renderer::CheckCamera(const std::string& camera) const {
-  CheckCameraName(
-      impl_->m, camera,
-      impl_->vehicle_body >= 0 ? mj_id2name(&impl_->m, mjOBJ_BODY, impl_->vehicle_body) : "");
+  CheckCameraName(impl_->m, camera, impl_->vehicle_name);
 }
 
 RgbImage Renderer::Render(const mjData& data, const std::string& camera, int width, int height,
@@ -335,9 +328,10 @@ RgbImage Renderer::Render(const mjData& data, const std::string& camera, int wid
   // No shadows: they double the cost of every overlay geom (40k voxels: 1.43 s -> 0.88 s per
   // 1280 x 720 frame on llvmpipe), and the overlays' emission keeps them readable without.
   s.scn.flags[mjRND_SHADOW] = 0;
-  mjvCamera cam = s.Camera(camera, static_cast<double>(width) / height);
+  const Eigen::AlignedBox3d world = s.WorldBox();
+  mjvCamera cam = s.Camera(camera, static_cast<double>(width) / height, world);
   mjv_updateScene(&s.m, s.d.get(), &s.opt, nullptr, &cam, mjCAT_ALL, &s.scn);
-  s.AddOverlays(overlays, s.VoxelCull(camera, cam));
+  s.AddOverlays(overlays, s.VoxelCull(camera, cam, world));
   const mjrRect viewport = {0, 0, width, height};
   mjr_setBuffer(mjFB_OFFSCREEN, &s.con);
   mjr_render(viewport, &s.scn, &s.con);

@@ -159,6 +159,15 @@ Overlays OverlaysOf(const run::RunView& view, const OverlayToggles& on) {
   return o;
 }
 
+std::string FrameLabel(double t_s, const std::string& camera, unsigned events) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "t = %.2f s", t_s);
+  std::string label = buf;
+  label.append("  |  ").append(camera);
+  for (const auto& e : run::EventNames(events)) label.append("  |  ").append(e);
+  return label;
+}
+
 void CheckRenderConfig(const mjModel& model, const SnapshotConfig& snapshots,
                        const VideoConfig& video, const std::string& vehicle_body) {
   auto check = [&](const std::string& what, const std::string& camera, int w, int h) {
@@ -236,22 +245,13 @@ struct RunRenderer::Impl {
     return renderer != nullptr;
   }
 
-  std::string Label(const run::RunView& view, const std::string& camera, unsigned events) const {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "t = %.2f s", view.t_s);
-    std::string label = buf;
-    label.append("  |  ").append(camera);
-    for (const auto& e : run::EventNames(events)) label.append("  |  ").append(e);
-    return label;
-  }
-
   void Snapshot(const run::RunView& view, unsigned events) {
     const Overlays overlays = OverlaysOf(view, snap.overlays);
     for (const std::string& camera : snap.cameras) {
       if (static_cast<int>(images.size()) >= snap.max_images) return;
       const auto t0 = std::chrono::steady_clock::now();
       const RgbImage image = renderer->Render(*view.data, camera, snap.width, snap.height, overlays,
-                                              Label(view, camera, events));
+                                              FrameLabel(view.t_s, camera, events));
       const double ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       char index[8];

@@ -1,11 +1,6 @@
 // YAML <-> Scenario. One visitor per struct (Visit* below) lists every key once; the Reader (from
 // a YAML::Node, with line marks, unknown-key and type checks) and the Writer (the effective
 // scenario) both walk it, so parsing, writing and the round trip cannot drift apart.
-// GCC 12 reports a false -Wdangling-pointer inside yaml-cpp 0.7's inlined node code.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wdangling-pointer"
-#include <yaml-cpp/yaml.h>
-#pragma GCC diagnostic pop
 
 #include <charconv>
 #include <cmath>
@@ -14,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "../yaml_cpp.h"
 #include "dwa3d/sim/world/scenario.h"
 
 namespace dwa3d::sim::world {
@@ -95,10 +91,6 @@ struct Context {
   throw ScenarioError(where + ":" + std::to_string(line) + ": " + key + ": " + reason);
 }
 
-std::string Join(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-
 // The mark of `dotted` (keys and list indices) below `node`: a map entry's key, a list element,
 // or the deepest part that exists.
 YAML::Mark MarkAt(const YAML::Node& node, const std::string& dotted) {
@@ -147,7 +139,7 @@ class Reader {
       const YAML::Node& k = it->first;
       if (!k.IsScalar()) Throw(*ctx_, k.Mark(), PathOr("(document)"), "keys must be scalars");
       if (!seen.insert(k.Scalar()).second) {
-        Throw(*ctx_, k.Mark(), Join(path_, k.Scalar()), "duplicate key");
+        Throw(*ctx_, k.Mark(), JoinKey(path_, k.Scalar()), "duplicate key");
       }
       keys_.push_back({k.Scalar(), k.Mark()});
     }
@@ -156,15 +148,15 @@ class Reader {
   // Reports the first key that no visitor asked for.
   void Finish() const {
     for (const auto& [key, mark] : keys_) {
-      if (!used_.count(key)) Throw(*ctx_, mark, Join(path_, key), "unknown key");
+      if (!used_.count(key)) Throw(*ctx_, mark, JoinKey(path_, key), "unknown key");
     }
   }
 
   bool Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
-  std::string Key(const std::string& key) const { return Join(path_, key); }
+  std::string Key(const std::string& key) const { return JoinKey(path_, key); }
   YAML::Mark MarkOf(const std::string& key) const { return MarkAt(node_, key); }
   [[noreturn]] void Fail(const std::string& key, const std::string& reason) const {
-    Throw(*ctx_, MarkOf(key), key.empty() ? path_ : Join(path_, key), reason);
+    Throw(*ctx_, MarkOf(key), key.empty() ? path_ : JoinKey(path_, key), reason);
   }
   void Check(bool ok, const std::string& key, const std::string& reason) const {
     if (!ok) Fail(key, reason);
@@ -1121,18 +1113,17 @@ bool operator==(const Scenario& a, const Scenario& b) {
   return EffectiveScenarioYaml(a) == EffectiveScenarioYaml(b);
 }
 
-void ApplyOverride(Scenario* scenario, const std::string& key_eq_value) {
-  Context ctx{"--set",
-              scenario->source_file.empty() ? fs::current_path()
-                                            : fs::absolute(scenario->source_file).parent_path(),
-              true};
+namespace {
+
+// Applies one "key.path=value" to the effective scenario document `doc` (the walk and the two
+// whole-section rules of ApplyOverride).
+void EditDocument(YAML::Node& doc, const Context& ctx, const std::string& key_eq_value) {
   const auto eq = key_eq_value.find('=');
   if (eq == std::string::npos || eq == 0) {
     Throw(ctx, YAML::Mark::null_mark(), key_eq_value, "expected key.path=value");
   }
   const std::string key = key_eq_value.substr(0, eq);
   const std::string value = key_eq_value.substr(eq + 1);
-  YAML::Node doc = YAML::Load(EffectiveScenarioYaml(*scenario));
   YAML::Node value_node;
   try {
     value_node = YAML::Load(value);
@@ -1153,7 +1144,7 @@ void ApplyOverride(Scenario* scenario, const std::string& key_eq_value) {
   std::string walked;
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const std::string& part = parts[i];
-    walked = Join(walked, part);
+    walked = JoinKey(walked, part);
     const bool last = i + 1 == parts.size();
     if (cur.IsSequence()) {
       std::size_t index = cur.size();
@@ -1191,12 +1182,27 @@ void ApplyOverride(Scenario* scenario, const std::string& key_eq_value) {
   } else if (key == "mission.goal_W") {
     doc["mission"].remove("goals_W");
   }
+}
+
+}  // namespace
+
+void ApplyOverrides(Scenario* scenario, const std::vector<std::string>& key_eq_values) {
+  Context ctx{"--set",
+              scenario->source_file.empty() ? fs::current_path()
+                                            : fs::absolute(scenario->source_file).parent_path(),
+              true};
+  YAML::Node doc = YAML::Load(EffectiveScenarioYaml(*scenario));
+  for (const std::string& kv : key_eq_values) EditDocument(doc, ctx, kv);
   YAML::Emitter out;
   out << doc;
   const YAML::Node reparsed = YAML::Load(out.c_str());
   Scenario s = ParseDocument(reparsed, ctx);
   s.source_file = scenario->source_file;
   *scenario = std::move(s);
+}
+
+void ApplyOverride(Scenario* scenario, const std::string& key_eq_value) {
+  ApplyOverrides(scenario, {key_eq_value});
 }
 
 }  // namespace dwa3d::sim::world

@@ -98,7 +98,6 @@ class Renderer {
   int buffer_width() const;  // the offscreen buffer: the largest image
   int buffer_height() const;
   const GlInfo& gl_info() const { return gl_.info(); }
-  static const std::vector<std::string>& BuiltInCameras();  // chase, top, side, forward
 
  private:
   struct Impl;

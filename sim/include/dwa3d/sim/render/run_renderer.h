@@ -29,6 +29,9 @@ namespace dwa3d::sim::render {
 // The overlays of `view` that `on` asks for (the LiDAR points in W from the frame's X_WS).
 Overlays OverlaysOf(const run::RunView& view, const OverlayToggles& on);
 
+// A frame's label: "t = 12.30 s  |  chase  |  emergency_brake" (run::RunEvent bits).
+std::string FrameLabel(double t_s, const std::string& camera, unsigned events = 0);
+
 // Throws std::invalid_argument naming the first camera of `snapshots`/`video` that `model`
 // cannot give, or a size beyond its offscreen buffer (checked before a run starts).
 void CheckRenderConfig(const mjModel& model, const SnapshotConfig& snapshots,

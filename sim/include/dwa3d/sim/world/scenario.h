@@ -208,5 +208,8 @@ bool operator==(const Scenario& a, const Scenario& b);
 // preset; "mission.goal_W=..." replaces the goal list. The result is validated as a whole file
 // would be; on error *scenario is unchanged and ScenarioError reads "--set:1: key.path: reason".
 void ApplyOverride(Scenario* scenario, const std::string& key_eq_value);
+// Several overrides, applied in order to one document and validated once as a whole, so coupled
+// keys (dwa.k_psi with dwa.k_z) can change together. Errors as ApplyOverride's.
+void ApplyOverrides(Scenario* scenario, const std::vector<std::string>& key_eq_values);
 
 }  // namespace dwa3d::sim::world
