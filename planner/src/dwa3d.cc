@@ -8,11 +8,6 @@
 namespace dwa3d {
 namespace {
 
-double TowardZero(double value, double max_change) {
-  if (value > 0.0) return std::max(0.0, value - max_change);
-  return std::min(0.0, value + max_change);
-}
-
 bool Finite(const Twist& v) {
   return std::isfinite(v.vx_mps) && std::isfinite(v.vz_mps) && std::isfinite(v.wz_radps);
 }
@@ -39,16 +34,6 @@ Dwa3dPlanner::Dwa3dPlanner(const Dwa3dParams& params) : params_(params) {
   }
 }
 
-Twist Dwa3dPlanner::brakeCommand(const Twist& c) const {
-  const double h = params_.window_horizon_s;
-  if (!Finite(c)) return Twist{};
-  Twist out;
-  out.vx_mps = std::max(0.0, TowardZero(c.vx_mps, params_.a_max_x * h));
-  out.vz_mps = TowardZero(c.vz_mps, params_.a_max_z * h);
-  out.wz_radps = TowardZero(c.wz_radps, params_.w_acc_max_z * h);
-  return out;
-}
-
 Decision Dwa3dPlanner::plan(const Pose& pose, const Twist& current,
                             const Eigen::Vector3d& subgoal_W, const OccupancyMap& map,
                             Evaluation* evaluation) const {
@@ -69,8 +54,7 @@ Decision Dwa3dPlanner::plan(const Pose& pose, const Twist& current,
   if (evaluation) evaluation->candidates.clear();
   if (!pose.p_W.allFinite() || !std::isfinite(pose.yaw_rad) || !Finite(current) ||
       !subgoal_W.allFinite()) {
-    decision.command = brakeCommand(current);
-    decision.emergency_brake = true;
+    decision.emergency_brake = true;  // command: a stop
     return decision;
   }
 
@@ -89,7 +73,12 @@ Decision Dwa3dPlanner::plan(const Pose& pose, const Twist& current,
     const Pose predicted = PredictPose(pose, v, p.prediction_dt_s);
     const BeamResult beam = CastBeam(predicted, v, p, cast);
     decision.rays_cast += beam.rays_cast;
-    const bool ok = Admissible(v, beam.dist_min_m, p);
+    bool ok = Admissible(v, beam.dist_min_m, p);
+    if (ok && p.swept_check) {
+      const SweepResult sweep = CastSweep(pose, v, p, cast);
+      decision.rays_cast += sweep.rays_cast;
+      ok = sweep.clear;
+    }
     if (ok) max_dz = std::max(max_dz, std::abs(subgoal_W.z() - predicted.p_W.z()));
     scored.push_back({v, predicted, beam.dist_min_m, ok});
   }
@@ -120,8 +109,7 @@ Decision Dwa3dPlanner::plan(const Pose& pose, const Twist& current,
   }
 
   if (best == nullptr) {
-    decision.command = brakeCommand(current);
-    decision.emergency_brake = true;
+    decision.emergency_brake = true;  // command: a stop
     return decision;
   }
   decision.command = best->v;

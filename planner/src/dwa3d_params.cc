@@ -62,6 +62,7 @@ ValidationReport Validate(const Dwa3dParams& p) {
       {"w_acc_max_z", p.w_acc_max_z},
       {"r_drone_m", p.r_drone_m},
       {"h_drone_m", p.h_drone_m},
+      {"swept_spacing_m", p.swept_spacing_m},
   };
   bool finite = true;
   for (const Field& f : all) {
@@ -99,6 +100,7 @@ ValidationReport Validate(const Dwa3dParams& p) {
   }
   positive("r_drone_m", p.r_drone_m);
   positive("h_drone_m", p.h_drone_m);
+  positive("swept_spacing_m", p.swept_spacing_m);
   if (!(p.r_search_m > p.r_drone_m)) {
     err("r_search_m", "must be > r_drone_m, got " + Num(p.r_search_m));
   }

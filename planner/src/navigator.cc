@@ -181,7 +181,7 @@ NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, con
     return out;
   }
   if (!p_W.allFinite() || !std::isfinite(t_s)) {
-    out.command = dwa_.brakeCommand(velocity);
+    out.command = Twist{};  // a stop, as DWA-3D's emergency brake
     out.state = NavigatorState::kEmergencyBrake;
     return out;
   }

@@ -72,10 +72,22 @@ constexpr ParamField kParamFields[] = {
     {"w_acc_max_z", &Dwa3dParams::w_acc_max_z},
     {"r_drone_m", &Dwa3dParams::r_drone_m},
     {"h_drone_m", &Dwa3dParams::h_drone_m},
+    {"swept_spacing_m", &Dwa3dParams::swept_spacing_m},
+};
+
+struct BoolField {
+  const char* name;
+  bool Dwa3dParams::*member;
+};
+
+constexpr BoolField kBoolFields[] = {
+    {"unknown_is_obstacle", &Dwa3dParams::unknown_is_obstacle},
+    {"swept_check", &Dwa3dParams::swept_check},
 };
 
 Dwa3dParams ParseParams(const json& j) {
-  std::set<std::string> allowed{"unknown_is_obstacle"};
+  std::set<std::string> allowed;
+  for (const BoolField& f : kBoolFields) allowed.insert(f.name);
   for (const ParamField& f : kParamFields) allowed.insert(f.name);
   ExpectObject(j, "params", allowed);
   Dwa3dParams p;
@@ -84,9 +96,11 @@ Dwa3dParams ParseParams(const json& j) {
       p.*f.member = Number(*it, std::string("params.") + f.name);
     }
   }
-  if (auto it = j.find("unknown_is_obstacle"); it != j.end()) {
-    if (!it->is_boolean()) Fail("params.unknown_is_obstacle", "must be true or false");
-    p.unknown_is_obstacle = it->get<bool>();
+  for (const BoolField& f : kBoolFields) {
+    if (auto it = j.find(f.name); it != j.end()) {
+      if (!it->is_boolean()) Fail(std::string("params.") + f.name, "must be true or false");
+      p.*f.member = it->get<bool>();
+    }
   }
   const ValidationReport report = Validate(p);
   if (!report.ok()) throw CaseError("params." + report.errors.front());

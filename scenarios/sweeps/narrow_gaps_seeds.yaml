@@ -6,7 +6,7 @@
 name: narrow_gaps_seeds
 description: Narrow gaps (1.3 m), 50 seeds, LiDAR and rangefinder noise on
 scenarios:
-  - ../failing/narrow_gaps.yaml
+  - ../narrow_gaps.yaml
 set:
   sensors.lidar.faults.range_noise: true
   sensors.rangefinder.range_noise: true

@@ -55,7 +55,7 @@ TEST(Dwa3dPlanner, OpenSpaceGoalAheadFliesStraightAtTheHighestReachableSpeed) {
   EXPECT_DOUBLE_EQ(d.command.wz_radps, 0.0);
   EXPECT_EQ(d.candidates, 225u);
   EXPECT_EQ(d.admissible, 225u);
-  EXPECT_EQ(d.rays_cast, 225u * 361u);
+  EXPECT_GT(d.rays_cast, 225u * 361u);  // the beams and the sweeps
   EXPECT_DOUBLE_EQ(d.dist_min_m, 1.5);
   // G = 0.3 (0.2 * 1 + 0.8 * 1) + 0.6 * 1 + 0.1 * 0.25 / 0.3
   EXPECT_NEAR(d.score, 0.3 + 0.6 + 0.1 * 0.25 / 0.3, 1e-12);
@@ -65,6 +65,44 @@ TEST(Dwa3dPlanner, OpenSpaceGoalAheadFliesStraightAtTheHighestReachableSpeed) {
     EXPECT_LE(c.g, d.score + kScoreTieTolerance);
     EXPECT_TRUE(c.admissible);
   }
+}
+
+TEST(Dwa3dPlanner, WithoutTheSweepOnlyThePapersBeamsAreCast) {
+  Dwa3dParams p;
+  p.swept_check = false;
+  const Dwa3dPlanner planner(p);
+  const Decision d = planner.plan({{0, 0, 1}, 0.0}, {0.15, 0, 0}, {4, 0, 1}, OpenRoom());
+  EXPECT_EQ(d.rays_cast, 225u * 361u);
+  EXPECT_NEAR(d.command.vx_mps, 0.25, 1e-9);
+}
+
+TEST(Dwa3dPlanner, SweptCheckRejectsPassingTooCloseBesideAnObstacle) {
+  // At 0.7 m/s along +x, 0.05 m right of y = 0, a column with its near face at y = 0.3 m and
+  // x = 0.4-0.6 m is behind the predicted pose of going straight (x = 0.7), so the paper's beams
+  // never see it, yet the body (0.4 m) sweeps it. A yaw-rate window of +-45 deg/s leaves room to
+  // turn away.
+  MapBuilder b;
+  b.freeBox({-4, -4, 0}, {6, 4, 3});
+  b.occupiedBox({0.4, 0.3, 0.0}, {0.6, 0.5, 2.5});
+  Dwa3dParams p;
+  p.v_max_x = 0.75;
+  p.r_search_m = 1.0;
+  p.w_acc_max_z = 450 * kDeg;
+  const Pose x{{0, -0.05, 1}, 0.0};
+  const Twist current{0.7, 0, 0};
+  const RayCastFn cast = [&b](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double len) {
+    const RayHit hit = b.map.castRay(o, d, len, true);
+    return hit.hit() ? hit.distance_m : -1.0;
+  };
+  p.swept_check = false;
+  const Decision paper = Dwa3dPlanner(p).plan(x, current, {4, -0.05, 1}, b.map);
+  ASSERT_FALSE(paper.emergency_brake);
+  EXPECT_FALSE(CastSweep(x, paper.command, p, cast).clear);
+  p.swept_check = true;
+  const Decision swept = Dwa3dPlanner(p).plan(x, current, {4, -0.05, 1}, b.map);
+  ASSERT_FALSE(swept.emergency_brake);
+  EXPECT_TRUE(CastSweep(x, swept.command, p, cast).clear);
+  EXPECT_LT(swept.command.wz_radps, 0.0);  // turns away, to the right
 }
 
 TEST(Dwa3dPlanner, EvaluationRecordIsOptionalAndIdentical) {
@@ -116,24 +154,17 @@ TEST(Dwa3dPlanner, TiesAreBrokenTowardNoTurn) {
 
 TEST(Dwa3dPlanner, EmergencyBrakeWhenNothingIsAdmissible) {
   // Everything unknown (treated as an obstacle) means every beam hits at the origin: only
-  // standing still would be admissible, and standing still is not reachable from 0.3 m/s.
+  // standing still would be admissible, and standing still is not reachable from 0.3 m/s. The
+  // command is a stop, not the window's nearest command (0.2, 0.1, ...), which a lagging vehicle
+  // would follow at a fraction of a_max.
   OccupancyMap unknown;
   const Dwa3dPlanner planner(Dwa3dParams{});
   const Decision d = planner.plan({{0, 0, 1}, 0.0}, {0.3, 0.2, 0.5}, {4, 0, 1}, unknown);
   EXPECT_TRUE(d.emergency_brake);
   EXPECT_EQ(d.admissible, 0u);
-  EXPECT_NEAR(d.command.vx_mps, 0.2, 1e-12);  // 0.3 - 1 m/s^2 * 0.1 s
-  EXPECT_NEAR(d.command.vz_mps, 0.1, 1e-12);  // 0.2 toward 0
-  EXPECT_NEAR(d.command.wz_radps, 0.5 - 100 * kDeg * 0.1, 1e-12);
-}
-
-TEST(Dwa3dPlanner, BrakeCommandReachesZeroWhenWithinTheWindow) {
-  const Dwa3dPlanner planner(Dwa3dParams{});
-  const Twist b = planner.brakeCommand({0.05, -0.08, -0.1});
-  EXPECT_DOUBLE_EQ(b.vx_mps, 0.0);
-  EXPECT_DOUBLE_EQ(b.vz_mps, 0.0);
-  EXPECT_DOUBLE_EQ(b.wz_radps, 0.0);
-  EXPECT_DOUBLE_EQ(planner.brakeCommand({-0.3, 0, 0}).vx_mps, 0.0);  // never backwards
+  EXPECT_EQ(d.command.vx_mps, 0.0);
+  EXPECT_EQ(d.command.vz_mps, 0.0);
+  EXPECT_EQ(d.command.wz_radps, 0.0);
 }
 
 TEST(Dwa3dPlanner, NonFiniteInputNeverGivesANonFiniteCommand) {

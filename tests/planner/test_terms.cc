@@ -1,6 +1,7 @@
 // Each DWA-3D term alone, against values computed by hand.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -55,6 +56,15 @@ TEST(CandidateVelocities, IntersectsMaxVelocitiesAndDynamicWindow) {
   // The horizon is a parameter: the paper's equation (Delta t = 1 s) opens the whole of V_s.
   p.window_horizon_s = 1.0;
   EXPECT_EQ(CandidateVelocities({0.15, 0.0, 0.0}, p).size(), 7u * 13u * 37u);
+}
+
+TEST(CandidateVelocities, PushedPastTheLimitsGivesTheNearestEdge) {
+  Dwa3dParams p;  // v_max_x 0.3: a gust at 0.45 m/s forward and 0.5 m/s down, yawing at 60 deg/s
+  const auto c = CandidateVelocities({0.45, -0.5, 60 * kDeg}, p);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_NEAR(c[0].vx_mps, 0.3, 1e-12);
+  EXPECT_NEAR(c[0].vz_mps, -0.3, 1e-12);
+  EXPECT_NEAR(c[0].wz_radps, 45 * kDeg, 1e-12);
 }
 
 TEST(CandidateVelocities, NeverBackwards) {
@@ -163,6 +173,97 @@ TEST(CastBeam, BeamTurnsWithThePredictedYaw) {
   EXPECT_DOUBLE_EQ(r.dist_min_m, 1.5);
   r = CastBeam({{0, 0, 1}, kPi / 2}, {0.3, 0, 0}, p, PlaneX(0.5));
   EXPECT_NEAR(r.dist_min_m, 0.5, 1e-12);  // the -90 deg ray, L 0.75, meets it at 0.5
+}
+
+// A vertical pole (infinite height) of radius r at (cx, cy): ray-circle intersection in xy.
+RayCastFn Pole(double cx, double cy, double r) {
+  return [=](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double len) {
+    const Eigen::Vector2d oc(o.x() - cx, o.y() - cy), dh(d.x(), d.y());
+    const double a = dh.squaredNorm();
+    if (oc.squaredNorm() <= r * r) return 0.0;
+    if (a == 0.0) return -1.0;
+    const double b = oc.dot(dh), c = oc.squaredNorm() - r * r, disc = b * b - a * c;
+    if (disc < 0.0) return -1.0;
+    const double t = (-b - std::sqrt(disc)) / a;
+    return t >= 0.0 && t <= len ? t : -1.0;
+  };
+}
+
+RayCastFn CeilingAt(double z) {
+  return [z](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double len) {
+    if (d.z() <= 0.0) return -1.0;
+    const double t = (z - o.z()) / d.z();
+    return t >= 0.0 && t <= len ? t : -1.0;
+  };
+}
+
+TEST(CastSweep, AnObstacleBesideThePathBehindThePredictedPose) {
+  // Flying +x at 0.7 m/s: a pole whose surface is 0.35 m beside the centre line at x = 0.35 m is
+  // behind the predicted pose (x = 0.7), so the paper's beam misses it, and the 0.4 m body hits it.
+  Dwa3dParams p;
+  p.r_search_m = 1.0;
+  const Pose x{{0, 0, 1}, 0.0};
+  const Twist v{0.7, 0, 0};
+  const RayCastFn pole = Pole(0.35, 0.35 + 0.2, 0.2);
+  const BeamResult beam = CastBeam(PredictPose(x, v, 1.0), v, p, pole);
+  EXPECT_TRUE(Admissible(v, beam.dist_min_m, p));
+  EXPECT_FALSE(CastSweep(x, v, p, pole).clear);
+  EXPECT_FALSE(CastSweep(x, v, p, Pole(0.35, 0.2 + 0.39, 0.2)).clear);
+  EXPECT_TRUE(CastSweep(x, v, p, Pole(0.35, 0.2 + 0.41, 0.2)).clear);  // 1 cm outside
+  // The body's front at the end (x = 0.7 + 0.4) is swept too; beyond it is the beam's business.
+  EXPECT_FALSE(CastSweep(x, v, p, Pole(1.09 + 0.2, 0.0, 0.2)).clear);
+  EXPECT_TRUE(CastSweep(x, v, p, Pole(1.11 + 0.2, 0.0, 0.2)).clear);
+  // What the body covers already is not swept: a pole inside it does not block moving away.
+  EXPECT_TRUE(CastSweep(x, v, p, Pole(-0.3, 0.0, 0.05)).clear);
+}
+
+TEST(CastSweep, FollowsTheArcNotTheYawFirstChord) {
+  // Turning right (away from a pole on the left) at 0.7 m/s: the yaw-first model leaves at the
+  // new heading at once and clears it; the vehicle turns while it moves and does not.
+  Dwa3dParams p;
+  const Pose x{{0, 0, 1}, 0.0};
+  const Twist v{0.7, 0, -0.5};
+  const RayCastFn pole = Pole(0.45, 0.2 + 0.39 - 0.06, 0.2);
+  // The yaw-first chord: straight from x along yaw -0.5 rad keeps more than 0.4 m from it.
+  const Pose yaw_first = PredictPose(x, v, 1.0);
+  const Eigen::Vector2d dir(std::cos(yaw_first.yaw_rad), std::sin(yaw_first.yaw_rad));
+  const Eigen::Vector2d c(0.45, 0.53);
+  const double s = std::clamp(c.dot(dir), 0.0, 0.7);
+  EXPECT_GT((c - s * dir).norm() - 0.2, 0.4);
+  EXPECT_FALSE(CastSweep(x, v, p, pole).clear);
+}
+
+TEST(CastSweep, ClimbSweepsTheDiscNotItsSquare) {
+  Dwa3dParams p;
+  const Pose x{{0, 0, 1}, 0.3};
+  const Twist climb{0.0, 0.3, 0.0};
+  // The top rises from 1.15 to 1.45 m.
+  EXPECT_TRUE(CastSweep(x, climb, p, CeilingAt(1.5)).clear);
+  EXPECT_FALSE(CastSweep(x, climb, p, CeilingAt(1.4)).clear);
+  // A short post above the square's corner, 0.42 m from the axis, is outside the 0.4 m disc.
+  const auto post = [](double cx, double cy, double r) {
+    const RayCastFn pole = Pole(cx, cy, r);
+    return RayCastFn([pole](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double len) {
+      const double t = pole(o, d, len);
+      return t >= 0.0 && o.z() + t * d.z() >= 1.3 ? t : -1.0;  // the post starts at z = 1.3
+    });
+  };
+  EXPECT_TRUE(CastSweep(x, climb, p, post(0.3, 0.3, 0.005)).clear);
+  EXPECT_FALSE(CastSweep(x, climb, p, post(0.25, 0.25, 0.08)).clear);
+}
+
+TEST(CastSweep, RaysAtMostTheSpacingApartAndNoneWhenStill) {
+  Dwa3dParams p;  // R 0.4, H 0.3, spacing 0.1: 9 across by 4 up, per chord of 0.25 s
+  const SweepResult r = CastSweep({{0, 0, 1}, 0.0}, {0.3, 0, 0}, p, Pole(10, 10, 0.1));
+  EXPECT_TRUE(r.clear);
+  EXPECT_EQ(r.rays_cast, 4u * 9u * 4u);
+  // A rotation in place sweeps nothing new (the body is a cylinder).
+  EXPECT_EQ(CastSweep({{0, 0, 1}, 0.0}, {0, 0, 0.5}, p, Pole(0.5, 0, 0.2)).rays_cast, 0u);
+  // A 0.1 m wide obstacle anywhere across the body's path is met (the body's front reaches
+  // x = 0.49 or more at |y| <= 0.35, and leaves it at x = 0.4 or less).
+  for (double y = -0.35; y <= 0.35; y += 0.07) {
+    EXPECT_FALSE(CastSweep({{0, 0, 1}, 0.0}, {0.3, 0, 0}, p, Pole(0.45, y, 0.05)).clear) << y;
+  }
 }
 
 TEST(DistanceTerm, NormalisedAndSaturated) {

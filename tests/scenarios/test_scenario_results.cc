@@ -3,6 +3,8 @@
 // the scenario.* tests (ctest fixture scenario_runs), reading build/runs/<name>/.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -42,6 +44,50 @@ TEST(MovingObstacleContinue, TheRobotCrossesTheWholePathAndTheDroneStillArrives)
   EXPECT_EQ(s["contacts"], 0);
 }
 
+fs::path RunFile(const std::string& name, const char* file) {
+  return fs::path(DWA3D_BIN_DIR) / ".." / "runs" / name / file;
+}
+
+TEST(NarrowGaps, DwaDodgesTheHiddenColumnThePlanRunsIntoAndThreadsAGap) {
+  // The scene's hidden column at (-0.05, 0), radius 0.2 m; the second row's middle gap between
+  // b_right (y = -0.85) and b_left (y = 0.85) at x = 1.4; R_drone 0.4 m.
+  const double hx = -0.05, hy = 0.0;
+  const nlohmann::json s = Summary("narrow_gaps");
+  EXPECT_EQ(s["outcome"], "success");
+  EXPECT_EQ(s["contacts"], 0);
+  EXPECT_EQ(s["replans"], 1);  // planned once, while the column was hidden
+  std::ifstream paths_in(RunFile("narrow_gaps", "paths.json"));
+  ASSERT_TRUE(paths_in);
+  const nlohmann::json paths = nlohmann::json::parse(paths_in);
+  ASSERT_EQ(paths.size(), 1u);
+  double plan_clearance = 1e9;
+  const auto& w = paths[0]["waypoints"];
+  for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+    const double ax = w[i][0], ay = w[i][1];
+    const double dx = w[i + 1][0].get<double>() - ax, dy = w[i + 1][1].get<double>() - ay;
+    const double u = std::clamp(((hx - ax) * dx + (hy - ay) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
+    plan_clearance = std::min(plan_clearance, std::hypot(ax + u * dx - hx, ay + u * dy - hy) - 0.2);
+  }
+  EXPECT_LT(plan_clearance, 0.4) << "the plan must run the drone into the hidden column";
+  // The flown path crosses x = 1.4 inside the middle gap.
+  std::ifstream traj(RunFile("narrow_gaps", "trajectory.csv"));
+  ASSERT_TRUE(traj);
+  std::string line;
+  std::getline(traj, line);  // header: t,x,y,...
+  double prev_x = -10, crossing_y = 1e9;
+  while (std::getline(traj, line)) {
+    std::istringstream row(line);
+    std::string t, x, y;
+    std::getline(row, t, ',');
+    std::getline(row, x, ',');
+    std::getline(row, y, ',');
+    const double px = std::stod(x), py = std::stod(y);
+    if (prev_x < 1.4 && px >= 1.4 && crossing_y > 1e8) crossing_y = py;
+    prev_x = px;
+  }
+  EXPECT_LT(std::abs(crossing_y), 0.85) << "not between b_right and b_left";
+}
+
 TEST(ScenarioResults, EveryRunHasItsFilesAndConsistentClearanceTimes) {
   const fs::path runs = fs::path(DWA3D_BIN_DIR) / ".." / "runs";
   int seen = 0;
@@ -66,7 +112,7 @@ TEST(ScenarioResults, EveryRunHasItsFilesAndConsistentClearanceTimes) {
     }
     ++seen;
   }
-  EXPECT_GE(seen, 15);
+  EXPECT_GE(seen, 16);
 }
 
 }  // namespace

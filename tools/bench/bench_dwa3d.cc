@@ -1,6 +1,7 @@
 // One DWA-3D planning cycle at the paper's Table parameters in a 6 x 6 x 3 m room with obstacles,
 // the map built from simulated LiDAR points. Reports the per-cycle median and p99 (one cycle per
-// repetition), and candidates and rays per cycle as counters.
+// repetition), and candidates and rays per cycle as counters; with and without the swept-body
+// check (Dwa3dParams::swept_check).
 //
 //   build/bin/bench_dwa3d --benchmark_repetitions=200   (the default below)
 #include <benchmark/benchmark.h>
@@ -45,8 +46,10 @@ double Percentile(std::vector<double> v, double q) {
 
 void BM_Dwa3dCycle(benchmark::State& state) {
   static const Fixture fixture;
-  const dwa3d::Dwa3dPlanner planner(state.range(0) ? dwa3d::Dwa3dParams::Vertical()
-                                                   : dwa3d::Dwa3dParams::Lateral());
+  dwa3d::Dwa3dParams params =
+      state.range(0) ? dwa3d::Dwa3dParams::Vertical() : dwa3d::Dwa3dParams::Lateral();
+  params.swept_check = state.range(1) != 0;
+  const dwa3d::Dwa3dPlanner planner(params);
   const dwa3d::Pose pose{{0.0, 0.0, 1.2}, 0.1};  // where the first scan was taken
   const dwa3d::Twist current{0.15, 0.0, 0.0};    // mid-range: the full 5 x 5 x 9 window
   const Vector3d goal(2.5, 0.2, 1.2);
@@ -61,9 +64,8 @@ void BM_Dwa3dCycle(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Dwa3dCycle)
-    ->ArgName("vertical")
-    ->Arg(0)
-    ->Arg(1)
+    ->ArgNames({"vertical", "swept"})
+    ->ArgsProduct({{0, 1}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->Repetitions(200)

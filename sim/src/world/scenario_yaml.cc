@@ -614,6 +614,8 @@ void VisitDwa(V& v, Dwa3dParams& p) {
   v.Field("r_drone_m", &p.r_drone_m);
   v.Field("h_drone_m", &p.h_drone_m);
   v.Field("unknown_is_obstacle", &p.unknown_is_obstacle);
+  v.Field("swept_check", &p.swept_check);
+  v.Field("swept_spacing_m", &p.swept_spacing_m);
 }
 
 template <class V>

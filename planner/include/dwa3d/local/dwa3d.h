@@ -32,7 +32,7 @@ struct Terms {
 // One evaluated candidate (for the optional evaluation record).
 struct CandidateEvaluation {
   Twist v;
-  bool admissible = false;
+  bool admissible = false;  // in V_a and, with swept_check, its sweep clear (CastSweep)
   Terms terms;
   double dist_min_m = 0.0;
   double g = 0.0;
@@ -44,15 +44,19 @@ struct Evaluation {
 };
 
 struct Decision {
-  Twist command;                 // always finite
-  bool emergency_brake = false;  // no admissible candidate: the reachable command nearest a stop
-  double score = 0.0;            // G of the chosen command (0 on emergency brake)
-  Terms terms;                   // of the chosen command
-  double dist_min_m = 0.0;       // of the chosen command's beam
-  Pose predicted;                // the chosen command's predicted pose (its beam's origin)
-  std::size_t candidates = 0;    // |V_s and V_d|
-  std::size_t admissible = 0;    // |V_r|
-  std::size_t rays_cast = 0;     // over all candidates
+  Twist command;  // always finite
+  // No admissible candidate (or a non-finite input): the command is a stop, (0, 0, 0), and the
+  // vehicle's own controller sets how hard it brakes. Not the window's command nearest a stop:
+  // that stays a_max T below the measured speed, which a lagging vehicle follows at a fraction
+  // of a_max (narrow_gaps: 0.27 m/s^2 instead of 1, into a column).
+  bool emergency_brake = false;
+  double score = 0.0;          // G of the chosen command (0 on emergency brake)
+  Terms terms;                 // of the chosen command
+  double dist_min_m = 0.0;     // of the chosen command's beam
+  Pose predicted;              // the chosen command's predicted pose (its beam's origin)
+  std::size_t candidates = 0;  // |V_s and V_d|
+  std::size_t admissible = 0;  // |V_r|
+  std::size_t rays_cast = 0;   // over all candidates
 };
 
 class Dwa3dPlanner {
@@ -64,17 +68,13 @@ class Dwa3dPlanner {
 
   // One planning cycle. `current` is the measured (v_x, v_z, w_z); `subgoal_W` the tracked
   // waypoint. `evaluation`, when not null, receives every candidate (costs nothing otherwise).
-  // Non-finite inputs yield an emergency brake toward zero.
+  // Non-finite inputs yield an emergency brake (a stop).
   Decision plan(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W,
                 const OccupancyMap& map, Evaluation* evaluation = nullptr) const;
 
   // The same with any obstacle query (tests use analytic geometry); see RayCastFn.
   Decision plan(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W,
                 const RayCastFn& cast, Evaluation* evaluation = nullptr) const;
-
-  // The reachable command nearest to a stop: each component of `current` moved toward 0 by at
-  // most its acceleration times the window horizon (v_x never below 0).
-  Twist brakeCommand(const Twist& current) const;
 
   const Dwa3dParams& params() const { return params_; }
 

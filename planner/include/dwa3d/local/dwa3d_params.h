@@ -50,6 +50,13 @@ struct Dwa3dParams {
   double h_drone_m = 0.3;           // height of the vehicle
   bool unknown_is_obstacle = true;  // the paper treats unknown voxels as obstacles
 
+  // Not in the paper: a candidate is admissible only if the body, swept along the arc the
+  // command flies for prediction_dt_s, meets nothing (CastSweep). The paper's beam looks only
+  // from the predicted pose, forward: an obstacle the drone passes within prediction_dt_s,
+  // beside it and behind the predicted pose, is never seen (narrow_gaps collided so at 0.7 m/s).
+  bool swept_check = true;
+  double swept_spacing_m = 0.1;  // ray lattice spacing; at most the map's voxel size
+
   // The Table's two avoidance presets (all other values as the defaults).
   static Dwa3dParams Lateral();   // k_psi 0.2, k_z 0.8
   static Dwa3dParams Vertical();  // k_psi 0.8, k_z 0.2

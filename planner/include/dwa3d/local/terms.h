@@ -18,7 +18,8 @@ Pose PredictPose(const Pose& x, const Twist& v, double dt_s);
 // Integer multiples k * step_size inside [lo, hi] (closed, 1e-9 tolerance), ascending.
 std::vector<double> GridValues(double lo, double hi, double step_size);
 
-// Candidate velocities: V_s intersected with V_d around `current`, on the parameter grid.
+// Candidate velocities: V_s intersected with V_d around `current`, on the parameter grid. Where
+// `current` lies so far outside V_s that they do not meet (a gust), V_s's nearest edge.
 // Ordered by v_x, then v_z, then w_z, ascending.
 std::vector<Twist> CandidateVelocities(const Twist& current, const Dwa3dParams& p);
 
@@ -66,6 +67,22 @@ struct BeamRay {
 // The rays CastBeam casts (same order, same cast), each with its result.
 std::vector<BeamRay> BeamRays(const Pose& predicted, const Twist& v, const Dwa3dParams& p,
                               const RayCastFn& cast);
+
+// Not in the paper (see Dwa3dParams::swept_check): the body, an upright cylinder of radius
+// R_drone and height H_drone, swept for prediction_dt_s along the arc that `v` flies from `from`
+// (yaw turning while it moves, as the vehicle does; the yaw-first model of PredictPose is
+// optimistic when turning away from an obstacle beside the drone). The arc is cut into chords of
+// at most kSweepChord_s. Along each chord, lines parallel to it through a lattice over the body's
+// silhouette (at most swept_spacing_m apart) are cast from where they leave the body for the
+// chord's length: what the body newly covers, its front at the end included, and not what it
+// covers already. `clear` when no ray meets anything; stops at the first hit.
+inline constexpr double kSweepChord_s = 0.25;
+struct SweepResult {
+  bool clear = true;
+  std::size_t rays_cast = 0;
+};
+SweepResult CastSweep(const Pose& from, const Twist& v, const Dwa3dParams& p,
+                      const RayCastFn& cast);
 
 // Dist = max(0, (dist_min - R_drone) / (r_search - R_drone)).
 double DistanceTerm(double dist_min_m, const Dwa3dParams& p);

@@ -31,6 +31,7 @@ cases = {
  'bad_replan_policy': (base() + "planner:\n  replan: sometimes #<\n", 'planner.replan'),
  'bad_preset': (base() + "dwa: {preset: diagonal} #<\n", 'dwa.preset'),
  'dwa_validator': (base() + "dwa:\n  preset: lateral\n  r_search_m: -1 #<\n", 'dwa.r_search_m'),
+ 'swept_spacing_zero': (base() + "dwa:\n  swept_spacing_m: 0 #<\n", 'dwa.swept_spacing_m'),
  'map_validator': (base() + "planner:\n  map: {resolution_m: 0} #<\n", 'planner.map.resolution_m'),
  'lidar_validator': (base() + "sensors:\n  lidar: #<\n    columns: 777\n", 'sensors.lidar'),
  'controller_rate': (base() + "vehicle: {controller_rate_hz: 0} #<\n", 'vehicle.controller_rate_hz'),
