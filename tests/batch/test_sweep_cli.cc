@@ -24,6 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using dwa3d::testing::CommandResult;
+using dwa3d::testing::FreshTempPath;
 using dwa3d::testing::RunCommand;
 using dwa3d::testing::Slurp;
 
@@ -31,9 +32,7 @@ const fs::path kExe = fs::path(DWA3D_BIN_DIR) / "dwa3d-sim";
 const fs::path kData = fs::path(DWA3D_SOURCE_DIR) / "tests" / "data" / "batch";
 
 fs::path TempDir(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("dwa3d_sweep_cli_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
+  const fs::path p = FreshTempPath("sweep_cli_" + name);
   fs::create_directories(p);
   return p;
 }

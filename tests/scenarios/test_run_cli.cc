@@ -11,6 +11,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using dwa3d::testing::CommandResult;
+using dwa3d::testing::FreshTempPath;
 using dwa3d::testing::RunCommand;
 using dwa3d::testing::Slurp;
 
@@ -18,11 +19,7 @@ const fs::path kExe = fs::path(DWA3D_BIN_DIR) / "dwa3d-sim";
 const fs::path kScenarios = fs::path(DWA3D_SOURCE_DIR) / "scenarios";
 const fs::path kBad = fs::path(DWA3D_SOURCE_DIR) / "tests" / "data" / "scenarios" / "bad";
 
-fs::path OutDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("dwa3d_run_cli_" + name);
-  fs::remove_all(p);
-  return p;
-}
+fs::path OutDir(const std::string& name) { return FreshTempPath("run_cli_" + name); }
 
 TEST(RunCli, BadScenarioFilesExit2WithFileAndLineAndWriteNothing) {
   int files = 0;

@@ -14,8 +14,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
+fs::path RunFile(const std::string& name, const char* file) {
+  return fs::path(DWA3D_BIN_DIR) / ".." / "runs" / name / file;
+}
+
 nlohmann::json Summary(const std::string& name) {
-  const fs::path p = fs::path(DWA3D_BIN_DIR) / ".." / "runs" / name / "summary.json";
+  const fs::path p = RunFile(name, "summary.json");
   std::ifstream in(p);
   if (!in) ADD_FAILURE() << "no " << p << " (did scenario." << name << " run?)";
   return in ? nlohmann::json::parse(in) : nlohmann::json::object();
@@ -42,10 +46,6 @@ TEST(MovingObstacleContinue, TheRobotCrossesTheWholePathAndTheDroneStillArrives)
   EXPECT_NEAR(robot["final_W"][1].get<double>(), 2.4, 1e-9);  // its last waypoint
   EXPECT_EQ(s["outcome"], "success");
   EXPECT_EQ(s["contacts"], 0);
-}
-
-fs::path RunFile(const std::string& name, const char* file) {
-  return fs::path(DWA3D_BIN_DIR) / ".." / "runs" / name / file;
 }
 
 TEST(NarrowGaps, DwaDodgesTheHiddenColumnThePlanRunsIntoAndThreadsAGap) {
@@ -89,7 +89,6 @@ TEST(NarrowGaps, DwaDodgesTheHiddenColumnThePlanRunsIntoAndThreadsAGap) {
 }
 
 TEST(ScenarioResults, EveryRunHasItsFilesAndConsistentClearanceTimes) {
-  const fs::path runs = fs::path(DWA3D_BIN_DIR) / ".." / "runs";
   int seen = 0;
   for (const auto& scenario : fs::directory_iterator(fs::path(DWA3D_SOURCE_DIR) / "scenarios")) {
     if (scenario.path().extension() != ".yaml") continue;
@@ -97,7 +96,7 @@ TEST(ScenarioResults, EveryRunHasItsFilesAndConsistentClearanceTimes) {
     SCOPED_TRACE(name);
     for (const char* f : {"summary.json", "trajectory.csv", "timing.csv", "paths.json",
                           "scenario.effective.yaml", "world.xml"}) {
-      EXPECT_TRUE(fs::exists(runs / name / f)) << f;
+      EXPECT_TRUE(fs::exists(RunFile(name, f))) << f;
     }
     const nlohmann::json s = Summary(name);
     const auto& below = s["time_below_clearance_s"];

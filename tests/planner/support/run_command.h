@@ -49,4 +49,12 @@ inline std::filesystem::path WriteTemp(const std::string& name, const std::strin
   return p;
 }
 
+// A path in the temporary folder unique to this process and `name`, emptied: nothing is there.
+inline std::filesystem::path FreshTempPath(const std::string& name) {
+  const auto p =
+      std::filesystem::temp_directory_path() / ("dwa3d_" + std::to_string(::getpid()) + "_" + name);
+  std::filesystem::remove_all(p);
+  return p;
+}
+
 }  // namespace dwa3d::testing

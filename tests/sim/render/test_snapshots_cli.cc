@@ -1,7 +1,6 @@
 // Snapshots and video in `dwa3d-sim run`, a run with EGL made unavailable, and
 // `dwa3d-sim render`, as a user runs them.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -14,6 +13,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using dwa3d::testing::CommandResult;
+using dwa3d::testing::FreshTempPath;
 using dwa3d::testing::RunCommand;
 using dwa3d::testing::Slurp;
 
@@ -22,12 +22,7 @@ const fs::path kShort = fs::path(DWA3D_SOURCE_DIR) / "tests/data/figures/short_w
 // libglvnd finds no EGL vendor: EGL is unavailable, as on a machine without Mesa's EGL.
 const std::string kNoEgl = "env __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/egl_vendor.json ";
 
-fs::path OutDir(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("dwa3d_snapshots_" + std::to_string(getpid()) + "_" + name);
-  fs::remove_all(p);
-  return p;
-}
+fs::path OutDir(const std::string& name) { return FreshTempPath("snapshots_" + name); }
 
 nlohmann::json Json(const fs::path& p) { return nlohmann::json::parse(Slurp(p)); }
 
