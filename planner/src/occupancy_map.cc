@@ -2,6 +2,7 @@
 
 #include <octomap/AbstractOcTree.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -113,6 +114,38 @@ Occupancy OccupancyMap::occupancy(const Eigen::Vector3d& p_W) const {
   const octomap::OcTreeNode* node = tree_->search(key);
   if (!node) return Occupancy::kUnknown;
   return tree_->isNodeOccupied(node) ? Occupancy::kOccupied : Occupancy::kFree;
+}
+
+Occupancy OccupancyMap::occupancyAt(const octomap::OcTreeKey& key) const {
+  const octomap::OcTreeNode* node = tree_->search(key);
+  if (!node) return Occupancy::kUnknown;
+  return tree_->isNodeOccupied(node) ? Occupancy::kOccupied : Occupancy::kFree;
+}
+
+void OccupancyMap::blockedBits(const octomap::OcTreeKey& lo, const std::array<int, 3>& size,
+                               bool unknown_is_obstacle, std::vector<std::uint64_t>* bits) const {
+  const std::size_t n = static_cast<std::size_t>(std::max(0, size[0])) *
+                        static_cast<std::size_t>(std::max(0, size[1])) *
+                        static_cast<std::size_t>(std::max(0, size[2]));
+  bits->assign((n + 63) / 64, 0);
+  const long key_end = 2L * tree_->getTreeMaxVal();
+  std::size_t i = 0;
+  for (int z = 0; z < size[2]; ++z) {
+    for (int y = 0; y < size[1]; ++y) {
+      for (int x = 0; x < size[0]; ++x, ++i) {
+        const long kx = lo[0] + x, ky = lo[1] + y, kz = lo[2] + z;
+        Occupancy o = Occupancy::kUnknown;
+        if (kx < key_end && ky < key_end && kz < key_end) {
+          o = occupancyAt(octomap::OcTreeKey(static_cast<octomap::key_type>(kx),
+                                             static_cast<octomap::key_type>(ky),
+                                             static_cast<octomap::key_type>(kz)));
+        }
+        if (o == Occupancy::kOccupied || (o == Occupancy::kUnknown && unknown_is_obstacle)) {
+          (*bits)[i / 64] |= std::uint64_t{1} << (i % 64);
+        }
+      }
+    }
+  }
 }
 
 bool OccupancyMap::setOccupied(const Eigen::Vector3d& p_W) {

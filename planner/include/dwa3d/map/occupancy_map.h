@@ -9,7 +9,9 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -82,6 +84,17 @@ class OccupancyMap {
   // Non-finite input or a zero direction returns kNothing.
   RayHit castRay(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W, double max_length_m,
                  bool unknown_is_obstacle) const;
+
+  // The state of the voxel with this key: what castRay reads (occupied at or above the
+  // occupancy threshold; unknown where the tree holds no node).
+  Occupancy occupancyAt(const octomap::OcTreeKey& key) const;
+
+  // For fast readers (DWA-3D's dense beam cast): one bit per voxel of the key box
+  // [lo, lo + size) on each axis, x fastest, then y, then z (bit i is bit i % 64 of word i / 64),
+  // set where occupancyAt() is kOccupied, or kUnknown when unknown_is_obstacle. Keys past the
+  // tree's range read unknown. `bits` is resized to ceil(size_x size_y size_z / 64) words.
+  void blockedBits(const octomap::OcTreeKey& lo, const std::array<int, 3>& size,
+                   bool unknown_is_obstacle, std::vector<std::uint64_t>* bits) const;
 
   // .bt stores occupancy only (binary); .ot stores the full tree. Both throw std::runtime_error
   // naming the file on failure; load() keeps this map's insertion parameters.
