@@ -17,3 +17,16 @@ dwa3d_add_gtest(test_scenario_results LABEL scenario FIXTURE scenario_runs
 dwa3d_add_gtest(test_run_cli LABEL integration SOURCES test_run_cli.cc
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_run_cli dwa3d-sim)
+
+# Exactness: the fast paths (dense DWA-3D ray casts, block-grid map insertion) and the reference
+# paths (OctoMap castRay, OctoMap insertion) fly the same run, byte for byte: trajectory.csv,
+# paths.json and the simulated fields of summary.json (tools/check_identical.py; the whole suite:
+# tools/check_identical.py -j 2).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+foreach(name wall_lateral wall_vertical wall_lateral_rrt_star wall_vertical_rrt_star
+             wall_lateral_rrt_star_size_aware wall_vertical_rrt_star_size_aware narrow_gaps)
+  add_test(NAME identical.${name}
+    COMMAND ${Python3_EXECUTABLE} ${DWA3D_SOURCE_DIR}/tools/check_identical.py
+      ${DWA3D_SOURCE_DIR}/scenarios/${name}.yaml --sim $<TARGET_FILE:dwa3d-sim>)
+  set_tests_properties(identical.${name} PROPERTIES LABELS scenario TIMEOUT 900)
+endforeach()

@@ -76,6 +76,7 @@ ClearanceProbe::ClearanceProbe(const mjModel& model, int drone_body)
       X_BG = X_PB * X_BG;
     }
     const mjtNum* s = model.geom_size + 3 * g;
+    const std::size_t first = probes_B_.size();
     auto add = [&](const Eigen::Vector3d& p_G, double r) { probes_B_.push_back({X_BG * p_G, r}); };
     switch (model.geom_type[g]) {
       case mjGEOM_SPHERE:
@@ -121,6 +122,16 @@ ClearanceProbe::ClearanceProbe(const mjModel& model, int drone_body)
           }
         }
       }
+    }
+    if (probes_B_.size() > first) {
+      Cluster c{first, probes_B_.size()};
+      for (std::size_t i = first; i < c.end; ++i) c.centre_B += probes_B_[i].p_B;
+      c.centre_B /= static_cast<double>(c.end - first);
+      for (std::size_t i = first; i < c.end; ++i) {
+        c.radius_m =
+            std::max(c.radius_m, (probes_B_[i].p_B - c.centre_B).norm() + probes_B_[i].radius_m);
+      }
+      clusters_.push_back(c);
     }
   }
   for (const Probe& p : probes_B_)
@@ -179,11 +190,72 @@ double ClearanceProbe::Clearance(const mjData& d, double range_m) const {
   for (int g : obstacles_) {
     // Cull: no probe can be nearer than the body origin's distance minus the bound radius.
     if (Distance(d, g, o) - bound_radius_m_ >= best) continue;
-    for (const Probe& probe : probes_B_) {
-      best = std::min(best, Distance(d, g, o + R * probe.p_B) - probe.radius_m);
+    for (const Cluster& c : clusters_) {
+      if (Distance(d, g, o + R * c.centre_B) - c.radius_m >= best) continue;
+      for (std::size_t i = c.begin; i < c.end; ++i) {
+        const Probe& probe = probes_B_[i];
+        best = std::min(best, Distance(d, g, o + R * probe.p_B) - probe.radius_m);
+      }
     }
   }
   return best;
+}
+
+ClearanceMonitor::ClearanceMonitor(const ClearanceProbe& probe, double tolerance_m)
+    : probe_(probe), tolerance_m_(tolerance_m) {
+  const mjModel& m = probe.model();
+  for (int g : probe.obstacles()) {
+    bool moves = false;
+    for (int b = m.geom_bodyid[g]; b > 0 && !moves; b = m.body_parentid[b]) {
+      moves = m.body_jntnum[b] > 0 || m.body_mocapid[b] >= 0;
+    }
+    if (moves) moving_.push_back(g);
+  }
+  moving_p0_W_.resize(moving_.size());
+  moving_R0_.resize(moving_.size());
+}
+
+double ClearanceMonitor::MotionBound(const mjData& d) const {
+  const int b = probe_.drone_body();
+  double delta = (V(d.xpos + 3 * b) - o0_W_).norm() +
+                 probe_.bound_radius_m() * (M(d.xmat + 9 * b) - R0_).norm();
+  double obstacle = 0.0;
+  for (std::size_t k = 0; k < moving_.size(); ++k) {
+    const int g = moving_[k];
+    obstacle = std::max(obstacle, (V(d.geom_xpos + 3 * g) - moving_p0_W_[k]).norm() +
+                                      probe_.model().geom_rbound[g] *
+                                          (M(d.geom_xmat + 9 * g) - moving_R0_[k]).norm());
+  }
+  return delta + obstacle;
+}
+
+void ClearanceMonitor::Evaluate(const mjData& d, double range_m) {
+  const int b = probe_.drone_body();
+  range0_m_ = range_m;
+  c0_m_ = probe_.Clearance(d, range_m + kFarMargin_m);
+  o0_W_ = V(d.xpos + 3 * b);
+  R0_ = M(d.xmat + 9 * b);
+  for (std::size_t k = 0; k < moving_.size(); ++k) {
+    moving_p0_W_[k] = V(d.geom_xpos + 3 * moving_[k]);
+    moving_R0_[k] = M(d.geom_xmat + 9 * moving_[k]);
+  }
+  have_ = true;
+  ++exact_;
+}
+
+double ClearanceMonitor::Sample(const mjData& d, double range_m) {
+  ++samples_;
+  if (!(tolerance_m_ > 0.0)) {
+    ++exact_;
+    return probe_.Clearance(d, range_m);
+  }
+  if (have_ && range_m == range0_m_) {
+    const double delta = MotionBound(d);
+    if (c0_m_ - delta >= range_m) return range_m;  // nothing can have come into range
+    if (delta <= tolerance_m_) return std::min(range_m, c0_m_ - delta);
+  }
+  Evaluate(d, range_m);
+  return std::min(range_m, c0_m_);
 }
 
 }  // namespace dwa3d::sim::run

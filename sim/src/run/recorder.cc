@@ -45,11 +45,14 @@ std::string TrajectoryCsvHeader() {
 }
 
 std::string TimingCsv(const RunResult& r) {
-  std::string out = "t,state,map_insert_s,global_plan_s,dwa_s\n";
-  char line[256];
+  std::string out =
+      "t,state,map_insert_s,global_plan_s,dwa_s,lidar_s,physics_s,clearance_s,movers_s,record_s\n";
+  char line[320];
   for (const TrajectorySample& s : r.trajectory) {
-    std::snprintf(line, sizeof line, "%.3f,%s,%.6f,%.6f,%.6f\n", s.t_s, ToString(s.state),
-                  s.times.map_insert_s, s.times.global_plan_s, s.times.dwa_s);
+    std::snprintf(line, sizeof line, "%.3f,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", s.t_s,
+                  ToString(s.state), s.times.map_insert_s, s.times.global_plan_s, s.times.dwa_s,
+                  s.loop.lidar_s, s.loop.physics_s, s.loop.clearance_s, s.loop.movers_s,
+                  s.loop.record_s);
     out += line;
   }
   return out;
@@ -121,6 +124,22 @@ nlohmann::json SummaryJson(const RunResult& r) {
   j["cycle_time_s"] = {{"map_insertion", ToJson(Summarise(insert), insert.size())},
                        {"global_plan", ToJson(Summarise(global), global.size())},
                        {"dwa3d", ToJson(Summarise(dwa), dwa.size())}};
+  // The simulator's stages per navigator cycle (every cycle after the first: the rows before it
+  // cover no physics steps).
+  std::vector<double> lidar, physics, clearance, movers, record;
+  for (std::size_t i = 1; i < r.trajectory.size(); ++i) {
+    const LoopTimes& l = r.trajectory[i].loop;
+    lidar.push_back(l.lidar_s);
+    physics.push_back(l.physics_s);
+    clearance.push_back(l.clearance_s);
+    movers.push_back(l.movers_s);
+    record.push_back(l.record_s);
+  }
+  j["loop_time_s"] = {{"lidar", ToJson(Summarise(lidar), lidar.size())},
+                      {"physics", ToJson(Summarise(physics), physics.size())},
+                      {"clearance", ToJson(Summarise(clearance), clearance.size())},
+                      {"movers", ToJson(Summarise(movers), movers.size())},
+                      {"recording", ToJson(Summarise(record), record.size())}};
   j["real_time_factor"] = r.real_time_factor();
   return j;
 }

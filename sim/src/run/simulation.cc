@@ -96,6 +96,9 @@ void SimulationConfig::Validate() const {
           "must be >= 0");
   Require(Positive(time_limit_s), "time_limit_s", "must be finite and > 0");
   Require(Positive(clearance_range_m), "clearance_range_m", "must be finite and > 0");
+  Require(std::isfinite(clearance_tolerance_m) && clearance_tolerance_m >= 0.0 &&
+              clearance_tolerance_m <= 0.05,
+          "clearance_tolerance_m", "must be in [0, 0.05] m");
   Require(Positive(stuck_after_s), "stuck_after_s", "must be finite and > 0");
   const auto nav_errors = navigator.Validate();
   Require(nav_errors.empty(), "navigator", nav_errors.empty() ? "" : nav_errors.front());
@@ -182,6 +185,26 @@ Simulation::Simulation(const SimulationConfig& config) : impl_(std::make_unique<
 
 Simulation::~Simulation() = default;
 
+namespace {
+
+using WallClock = std::chrono::steady_clock;
+
+// Adds the wall time since the last Lap to *into (stage timing for reports only).
+class Lap {
+ public:
+  void To(double* into) {
+    const auto now = WallClock::now();
+    *into += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+  void Reset() { last_ = WallClock::now(); }
+
+ private:
+  WallClock::time_point last_ = WallClock::now();
+};
+
+}  // namespace
+
 RunResult Simulation::Run(RunObserver* observer) {
   Impl& s = *impl_;
   const SimulationConfig& c = s.config;
@@ -230,11 +253,15 @@ RunResult Simulation::Run(RunObserver* observer) {
     observer->Observe(view);
   };
 
+  ClearanceMonitor clearance_monitor(*s.clearance, c.clearance_tolerance_m);
+  LoopTimes loop_times;
+  Lap lap;
   // An exception inside the loop (a sensor or planner error) ends the run as "error" and keeps
   // the trajectory so far.
   try {
     for (long step = 0;; ++step) {
       const double t = s.vehicle->time_s();
+      lap.Reset();
       const bool navigating = t >= c.initial_hover_s - 1e-9;
 
       if (step % s.physics_per_lidar == 0) {
@@ -261,6 +288,7 @@ RunResult Simulation::Run(RunObserver* observer) {
             s.navigator->mutableMap().insertScan(cloud.points_S, cloud.X_WS);  // hover scan
           }
         }
+        lap.To(&loop_times.lidar_s);
       }
 
       if (step % s.physics_per_nav == 0) {
@@ -319,6 +347,7 @@ RunResult Simulation::Run(RunObserver* observer) {
               s.navigator->update(t, X_WB_nav, measured, pending_cloud ? &*pending_cloud : nullptr,
                                   range ? &reading : nullptr);
           pending_cloud.reset();
+          lap.Reset();  // the navigator times its own stages
           command = out.command;
           row.subgoal_W = out.subgoal_W;
           row.state = out.state;
@@ -347,6 +376,9 @@ RunResult Simulation::Run(RunObserver* observer) {
         }
         last_p = x.p_W;
         row.command = command;
+        lap.To(&loop_times.record_s);
+        row.loop = loop_times;
+        loop_times = LoopTimes{};
         r.trajectory.push_back(row);
 
         if (s.navigator->missionComplete()) {
@@ -377,6 +409,7 @@ RunResult Simulation::Run(RunObserver* observer) {
         observe(events);
         events = 0;
       }
+      lap.To(&loop_times.record_s);
       if (!s.movers.empty()) {
         const vehicle::RigidBodyState x = s.vehicle->State();
         const std::size_t gi = std::min(s.navigator->goals().size() - 1, goal_index);
@@ -392,14 +425,17 @@ RunResult Simulation::Run(RunObserver* observer) {
           rec.min_distance_xy_m = std::min(rec.min_distance_xy_m, (p - x.p_W).head<2>().norm());
         }
       }
+      lap.To(&loop_times.movers_s);
       if (!s.vehicle->Step({command.vx_mps, command.vz_mps, command.wz_radps})) {
         finish(Outcome::kDiverged, s.vehicle->divergence_reason());
         break;
       }
       t_good = s.vehicle->time_s();
-      // Clearance every step; a collision is MuJoCo's own contact between the drone and anything.
+      lap.To(&loop_times.physics_s);
+      // Clearance every step (exact or its bound); a collision is MuJoCo's own contact between
+      // the drone and anything.
       const mjData& d = s.vehicle->data();
-      const double clearance = s.clearance->Clearance(d, c.clearance_range_m);
+      const double clearance = clearance_monitor.Sample(d, c.clearance_range_m);
       cycle_clearance = std::min(cycle_clearance, clearance);
       r.min_clearance_m = std::min(r.min_clearance_m, clearance);
       for (std::size_t k = 0; k < r.time_below_clearance_s.size(); ++k) {
@@ -412,6 +448,7 @@ RunResult Simulation::Run(RunObserver* observer) {
         const bool b = s.is_drone_geom[static_cast<size_t>(con.geom2)] != 0;
         touching = touching || (a != b && con.dist < 0);
       }
+      lap.To(&loop_times.clearance_s);
       if (touching) {
         ++r.contacts;
         finish(Outcome::kCollision,

@@ -215,7 +215,7 @@ void BoundsFn(const RTCBoundsFunctionArguments* args) {
   PrimitiveBounds(space->prims[args->primID], *args->bounds_o);
 }
 
-// Intersects one ray (N is 1: only rtcIntersect1/rtcOccluded1 are used) with one primitive.
+// Intersects one ray with one primitive.
 bool IntersectPrim(const EmbreeScene::Space& space, unsigned prim_id, const RTCRay& ray, double& t,
                    Eigen::Vector3d& n_space) {
   const Primitive& g = space.prims[prim_id];
@@ -228,32 +228,42 @@ bool IntersectPrim(const EmbreeScene::Space& space, unsigned prim_id, const RTCR
   return true;
 }
 
+// Embree calls these with N = 1 (rtcIntersect1) or N = 16 (rtcIntersect16); each valid lane is
+// intersected exactly as a single ray.
 void IntersectFn(const RTCIntersectFunctionNArguments* args) {
-  if (args->N != 1 || !args->valid[0]) return;
-  auto* rayhit = reinterpret_cast<RTCRayHit*>(args->rayhit);
+  const unsigned N = args->N;
+  RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, N);
+  RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, N);
   const auto* space = static_cast<const EmbreeScene::Space*>(args->geometryUserPtr);
-  double t = 0;
-  Eigen::Vector3d n;
-  if (!IntersectPrim(*space, args->primID, rayhit->ray, t, n)) return;
-  rayhit->ray.tfar = static_cast<float>(t);
-  rayhit->hit.Ng_x = static_cast<float>(n.x());
-  rayhit->hit.Ng_y = static_cast<float>(n.y());
-  rayhit->hit.Ng_z = static_cast<float>(n.z());
-  rayhit->hit.u = 0.f;
-  rayhit->hit.v = 0.f;
-  rayhit->hit.primID = args->primID;
-  rayhit->hit.geomID = args->geomID;
-  rayhit->hit.instID[0] = args->context->instID[0];
+  for (unsigned i = 0; i < N; ++i) {
+    if (args->valid[i] == 0) continue;
+    const RTCRay ray = rtcGetRayFromRayN(rays, N, i);
+    double t = 0;
+    Eigen::Vector3d n;
+    if (!IntersectPrim(*space, args->primID, ray, t, n)) continue;
+    RTCRayN_tfar(rays, N, i) = static_cast<float>(t);
+    RTCHitN_Ng_x(hits, N, i) = static_cast<float>(n.x());
+    RTCHitN_Ng_y(hits, N, i) = static_cast<float>(n.y());
+    RTCHitN_Ng_z(hits, N, i) = static_cast<float>(n.z());
+    RTCHitN_u(hits, N, i) = 0.f;
+    RTCHitN_v(hits, N, i) = 0.f;
+    RTCHitN_primID(hits, N, i) = args->primID;
+    RTCHitN_geomID(hits, N, i) = args->geomID;
+    RTCHitN_instID(hits, N, i, 0) = args->context->instID[0];
+  }
 }
 
 void OccludedFn(const RTCOccludedFunctionNArguments* args) {
-  if (args->N != 1 || !args->valid[0]) return;
-  auto* ray = reinterpret_cast<RTCRay*>(args->ray);
+  const unsigned N = args->N;
   const auto* space = static_cast<const EmbreeScene::Space*>(args->geometryUserPtr);
-  double t = 0;
-  Eigen::Vector3d n;
-  if (IntersectPrim(*space, args->primID, *ray, t, n)) {
-    ray->tfar = -std::numeric_limits<float>::infinity();
+  for (unsigned i = 0; i < N; ++i) {
+    if (args->valid[i] == 0) continue;
+    const RTCRay ray = rtcGetRayFromRayN(args->ray, N, i);
+    double t = 0;
+    Eigen::Vector3d n;
+    if (IntersectPrim(*space, args->primID, ray, t, n)) {
+      RTCRayN_tfar(args->ray, N, i) = -std::numeric_limits<float>::infinity();
+    }
   }
 }
 
@@ -410,7 +420,8 @@ std::string GeomName(const mjModel& model, int geom_id) {
 
 EmbreeScene::EmbreeScene(const mjModel& model, const SceneConfig& config) {
   config.Validate();
-  device_.reset(rtcNewDevice(nullptr));
+  // One thread: a run uses one core (sweeps fill the others with runs).
+  device_.reset(rtcNewDevice("threads=1"));
   if (!device_) throw SceneError("Embree could not create a device");
   top_.reset(rtcNewScene(device_.get()));
   ThrowOnDeviceError(device_.get(), "rtcNewScene");
@@ -541,19 +552,57 @@ std::optional<RayHit> EmbreeScene::Cast(const Eigen::Vector3d& origin_W,
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(top_.get(), &context, &rh);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return ToHit(rh.hit.instID[0], rh.hit.geomID, rh.hit.primID, rh.ray.tfar,
+               Eigen::Vector3d(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+}
 
+std::optional<RayHit> EmbreeScene::ToHit(unsigned inst, unsigned geom, unsigned prim, float tfar,
+                                         const Eigen::Vector3d& Ng) const {
+  if (geom == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   // Every geometry sits in an instance; Embree reports the normal in the instance's frame.
-  const unsigned inst = rh.hit.instID[0];
   if (inst >= instances_.size() || instances_[inst].space == nullptr) return std::nullopt;
   const Space* space = instances_[inst].space;
-  const Eigen::Vector3d n =
-      instances_[inst].R_W * Eigen::Vector3d(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+  const Eigen::Vector3d n = instances_[inst].R_W * Ng;
   RayHit hit;
-  hit.range_m = rh.ray.tfar;
+  hit.range_m = tfar;
   hit.normal_W = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitZ();
-  hit.geom_id = space->GeomOf(rh.hit.geomID, rh.hit.primID);
+  hit.geom_id = space->GeomOf(geom, prim);
   return hit;
+}
+
+void EmbreeScene::CastPacket(const Eigen::Vector3d& origin_W, const Eigen::Vector3d* dirs_W,
+                             int count, double tnear_m, double tfar_m,
+                             std::optional<RayHit>* hits) const {
+  static_assert(kPacketSize == 16);
+  count = std::clamp(count, 0, kPacketSize);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  alignas(64) int valid[kPacketSize];
+  alignas(64) RTCRayHit16 rh;
+  for (int i = 0; i < kPacketSize; ++i) {
+    const bool on = i < count;
+    valid[i] = on ? -1 : 0;
+    const Eigen::Vector3d& d = on ? dirs_W[i] : dirs_W[0];
+    rh.ray.org_x[i] = static_cast<float>(origin_W.x());
+    rh.ray.org_y[i] = static_cast<float>(origin_W.y());
+    rh.ray.org_z[i] = static_cast<float>(origin_W.z());
+    rh.ray.dir_x[i] = static_cast<float>(on ? d.x() : 1.0);
+    rh.ray.dir_y[i] = static_cast<float>(on ? d.y() : 0.0);
+    rh.ray.dir_z[i] = static_cast<float>(on ? d.z() : 0.0);
+    rh.ray.tnear[i] = static_cast<float>(tnear_m);
+    rh.ray.tfar[i] = static_cast<float>(tfar_m);
+    rh.ray.mask[i] = kObstacleMask;
+    rh.ray.time[i] = 0.f;
+    rh.ray.flags[i] = 0;
+    rh.ray.id[i] = static_cast<unsigned>(i);
+    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rtcIntersect16(valid, top_.get(), &context, &rh);
+  for (int i = 0; i < count; ++i) {
+    hits[i] = ToHit(rh.hit.instID[0][i], rh.hit.geomID[i], rh.hit.primID[i], rh.ray.tfar[i],
+                    Eigen::Vector3d(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]));
+  }
 }
 
 }  // namespace dwa3d::sim::sensors

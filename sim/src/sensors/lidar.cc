@@ -206,15 +206,25 @@ std::optional<LidarFrame> LidarEmulator::Scan(const EmbreeScene& scene, const Se
   frame.columns = columns;
   frame.range_image_m.assign(static_cast<size_t>(rings) * static_cast<size_t>(columns), 0.f);
   frame.points.reserve(frame.range_image_m.size());
+  std::vector<Eigen::Vector3d> dirs_W(static_cast<size_t>(rings));
+  std::vector<std::optional<RayHit>> hits(static_cast<size_t>(rings));
   for (int c = 0; c < columns; ++c) {
     const double t_offset_s = c * column_dt_s;
     if (in_outage(stamp_s + t_offset_s)) continue;
     const Eigen::Isometry3d X_WS = config_.motion_distortion ? motion.At(t_offset_s) : motion.X_WS;
     const Eigen::Vector3d o_W = X_WS * BeamOrigin_S(c);
+    // The column's rays share one origin: Embree packets of kPacketSize (the same hits as Cast).
+    for (int r = 0; r < rings; ++r)
+      dirs_W[static_cast<size_t>(r)] = X_WS.linear() * BeamDirection_S(r, c);
+    for (int r0 = 0; r0 < rings; r0 += EmbreeScene::kPacketSize) {
+      scene.CastPacket(o_W, &dirs_W[static_cast<size_t>(r0)],
+                       std::min(EmbreeScene::kPacketSize, rings - r0), 0.0, tfar_m,
+                       &hits[static_cast<size_t>(r0)]);
+    }
     for (int r = 0; r < rings; ++r) {
       const Eigen::Vector3d& d_S = BeamDirection_S(r, c);
-      const Eigen::Vector3d d_W = X_WS.linear() * d_S;
-      const std::optional<RayHit> hit = scene.Cast(o_W, d_W, 0.0, tfar_m);
+      const Eigen::Vector3d& d_W = dirs_W[static_cast<size_t>(r)];
+      const std::optional<RayHit>& hit = hits[static_cast<size_t>(r)];
       double t = hit ? hit->range_m : std::numeric_limits<double>::infinity();
       bool from_dust = false;
       for (const DustVolume& dust : faults.dust) {

@@ -865,6 +865,9 @@ void VisitScenario(V& v, Scenario& s) {
   v.Check(s.initial_hover_s >= 0.0, "initial_hover_s", "must be >= 0");
   v.Field("stuck_after_s", &s.stuck_after_s);
   CheckPositive(v, "stuck_after_s", s.stuck_after_s);
+  v.Field("clearance_tolerance_m", &s.clearance_tolerance_m);
+  v.Check(s.clearance_tolerance_m >= 0.0 && s.clearance_tolerance_m <= 0.05,
+          "clearance_tolerance_m", "must be in [0, 0.05] m");
 
   v.Section("world", [&](V& w) {
     w.Section("arena", [&](V& a) { VisitArena(a, s.world.arena); });

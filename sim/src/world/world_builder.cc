@@ -331,6 +331,7 @@ run::SimulationConfig ToSimulationConfig(const Scenario& scenario,
   c.localization = scenario.localization;
   c.initial_hover_s = scenario.initial_hover_s;
   c.stuck_after_s = scenario.stuck_after_s;
+  c.clearance_tolerance_m = scenario.clearance_tolerance_m;
   c.seed = scenario.seed;
   c.navigator_period_s = scenario.planner.navigator.dwa.control_period_s;
   c.time_limit_s = scenario.time_limit_s;

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -75,6 +77,50 @@ TEST(ClearanceProbe, FollowsTheDronesYaw) {
   // 0.275 + 0.125 = 0.4 m.
   World w = Make("<geom type='box' pos='1.5 0 1' size='0.5 2 2'/>", 30.0 * M_PI / 180.0);
   EXPECT_NEAR(ClearanceProbe(*w.model, w.body).Clearance(*w.data, 5.0), 1.0 - 0.4, 0.01);
+}
+
+// The monitor against the exact probe at every step of a flight past a static box, a cylinder and
+// a moving (mocap) box, turning as it goes: never above the exact clearance, within twice its
+// tolerance below it, and exact where it evaluated; beyond range it reports range exactly.
+TEST(ClearanceMonitor, BoundedBelowTheExactValueAtEveryStep) {
+  World w = Make(
+      "<geom type='box' pos='1.0 0.9 1' size='0.3 0.3 1'/>"
+      "<geom type='cylinder' pos='2.0 -0.8 1' size='0.2 1'/>"
+      "<body name='mover' mocap='true' pos='3 2 1'><geom type='box' size='0.2 0.2 0.2'/></body>");
+  const ClearanceProbe probe(*w.model, w.body);
+  constexpr double kTol = 0.005, kRange = 1.0;
+  ClearanceMonitor monitor(probe, kTol);
+  ClearanceMonitor exact_every_step(probe, 0.0);
+  const int q = w.model->jnt_qposadr[w.model->body_jntadr[w.body]];
+  const int mocap = w.model->body_mocapid[mj_name2id(w.model.get(), mjOBJ_BODY, "mover")];
+  double worst_below = 0.0, min_monitor = 1e9, min_exact = 1e9;
+  for (int step = 0; step <= 12000; ++step) {  // 12 s at 1 kHz: 0.3 m/s along x, yawing
+    const double t = 1e-3 * step;
+    const double yaw = 0.6 * std::sin(0.5 * t);
+    w.data->qpos[q + 0] = -0.5 + 0.3 * t;
+    w.data->qpos[q + 1] = 0.2 * std::sin(0.3 * t);
+    w.data->qpos[q + 3] = std::cos(yaw / 2);
+    w.data->qpos[q + 6] = std::sin(yaw / 2);
+    w.data->mocap_pos[3 * mocap + 1] = 2.0 - 0.4 * t;  // crossing the path at 0.4 m/s
+    mj_forward(w.model.get(), w.data.get());
+    const double exact = probe.Clearance(*w.data, kRange);
+    const double m = monitor.Sample(*w.data, kRange);
+    ASSERT_EQ(exact_every_step.Sample(*w.data, kRange), exact);
+    ASSERT_LE(m, exact + 1e-12) << "t=" << t;
+    ASSERT_GE(m, exact - 2 * kTol) << "t=" << t;
+    if (exact >= kRange) {
+      ASSERT_EQ(m, kRange) << "t=" << t;
+    }
+    worst_below = std::max(worst_below, exact - m);
+    min_monitor = std::min(min_monitor, m);
+    min_exact = std::min(min_exact, exact);
+  }
+  EXPECT_LE(min_exact - min_monitor, 2 * kTol);  // the minimum is never missed
+  EXPECT_GE(min_exact, min_monitor);
+  EXPECT_GT(worst_below, 0.0);
+  // Far fewer exact evaluations than steps.
+  EXPECT_LT(monitor.exact_evaluations(), monitor.samples() / 5);
+  EXPECT_EQ(exact_every_step.exact_evaluations(), exact_every_step.samples());
 }
 
 }  // namespace

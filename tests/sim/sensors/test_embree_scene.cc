@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <set>
+#include <vector>
 
 #include "dwa3d/sim/sensors/embree_scene.h"
 #include "test_models.h"
@@ -305,6 +307,70 @@ TEST(EmbreeScene, DegenerateTrianglesAreDroppedAndReportedByGeomName) {
   ASSERT_EQ(scene.warnings().size(), 1u);
   EXPECT_NE(scene.warnings()[0].find("'tet' (mesh): 1 degenerate"), std::string::npos)
       << scene.warnings()[0];
+}
+
+}  // namespace
+}  // namespace dwa3d::sim::sensors
+
+namespace dwa3d::sim::sensors {
+namespace {
+
+// The LiDAR casts each column's rays as Embree packets: every lane must give exactly what a
+// single-ray cast gives (range, normal, geom), for every primitive kind, static and moving.
+TEST(EmbreeScene, PacketsGiveExactlyTheSingleRayHits) {
+  const ModelPtr model = LoadModelString(testing::Mjcf(
+      R"(<geom name="floor" type="plane" size="0 0 1"/>
+         <geom name="wall" type="box" pos="4 0 1" size="0.2 3 1"/>
+         <geom name="ball" type="sphere" pos="-3 1 1" size="0.5"/>
+         <geom name="post" type="cylinder" pos="0 -3 1" size="0.3 1"/>
+         <geom name="cap" type="capsule" pos="-2 -2 1" size="0.2 0.5"/>
+         <geom name="egg" type="ellipsoid" pos="2 3 1" size="0.5 1 0.7"/>
+         <geom name="tet" type="mesh" mesh="tet" pos="-4 -4 0"/>
+         <body name="door" mocap="true" pos="0 3 1">
+           <geom name="door_box" type="box" size="0.5 0.05 1"/>
+           <geom name="door_knob" type="cylinder" pos="0.3 -0.1 0" size="0.05 0.05"/>
+         </body>)",
+      R"(<mesh name="tet" vertex="0 0 0  1 0 0  0 1 0  0 0 1" face="0 2 1  0 1 3  0 3 2  1 2 3"/>)"));
+  const DataPtr data = MakeData(*model);
+  EmbreeScene scene(*model);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int compared = 0, hits = 0;
+  std::set<int> geoms_hit;
+  for (int trial = 0; trial < 400; ++trial) {
+    if (trial % 50 == 0) {  // move and turn the door between packets
+      data->mocap_pos[0] = 0.5 * u(rng);
+      data->mocap_pos[1] = 3.0 + 0.5 * u(rng);
+      const double a = u(rng);
+      data->mocap_quat[0] = std::cos(a);
+      data->mocap_quat[3] = std::sin(a);
+      mj_forward(model.get(), data.get());
+      scene.Update(*data);
+    }
+    const Eigen::Vector3d o(2.0 * u(rng), 2.0 * u(rng), 1.0 + 0.5 * u(rng));
+    const int count = 1 + trial % EmbreeScene::kPacketSize;
+    std::vector<Eigen::Vector3d> dirs;
+    for (int i = 0; i < count; ++i) dirs.push_back(RandomUnit(rng));
+    const double tnear = trial % 3 == 0 ? 0.3 : 0.0, tfar = trial % 5 == 0 ? 2.0 : 50.0;
+    std::vector<std::optional<RayHit>> packet(static_cast<size_t>(count));
+    scene.CastPacket(o, dirs.data(), count, tnear, tfar, packet.data());
+    for (int i = 0; i < count; ++i) {
+      const auto single = scene.Cast(o, dirs[static_cast<size_t>(i)], tnear, tfar);
+      const auto& p = packet[static_cast<size_t>(i)];
+      ASSERT_EQ(single.has_value(), p.has_value()) << trial << " " << i;
+      ++compared;
+      if (!single) continue;
+      ++hits;
+      geoms_hit.insert(single->geom_id);
+      EXPECT_EQ(single->range_m, p->range_m) << trial << " " << i;
+      EXPECT_EQ(single->geom_id, p->geom_id) << trial << " " << i;
+      EXPECT_EQ(single->normal_W, p->normal_W) << trial << " " << i;
+    }
+  }
+  EXPECT_GT(compared, 3000);
+  EXPECT_GT(hits, compared / 3);
+  EXPECT_GE(geoms_hit.size(), 8u);  // every kind of primitive, the moving door included
+  ExpectNoMujocoWarnings();
 }
 
 }  // namespace

@@ -12,6 +12,15 @@
 //
 // Reads mjData's geom poses (after mj_step / mj_forward); no MuJoCo state is changed.
 // Not thread-safe.
+//
+// ClearanceMonitor: the same distance every physics step without an exact evaluation at every
+// step. The clearance cannot fall by more than the relative motion allows since the last exact
+// evaluation: delta = (drone origin displacement) + bound_radius ||R - R0||_F + the largest
+// displacement bound of a moving obstacle geom (centre displacement + rbound ||R - R0||_F).
+// Between exact evaluations it reports the lower bound c0 - delta (never above the truth), and
+// evaluates exactly again once delta exceeds tolerance_m; so it is within 2 tolerance_m of the
+// exact value and below it. Where everything was beyond range_m + kFarMargin_m it reports
+// range_m until delta could bring something into range.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -31,19 +40,59 @@ class ClearanceProbe {
   double Clearance(const mjData& data, double range_m) const;
 
   std::size_t probe_count() const { return probes_B_.size(); }
+  const mjModel& model() const { return model_; }
+  int drone_body() const { return drone_body_; }
+  double bound_radius_m() const { return bound_radius_m_; }
+  const std::vector<int>& obstacles() const { return obstacles_; }
 
  private:
   struct Probe {
     Eigen::Vector3d p_B;
     double radius_m;
   };
+  // The probes of one drone geom, [begin, end), inside a sphere (centre_B, radius_m) that also
+  // holds their radii: a cull that keeps the minimum exact (distances are 1-Lipschitz).
+  struct Cluster {
+    std::size_t begin = 0, end = 0;
+    Eigen::Vector3d centre_B = Eigen::Vector3d::Zero();
+    double radius_m = 0.0;
+  };
   double Distance(const mjData& data, int geom, const Eigen::Vector3d& p_W) const;
 
   const mjModel& model_;
   int drone_body_;
   std::vector<Probe> probes_B_;  // in the drone body's frame
+  std::vector<Cluster> clusters_;
   double bound_radius_m_ = 0.0;  // every probe lies within this of the body origin
   std::vector<int> obstacles_;   // geoms that are not the drone's
+};
+
+class ClearanceMonitor {
+ public:
+  static constexpr double kFarMargin_m = 0.25;
+  // `probe` is not owned and must outlive the monitor. tolerance_m 0: exact at every step.
+  ClearanceMonitor(const ClearanceProbe& probe, double tolerance_m);
+
+  // The clearance at this step, at most range_m; see the class comment.
+  double Sample(const mjData& data, double range_m);
+
+  std::size_t exact_evaluations() const { return exact_; }
+  std::size_t samples() const { return samples_; }
+
+ private:
+  double MotionBound(const mjData& data) const;
+  void Evaluate(const mjData& data, double range_m);
+
+  const ClearanceProbe& probe_;
+  double tolerance_m_;
+  std::vector<int> moving_;  // obstacle geoms on bodies that move
+  bool have_ = false;
+  double c0_m_ = 0.0, range0_m_ = 0.0;
+  Eigen::Vector3d o0_W_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R0_ = Eigen::Matrix3d::Identity();
+  std::vector<Eigen::Vector3d> moving_p0_W_;
+  std::vector<Eigen::Matrix3d> moving_R0_;
+  std::size_t exact_ = 0, samples_ = 0;
 };
 
 }  // namespace dwa3d::sim::run

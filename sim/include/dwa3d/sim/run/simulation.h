@@ -76,6 +76,10 @@ struct SimulationConfig {
   double initial_hover_s = 1.0;
   double time_limit_s = 120.0;
   double clearance_range_m = 2.0;
+  // The clearance monitor's tolerance (run/clearance.h ClearanceMonitor): exact evaluations only
+  // once the relative motion since the last one could have changed the clearance by this much;
+  // in between a lower bound within twice this of the exact value. 0: exact every step.
+  double clearance_tolerance_m = 0.005;
   // Stuck: the distance to the current goal has not improved by 0.1 m within this long.
   double stuck_after_s = 30.0;
 
@@ -84,6 +88,16 @@ struct SimulationConfig {
 
 enum class Outcome { kSuccess, kCollision, kTimeout, kStuck, kDiverged, kError };
 const char* ToString(Outcome o);
+
+// Wall-clock seconds the simulator spent on each of its stages (for reporting only: nothing in a
+// run depends on them).
+struct LoopTimes {
+  double lidar_s = 0.0;      // Embree scene update and the OS0-32 frame
+  double physics_s = 0.0;    // flight controller, mixer and MuJoCo steps
+  double clearance_s = 0.0;  // clearance monitor and contacts
+  double movers_s = 0.0;     // scripted obstacles
+  double record_s = 0.0;     // trajectory rows, metrics, stuck detection, observers
+};
 
 // One row per navigator cycle.
 struct TrajectorySample {
@@ -96,7 +110,8 @@ struct TrajectorySample {
   Eigen::Vector3d subgoal_W = Eigen::Vector3d::Zero();
   double clearance_m = 0.0;  // min over the cycle's physics steps
   NavigatorState state = NavigatorState::kWaitingForMap;
-  StageTimes times;
+  StageTimes times;  // the navigator's stages at this cycle
+  LoopTimes loop;    // the simulator's stages over the physics steps before this cycle
 };
 
 struct PlannedPath {

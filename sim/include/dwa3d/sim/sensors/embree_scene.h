@@ -80,6 +80,12 @@ class EmbreeScene {
   std::optional<RayHit> Cast(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
                              double tnear_m, double tfar_m) const;
 
+  // Up to kPacketSize rays from one origin in one Embree packet: hits[i] for dirs_W[i], the same
+  // as Cast() gives for that ray (tests/sim/sensors/test_embree_scene.cc compares them).
+  static constexpr int kPacketSize = 16;
+  void CastPacket(const Eigen::Vector3d& origin_W, const Eigen::Vector3d* dirs_W, int count,
+                  double tnear_m, double tfar_m, std::optional<RayHit>* hits) const;
+
   const std::vector<std::string>& warnings() const { return warnings_; }
   bool excluded_body_found() const { return excluded_body_found_; }
   int geom_count() const { return geom_count_; }  // geoms in the scene (static and moving)
@@ -88,11 +94,13 @@ class EmbreeScene {
   // Geometry masks: every geometry carries kObstacleMask and rays are cast with it.
   static constexpr unsigned kObstacleMask = 0x1u;
 
-  // One Embree scene of geoms in one frame (world or a body); defined in the .cc. Its user-geometry
-  // callbacks handle single rays only (rtcIntersect1), which is all Cast() issues.
+  // One Embree scene of geoms in one frame (world or a body); defined in the .cc.
   struct Space;
 
  private:
+  std::optional<RayHit> ToHit(unsigned inst, unsigned geom, unsigned prim, float tfar,
+                              const Eigen::Vector3d& Ng) const;
+
   struct MovingBody {
     int body_id;
     std::unique_ptr<Space> space;

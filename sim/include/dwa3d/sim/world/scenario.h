@@ -176,6 +176,9 @@ struct Scenario {
   double time_limit_s = 120.0;        // the run stops (timeout) at this simulated time
   double initial_hover_s = 1.0;       // hover scan before the mission starts
   double stuck_after_s = 30.0;        // stuck: no 0.1 m progress to the current goal for this long
+  // The clearance monitor's tolerance (run::SimulationConfig::clearance_tolerance_m); 0: exact
+  // at every physics step.
+  double clearance_tolerance_m = 0.005;
   std::filesystem::path source_file;  // the file it was read from (not a key)
   World world;
   StartPose start;
