@@ -254,6 +254,12 @@ RunResult Simulation::Run(RunObserver* observer) {
   };
 
   ClearanceMonitor clearance_monitor(*s.clearance, c.clearance_tolerance_m);
+  // Collision detection is most of a physics step and finds nothing while the drone is clear of
+  // everything: skipped where the clearance (a lower bound, within the probe's 2 cm) exceeds the
+  // geoms' margin by kCollisionSkipMargin_m. The steps are then exactly those with it.
+  constexpr double kCollisionSkipMargin_m = 0.05;
+  const double skip_collisions_above_m = s.vehicle->max_geom_margin_m() + kCollisionSkipMargin_m;
+  double last_clearance = -std::numeric_limits<double>::infinity();
   LoopTimes loop_times;
   Lap lap;
   // An exception inside the loop (a sensor or planner error) ends the run as "error" and keeps
@@ -426,6 +432,8 @@ RunResult Simulation::Run(RunObserver* observer) {
         }
       }
       lap.To(&loop_times.movers_s);
+      // Movers move at most ~1 mm per step: far inside the margin above.
+      s.vehicle->SetCollisionDetection(!(last_clearance > skip_collisions_above_m));
       if (!s.vehicle->Step({command.vx_mps, command.vz_mps, command.wz_radps})) {
         finish(Outcome::kDiverged, s.vehicle->divergence_reason());
         break;
@@ -436,6 +444,7 @@ RunResult Simulation::Run(RunObserver* observer) {
       // the drone and anything.
       const mjData& d = s.vehicle->data();
       const double clearance = clearance_monitor.Sample(d, c.clearance_range_m);
+      last_clearance = clearance;
       cycle_clearance = std::min(cycle_clearance, clearance);
       r.min_clearance_m = std::min(r.min_clearance_m, clearance);
       for (std::size_t k = 0; k < r.time_below_clearance_s.size(); ++k) {

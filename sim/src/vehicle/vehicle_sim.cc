@@ -1,5 +1,6 @@
 #include "dwa3d/sim/vehicle/vehicle_sim.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -146,6 +147,21 @@ void VehicleSim::SetMocapPosition(int mocap_id, const Eigen::Vector3d& p_W) {
                             std::to_string(mocap_id));
   }
   for (int k = 0; k < 3; ++k) data_->mocap_pos[3 * mocap_id + k] = p_W[k];
+}
+
+void VehicleSim::SetCollisionDetection(bool enabled) {
+  if (model_->nv != 6) enabled = true;
+  if (enabled) {
+    model_->opt.disableflags &= ~mjDSBL_CONTACT;
+  } else {
+    model_->opt.disableflags |= mjDSBL_CONTACT;
+  }
+}
+
+double VehicleSim::max_geom_margin_m() const {
+  double m = 0.0;
+  for (int g = 0; g < model_->ngeom; ++g) m = std::max(m, model_->geom_margin[g]);
+  return m;
 }
 
 bool VehicleSim::Step(const VelocityCommand& command) {

@@ -53,6 +53,14 @@ class VehicleSim {
   // Throws std::out_of_range for an id outside [0, model.nmocap).
   void SetMocapPosition(int mocap_id, const Eigen::Vector3d& p_W);
 
+  // MuJoCo makes a contact only where two geoms are nearer than their margin. A caller that knows
+  // every geom is farther than that from the drone (run::ClearanceMonitor) may skip collision
+  // detection for the next steps: they are then exactly the steps with it. Only the drone may be
+  // a dynamic body (model.nv == 6): other free bodies need their contacts. On by default.
+  void SetCollisionDetection(bool enabled);
+  // The largest geom margin (m): collisions can only appear below it.
+  double max_geom_margin_m() const;
+
   bool diverged() const { return !divergence_reason_.empty(); }
   // Why the run diverged, with the simulated time; empty while it has not.
   const std::string& divergence_reason() const { return divergence_reason_; }
