@@ -20,6 +20,7 @@ target_link_libraries(octomap_imported INTERFACE ${OCTOMAP_LIBRARIES})
 
 add_library(dwa3d_planner
   src/occupancy_map.cc
+  src/blocked_grid.cc
   src/dwa3d_params.cc
   src/terms.cc
   src/dwa3d.cc

@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
+
+#include "beam_cast.h"
+#include "dwa3d/map/blocked_grid.h"
 
 namespace dwa3d {
 namespace {
@@ -12,79 +17,30 @@ bool Finite(const Twist& v) {
   return std::isfinite(v.vx_mps) && std::isfinite(v.vz_mps) && std::isfinite(v.wz_radps);
 }
 
-}  // namespace
-
-bool PreferOnTie(const Twist& a, const Twist& b) {
-  const double aw = std::abs(a.wz_radps), bw = std::abs(b.wz_radps);
-  if (aw != bw) return aw < bw;
-  const double az = std::abs(a.vz_mps), bz = std::abs(b.vz_mps);
-  if (az != bz) return az < bz;
-  if (a.vx_mps != b.vx_mps) return a.vx_mps > b.vx_mps;
-  if (a.wz_radps != b.wz_radps) return a.wz_radps > b.wz_radps;
-  return a.vz_mps > b.vz_mps;
+// The length a ray of length len from o is cast for under the horizon (the navigator's rule).
+double Limited(const RayHorizon* h, const Eigen::Vector3d& o, double len) {
+  return h ? std::min(len, (h->goal_W - o).norm() + h->margin_m) : len;
 }
 
-Dwa3dPlanner::Dwa3dPlanner(const Dwa3dParams& params) : params_(params) {
-  const ValidationReport report = Validate(params_);
-  if (!report.ok()) {
-    std::ostringstream msg;
-    msg << "invalid Dwa3dParams:";
-    for (const auto& e : report.errors) msg << " " << e << ";";
-    throw std::invalid_argument(msg.str());
-  }
-}
-
-Decision Dwa3dPlanner::plan(const Pose& pose, const Twist& current,
-                            const Eigen::Vector3d& subgoal_W, const OccupancyMap& map,
-                            Evaluation* evaluation) const {
-  const bool unknown_blocks = params_.unknown_is_obstacle;
-  const RayCastFn cast = [&map, unknown_blocks](const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                                                double len) {
-    const RayHit hit = map.castRay(o, d, len, unknown_blocks);
+RayCastFn OctomapCast(const OccupancyMap& map, bool unknown_blocks, const RayHorizon* horizon) {
+  const std::optional<RayHorizon> h = horizon ? std::optional<RayHorizon>(*horizon) : std::nullopt;
+  return [&map, unknown_blocks, h](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double len) {
+    const RayHit hit = map.castRay(o, d, Limited(h ? &*h : nullptr, o, len), unknown_blocks);
     return hit.hit() ? hit.distance_m : -1.0;
   };
-  return plan(pose, current, subgoal_W, cast, evaluation);
 }
 
-Decision Dwa3dPlanner::plan(const Pose& pose, const Twist& current,
-                            const Eigen::Vector3d& subgoal_W, const RayCastFn& cast,
-                            Evaluation* evaluation) const {
-  const Dwa3dParams& p = params_;
-  Decision decision;
-  if (evaluation) evaluation->candidates.clear();
-  if (!pose.p_W.allFinite() || !std::isfinite(pose.yaw_rad) || !Finite(current) ||
-      !subgoal_W.allFinite()) {
-    decision.emergency_brake = true;  // command: a stop
-    return decision;
-  }
+// A candidate after pass 1: predicted pose, beam and admissibility.
+struct Scored {
+  Twist v;
+  Pose predicted;
+  double dist_min_m;
+  bool admissible;
+};
 
-  // Pass 1: predicted poses, beams and admissibility (Head_z needs the admissible set's max).
-  struct Scored {
-    Twist v;
-    Pose predicted;
-    double dist_min_m;
-    bool admissible;
-  };
-  const std::vector<Twist> candidates = CandidateVelocities(current, p);
-  std::vector<Scored> scored;
-  scored.reserve(candidates.size());
-  double max_dz = 0.0;
-  for (const Twist& v : candidates) {
-    const Pose predicted = PredictPose(pose, v, p.prediction_dt_s);
-    const BeamResult beam = CastBeam(predicted, v, p, cast);
-    decision.rays_cast += beam.rays_cast;
-    bool ok = Admissible(v, beam.dist_min_m, p);
-    if (ok && p.swept_check) {
-      const SweepResult sweep = CastSweep(pose, v, p, cast);
-      decision.rays_cast += sweep.rays_cast;
-      ok = sweep.clear;
-    }
-    if (ok) max_dz = std::max(max_dz, std::abs(subgoal_W.z() - predicted.p_W.z()));
-    scored.push_back({v, predicted, beam.dist_min_m, ok});
-  }
-  decision.candidates = candidates.size();
-
-  // Pass 2: objective and selection.
+// Pass 2: objective and selection. max_dz: the admissible set's max |z_g - z'| (for Head_z).
+Decision Select(const std::vector<Scored>& scored, double max_dz, const Eigen::Vector3d& subgoal_W,
+                const Dwa3dParams& p, Evaluation* evaluation, Decision decision) {
   const Scored* best = nullptr;
   Terms best_terms;
   double best_g = 0.0;
@@ -118,6 +74,184 @@ Decision Dwa3dPlanner::plan(const Pose& pose, const Twist& current,
   decision.dist_min_m = best->dist_min_m;
   decision.predicted = best->predicted;
   return decision;
+}
+
+}  // namespace
+
+void DenseCastBox(const Pose& pose, const Twist& current, const Dwa3dParams& p, double resolution_m,
+                  Eigen::Vector3d* lo_W, Eigen::Vector3d* hi_W) {
+  // Beams around the predicted poses, sweeps around the arcs flown from the pose.
+  Eigen::Array3d lo = pose.p_W.array(), hi = pose.p_W.array();
+  double speed_max = 0.0;
+  for (const Twist& v : CandidateVelocities(current, p)) {
+    const Pose predicted = PredictPose(pose, v, p.prediction_dt_s);
+    lo = lo.min(predicted.p_W.array());
+    hi = hi.max(predicted.p_W.array());
+    speed_max = std::max(speed_max, std::hypot(v.vx_mps, v.vz_mps));
+  }
+  lo -= p.r_search_m + 2.0 * resolution_m;
+  hi += p.r_search_m + 2.0 * resolution_m;
+  if (p.swept_check) {
+    const double body = speed_max * (p.prediction_dt_s + kSweepChord_s) +
+                        std::hypot(p.r_drone_m, 0.5 * p.h_drone_m) + 2.0 * resolution_m;
+    lo = lo.min(pose.p_W.array() - body);
+    hi = hi.max(pose.p_W.array() + body);
+  }
+  *lo_W = lo.matrix();
+  *hi_W = hi.matrix();
+}
+
+bool PreferOnTie(const Twist& a, const Twist& b) {
+  const double aw = std::abs(a.wz_radps), bw = std::abs(b.wz_radps);
+  if (aw != bw) return aw < bw;
+  const double az = std::abs(a.vz_mps), bz = std::abs(b.vz_mps);
+  if (az != bz) return az < bz;
+  if (a.vx_mps != b.vx_mps) return a.vx_mps > b.vx_mps;
+  if (a.wz_radps != b.wz_radps) return a.wz_radps > b.wz_radps;
+  return a.vz_mps > b.vz_mps;
+}
+
+Dwa3dPlanner::Dwa3dPlanner(const Dwa3dParams& params) : params_(params) {
+  const ValidationReport report = Validate(params_);
+  if (!report.ok()) {
+    std::ostringstream msg;
+    msg << "invalid Dwa3dParams:";
+    for (const auto& e : report.errors) msg << " " << e << ";";
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+Decision Dwa3dPlanner::plan(const Pose& pose, const Twist& current,
+                            const Eigen::Vector3d& subgoal_W, const OccupancyMap& map,
+                            Evaluation* evaluation, const RayHorizon* horizon) const {
+  if (params_.cast_backend == CastBackend::kDense) {
+    return planDense(pose, current, subgoal_W, map, evaluation, horizon);
+  }
+  return plan(pose, current, subgoal_W, OctomapCast(map, params_.unknown_is_obstacle, horizon),
+              evaluation);
+}
+
+std::vector<BeamRay> Dwa3dPlanner::beamRays(const Pose& predicted, const Twist& v,
+                                            const OccupancyMap& map,
+                                            const RayHorizon* horizon) const {
+  const Dwa3dParams& p = params_;
+  if (p.cast_backend == CastBackend::kOctomap) {
+    return BeamRays(predicted, v, p, OctomapCast(map, p.unknown_is_obstacle, horizon));
+  }
+  BlockedGrid grid;
+  const double reach = p.r_search_m + 2.0 * map.resolution();
+  grid.refresh(map, predicted.p_W.array() - reach, predicted.p_W.array() + reach,
+               p.unknown_is_obstacle);
+  return BeamRays(predicted, v, p,
+                  [&grid, horizon](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double len) {
+                    return grid.castRay(o, d, Limited(horizon, o, len));
+                  });
+}
+
+Decision Dwa3dPlanner::planDense(const Pose& pose, const Twist& current,
+                                 const Eigen::Vector3d& subgoal_W, const OccupancyMap& map,
+                                 Evaluation* evaluation, const RayHorizon* horizon) const {
+  const Dwa3dParams& p = params_;
+  Decision decision;
+  if (evaluation) evaluation->candidates.clear();
+  if (!pose.p_W.allFinite() || !std::isfinite(pose.yaw_rad) || !Finite(current) ||
+      !subgoal_W.allFinite()) {
+    decision.emergency_brake = true;  // command: a stop
+    return decision;
+  }
+  const std::vector<Twist> candidates = CandidateVelocities(current, p);
+  std::vector<Scored> scored;
+  scored.reserve(candidates.size());
+
+  for (const Twist& v : candidates) {
+    scored.push_back({v, PredictPose(pose, v, p.prediction_dt_s), p.r_search_m, false});
+  }
+  Eigen::Vector3d lo, hi;
+  DenseCastBox(pose, current, p, map.resolution(), &lo, &hi);
+  BlockedGrid grid;
+  grid.refresh(map, lo, hi, p.unknown_is_obstacle);
+
+  // Pass 1. The beam's dist_min is a minimum over its rays, so their order does not change it:
+  // the ray that met the nearest obstacle in the previous candidate goes first, and every ray
+  // stops where it can no longer lower the running minimum (BlockedGrid::castRayBelow).
+  const internal::BeamLayout layout = internal::MakeBeamLayout(p);
+  const std::size_t n_rays = layout.rays();
+  std::vector<Eigen::Vector3d> dirs(n_rays);
+  std::size_t first = n_rays / 2;  // straight ahead
+  double max_dz = 0.0;
+  for (Scored& s : scored) {
+    const Eigen::Vector3d& o = s.predicted.p_W;
+    internal::ForEachBeamRay(
+        s.predicted, s.v, layout,
+        [&dirs](std::size_t k, const Eigen::Vector3d& dir, double) { dirs[k] = dir; });
+    const double horizon_m = horizon ? (horizon->goal_W - o).norm() + horizon->margin_m
+                                     : std::numeric_limits<double>::infinity();
+    double dist_min = p.r_search_m;
+    std::size_t nearest = first;
+    const auto cast = [&](std::size_t k) {
+      const double length = horizon ? std::min(layout.lengths[k], horizon_m) : layout.lengths[k];
+      const double d = grid.castRayBelow(o, dirs[k], length, dist_min);
+      if (d >= 0.0 && d < dist_min) {
+        dist_min = d;
+        nearest = k;
+      }
+    };
+    cast(first);
+    for (std::size_t k = 0; k < n_rays; ++k) {
+      if (k != first) cast(k);
+    }
+    first = nearest;
+    decision.rays_cast += n_rays;
+    s.dist_min_m = dist_min;
+    bool ok = Admissible(s.v, dist_min, p);
+    if (ok && p.swept_check) {
+      const SweepResult sweep = internal::Sweep(
+          pose, s.v, p,
+          [&grid, horizon](const Eigen::Vector3d& ro, const Eigen::Vector3d& d, double len) {
+            return grid.castRay(ro, d, Limited(horizon, ro, len)) >= 0.0;
+          });
+      decision.rays_cast += sweep.rays_cast;
+      ok = sweep.clear;
+    }
+    if (ok) max_dz = std::max(max_dz, std::abs(subgoal_W.z() - s.predicted.p_W.z()));
+    s.admissible = ok;
+  }
+  decision.candidates = candidates.size();
+  return Select(scored, max_dz, subgoal_W, p, evaluation, decision);
+}
+
+Decision Dwa3dPlanner::plan(const Pose& pose, const Twist& current,
+                            const Eigen::Vector3d& subgoal_W, const RayCastFn& cast,
+                            Evaluation* evaluation) const {
+  const Dwa3dParams& p = params_;
+  Decision decision;
+  if (evaluation) evaluation->candidates.clear();
+  if (!pose.p_W.allFinite() || !std::isfinite(pose.yaw_rad) || !Finite(current) ||
+      !subgoal_W.allFinite()) {
+    decision.emergency_brake = true;  // command: a stop
+    return decision;
+  }
+
+  // Pass 1: predicted poses, beams and admissibility (Head_z needs the admissible set's max).
+  const std::vector<Twist> candidates = CandidateVelocities(current, p);
+  std::vector<Scored> scored;
+  scored.reserve(candidates.size());
+  double max_dz = 0.0;
+  for (const Twist& v : candidates) {
+    const Pose predicted = PredictPose(pose, v, p.prediction_dt_s);
+    const BeamResult beam = CastBeam(predicted, v, p, cast);
+    decision.rays_cast += beam.rays_cast;
+    bool ok = Admissible(v, beam.dist_min_m, p);
+    if (ok && p.swept_check) {
+      const SweepResult sweep = CastSweep(pose, v, p, cast);
+      decision.rays_cast += sweep.rays_cast;
+      ok = sweep.clear;
+    }
+    if (ok) max_dz = std::max(max_dz, std::abs(subgoal_W.z() - predicted.p_W.z()));
+    scored.push_back({v, predicted, beam.dist_min_m, ok});
+  }
+  decision.candidates = candidates.size();
+  return Select(scored, max_dz, subgoal_W, p, evaluation, decision);
 }
 
 }  // namespace dwa3d

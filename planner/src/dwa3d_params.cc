@@ -7,6 +7,26 @@
 
 namespace dwa3d {
 
+const char* ToString(CastBackend b) {
+  switch (b) {
+    case CastBackend::kDense:
+      return "dense";
+    case CastBackend::kOctomap:
+      return "octomap";
+  }
+  return "?";
+}
+
+bool ParseCastBackend(const std::string& text, CastBackend* out) {
+  for (CastBackend b : {CastBackend::kDense, CastBackend::kOctomap}) {
+    if (text == ToString(b)) {
+      *out = b;
+      return true;
+    }
+  }
+  return false;
+}
+
 Dwa3dParams Dwa3dParams::Lateral() { return Dwa3dParams{}; }
 
 Dwa3dParams Dwa3dParams::Vertical() {
@@ -120,6 +140,9 @@ ValidationReport Validate(const Dwa3dParams& p) {
   positive("a_max_x", p.a_max_x);
   positive("a_max_z", p.a_max_z);
   positive("w_acc_max_z", p.w_acc_max_z);
+  if (p.cast_backend != CastBackend::kDense && p.cast_backend != CastBackend::kOctomap) {
+    err("cast_backend", "must be dense or octomap");
+  }
   if (!r.ok()) return r;
 
   auto warn = [&r](bool holds, const std::string& inequality, const std::string& values) {

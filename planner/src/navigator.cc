@@ -231,7 +231,9 @@ NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, con
   const auto t0 = Clock::now();
   final_approach_ = params_.goal_horizon && waypoint_index_ + 1 == path_.waypoints_W.size();
   approach_goal_W_ = out.subgoal_W;
-  out.dwa = dwa_.plan({p_W, YawOf(X_WB)}, velocity, out.subgoal_W, beamCast());
+  const RayHorizon horizon = approachHorizon();
+  out.dwa = dwa_.plan({p_W, YawOf(X_WB)}, velocity, out.subgoal_W, map_, nullptr,
+                      final_approach_ ? &horizon : nullptr);
   out.times.dwa_s = Seconds(t0);
   out.command = out.dwa.command;
   last_decision_ = out.dwa;
@@ -243,24 +245,17 @@ NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, con
   return out;
 }
 
-RayCastFn Navigator::beamCast() const {
-  const bool unknown_blocks = params_.dwa.unknown_is_obstacle;
+RayHorizon Navigator::approachHorizon() const {
   // While the tracked waypoint is the mission goal, rays end just past it: what lies beyond the
   // goal must not make hovering at it score worse than flying past.
-  const double r_drone_m = params_.dwa.r_drone_m;
-  const bool limit = final_approach_;
-  const Eigen::Vector3d goal_W = approach_goal_W_;
-  return [this, unknown_blocks, limit, goal_W, r_drone_m](const Eigen::Vector3d& o,
-                                                          const Eigen::Vector3d& d, double len) {
-    const double length_m = limit ? std::min(len, (goal_W - o).norm() + r_drone_m) : len;
-    const RayHit hit = map_.castRay(o, d, length_m, unknown_blocks);
-    return hit.hit() ? hit.distance_m : -1.0;
-  };
+  return {approach_goal_W_, params_.dwa.r_drone_m};
 }
 
 std::vector<BeamRay> Navigator::chosenBeam() const {
   if (!last_decision_ || last_decision_->emergency_brake) return {};
-  return BeamRays(last_decision_->predicted, last_decision_->command, params_.dwa, beamCast());
+  const RayHorizon horizon = approachHorizon();
+  return dwa_.beamRays(last_decision_->predicted, last_decision_->command, map_,
+                       final_approach_ ? &horizon : nullptr);
 }
 
 }  // namespace dwa3d

@@ -89,6 +89,7 @@ Dwa3dParams ParseParams(const json& j) {
   std::set<std::string> allowed;
   for (const BoolField& f : kBoolFields) allowed.insert(f.name);
   for (const ParamField& f : kParamFields) allowed.insert(f.name);
+  allowed.insert("cast_backend");
   ExpectObject(j, "params", allowed);
   Dwa3dParams p;
   for (const ParamField& f : kParamFields) {
@@ -100,6 +101,11 @@ Dwa3dParams ParseParams(const json& j) {
     if (auto it = j.find(f.name); it != j.end()) {
       if (!it->is_boolean()) Fail(std::string("params.") + f.name, "must be true or false");
       p.*f.member = it->get<bool>();
+    }
+  }
+  if (auto it = j.find("cast_backend"); it != j.end()) {
+    if (!it->is_string() || !ParseCastBackend(it->get<std::string>(), &p.cast_backend)) {
+      Fail("params.cast_backend", "must be \"dense\" or \"octomap\"");
     }
   }
   const ValidationReport report = Validate(p);

@@ -1,15 +1,19 @@
 // One DWA-3D planning cycle at the paper's Table parameters in a 6 x 6 x 3 m room with obstacles,
 // the map built from simulated LiDAR points. Reports the per-cycle median and p99 (one cycle per
-// repetition), and candidates and rays per cycle as counters; with and without the swept-body
-// check (Dwa3dParams::swept_check).
+// repetition), and candidates and rays per cycle as counters; both presets, with and without the
+// swept-body check (Dwa3dParams::swept_check), with both cast backends (Dwa3dParams::
+// cast_backend: 0 dense, 1 octomap, the reference) in the same run. BM_DenseRefresh times the
+// dense backend's map mirror alone (OccupancyMap::blockedBits over DenseCastBox), which
+// BM_Dwa3dCycle/backend:0 includes; the speed-up is the ratio of the cycle medians.
 //
-//   build/bin/bench_dwa3d --benchmark_repetitions=200   (the default below)
+//   build/bin/bench_dwa3d   (200 repetitions of one cycle each, the default below)
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <vector>
 
 #include "dwa3d/local/dwa3d.h"
+#include "dwa3d/map/blocked_grid.h"
 #include "support/box_scene.h"
 
 namespace {
@@ -44,14 +48,18 @@ double Percentile(std::vector<double> v, double q) {
   return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
 }
 
+const dwa3d::Pose kPose{{0.0, 0.0, 1.2}, 0.1};  // where the first scan was taken
+const dwa3d::Twist kCurrent{0.15, 0.0, 0.0};    // mid-range: the full 5 x 5 x 9 window
+
 void BM_Dwa3dCycle(benchmark::State& state) {
   static const Fixture fixture;
   dwa3d::Dwa3dParams params =
       state.range(0) ? dwa3d::Dwa3dParams::Vertical() : dwa3d::Dwa3dParams::Lateral();
   params.swept_check = state.range(1) != 0;
+  params.cast_backend = state.range(2) ? dwa3d::CastBackend::kOctomap : dwa3d::CastBackend::kDense;
   const dwa3d::Dwa3dPlanner planner(params);
-  const dwa3d::Pose pose{{0.0, 0.0, 1.2}, 0.1};  // where the first scan was taken
-  const dwa3d::Twist current{0.15, 0.0, 0.0};    // mid-range: the full 5 x 5 x 9 window
+  const dwa3d::Pose pose = kPose;
+  const dwa3d::Twist current = kCurrent;
   const Vector3d goal(2.5, 0.2, 1.2);
   dwa3d::Decision d;
   for (auto _ : state) {
@@ -64,11 +72,36 @@ void BM_Dwa3dCycle(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Dwa3dCycle)
-    ->ArgNames({"vertical", "swept"})
-    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->ArgNames({"vertical", "swept", "backend"})
+    ->ArgsProduct({{0, 1}, {0, 1}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->Repetitions(200)
+    ->ComputeStatistics("p99", [](const std::vector<double>& v) { return Percentile(v, 0.99); })
+    ->ReportAggregatesOnly(true);
+
+// The dense backend's refresh alone: the box plan() mirrors, through blockedBits.
+void BM_DenseRefresh(benchmark::State& state) {
+  static const Fixture fixture;
+  dwa3d::Dwa3dParams params;
+  params.swept_check = state.range(0) != 0;
+  Vector3d lo, hi;
+  dwa3d::DenseCastBox(kPose, kCurrent, params, fixture.map.resolution(), &lo, &hi);
+  dwa3d::BlockedGrid grid;
+  for (auto _ : state) {
+    grid.refresh(fixture.map, lo, hi, params.unknown_is_obstacle);
+    benchmark::DoNotOptimize(grid);
+  }
+  state.counters["voxels"] = static_cast<double>(grid.size()[0]) * grid.size()[1] * grid.size()[2];
+}
+
+BENCHMARK(BM_DenseRefresh)
+    ->ArgNames({"swept"})
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(50)
     ->ComputeStatistics("p99", [](const std::vector<double>& v) { return Percentile(v, 0.99); })
     ->ReportAggregatesOnly(true);
 

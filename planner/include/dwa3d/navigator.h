@@ -132,8 +132,9 @@ class Navigator {
   double last_plan_t_s_ = 0.0;
   double last_check_t_s_ = 0.0;
   bool map_changed_ = false;
-  // The ray cast DWA-3D used in the last update (the final approach limits it to the goal).
-  RayCastFn beamCast() const;
+  // The ray limit of the final approach (applied while final_approach_), with the cast backend
+  // of params().dwa for update() and chosenBeam() alike.
+  RayHorizon approachHorizon() const;
   bool final_approach_ = false;
   Eigen::Vector3d approach_goal_W_ = Eigen::Vector3d::Zero();
   std::optional<Decision> last_decision_;

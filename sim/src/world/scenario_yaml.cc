@@ -54,6 +54,8 @@ constexpr EnumName<GlobalVariant> kVariants[] = {
     {"naive", GlobalVariant::kNaive},
     {"rrt_star", GlobalVariant::kRrtStar},
     {"rrt_star_size_aware", GlobalVariant::kRrtStarSizeAware}};
+constexpr EnumName<CastBackend> kCastBackends[] = {{"dense", CastBackend::kDense},
+                                                   {"octomap", CastBackend::kOctomap}};
 constexpr EnumName<ReplanPolicy> kPolicies[] = {{"never", ReplanPolicy::kNever},
                                                 {"periodic", ReplanPolicy::kPeriodic},
                                                 {"when_invalid", ReplanPolicy::kWhenInvalid}};
@@ -616,6 +618,7 @@ void VisitDwa(V& v, Dwa3dParams& p) {
   v.Field("unknown_is_obstacle", &p.unknown_is_obstacle);
   v.Field("swept_check", &p.swept_check);
   v.Field("swept_spacing_m", &p.swept_spacing_m);
+  v.Enum("cast_backend", &p.cast_backend, kCastBackends);
 }
 
 template <class V>

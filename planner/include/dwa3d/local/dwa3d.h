@@ -59,6 +59,13 @@ struct Decision {
   std::size_t rays_cast = 0;   // over all candidates
 };
 
+// A limit on every ray's length (beam and sweep): a ray from origin o of length L is cast for
+// min(L, |goal_W - o| + margin_m). The navigator's final approach (NavigatorParams::goal_horizon).
+struct RayHorizon {
+  Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
+  double margin_m = 0.0;
+};
+
 class Dwa3dPlanner {
  public:
   // Throws std::invalid_argument listing the errors when Validate(params) fails.
@@ -68,9 +75,18 @@ class Dwa3dPlanner {
 
   // One planning cycle. `current` is the measured (v_x, v_z, w_z); `subgoal_W` the tracked
   // waypoint. `evaluation`, when not null, receives every candidate (costs nothing otherwise).
-  // Non-finite inputs yield an emergency brake (a stop).
+  // `horizon`, when not null, limits every ray (see RayHorizon). Rays are cast as
+  // params().cast_backend says; both backends give the same Decision and Evaluation, except
+  // that with kDense the beam's rays may stop early at the running minimum (rays_cast still
+  // counts every ray of every beam and sweep). Non-finite inputs yield an emergency brake.
   Decision plan(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W,
-                const OccupancyMap& map, Evaluation* evaluation = nullptr) const;
+                const OccupancyMap& map, Evaluation* evaluation = nullptr,
+                const RayHorizon* horizon = nullptr) const;
+
+  // BeamRays of (predicted, v) on the map, with params().cast_backend and the horizon: every
+  // ray cast in full (for display).
+  std::vector<BeamRay> beamRays(const Pose& predicted, const Twist& v, const OccupancyMap& map,
+                                const RayHorizon* horizon = nullptr) const;
 
   // The same with any obstacle query (tests use analytic geometry); see RayCastFn.
   Decision plan(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W,
@@ -79,8 +95,18 @@ class Dwa3dPlanner {
   const Dwa3dParams& params() const { return params_; }
 
  private:
+  Decision planDense(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W,
+                     const OccupancyMap& map, Evaluation* evaluation,
+                     const RayHorizon* horizon) const;
+
   Dwa3dParams params_;
 };
+
+// The world box the kDense backend mirrors for one plan() (BlockedGrid::refresh): it holds every
+// ray of every candidate's beam and sweep. Only speed depends on it (reads outside it fall back
+// to the map). Exposed for benchmarks and tests.
+void DenseCastBox(const Pose& pose, const Twist& current, const Dwa3dParams& p, double resolution_m,
+                  Eigen::Vector3d* lo_W, Eigen::Vector3d* hi_W);
 
 // Ties within this tolerance on G are broken by smallest |w_z|, then smallest |v_z|, then largest
 // v_x, then positive w_z (turn left), then positive v_z (climb).

@@ -9,6 +9,15 @@ namespace dwa3d {
 
 inline constexpr double kDegToRad = 0.017453292519943295;
 
+// How Dwa3dPlanner::plan(..., const OccupancyMap&, ...) casts its rays. Both give the same
+// decision and evaluation record, bit for bit (tests/planner/test_dense_cast.cc).
+enum class CastBackend {
+  kDense,    // BlockedGrid: a dense bitset of the map around the vehicle, filled once per plan()
+  kOctomap,  // OccupancyMap::castRay per ray (an OcTree search per voxel): the reference
+};
+const char* ToString(CastBackend b);                               // "dense", "octomap"
+bool ParseCastBackend(const std::string& text, CastBackend* out);  // false for other text
+
 struct Dwa3dParams {
   // Objective weights, alpha + beta + gamma = 1.
   double alpha = 0.3;  // heading
@@ -56,6 +65,9 @@ struct Dwa3dParams {
   // beside it and behind the predicted pose, is never seen (narrow_gaps collided so at 0.7 m/s).
   bool swept_check = true;
   double swept_spacing_m = 0.1;  // ray lattice spacing; at most the map's voxel size
+
+  // Not in the paper: how rays are cast on an OccupancyMap (same results, different speed).
+  CastBackend cast_backend = CastBackend::kDense;
 
   // The Table's two avoidance presets (all other values as the defaults).
   static Dwa3dParams Lateral();   // k_psi 0.2, k_z 0.8

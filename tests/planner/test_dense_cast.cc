@@ -1,0 +1,470 @@
+// The dense cast backend (BlockedGrid, CastBackend::kDense) against its reference
+// (OccupancyMap::castRay, CastBackend::kOctomap): single rays bit for bit, with cuts and with
+// boxes that do not hold the ray, and whole planning cycles over random maps, poses, velocities
+// and parameters, whose Decision and every Evaluation record must be identical.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <numbers>
+#include <random>
+#include <string>
+
+#include "dwa3d/local/dwa3d.h"
+#include "dwa3d/map/blocked_grid.h"
+
+namespace dwa3d {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kDeg = kPi / 180.0;
+
+double RefCast(const OccupancyMap& map, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+               double len, bool unknown_blocks) {
+  const RayHit hit = map.castRay(o, d, len, unknown_blocks);
+  return hit.hit() ? hit.distance_m : -1.0;
+}
+
+// A random map around centre_W: `kind` picks dense clutter, walls, sparse points, an unknown
+// world with a free bubble, or nothing at all. Voxels are set by key, so every state is exact.
+struct RandomMap {
+  std::unique_ptr<OccupancyMap> map;
+  std::string kind;
+};
+
+RandomMap MakeRandomMap(std::mt19937_64& rng, double res, const Eigen::Vector3d& centre_W,
+                        int half_side) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  OccupancyMapParams mp;
+  mp.resolution_m = res;
+  RandomMap out;
+  out.map = std::make_unique<OccupancyMap>(mp);
+  OccupancyMap& map = *out.map;
+  const octomap::OcTree& tree = map.tree();
+  const octomap::OcTreeKey c = tree.coordToKey(centre_W.x(), centre_W.y(), centre_W.z());
+  const auto centre_of = [&tree](int kx, int ky, int kz) {
+    return Eigen::Vector3d(tree.keyToCoord(static_cast<octomap::key_type>(kx)),
+                           tree.keyToCoord(static_cast<octomap::key_type>(ky)),
+                           tree.keyToCoord(static_cast<octomap::key_type>(kz)));
+  };
+  const int kind = static_cast<int>(rng() % 5);
+  const double p_occ = 0.002 + 0.12 * u01(rng) * u01(rng);
+  const double p_unknown = kind == 0 ? 0.25 * u01(rng) * u01(rng) : 0.01 * u01(rng);
+  // Walls: planes through random points near the centre, random normals (axis-aligned half of
+  // the time), half a voxel thick.
+  struct Plane {
+    Eigen::Vector3d n, p;
+  };
+  std::vector<Plane> planes;
+  const int n_planes = kind == 1 ? 1 + static_cast<int>(rng() % 3) : 0;
+  for (int i = 0; i < n_planes; ++i) {
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    if (rng() % 2) {
+      n[static_cast<int>(rng() % 3)] = 1.0;
+    } else {
+      n = Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5).normalized();
+    }
+    const Eigen::Vector3d p =
+        centre_W +
+        half_side * res * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
+    planes.push_back({n, p});
+  }
+  const int bubble = std::max(2, half_side / 2);
+  for (int dz = -half_side; dz <= half_side; ++dz) {
+    for (int dy = -half_side; dy <= half_side; ++dy) {
+      for (int dx = -half_side; dx <= half_side; ++dx) {
+        const int kx = c[0] + dx, ky = c[1] + dy, kz = c[2] + dz;
+        const Eigen::Vector3d p = centre_of(kx, ky, kz);
+        const double r = u01(rng);
+        switch (kind) {
+          case 0:  // dense clutter
+            if (r < p_occ * 3.0) {
+              map.setOccupied(p);
+            } else if (r > p_unknown) {
+              map.setFree(p);
+            }
+            break;
+          case 1: {  // walls
+            bool wall = false;
+            for (const Plane& pl : planes) wall = wall || std::abs(pl.n.dot(p - pl.p)) < 0.5 * res;
+            if (wall && r > 0.05) {
+              map.setOccupied(p);
+            } else if (r > p_unknown) {
+              map.setFree(p);
+            }
+            break;
+          }
+          case 2:  // sparse points
+            if (r < p_occ * 0.2) {
+              map.setOccupied(p);
+            } else if (r > p_unknown) {
+              map.setFree(p);
+            }
+            break;
+          case 3:  // unknown world, a free bubble with a few obstacles
+            if (std::abs(dx) <= bubble && std::abs(dy) <= bubble && std::abs(dz) <= bubble) {
+              if (r < p_occ) {
+                map.setOccupied(p);
+              } else {
+                map.setFree(p);
+              }
+            }
+            break;
+          default:  // nothing known
+            break;
+        }
+      }
+    }
+  }
+  static const char* const kNames[] = {"clutter", "walls", "sparse", "bubble", "empty"};
+  out.kind = kNames[kind];
+  return out;
+}
+
+// A coordinate near x, sometimes exactly on a voxel border or centre.
+double Snap(std::mt19937_64& rng, double x, double res) {
+  switch (rng() % 4) {
+    case 0:
+      return std::round(x / res) * res;  // border
+    case 1:
+      return (std::floor(x / res) + 0.5) * res;  // centre
+    default:
+      return x;
+  }
+}
+
+Eigen::Vector3d RandomDir(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Vector3d d(u(rng), u(rng), u(rng));
+  switch (rng() % 6) {
+    case 0:  // an axis
+      d = Eigen::Vector3d::Zero();
+      d[static_cast<int>(rng() % 3)] = rng() % 2 ? 1.0 : -1.0;
+      break;
+    case 1:  // in a coordinate plane
+      d[static_cast<int>(rng() % 3)] = 0.0;
+      break;
+    case 2:  // a diagonal
+      d = Eigen::Vector3d(rng() % 2 ? 1.0 : -1.0, rng() % 2 ? 1.0 : -1.0, rng() % 2 ? 1.0 : -1.0);
+      break;
+    default:
+      break;
+  }
+  if (rng() % 3 == 0) d *= 0.1 + 3.0 * std::abs(u(rng));  // not unit
+  return d;
+}
+
+TEST(DenseCast, SingleRaysMatchCastRayBitForBit) {
+  std::mt19937_64 rng(20261215);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double resolutions[] = {0.05, 0.1, 0.15, 0.2, 0.3};
+  int hits = 0, rays = 0;
+  for (int m = 0; m < 40; ++m) {
+    const double res = resolutions[m % 5];
+    const Eigen::Vector3d centre(20.0 * (u01(rng) - 0.5), 20.0 * (u01(rng) - 0.5),
+                                 20.0 * (u01(rng) - 0.5));
+    const RandomMap rm = MakeRandomMap(rng, res, centre, 10);
+    for (bool unknown_blocks : {true, false}) {
+      BlockedGrid grid;
+      const double half = 10 * res;
+      grid.refresh(*rm.map, centre.array() - half, centre.array() + half, unknown_blocks);
+      for (int i = 0; i < 300; ++i) {
+        Eigen::Vector3d o =
+            centre + 1.2 * half * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
+        for (int k = 0; k < 3; ++k) o[k] = Snap(rng, o[k], res);
+        const Eigen::Vector3d d = RandomDir(rng);
+        const double len = rng() % 10 == 0 ? 0.0 : 2.0 * half * u01(rng);
+        const double ref = RefCast(*rm.map, o, d, len, unknown_blocks);
+        ASSERT_EQ(grid.castRay(o, d, len), ref)
+            << rm.kind << " res " << res << " o " << o.transpose() << " d " << d.transpose()
+            << " len " << len;
+        const double cut = (len + res) * u01(rng);
+        const double below = grid.castRayBelow(o, d, len, cut);
+        if (ref >= 0.0 && ref < cut) {
+          ASSERT_EQ(below, ref) << "cut " << cut;
+        } else {
+          ASSERT_TRUE(below == -1.0 || below == ref) << "cut " << cut << " " << below;
+        }
+        if (ref >= 0.0) {
+          // The tightest cuts: just above the hit (a grazed voxel is entered up to ~0.7 voxel
+          // past its centre's distance), and exactly at it (nothing to find below).
+          ASSERT_EQ(grid.castRayBelow(o, d, len, std::nextafter(ref, 1e9)), ref)
+              << rm.kind << " res " << res << " o " << o.transpose() << " d " << d.transpose()
+              << " len " << len;
+          const double at = grid.castRayBelow(o, d, len, ref);
+          ASSERT_TRUE(at == -1.0 || at == ref);
+        }
+        ++rays;
+        hits += ref >= 0.0;
+      }
+    }
+  }
+  EXPECT_GT(hits, rays / 10);  // the maps do block rays
+  EXPECT_LT(hits, rays - rays / 10);
+}
+
+TEST(DenseCast, RaysLeavingTheBoxFallBackToTheMap) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (int m = 0; m < 20; ++m) {
+    const double res = m % 2 ? 0.1 : 0.25;
+    const Eigen::Vector3d centre(-3.0 + u01(rng), 2.0 * u01(rng), -1.0 - u01(rng));
+    const RandomMap rm = MakeRandomMap(rng, res, centre, 8);
+    for (bool unknown_blocks : {true, false}) {
+      for (int b = 0; b < 4; ++b) {
+        // A small box, a box beside the rays, one voxel, and none at all.
+        BlockedGrid grid;
+        const Eigen::Vector3d off = 8 * res * Eigen::Vector3d(u01(rng), u01(rng), u01(rng));
+        if (b == 0)
+          grid.refresh(*rm.map, centre.array() - 2 * res, centre.array() + 2 * res, unknown_blocks);
+        if (b == 1) grid.refresh(*rm.map, centre + off, centre + 2 * off, unknown_blocks);
+        if (b == 2) grid.refresh(*rm.map, centre, centre, unknown_blocks);
+        if (b == 3) {
+          const double nan = std::numeric_limits<double>::quiet_NaN();
+          grid.refresh(*rm.map, Eigen::Vector3d::Constant(nan), centre, unknown_blocks);
+          EXPECT_EQ(grid.size()[0], 0);
+        }
+        for (int i = 0; i < 200; ++i) {
+          const Eigen::Vector3d o =
+              centre + 6 * res * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
+          const Eigen::Vector3d d = RandomDir(rng);
+          const double len = 10 * res * u01(rng);
+          ASSERT_EQ(grid.castRay(o, d, len), RefCast(*rm.map, o, d, len, unknown_blocks))
+              << "box " << b << " o " << o.transpose() << " d " << d.transpose();
+          const octomap::OcTreeKey key = rm.map->tree().coordToKey(o.x(), o.y(), o.z());
+          const Occupancy occ = rm.map->occupancyAt(key);
+          ASSERT_EQ(grid.blocked(key),
+                    occ == Occupancy::kOccupied || (unknown_blocks && occ == Occupancy::kUnknown));
+        }
+      }
+    }
+  }
+}
+
+TEST(DenseCast, TheTreeEdgeAndBadInputAsCastRay) {
+  OccupancyMap map;  // 0.1 m: keys cover [-3276.8, 3276.8) m
+  const double edge = 3276.8;
+  for (double x = edge - 1.0; x < edge; x += 0.1) {
+    map.setFree({x + 0.05, 0.05, 0.05});
+    map.setFree({-x - 0.05, 0.05, 0.05});
+  }
+  map.setOccupied({-edge + 0.05, 0.05, 0.05});
+  for (bool unknown_blocks : {true, false}) {
+    BlockedGrid grid;
+    grid.refresh(map, {-edge - 5, -1, -1}, {-edge + 2, 1, 1}, unknown_blocks);
+    BlockedGrid far;
+    far.refresh(map, {edge - 2, -1, -1}, {edge + 5, 1, 1}, unknown_blocks);
+    const double inf = std::numeric_limits<double>::infinity();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const struct {
+      Eigen::Vector3d o, d;
+      double len;
+    } rays[] = {
+        {{edge - 0.55, 0.05, 0.05}, {1, 0, 0}, 3.0},     // walks off the tree: the edge stops it
+        {{edge - 0.55, 0.05, 0.05}, {1, 0.01, 0}, 3.0},  // likewise, not along an axis
+        {{-edge + 0.55, 0.05, 0.05}, {-1, 0, 0}, 3.0},   // meets the occupied edge voxel
+        {{-edge + 0.55, 0.05, 0.05}, {-1, 0, 0}, 0.4},   // stops short of it
+        {{edge + 1.0, 0.05, 0.05}, {-1, 0, 0}, 3.0},     // origin off the tree
+        {{0.05, 0.05, 0.05}, {0, 0, 0}, 1.0},            // zero direction
+        {{nan, 0.05, 0.05}, {1, 0, 0}, 1.0},
+        {{0.05, 0.05, 0.05}, {1, 0, 0}, inf},
+        {{0.05, 0.05, 0.05}, {1, 0, 0}, -1.0},
+        {{0.05, 0.05, 0.05}, {inf, 0, 0}, 1.0},
+    };
+    for (const auto& r : rays) {
+      const double ref = RefCast(map, r.o, r.d, r.len, unknown_blocks);
+      EXPECT_EQ(grid.castRay(r.o, r.d, r.len), ref) << r.o.transpose() << " " << r.len;
+      EXPECT_EQ(far.castRay(r.o, r.d, r.len), ref) << r.o.transpose() << " " << r.len;
+    }
+  }
+}
+
+void ExpectSameDecision(const Decision& a, const Decision& b, const std::string& what) {
+  EXPECT_EQ(a.command.vx_mps, b.command.vx_mps) << what;
+  EXPECT_EQ(a.command.vz_mps, b.command.vz_mps) << what;
+  EXPECT_EQ(a.command.wz_radps, b.command.wz_radps) << what;
+  EXPECT_EQ(a.emergency_brake, b.emergency_brake) << what;
+  EXPECT_EQ(a.score, b.score) << what;
+  EXPECT_EQ(a.terms.head_psi, b.terms.head_psi) << what;
+  EXPECT_EQ(a.terms.head_z, b.terms.head_z) << what;
+  EXPECT_EQ(a.terms.dist, b.terms.dist) << what;
+  EXPECT_EQ(a.terms.vel, b.terms.vel) << what;
+  EXPECT_EQ(a.dist_min_m, b.dist_min_m) << what;
+  EXPECT_EQ(a.predicted.p_W, b.predicted.p_W) << what;
+  EXPECT_EQ(a.predicted.yaw_rad, b.predicted.yaw_rad) << what;
+  EXPECT_EQ(a.candidates, b.candidates) << what;
+  EXPECT_EQ(a.admissible, b.admissible) << what;
+  EXPECT_EQ(a.rays_cast, b.rays_cast) << what;
+}
+
+// Returns the number of candidates whose records differ (each reported).
+int CompareEvaluations(const Evaluation& a, const Evaluation& b, const std::string& what) {
+  EXPECT_EQ(a.candidates.size(), b.candidates.size()) << what;
+  int bad = 0;
+  for (std::size_t i = 0; i < std::min(a.candidates.size(), b.candidates.size()); ++i) {
+    const CandidateEvaluation& x = a.candidates[i];
+    const CandidateEvaluation& y = b.candidates[i];
+    const bool same = x.v.vx_mps == y.v.vx_mps && x.v.vz_mps == y.v.vz_mps &&
+                      x.v.wz_radps == y.v.wz_radps && x.admissible == y.admissible &&
+                      x.dist_min_m == y.dist_min_m && x.terms.head_psi == y.terms.head_psi &&
+                      x.terms.head_z == y.terms.head_z && x.terms.dist == y.terms.dist &&
+                      x.terms.vel == y.terms.vel && x.g == y.g;
+    if (!same) {
+      ADD_FAILURE() << what << " candidate " << i << " (" << x.v.vx_mps << ", " << x.v.vz_mps
+                    << ", " << x.v.wz_radps << "): dense dist_min " << x.dist_min_m
+                    << " admissible " << x.admissible << " g " << x.g << "; octomap "
+                    << y.dist_min_m << " " << y.admissible << " " << y.g;
+      ++bad;
+    }
+  }
+  return bad;
+}
+
+struct CycleStats {
+  int cases = 0;
+  int admissible = 0;
+  int inadmissible = 0;
+  int brakes = 0;
+  int short_beams = 0;  // candidates whose beam met something
+};
+
+// One random planning cycle on both backends, compared record by record.
+void RunRandomCycle(std::mt19937_64& rng, bool table_params, CycleStats* stats) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  Dwa3dParams p = rng() % 2 ? Dwa3dParams::Vertical() : Dwa3dParams::Lateral();
+  p.unknown_is_obstacle = rng() % 2;
+  p.swept_check = rng() % 2;
+  const double resolutions[] = {0.1, 0.15, 0.2, 0.25};
+  double res = resolutions[rng() % 4];
+  if (!table_params) {
+    // Coarser beams and windows keep the reference affordable over many cycles.
+    p.delta_psi_rad = (15.0 + 30.0 * u01(rng)) * kDeg;
+    p.delta_theta_rad = (15.0 + 30.0 * u01(rng)) * kDeg;
+    p.psi_max_beam_rad = (rng() % 3 ? 90.0 : 30.0 + 60.0 * u01(rng)) * kDeg;
+    p.theta_max_beam_rad = (rng() % 3 ? 90.0 : 30.0 + 60.0 * u01(rng)) * kDeg;
+    p.v_step_x = 0.1;
+    p.v_step_z = 0.1;
+    p.w_step_z = (5.0 + 5.0 * u01(rng)) * kDeg;
+    p.v_max_x = 0.2 + 0.6 * u01(rng);
+    p.v_max_z = 0.2 + 0.4 * u01(rng);
+    p.a_max_x = 0.5 + 1.5 * u01(rng);
+    p.a_max_z = 0.5 + 1.5 * u01(rng);
+    p.r_drone_m = 0.15 + 0.25 * u01(rng);
+    p.h_drone_m = 0.1 + 0.3 * u01(rng);
+    p.r_search_m = p.r_drone_m + 0.2 + (res >= 0.15 ? 1.1 : 0.5) * u01(rng);
+    p.swept_spacing_m = 0.05 + 0.15 * u01(rng);
+    p.prediction_dt_s = 0.3 + 0.9 * u01(rng);
+  } else {
+    res = 0.1;
+  }
+  const Eigen::Vector3d base(12.0 * (u01(rng) - 0.5), 12.0 * (u01(rng) - 0.5),
+                             6.0 * (u01(rng) - 0.5));
+  Pose pose{base, (2.0 * u01(rng) - 1.0) * kPi};
+  for (int k = 0; k < 3; ++k) pose.p_W[k] = Snap(rng, pose.p_W[k], res);
+  if (rng() % 5 == 0) pose.yaw_rad = static_cast<double>(rng() % 8) * 0.25 * kPi;  // axis rays
+  Twist current{-0.1 + 0.6 * u01(rng), 0.5 * (u01(rng) - 0.5), 1.2 * (u01(rng) - 0.5)};
+  if (rng() % 4 == 0) current = {0.5 * p.v_max_x, 0.0, 0.0};
+  const Eigen::Vector3d goal =
+      pose.p_W + Eigen::Vector3d(3.0 * (u01(rng) - 0.5), 3.0 * (u01(rng) - 0.5), u01(rng) - 0.5);
+
+  const double reach = p.r_search_m + std::max(p.v_max_x, p.v_max_z) * p.prediction_dt_s + 0.3;
+  const int half_side = static_cast<int>(std::ceil(reach / res)) - static_cast<int>(rng() % 3);
+  const RandomMap rm = MakeRandomMap(rng, res, pose.p_W, half_side);
+
+  Dwa3dParams dense_p = p, octomap_p = p;
+  dense_p.cast_backend = CastBackend::kDense;
+  octomap_p.cast_backend = CastBackend::kOctomap;
+  ASSERT_TRUE(Validate(p).ok()) << Validate(p).errors.front();
+  const Dwa3dPlanner dense(dense_p), reference(octomap_p);
+  RayHorizon horizon{goal, p.r_drone_m};
+  const RayHorizon* h = rng() % 3 == 0 ? &horizon : nullptr;
+
+  Evaluation ed, er;
+  const Decision dd = dense.plan(pose, current, goal, *rm.map, &ed, h);
+  const Decision dr = reference.plan(pose, current, goal, *rm.map, &er, h);
+  const std::string what = std::string(rm.kind) + " res " + std::to_string(res) + " pose " +
+                           std::to_string(pose.p_W.x()) + "," + std::to_string(pose.p_W.y()) + "," +
+                           std::to_string(pose.p_W.z()) + " yaw " + std::to_string(pose.yaw_rad) +
+                           (h ? " horizon" : "") +
+                           (p.unknown_is_obstacle ? " unknown-blocks" : "") +
+                           (p.swept_check ? " swept" : "");
+  ExpectSameDecision(dd, dr, what);
+  ASSERT_EQ(CompareEvaluations(ed, er, what), 0);
+  ++stats->cases;
+  stats->brakes += dd.emergency_brake;
+  for (const CandidateEvaluation& c : er.candidates) {
+    stats->admissible += c.admissible;
+    stats->inadmissible += !c.admissible;
+    stats->short_beams += c.dist_min_m < p.r_search_m;
+  }
+}
+
+TEST(DenseCast, PlanningCyclesMatchTheReferenceOnRandomMaps) {
+  std::mt19937_64 rng(4242);
+  CycleStats stats;
+  for (int i = 0; i < 1200; ++i) {
+    RunRandomCycle(rng, /*table_params=*/false, &stats);
+    if (HasFatalFailure() || HasFailure()) FAIL() << "at cycle " << i;
+  }
+  // The random worlds exercise both outcomes of every test.
+  EXPECT_EQ(stats.cases, 1200);
+  EXPECT_GT(stats.admissible, 1000);
+  EXPECT_GT(stats.inadmissible, 1000);
+  EXPECT_GT(stats.short_beams, 1000);
+  EXPECT_GT(stats.brakes, 10);
+  EXPECT_LT(stats.brakes, 1100);
+}
+
+TEST(DenseCast, PlanningCyclesMatchTheReferenceAtTheTablesParameters) {
+  std::mt19937_64 rng(99);
+  CycleStats stats;
+  for (int i = 0; i < 12; ++i) {
+    RunRandomCycle(rng, /*table_params=*/true, &stats);
+    if (HasFatalFailure() || HasFailure()) FAIL() << "at cycle " << i;
+  }
+  EXPECT_GT(stats.short_beams, 100);
+}
+
+TEST(DenseCast, BeamRaysMatchTheReference) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (int i = 0; i < 20; ++i) {
+    const Pose predicted{{u01(rng), -u01(rng), 1.0 + u01(rng)}, 2.0 * kPi * u01(rng)};
+    const RandomMap rm = MakeRandomMap(rng, 0.1, predicted.p_W, 16);
+    Dwa3dParams p;
+    p.unknown_is_obstacle = i % 2;
+    Dwa3dParams q = p;
+    q.cast_backend = CastBackend::kOctomap;
+    const Dwa3dPlanner dense(p), reference(q);
+    const Twist v{0.2, 0.1 * (u01(rng) - 0.5), 0.3};
+    RayHorizon horizon{predicted.p_W + Eigen::Vector3d(0.5, 0.2, 0.0), p.r_drone_m};
+    const RayHorizon* h = i % 3 == 0 ? &horizon : nullptr;
+    const auto a = dense.beamRays(predicted, v, *rm.map, h);
+    const auto b = reference.beamRays(predicted, v, *rm.map, h);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      ASSERT_EQ(a[k].origin_W, b[k].origin_W);
+      ASSERT_EQ(a[k].dir_W, b[k].dir_W);
+      ASSERT_EQ(a[k].length_m, b[k].length_m);
+      ASSERT_EQ(a[k].hit_m, b[k].hit_m) << rm.kind << " ray " << k;
+    }
+  }
+}
+
+TEST(CastBackend, NamesRoundTrip) {
+  for (CastBackend b : {CastBackend::kDense, CastBackend::kOctomap}) {
+    CastBackend parsed = b == CastBackend::kDense ? CastBackend::kOctomap : CastBackend::kDense;
+    ASSERT_TRUE(ParseCastBackend(ToString(b), &parsed));
+    EXPECT_EQ(parsed, b);
+  }
+  CastBackend b = CastBackend::kDense;
+  EXPECT_FALSE(ParseCastBackend("Dense", &b));
+  EXPECT_EQ(Dwa3dParams{}.cast_backend, CastBackend::kDense);
+  Dwa3dParams p;
+  p.cast_backend = static_cast<CastBackend>(7);
+  EXPECT_FALSE(Validate(p).ok());
+}
+
+}  // namespace
+}  // namespace dwa3d
