@@ -36,14 +36,20 @@ inline BeamLayout MakeBeamLayout(const Dwa3dParams& p) {
 template <class Fn>
 inline void ForEachBeamRay(const Pose& predicted, const Twist& v, const BeamLayout& b, Fn&& fn) {
   const double theta_beam = BeamElevation(v);
+  // cos and sin of each elevation once per beam, not once per ray (the same values).
+  std::vector<double> c_el(b.thetas.size()), s_el(b.thetas.size());
+  for (std::size_t j = 0; j < b.thetas.size(); ++j) {
+    const double el = b.thetas[j] + theta_beam;
+    c_el[j] = std::cos(el);
+    s_el[j] = std::sin(el);
+  }
   std::size_t k = 0;
   for (double psi_i : b.psis) {
     const double az = psi_i + predicted.yaw_rad;
     const double c_az = std::cos(az);
     const double s_az = std::sin(az);
-    for (double theta_j : b.thetas) {
-      const double el = theta_j + theta_beam;
-      const Eigen::Vector3d dir(c_az * std::cos(el), s_az * std::cos(el), std::sin(el));
+    for (std::size_t j = 0; j < b.thetas.size(); ++j) {
+      const Eigen::Vector3d dir(c_az * c_el[j], s_az * c_el[j], s_el[j]);
       fn(k, dir, b.lengths[k]);
       ++k;
     }

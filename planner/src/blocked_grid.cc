@@ -1,6 +1,10 @@
 #include "dwa3d/map/blocked_grid.h"
 
 #include <algorithm>
+#include <bit>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace dwa3d {
 namespace {
@@ -14,6 +18,91 @@ long ClampedKey(double c, double res, long half) {
   return std::clamp(k, 0L, 2 * half - 1);
 }
 
+// The inner loop of castRay's walk for a walk that needs no fallback and no edge test: the same
+// t_max updates and the same axis choice, `t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) :
+// (t_max[1] < t_max[2] ? 1 : 2)`, as masks instead of branches (the comparisons are as
+// unpredictable as the ray's direction). t_max[dim] += t_delta[dim] becomes adding t_delta or
+// +0.0 to each axis; t_max is > 0 or +inf, which +0.0 leaves unchanged. The voxel is tracked as
+// its bit index only.
+#if defined(__SSE2__)
+class Lane {
+ public:
+  Lane(const double t_max[3], const double t_delta[3], const std::ptrdiff_t istep[3],
+       std::uint64_t at, double t_limit)
+      : t0_(_mm_set_sd(t_max[0])),
+        t1_(_mm_set_sd(t_max[1])),
+        t2_(_mm_set_sd(t_max[2])),
+        d0_(_mm_set_sd(t_delta[0])),
+        d1_(_mm_set_sd(t_delta[1])),
+        d2_(_mm_set_sd(t_delta[2])),
+        limit_(_mm_set_sd(t_limit)),
+        steps_{static_cast<std::uint64_t>(istep[2]), static_cast<std::uint64_t>(istep[0]),
+               static_cast<std::uint64_t>(istep[1]), static_cast<std::uint64_t>(istep[2])},
+        at_(at) {}
+  // Steps to the next voxel; false when it is entered past t_limit (the walk ends).
+  bool advance() {
+    const __m128d c01 = _mm_cmplt_sd(t0_, t1_);
+    const __m128d c02 = _mm_cmplt_sd(t0_, t2_);
+    const __m128d c12 = _mm_cmplt_sd(t1_, t2_);
+    const __m128d m0 = _mm_and_pd(c01, c02);
+    const __m128d m1 = _mm_andnot_pd(c01, c12);
+    const __m128d m2 = _mm_andnot_pd(_mm_or_pd(m0, m1), _mm_castsi128_pd(_mm_set1_epi32(-1)));
+    const __m128d entry =
+        _mm_or_pd(_mm_or_pd(_mm_and_pd(m0, t0_), _mm_and_pd(m1, t1_)), _mm_and_pd(m2, t2_));
+    at_ += steps_[(_mm_movemask_pd(m0) & 1) | ((_mm_movemask_pd(m1) & 1) << 1)];
+    t0_ = _mm_add_sd(t0_, _mm_and_pd(m0, d0_));
+    t1_ = _mm_add_sd(t1_, _mm_and_pd(m1, d1_));
+    t2_ = _mm_add_sd(t2_, _mm_and_pd(m2, d2_));
+    return _mm_comile_sd(entry, limit_) != 0;
+  }
+  std::uint64_t at() const { return at_; }
+
+ private:
+  __m128d t0_, t1_, t2_, d0_, d1_, d2_, limit_;
+  std::uint64_t steps_[4];  // by (x chosen) | (y chosen) << 1: z, x, y
+  std::uint64_t at_;
+};
+#else
+class Lane {
+ public:
+  Lane(const double t_max[3], const double t_delta[3], const std::ptrdiff_t istep[3],
+       std::uint64_t at, double t_limit)
+      : t0_(t_max[0]),
+        t1_(t_max[1]),
+        t2_(t_max[2]),
+        d0_(std::bit_cast<std::uint64_t>(t_delta[0])),
+        d1_(std::bit_cast<std::uint64_t>(t_delta[1])),
+        d2_(std::bit_cast<std::uint64_t>(t_delta[2])),
+        limit_(t_limit),
+        i0_(static_cast<std::uint64_t>(istep[0])),
+        i1_(static_cast<std::uint64_t>(istep[1])),
+        i2_(static_cast<std::uint64_t>(istep[2])),
+        at_(at) {}
+  bool advance() {
+    const std::uint64_t c01 = t0_ < t1_, c02 = t0_ < t2_, c12 = t1_ < t2_;
+    const std::uint64_t m0 = 0 - (c01 & c02);
+    const std::uint64_t m1 = 0 - ((c01 ^ 1) & c12);
+    const std::uint64_t m2 = ~(m0 | m1);
+    const double entry = std::bit_cast<double>((std::bit_cast<std::uint64_t>(t0_) & m0) |
+                                               (std::bit_cast<std::uint64_t>(t1_) & m1) |
+                                               (std::bit_cast<std::uint64_t>(t2_) & m2));
+    at_ += (i0_ & m0) | (i1_ & m1) | (i2_ & m2);
+    t0_ += std::bit_cast<double>(d0_ & m0);
+    t1_ += std::bit_cast<double>(d1_ & m1);
+    t2_ += std::bit_cast<double>(d2_ & m2);
+    return entry <= limit_;
+  }
+  std::uint64_t at() const { return at_; }
+
+ private:
+  double t0_, t1_, t2_;
+  std::uint64_t d0_, d1_, d2_;
+  double limit_;
+  std::uint64_t i0_, i1_, i2_;
+  std::uint64_t at_;
+};
+#endif
+
 }  // namespace
 
 void BlockedGrid::refresh(const OccupancyMap& map, const Eigen::Vector3d& lo_W,
@@ -23,6 +112,7 @@ void BlockedGrid::refresh(const OccupancyMap& map, const Eigen::Vector3d& lo_W,
   unknown_is_obstacle_ = unknown_is_obstacle;
   const double res = tree_->getResolution();
   cut_slack_m_ = 0.5 * std::sqrt(3.0) * res + 1e-6;
+  inv_res_ = 1.0 / res;
   size_ = {0, 0, 0};
   lo_ = octomap::OcTreeKey(0, 0, 0);
   if (lo_W.allFinite() && hi_W.allFinite()) {
@@ -43,12 +133,140 @@ bool BlockedGrid::fallback(const octomap::OcTreeKey& key) const {
 }
 
 bool BlockedGrid::blocked(const octomap::OcTreeKey& key) const {
-  if (!inBox(key)) return fallback(key);
-  const std::size_t i =
-      static_cast<std::size_t>(key[0] - lo_[0]) +
-      static_cast<std::size_t>(size_[0]) * (static_cast<std::size_t>(key[1] - lo_[1]) +
-                                            static_cast<std::size_t>(size_[1]) * (key[2] - lo_[2]));
-  return ((bits_[i >> 6] >> (i & 63)) & 1u) != 0;
+  return inBox(key) ? bit(bitIndex(key)) : fallback(key);
+}
+
+// OccupancyMap::castRay (planner/src/occupancy_map.cc) up to its loop, statement for statement.
+bool BlockedGrid::setUp(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
+                        double max_length_m, double cut_m, Walk* w, double* result) const {
+  const double dir_norm = dir_W.norm();
+  if (!origin_W.allFinite() || !dir_W.allFinite() || !std::isfinite(max_length_m) ||
+      max_length_m < 0.0 || !(dir_norm > 0.0)) {
+    *result = -1.0;
+    return false;
+  }
+  const Eigen::Vector3d dir = dir_W / dir_norm;
+  const octomap::OcTree& tree = *tree_;
+  if (!tree.coordToKeyChecked(origin_W.x(), origin_W.y(), origin_W.z(), w->key)) {
+    *result = unknown_is_obstacle_ ? 0.0 : -1.0;
+    return false;
+  }
+  const double res = tree.getResolution();
+  for (int i = 0; i < 3; ++i) {
+    const double centre = tree.keyToCoord(w->key[i]);
+    if (dir[i] > 0.0) {
+      w->step[i] = 1;
+      w->t_max[i] = (centre + 0.5 * res - origin_W[i]) / dir[i];
+      w->t_delta[i] = res / dir[i];
+    } else if (dir[i] < 0.0) {
+      w->step[i] = -1;
+      w->t_max[i] = (centre - 0.5 * res - origin_W[i]) / dir[i];
+      w->t_delta[i] = -res / dir[i];
+    } else {
+      w->step[i] = 0;
+      w->t_max[i] = std::numeric_limits<double>::infinity();
+      w->t_delta[i] = std::numeric_limits<double>::infinity();
+    }
+  }
+  w->origin_W = &origin_W;
+  w->max_length_m = max_length_m;
+  // Past t_limit every voxel is entered beyond cut + half a diagonal: its centre is not nearer
+  // than the cut (the entry point lies in the voxel), so it cannot lower a minimum of cut_m.
+  w->t_limit = std::min(max_length_m + res, cut_m + cut_slack_m_);
+  // Every voxel the walk reads is entered at t <= t_limit, so it holds a point within t_limit of
+  // the origin: at most `reach` voxels from the origin's on each axis. When that neighbourhood
+  // lies in the box and off the tree's edges, no read falls back and the edge test never fires.
+  const long reach = static_cast<long>(std::min(w->t_limit * inv_res_, 1e6)) + 2;
+  const long key_max = (1L << tree.getTreeDepth()) - 1;
+  w->unchecked = true;
+  for (int i = 0; i < 3; ++i) {
+    const long k = w->key[i], l = k - lo_[i];
+    w->unchecked =
+        w->unchecked && l >= reach && l + reach < size_[i] && k >= reach && k + reach < key_max;
+  }
+  return true;
+}
+
+double BlockedGrid::walkChecked(Walk& w) const {
+  const octomap::OcTree& tree = *tree_;
+  const unsigned key_max = (1u << tree.getTreeDepth()) - 1u;
+  octomap::OcTreeKey& key = w.key;
+  double* t_max = w.t_max;
+  double t_entry = 0.0;
+  while (t_entry <= w.t_limit) {
+    if (blocked(key)) {
+      const Eigen::Vector3d centre(tree.keyToCoord(key[0]), tree.keyToCoord(key[1]),
+                                   tree.keyToCoord(key[2]));
+      const double centre_dist = (centre - *w.origin_W).norm();
+      if (centre_dist <= w.max_length_m) return centre_dist;
+    }
+    int dim = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    if ((w.step[dim] < 0 && key[dim] == 0) || (w.step[dim] > 0 && key[dim] == key_max)) break;
+    key[dim] = static_cast<octomap::key_type>(key[dim] + w.step[dim]);
+    t_entry = t_max[dim];
+    t_max[dim] += w.t_delta[dim];
+  }
+  return -1.0;
+}
+
+double BlockedGrid::hitAt(const Walk& w, std::uint64_t at) const {
+  const std::uint64_t sx = static_cast<std::uint64_t>(size_[0]);
+  const std::uint64_t plane = sx * static_cast<std::uint64_t>(size_[1]);
+  const std::uint64_t rem = at % plane;
+  const octomap::OcTree& tree = *tree_;
+  const Eigen::Vector3d centre(
+      tree.keyToCoord(static_cast<octomap::key_type>(lo_[0] + rem % sx)),
+      tree.keyToCoord(static_cast<octomap::key_type>(lo_[1] + rem / sx)),
+      tree.keyToCoord(static_cast<octomap::key_type>(lo_[2] + at / plane)));
+  const double centre_dist = (centre - *w.origin_W).norm();
+  return centre_dist <= w.max_length_m ? centre_dist : -1.0;
+}
+
+double BlockedGrid::castRayBelow(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
+                                 double max_length_m, double cut_m) const {
+  Walk w;
+  double result = -1.0;
+  if (!setUp(origin_W, dir_W, max_length_m, cut_m, &w, &result)) return result;
+  if (!w.unchecked) return walkChecked(w);
+  Lane lane(w.t_max, w.t_delta, bitSteps(w).data(), bitIndex(w.key), w.t_limit);
+  do {
+    if (bit(lane.at()) && (result = hitAt(w, lane.at())) >= 0.0) return result;
+  } while (lane.advance());
+  return -1.0;
+}
+
+void BlockedGrid::castRayPairBelow(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_a,
+                                   double length_a, const Eigen::Vector3d& dir_b, double length_b,
+                                   double cut_m, double* result_a, double* result_b) const {
+  Walk wa, wb;
+  *result_a = *result_b = -1.0;
+  const bool walk_a = setUp(origin_W, dir_a, length_a, cut_m, &wa, result_a);
+  const bool walk_b = setUp(origin_W, dir_b, length_b, cut_m, &wb, result_b);
+  if (!walk_a || !wa.unchecked || !walk_b || !wb.unchecked) {
+    if (walk_a) *result_a = castRayBelow(origin_W, dir_a, length_a, cut_m);
+    if (walk_b) *result_b = castRayBelow(origin_W, dir_b, length_b, cut_m);
+    return;
+  }
+  Lane a(wa.t_max, wa.t_delta, bitSteps(wa).data(), bitIndex(wa.key), wa.t_limit);
+  Lane b(wb.t_max, wb.t_delta, bitSteps(wb).data(), bitIndex(wb.key), wb.t_limit);
+  double ra = bit(a.at()) ? hitAt(wa, a.at()) : -1.0;
+  double rb = bit(b.at()) ? hitAt(wb, b.at()) : -1.0;
+  bool live_a = ra < 0.0, live_b = rb < 0.0;
+  // Both walks interleaved while both go on, then whichever is left alone.
+  while (live_a && live_b) {
+    const bool more_a = a.advance();
+    const bool more_b = b.advance();
+    live_a = more_a && !(bit(a.at()) && (ra = hitAt(wa, a.at())) >= 0.0);
+    live_b = more_b && !(bit(b.at()) && (rb = hitAt(wb, b.at())) >= 0.0);
+  }
+  while (live_a && a.advance()) {
+    if (bit(a.at()) && (ra = hitAt(wa, a.at())) >= 0.0) break;
+  }
+  while (live_b && b.advance()) {
+    if (bit(b.at()) && (rb = hitAt(wb, b.at())) >= 0.0) break;
+  }
+  *result_a = ra;
+  *result_b = rb;
 }
 
 }  // namespace dwa3d

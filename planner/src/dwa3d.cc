@@ -188,17 +188,33 @@ Decision Dwa3dPlanner::planDense(const Pose& pose, const Twist& current,
                                      : std::numeric_limits<double>::infinity();
     double dist_min = p.r_search_m;
     std::size_t nearest = first;
-    const auto cast = [&](std::size_t k) {
-      const double length = horizon ? std::min(layout.lengths[k], horizon_m) : layout.lengths[k];
-      const double d = grid.castRayBelow(o, dirs[k], length, dist_min);
+    const auto length_of = [&](std::size_t k) {
+      return horizon ? std::min(layout.lengths[k], horizon_m) : layout.lengths[k];
+    };
+    const auto take = [&](std::size_t k, double d) {
       if (d >= 0.0 && d < dist_min) {
         dist_min = d;
         nearest = k;
       }
     };
-    cast(first);
+    take(first, grid.castRayBelow(o, dirs[first], length_of(first), dist_min));
+    // The rest two at a time, each pair cut at the minimum so far.
+    std::size_t pending = n_rays;  // a ray waiting for a partner
     for (std::size_t k = 0; k < n_rays; ++k) {
-      if (k != first) cast(k);
+      if (k == first) continue;
+      if (pending == n_rays) {
+        pending = k;
+        continue;
+      }
+      double da = -1.0, db = -1.0;
+      grid.castRayPairBelow(o, dirs[pending], length_of(pending), dirs[k], length_of(k), dist_min,
+                            &da, &db);
+      take(pending, da);
+      take(k, db);
+      pending = n_rays;
+    }
+    if (pending != n_rays) {
+      take(pending, grid.castRayBelow(o, dirs[pending], length_of(pending), dist_min));
     }
     first = nearest;
     decision.rays_cast += n_rays;

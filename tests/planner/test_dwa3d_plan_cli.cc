@@ -80,6 +80,22 @@ TEST(Dwa3dPlanCli, ValidationWarningsAreReported) {
   EXPECT_NE(d["warnings"][0].get<std::string>().find("lambda_theta"), std::string::npos);
 }
 
+TEST(Dwa3dPlanCli, CastBackendsGiveTheSameOutput) {
+  json j = json::parse(Slurp(kCases / "wall_ahead_vertical.json"));
+  std::string outputs[2];
+  for (int i = 0; i < 2; ++i) {
+    j["params"]["cast_backend"] = i == 0 ? "dense" : "octomap";
+    const Result r = RunPlan("--case " + WriteCase("backend", j.dump()).string() + " --candidates");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    outputs[i] = r.out;
+  }
+  EXPECT_EQ(outputs[0], outputs[1]);
+  j["params"]["cast_backend"] = "embree";
+  ExpectBadInput(j, "bad_backend", "params.cast_backend");
+  j["params"]["cast_backend"] = 1;
+  ExpectBadInput(j, "bad_backend_type", "params.cast_backend");
+}
+
 TEST(Dwa3dPlanCli, MalformedJsonNamesFileAndLine) {
   const fs::path p = WriteCase("malformed", "{\n  \"state\": {\n    \"yaw\": 0,,\n  }\n}\n");
   const Result r = RunPlan("--case " + p.string());

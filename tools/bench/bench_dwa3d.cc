@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <vector>
 
 #include "dwa3d/local/dwa3d.h"
@@ -62,9 +63,25 @@ void BM_Dwa3dCycle(benchmark::State& state) {
   const dwa3d::Twist current = kCurrent;
   const Vector3d goal(2.5, 0.2, 1.2);
   dwa3d::Decision d;
+  // The dense backend's refresh, timed apart in each repetition (untimed for the cycle): the
+  // cycle's time less this is the dense casting itself.
+  Vector3d lo, hi;
+  dwa3d::DenseCastBox(pose, current, params, fixture.map.resolution(), &lo, &hi);
+  dwa3d::BlockedGrid grid;
+  double refresh_s = 0.0;
   for (auto _ : state) {
+    if (params.cast_backend == dwa3d::CastBackend::kDense) {
+      state.PauseTiming();
+      const auto t0 = std::chrono::steady_clock::now();
+      grid.refresh(fixture.map, lo, hi, params.unknown_is_obstacle);
+      refresh_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      state.ResumeTiming();
+    }
     d = planner.plan(pose, current, goal, fixture.map);
     benchmark::DoNotOptimize(d);
+  }
+  if (params.cast_backend == dwa3d::CastBackend::kDense) {
+    state.counters["refresh_ms"] = 1e3 * refresh_s;  // one iteration per repetition
   }
   state.counters["candidates"] = static_cast<double>(d.candidates);
   state.counters["rays"] = static_cast<double>(d.rays_cast);

@@ -213,6 +213,16 @@ TEST(Scenario, Overrides) {
   ApplyOverride(&s, "mission.goals_W=[[2, 1, 1]]");
   EXPECT_EQ(s.goals_W.front(), Eigen::Vector3d(2, 1, 1));
 
+  EXPECT_EQ(s.planner.navigator.dwa.cast_backend, CastBackend::kDense);  // the default
+  ApplyOverride(&s, "dwa.cast_backend=octomap");
+  EXPECT_EQ(s.planner.navigator.dwa.cast_backend, CastBackend::kOctomap);
+  EXPECT_NE(EffectiveScenarioYaml(s).find("cast_backend: octomap"), std::string::npos);
+  EXPECT_EQ(Message([&] {
+              ApplyOverride(&s, "dwa.cast_backend=fast");
+            }).rfind("--set:1: dwa.cast_backend: unknown value 'fast'", 0),
+            0u);
+  ApplyOverride(&s, "dwa.cast_backend=dense");
+
   ApplyOverride(&s, "dwa.preset=lateral");  // the preset's values, not the old ones
   EXPECT_DOUBLE_EQ(s.planner.navigator.dwa.k_psi, 0.2);
   EXPECT_DOUBLE_EQ(s.planner.navigator.dwa.r_search_m, Dwa3dParams::Lateral().r_search_m);
