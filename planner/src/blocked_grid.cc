@@ -137,8 +137,18 @@ bool BlockedGrid::blocked(const octomap::OcTreeKey& key) const {
 }
 
 // OccupancyMap::castRay (planner/src/occupancy_map.cc) up to its loop, statement for statement.
-bool BlockedGrid::setUp(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
-                        double max_length_m, double cut_m, Walk* w, double* result) const {
+BlockedGrid::Origin BlockedGrid::origin(const Eigen::Vector3d& p_W) const {
+  Origin o;
+  o.p_W = p_W;
+  o.in_tree = p_W.allFinite() && tree_->coordToKeyChecked(p_W.x(), p_W.y(), p_W.z(), o.key);
+  return o;
+}
+
+// OccupancyMap::castRay (planner/src/occupancy_map.cc) up to its loop, statement for statement
+// (the origin's key looked up beforehand).
+bool BlockedGrid::setUp(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m,
+                        double cut_m, Walk* w, double* result) const {
+  const Eigen::Vector3d& origin_W = origin.p_W;
   const double dir_norm = dir_W.norm();
   if (!origin_W.allFinite() || !dir_W.allFinite() || !std::isfinite(max_length_m) ||
       max_length_m < 0.0 || !(dir_norm > 0.0)) {
@@ -147,10 +157,11 @@ bool BlockedGrid::setUp(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& 
   }
   const Eigen::Vector3d dir = dir_W / dir_norm;
   const octomap::OcTree& tree = *tree_;
-  if (!tree.coordToKeyChecked(origin_W.x(), origin_W.y(), origin_W.z(), w->key)) {
+  if (!origin.in_tree) {
     *result = unknown_is_obstacle_ ? 0.0 : -1.0;
     return false;
   }
+  w->key = origin.key;
   const double res = tree.getResolution();
   for (int i = 0; i < 3; ++i) {
     const double centre = tree.keyToCoord(w->key[i]);
@@ -222,11 +233,11 @@ double BlockedGrid::hitAt(const Walk& w, std::uint64_t at) const {
   return centre_dist <= w.max_length_m ? centre_dist : -1.0;
 }
 
-double BlockedGrid::castRayBelow(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
+double BlockedGrid::castRayBelow(const Origin& origin, const Eigen::Vector3d& dir_W,
                                  double max_length_m, double cut_m) const {
   Walk w;
   double result = -1.0;
-  if (!setUp(origin_W, dir_W, max_length_m, cut_m, &w, &result)) return result;
+  if (!setUp(origin, dir_W, max_length_m, cut_m, &w, &result)) return result;
   if (!w.unchecked) return walkChecked(w);
   Lane lane(w.t_max, w.t_delta, bitSteps(w).data(), bitIndex(w.key), w.t_limit);
   do {
@@ -235,16 +246,16 @@ double BlockedGrid::castRayBelow(const Eigen::Vector3d& origin_W, const Eigen::V
   return -1.0;
 }
 
-void BlockedGrid::castRayPairBelow(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_a,
+void BlockedGrid::castRayPairBelow(const Origin& origin, const Eigen::Vector3d& dir_a,
                                    double length_a, const Eigen::Vector3d& dir_b, double length_b,
                                    double cut_m, double* result_a, double* result_b) const {
   Walk wa, wb;
   *result_a = *result_b = -1.0;
-  const bool walk_a = setUp(origin_W, dir_a, length_a, cut_m, &wa, result_a);
-  const bool walk_b = setUp(origin_W, dir_b, length_b, cut_m, &wb, result_b);
+  const bool walk_a = setUp(origin, dir_a, length_a, cut_m, &wa, result_a);
+  const bool walk_b = setUp(origin, dir_b, length_b, cut_m, &wb, result_b);
   if (!walk_a || !wa.unchecked || !walk_b || !wb.unchecked) {
-    if (walk_a) *result_a = castRayBelow(origin_W, dir_a, length_a, cut_m);
-    if (walk_b) *result_b = castRayBelow(origin_W, dir_b, length_b, cut_m);
+    if (walk_a) *result_a = castRayBelow(origin, dir_a, length_a, cut_m);
+    if (walk_b) *result_b = castRayBelow(origin, dir_b, length_b, cut_m);
     return;
   }
   Lane a(wa.t_max, wa.t_delta, bitSteps(wa).data(), bitIndex(wa.key), wa.t_limit);

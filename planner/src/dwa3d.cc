@@ -197,7 +197,8 @@ Decision Dwa3dPlanner::planDense(const Pose& pose, const Twist& current,
         nearest = k;
       }
     };
-    take(first, grid.castRayBelow(o, dirs[first], length_of(first), dist_min));
+    const BlockedGrid::Origin origin = grid.origin(o);
+    take(first, grid.castRayBelow(origin, dirs[first], length_of(first), dist_min));
     // The rest two at a time, each pair cut at the minimum so far.
     std::size_t pending = n_rays;  // a ray waiting for a partner
     for (std::size_t k = 0; k < n_rays; ++k) {
@@ -207,14 +208,14 @@ Decision Dwa3dPlanner::planDense(const Pose& pose, const Twist& current,
         continue;
       }
       double da = -1.0, db = -1.0;
-      grid.castRayPairBelow(o, dirs[pending], length_of(pending), dirs[k], length_of(k), dist_min,
-                            &da, &db);
+      grid.castRayPairBelow(origin, dirs[pending], length_of(pending), dirs[k], length_of(k),
+                            dist_min, &da, &db);
       take(pending, da);
       take(k, db);
       pending = n_rays;
     }
     if (pending != n_rays) {
-      take(pending, grid.castRayBelow(o, dirs[pending], length_of(pending), dist_min));
+      take(pending, grid.castRayBelow(origin, dirs[pending], length_of(pending), dist_min));
     }
     first = nearest;
     decision.rays_cast += n_rays;

@@ -13,6 +13,8 @@
 
 #include "dwa3d/local/dwa3d.h"
 #include "dwa3d/map/blocked_grid.h"
+#include "dwa3d/navigator.h"
+#include "support/box_scene.h"
 
 namespace dwa3d {
 namespace {
@@ -450,6 +452,51 @@ TEST(DenseCast, BeamRaysMatchTheReference) {
       ASSERT_EQ(a[k].hit_m, b[k].hit_m) << rm.kind << " ray " << k;
     }
   }
+}
+
+// The navigator with either backend: the same outputs cycle by cycle (update() and chosenBeam()),
+// on the final approach (the goal horizon limits the rays) and with the sweep.
+TEST(DenseCast, NavigatorBackendsFlyTheSameMission) {
+  testing::BoxScene scene;
+  scene.obstacles = {{{1.0, -0.4, 0.0}, {1.3, 0.5, 1.6}}, {{0.2, 0.9, 0.0}, {0.6, 1.3, 3.0}}};
+  NavigatorParams params;
+  params.map.max_range_m = 6.0;
+  params.global.variant = GlobalVariant::kNaive;
+  params.global.bounds_W =
+      Eigen::AlignedBox3d(Eigen::Vector3d(-2.9, -2.9, 0.1), Eigen::Vector3d(2.9, 2.9, 2.9));
+  NavigatorParams reference_params = params;
+  reference_params.dwa.cast_backend = CastBackend::kOctomap;
+  const Eigen::Vector3d goal(2.0, 0.3, 1.2);
+  Navigator dense(params, {goal}), reference(reference_params, {goal});
+  Pose pose{{-1.0, 0.0, 1.0}, 0.2};
+  Twist v;
+  int final_approach_beams = 0;
+  for (int k = 0; k < 40; ++k) {
+    const Eigen::Isometry3d X_WB = testing::PoseXYZYaw(pose.p_W, pose.yaw_rad);
+    PointCloud cloud;
+    if (k % 2 == 0) {
+      cloud = scene.scan(testing::PoseXYZYaw(pose.p_W + Eigen::Vector3d(0, 0, 0.1), pose.yaw_rad),
+                         32, 512, 6.0);
+    }
+    const NavigatorOutput a = dense.update(0.1 * k, X_WB, v, k % 2 == 0 ? &cloud : nullptr);
+    const NavigatorOutput b = reference.update(0.1 * k, X_WB, v, k % 2 == 0 ? &cloud : nullptr);
+    ASSERT_EQ(a.state, b.state) << "cycle " << k;
+    ExpectSameDecision(a.dwa, b.dwa, "cycle " + std::to_string(k));
+    const auto beam_a = dense.chosenBeam(), beam_b = reference.chosenBeam();
+    ASSERT_EQ(beam_a.size(), beam_b.size()) << "cycle " << k;
+    for (std::size_t i = 0; i < beam_a.size(); ++i) {
+      ASSERT_EQ(beam_a[i].hit_m, beam_b[i].hit_m) << "cycle " << k << " ray " << i;
+      ASSERT_EQ(beam_a[i].length_m, beam_b[i].length_m);
+    }
+    final_approach_beams += !beam_a.empty() && a.waypoint_index + 1 == dense.path().size();
+    // Fly the command for T (a kinematic drone).
+    v = a.command;
+    pose.yaw_rad += v.wz_radps * 0.1;
+    pose.p_W += Eigen::Vector3d(v.vx_mps * 0.1 * std::cos(pose.yaw_rad),
+                                v.vx_mps * 0.1 * std::sin(pose.yaw_rad), v.vz_mps * 0.1);
+    if (HasFailure()) FAIL() << "at cycle " << k;
+  }
+  EXPECT_GT(final_approach_beams, 10);
 }
 
 TEST(CastBackend, NamesRoundTrip) {

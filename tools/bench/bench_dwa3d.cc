@@ -10,7 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <vector>
 
 #include "dwa3d/local/dwa3d.h"
@@ -41,6 +41,13 @@ struct Fixture {
   }
 };
 
+// CPU time of this thread (the machine is shared: wall time counts the neighbours' load).
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 double Percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const double idx = q * static_cast<double>(v.size() - 1);
@@ -63,8 +70,8 @@ void BM_Dwa3dCycle(benchmark::State& state) {
   const dwa3d::Twist current = kCurrent;
   const Vector3d goal(2.5, 0.2, 1.2);
   dwa3d::Decision d;
-  // The dense backend's refresh, timed apart in each repetition (untimed for the cycle): the
-  // cycle's time less this is the dense casting itself.
+  // The dense backend's refresh, timed apart in each repetition (untimed for the cycle), in CPU
+  // time like the CPU column: the cycle's CPU time less this is the dense casting itself.
   Vector3d lo, hi;
   dwa3d::DenseCastBox(pose, current, params, fixture.map.resolution(), &lo, &hi);
   dwa3d::BlockedGrid grid;
@@ -72,9 +79,9 @@ void BM_Dwa3dCycle(benchmark::State& state) {
   for (auto _ : state) {
     if (params.cast_backend == dwa3d::CastBackend::kDense) {
       state.PauseTiming();
-      const auto t0 = std::chrono::steady_clock::now();
+      const double t0 = ThreadCpuSeconds();
       grid.refresh(fixture.map, lo, hi, params.unknown_is_obstacle);
-      refresh_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      refresh_s += ThreadCpuSeconds() - t0;
       state.ResumeTiming();
     }
     d = planner.plan(pose, current, goal, fixture.map);

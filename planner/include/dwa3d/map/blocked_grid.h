@@ -42,13 +42,25 @@ class BlockedGrid {
   // or -1 (the walk stops once no voxel it has not reached can have its centre nearer than
   // cut_m). min(cut_m, result >= 0 ? result : cut_m) is therefore exactly what castRay gives.
   double castRayBelow(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
-                      double max_length_m, double cut_m) const;
+                      double max_length_m, double cut_m) const {
+    return castRayBelow(origin(origin_W), dir_W, max_length_m, cut_m);
+  }
 
-  // castRayBelow for two rays with one cut, walked side by side (their voxel walks are long
-  // chains of dependent additions; two at once keep the CPU busy): *result_a, *result_b.
-  void castRayPairBelow(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_a,
-                        double length_a, const Eigen::Vector3d& dir_b, double length_b,
-                        double cut_m, double* result_a, double* result_b) const;
+  // A ray origin with its voxel looked up once, for many rays from it (a beam).
+  struct Origin {
+    Eigen::Vector3d p_W;
+    bool in_tree = false;  // finite and inside the tree's key range
+    octomap::OcTreeKey key;
+  };
+  Origin origin(const Eigen::Vector3d& p_W) const;
+  double castRayBelow(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m,
+                      double cut_m) const;
+
+  // castRayBelow for two rays from one origin with one cut, walked side by side (a voxel walk is
+  // a chain of dependent additions; two at once keep the CPU busy): *result_a, *result_b.
+  void castRayPairBelow(const Origin& origin, const Eigen::Vector3d& dir_a, double length_a,
+                        const Eigen::Vector3d& dir_b, double length_b, double cut_m,
+                        double* result_a, double* result_b) const;
 
   // Whether the voxel with this key is blocked (the box, or the map outside it).
   bool blocked(const octomap::OcTreeKey& key) const;
@@ -76,8 +88,8 @@ class BlockedGrid {
     bool unchecked;  // every voxel it can read is in the box and off the tree's edges
   };
   // Returns false with *result set when castRay returns before walking.
-  bool setUp(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W, double max_length_m,
-             double cut_m, Walk* w, double* result) const;
+  bool setUp(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m, double cut_m,
+             Walk* w, double* result) const;
   // The general walk: reads outside the box from the map, stops at the tree's edges.
   double walkChecked(Walk& w) const;
   // Distance of the blocked voxel at bit index `at` when within reach; -1 otherwise.
