@@ -137,11 +137,51 @@ bool BlockedGrid::blocked(const octomap::OcTreeKey& key) const {
 }
 
 // OccupancyMap::castRay (planner/src/occupancy_map.cc) up to its loop, statement for statement.
-BlockedGrid::Origin BlockedGrid::origin(const Eigen::Vector3d& p_W) const {
+BlockedGrid::Origin BlockedGrid::origin(const Eigen::Vector3d& p_W, double clear_m) const {
   Origin o;
   o.p_W = p_W;
   o.in_tree = p_W.allFinite() && tree_->coordToKeyChecked(p_W.x(), p_W.y(), p_W.z(), o.key);
+  o.clear_m = std::isfinite(clear_m) ? clear_m : 0.0;
   return o;
+}
+
+double BlockedGrid::clearance(const Eigen::Vector3d& p_W, double max_m) const {
+  octomap::OcTreeKey key;
+  if (!p_W.allFinite() || !tree_->coordToKeyChecked(p_W.x(), p_W.y(), p_W.z(), key) ||
+      !inBox(key)) {
+    return 0.0;
+  }
+  const int c[3] = {key[0] - lo_[0], key[1] - lo_[1], key[2] - lo_[2]};
+  const int k_max = static_cast<int>(std::min(std::max(0.0, max_m) * inv_res_, 1e4)) + 1;
+  // The cube of L-infinity radius k around the voxel, row by row (x runs are masked words).
+  const auto cube_clear = [&](int k) {
+    for (int i = 0; i < 3; ++i) {
+      if (c[i] - k < 0 || c[i] + k >= size_[i]) return false;  // not all in the box
+    }
+    for (int z = c[2] - k; z <= c[2] + k; ++z) {
+      for (int y = c[1] - k; y <= c[1] + k; ++y) {
+        const std::uint64_t row =
+            static_cast<std::uint64_t>(size_[0]) *
+            (static_cast<std::uint64_t>(y) + static_cast<std::uint64_t>(size_[1]) * z);
+        std::uint64_t a = row + static_cast<std::uint64_t>(c[0] - k);
+        const std::uint64_t b = row + static_cast<std::uint64_t>(c[0] + k) + 1;  // exclusive
+        while (a < b) {
+          const std::uint64_t word = a >> 6, offset = a & 63;
+          const std::uint64_t n = std::min<std::uint64_t>(64 - offset, b - a);
+          const std::uint64_t mask = (n == 64 ? ~std::uint64_t{0} : ((std::uint64_t{1} << n) - 1))
+                                     << offset;
+          if (bits_[word] & mask) return false;
+          a += n;
+        }
+      }
+    }
+    return true;
+  };
+  int k = 0;
+  while (k < k_max && cube_clear(k)) ++k;
+  // Cubes of radius < k are clear: every blocked voxel is >= k voxels away on some axis, so its
+  // centre is >= k res from this voxel's centre, which is within half a diagonal of p_W.
+  return std::max(0.0, k * tree_->getResolution() - 0.5 * std::sqrt(3.0) * tree_->getResolution());
 }
 
 // OccupancyMap::castRay (planner/src/occupancy_map.cc) up to its loop, statement for statement
@@ -155,14 +195,24 @@ bool BlockedGrid::setUp(const Origin& origin, const Eigen::Vector3d& dir_W, doub
     *result = -1.0;
     return false;
   }
-  const Eigen::Vector3d dir = dir_W / dir_norm;
   const octomap::OcTree& tree = *tree_;
   if (!origin.in_tree) {
     *result = unknown_is_obstacle_ ? 0.0 : -1.0;
     return false;
   }
-  w->key = origin.key;
   const double res = tree.getResolution();
+  // Past t_limit every voxel is entered beyond cut + half a diagonal: its centre is not nearer
+  // than the cut (the entry point lies in the voxel), so it cannot lower a minimum of cut_m.
+  w->t_limit = std::min(max_length_m + res, cut_m + cut_slack_m_);
+  // Every voxel the walk reads holds a point within t_limit of the origin, so its centre is
+  // within t_limit + half a diagonal (< t_limit + cut_slack): none is blocked when clear_m is
+  // beyond that, and the walk would find nothing.
+  if (w->t_limit + cut_slack_m_ < origin.clear_m) {
+    *result = -1.0;
+    return false;
+  }
+  const Eigen::Vector3d dir = dir_W / dir_norm;
+  w->key = origin.key;
   for (int i = 0; i < 3; ++i) {
     const double centre = tree.keyToCoord(w->key[i]);
     if (dir[i] > 0.0) {
@@ -181,9 +231,6 @@ bool BlockedGrid::setUp(const Origin& origin, const Eigen::Vector3d& dir_W, doub
   }
   w->origin_W = &origin_W;
   w->max_length_m = max_length_m;
-  // Past t_limit every voxel is entered beyond cut + half a diagonal: its centre is not nearer
-  // than the cut (the entry point lies in the voxel), so it cannot lower a minimum of cut_m.
-  w->t_limit = std::min(max_length_m + res, cut_m + cut_slack_m_);
   // Every voxel the walk reads is entered at t <= t_limit, so it holds a point within t_limit of
   // the origin: at most `reach` voxels from the origin's on each axis. When that neighbourhood
   // lies in the box and off the tree's edges, no read falls back and the edge test never fires.

@@ -178,6 +178,8 @@ Decision Dwa3dPlanner::planDense(const Pose& pose, const Twist& current,
   const std::size_t n_rays = layout.rays();
   std::vector<Eigen::Vector3d> dirs(n_rays);
   std::size_t first = n_rays / 2;  // straight ahead
+  // Free space around the pose: rays too short to leave it need no walk (BlockedGrid::Origin).
+  const double clear_m = grid.clearance(pose.p_W, p.r_search_m + 1.0);
   double max_dz = 0.0;
   for (Scored& s : scored) {
     const Eigen::Vector3d& o = s.predicted.p_W;
@@ -197,7 +199,7 @@ Decision Dwa3dPlanner::planDense(const Pose& pose, const Twist& current,
         nearest = k;
       }
     };
-    const BlockedGrid::Origin origin = grid.origin(o);
+    const BlockedGrid::Origin origin = grid.origin(o, clear_m - (o - pose.p_W).norm());
     take(first, grid.castRayBelow(origin, dirs[first], length_of(first), dist_min));
     // The rest two at a time, each pair cut at the minimum so far.
     std::size_t pending = n_rays;  // a ray waiting for a partner

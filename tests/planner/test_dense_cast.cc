@@ -188,6 +188,14 @@ TEST(DenseCast, SingleRaysMatchCastRayBitForBit) {
         } else {
           ASSERT_TRUE(below == -1.0 || below == ref) << "cut " << cut << " " << below;
         }
+        // With the free space around a nearby point (as plan() gives each beam origin).
+        const Eigen::Vector3d near = o + 0.3 * res * Eigen::Vector3d(u01(rng), u01(rng), u01(rng));
+        const BlockedGrid::Origin with_clearance =
+            grid.origin(o, grid.clearance(near, 2.0 * half) - (o - near).norm());
+        ASSERT_EQ(grid.castRayBelow(with_clearance, d, len, 1e9), ref);
+        const double below_clear = grid.castRayBelow(with_clearance, d, len, cut);
+        ASSERT_TRUE(below_clear == (ref >= 0.0 && ref < cut ? ref : below_clear) &&
+                    (below_clear == -1.0 || below_clear == ref));
         if (ref >= 0.0) {
           // The tightest cuts: just above the hit (a grazed voxel is entered up to ~0.7 voxel
           // past its centre's distance), and exactly at it (nothing to find below).
@@ -204,6 +212,43 @@ TEST(DenseCast, SingleRaysMatchCastRayBitForBit) {
   }
   EXPECT_GT(hits, rays / 10);  // the maps do block rays
   EXPECT_LT(hits, rays - rays / 10);
+}
+
+TEST(DenseCast, ClearanceIsALowerBoundOnTheDistanceToEveryBlockedVoxel) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int positive = 0;
+  for (int m = 0; m < 30; ++m) {
+    const double res = m % 3 ? 0.1 : 0.2;
+    const Eigen::Vector3d centre(4.0 * u01(rng), -4.0 * u01(rng), u01(rng));
+    const RandomMap rm = MakeRandomMap(rng, res, centre, 7);
+    const bool unknown_blocks = m % 2;
+    BlockedGrid grid;
+    grid.refresh(*rm.map, centre.array() - 5 * res, centre.array() + 6 * res, unknown_blocks);
+    const octomap::OcTree& tree = rm.map->tree();
+    for (int i = 0; i < 20; ++i) {
+      const Eigen::Vector3d p =
+          centre + 8 * res * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
+      const double clear = grid.clearance(p, 3.0);
+      positive += clear > 0.0;
+      const octomap::OcTreeKey k = tree.coordToKey(p.x(), p.y(), p.z());
+      for (int dz = -12; dz <= 12; ++dz) {
+        for (int dy = -12; dy <= 12; ++dy) {
+          for (int dx = -12; dx <= 12; ++dx) {
+            const octomap::OcTreeKey b(static_cast<octomap::key_type>(k[0] + dx),
+                                       static_cast<octomap::key_type>(k[1] + dy),
+                                       static_cast<octomap::key_type>(k[2] + dz));
+            const Occupancy o = rm.map->occupancyAt(b);
+            if (o == Occupancy::kFree || (o == Occupancy::kUnknown && !unknown_blocks)) continue;
+            const Eigen::Vector3d c(tree.keyToCoord(b[0]), tree.keyToCoord(b[1]),
+                                    tree.keyToCoord(b[2]));
+            ASSERT_GE((c - p).norm(), clear) << rm.kind << " " << p.transpose();
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(positive, 50);
 }
 
 TEST(DenseCast, RaysLeavingTheBoxFallBackToTheMap) {

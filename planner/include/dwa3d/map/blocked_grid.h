@@ -51,8 +51,17 @@ class BlockedGrid {
     Eigen::Vector3d p_W;
     bool in_tree = false;  // finite and inside the tree's key range
     octomap::OcTreeKey key;
+    double clear_m = 0.0;  // no blocked voxel's centre is nearer to p_W than this
   };
-  Origin origin(const Eigen::Vector3d& p_W) const;
+  // clear_m: a lower bound on the distance from p_W to every blocked voxel's centre (from
+  // clearance(), less how far p_W lies from the point it was measured at); rays that cannot
+  // reach that far return -1 without walking, exactly as their walk would.
+  Origin origin(const Eigen::Vector3d& p_W, double clear_m = 0.0) const;
+
+  // A lower bound on the distance from p_W to the centre of every blocked voxel, in the box or
+  // not, up to about max_m: cubes of voxels around p_W's voxel verified empty in the box.
+  // 0 when p_W's voxel is blocked or outside the box.
+  double clearance(const Eigen::Vector3d& p_W, double max_m) const;
   double castRayBelow(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m,
                       double cut_m) const;
 
