@@ -123,9 +123,13 @@ inline bool SweepChord(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, d
   return true;
 }
 
-// CastSweep over any hit query (see CastSweep in terms.h).
-template <class Hits>
-inline SweepResult Sweep(const Pose& from, const Twist& v, const Dwa3dParams& p, Hits&& hits) {
+// CastSweep over any hit query (see CastSweep in terms.h). `maybe_blocked(lo_W, hi_W)`: false
+// only when nothing in that world box can block a ray; then the chord's rays are counted, not
+// cast (each would meet nothing). The box holds every ray of the chord, each extended by a voxel
+// (`margin_m`) past its end, as the walk looks.
+template <class Hits, class MaybeBlocked>
+inline SweepResult Sweep(const Pose& from, const Twist& v, const Dwa3dParams& p, Hits&& hits,
+                         MaybeBlocked&& maybe_blocked, double margin_m) {
   SweepResult r;
   const int chords = std::max(1, static_cast<int>(std::ceil(p.prediction_dt_s / kSweepChord_s)));
   const double dt = p.prediction_dt_s / chords;
@@ -143,6 +147,16 @@ inline SweepResult Sweep(const Pose& from, const Twist& v, const Dwa3dParams& p,
       b.y() += v.vx_mps * dt * std::sin(yaw0);
     }
     b.z() += v.vz_mps * dt;
+    // Rays start on the body at a and run the chord's length along it: they stay in the body's
+    // box swept from a to b.
+    const Eigen::Vector3d extent(p.r_drone_m + margin_m, p.r_drone_m + margin_m,
+                                 0.5 * p.h_drone_m + margin_m);
+    if (!maybe_blocked(a.cwiseMin(b) - extent, a.cwiseMax(b) + extent)) {
+      auto none = [](const Eigen::Vector3d&, const Eigen::Vector3d&, double) { return false; };
+      SweepChord(a, b, 0.5 * (yaw0 + yaw1), p, none, &r.rays_cast);
+      a = b;
+      continue;
+    }
     if (!SweepChord(a, b, 0.5 * (yaw0 + yaw1), p, hits, &r.rays_cast)) {
       r.clear = false;
       return r;
@@ -150,6 +164,12 @@ inline SweepResult Sweep(const Pose& from, const Twist& v, const Dwa3dParams& p,
     a = b;
   }
   return r;
+}
+
+template <class Hits>
+inline SweepResult Sweep(const Pose& from, const Twist& v, const Dwa3dParams& p, Hits&& hits) {
+  return Sweep(
+      from, v, p, hits, [](const Eigen::Vector3d&, const Eigen::Vector3d&) { return true; }, 0.0);
 }
 
 }  // namespace dwa3d::internal

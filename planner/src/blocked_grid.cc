@@ -132,6 +132,44 @@ bool BlockedGrid::fallback(const octomap::OcTreeKey& key) const {
   return o == Occupancy::kOccupied || (o == Occupancy::kUnknown && unknown_is_obstacle_);
 }
 
+bool BlockedGrid::anyBit(const int lo[3], const int hi[3]) const {
+  // Row by row; each x run is a few masked words.
+  for (int z = lo[2]; z <= hi[2]; ++z) {
+    for (int y = lo[1]; y <= hi[1]; ++y) {
+      const std::uint64_t row =
+          static_cast<std::uint64_t>(size_[0]) *
+          (static_cast<std::uint64_t>(y) + static_cast<std::uint64_t>(size_[1]) * z);
+      std::uint64_t a = row + static_cast<std::uint64_t>(lo[0]);
+      const std::uint64_t b = row + static_cast<std::uint64_t>(hi[0]) + 1;  // exclusive
+      while (a < b) {
+        const std::uint64_t word = a >> 6, offset = a & 63;
+        const std::uint64_t n = std::min<std::uint64_t>(64 - offset, b - a);
+        const std::uint64_t mask = (n == 64 ? ~std::uint64_t{0} : ((std::uint64_t{1} << n) - 1))
+                                   << offset;
+        if (bits_[word] & mask) return true;
+        a += n;
+      }
+    }
+  }
+  return false;
+}
+
+bool BlockedGrid::anyBlocked(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) const {
+  if (!lo_W.allFinite() || !hi_W.allFinite()) return true;
+  octomap::OcTreeKey klo, khi;
+  if (!tree_->coordToKeyChecked(lo_W.x(), lo_W.y(), lo_W.z(), klo) ||
+      !tree_->coordToKeyChecked(hi_W.x(), hi_W.y(), hi_W.z(), khi)) {
+    return true;
+  }
+  int a[3], b[3];
+  for (int i = 0; i < 3; ++i) {
+    a[i] = std::min(klo[i], khi[i]) - lo_[i] - 1;  // one voxel more: points on a voxel's face
+    b[i] = std::max(klo[i], khi[i]) - lo_[i] + 1;
+    if (a[i] < 0 || b[i] >= size_[i]) return true;  // not all mirrored
+  }
+  return anyBit(a, b);
+}
+
 bool BlockedGrid::blocked(const octomap::OcTreeKey& key) const {
   return inBox(key) ? bit(bitIndex(key)) : fallback(key);
 }
@@ -158,24 +196,8 @@ double BlockedGrid::clearance(const Eigen::Vector3d& p_W, double max_m) const {
     for (int i = 0; i < 3; ++i) {
       if (c[i] - k < 0 || c[i] + k >= size_[i]) return false;  // not all in the box
     }
-    for (int z = c[2] - k; z <= c[2] + k; ++z) {
-      for (int y = c[1] - k; y <= c[1] + k; ++y) {
-        const std::uint64_t row =
-            static_cast<std::uint64_t>(size_[0]) *
-            (static_cast<std::uint64_t>(y) + static_cast<std::uint64_t>(size_[1]) * z);
-        std::uint64_t a = row + static_cast<std::uint64_t>(c[0] - k);
-        const std::uint64_t b = row + static_cast<std::uint64_t>(c[0] + k) + 1;  // exclusive
-        while (a < b) {
-          const std::uint64_t word = a >> 6, offset = a & 63;
-          const std::uint64_t n = std::min<std::uint64_t>(64 - offset, b - a);
-          const std::uint64_t mask = (n == 64 ? ~std::uint64_t{0} : ((std::uint64_t{1} << n) - 1))
-                                     << offset;
-          if (bits_[word] & mask) return false;
-          a += n;
-        }
-      }
-    }
-    return true;
+    const int a[3] = {c[0] - k, c[1] - k, c[2] - k}, b[3] = {c[0] + k, c[1] + k, c[2] + k};
+    return !anyBit(a, b);
   };
   int k = 0;
   while (k < k_max && cube_clear(k)) ++k;

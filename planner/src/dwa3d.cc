@@ -225,11 +225,16 @@ Decision Dwa3dPlanner::planDense(const Pose& pose, const Twist& current,
     bool ok = Admissible(s.v, dist_min, p);
     if (ok && p.swept_check) {
       const SweepResult sweep = internal::Sweep(
-          pose, s.v, p, [&](const Eigen::Vector3d& ro, const Eigen::Vector3d& d, double len) {
+          pose, s.v, p,
+          [&](const Eigen::Vector3d& ro, const Eigen::Vector3d& d, double len) {
             const BlockedGrid::Origin from = grid.origin(ro, clear_m - (ro - pose.p_W).norm());
             return grid.castRayBelow(from, d, Limited(horizon, ro, len),
                                      std::numeric_limits<double>::infinity()) >= 0.0;
-          });
+          },
+          [&grid](const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) {
+            return grid.anyBlocked(lo_W, hi_W);
+          },
+          map.resolution());
       decision.rays_cast += sweep.rays_cast;
       ok = sweep.clear;
     }

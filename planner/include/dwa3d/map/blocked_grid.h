@@ -71,6 +71,10 @@ class BlockedGrid {
                         const Eigen::Vector3d& dir_b, double length_b, double cut_m,
                         double* result_a, double* result_b) const;
 
+  // False only when no voxel meeting the world box [lo_W, hi_W] (one voxel added around it) is
+  // blocked: that key box lies in the mirror and none of its bits is set.
+  bool anyBlocked(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) const;
+
   // Whether the voxel with this key is blocked (the box, or the map outside it).
   bool blocked(const octomap::OcTreeKey& key) const;
 
@@ -115,6 +119,8 @@ class BlockedGrid {
     return {w.step[0], w.step[1] * static_cast<std::ptrdiff_t>(size_[0]),
             w.step[2] * static_cast<std::ptrdiff_t>(size_[0]) * size_[1]};
   }
+  // Whether any bit of the box-relative key box [a, b] (inclusive, inside the box) is set.
+  bool anyBit(const int a[3], const int b[3]) const;
   bool bit(std::uint64_t at) const { return ((bits_[at >> 6] >> (at & 63)) & 1u) != 0; }
 
   const OccupancyMap* map_ = nullptr;
