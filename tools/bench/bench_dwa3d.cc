@@ -1,15 +1,20 @@
 // One DWA-3D planning cycle at the paper's Table parameters in a 6 x 6 x 3 m room with obstacles,
 // the map built from simulated LiDAR points. Reports the per-cycle median and p99 (one cycle per
-// repetition), and candidates and rays per cycle as counters; with and without the swept-body
-// check (Dwa3dParams::swept_check).
+// repetition), and candidates and rays per cycle as counters; both presets, with and without the
+// swept-body check (Dwa3dParams::swept_check), with both cast backends (Dwa3dParams::
+// cast_backend: 0 dense, 1 octomap, the reference) in the same run. BM_DenseRefresh times the
+// dense backend's map mirror alone (OccupancyMap::blockedBits over DenseCastBox), which
+// BM_Dwa3dCycle/backend:0 includes; the speed-up is the ratio of the cycle medians.
 //
-//   build/bin/bench_dwa3d --benchmark_repetitions=200   (the default below)
+//   build/bin/bench_dwa3d   (200 repetitions of one cycle each, the default below)
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <ctime>
 #include <vector>
 
 #include "dwa3d/local/dwa3d.h"
+#include "dwa3d/map/blocked_grid.h"
 #include "support/box_scene.h"
 
 namespace {
@@ -36,6 +41,13 @@ struct Fixture {
   }
 };
 
+// CPU time of this thread (the machine is shared: wall time counts the neighbours' load).
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 double Percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const double idx = q * static_cast<double>(v.size() - 1);
@@ -44,19 +56,39 @@ double Percentile(std::vector<double> v, double q) {
   return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
 }
 
+const dwa3d::Pose kPose{{0.0, 0.0, 1.2}, 0.1};  // where the first scan was taken
+const dwa3d::Twist kCurrent{0.15, 0.0, 0.0};    // mid-range: the full 5 x 5 x 9 window
+
 void BM_Dwa3dCycle(benchmark::State& state) {
   static const Fixture fixture;
   dwa3d::Dwa3dParams params =
       state.range(0) ? dwa3d::Dwa3dParams::Vertical() : dwa3d::Dwa3dParams::Lateral();
   params.swept_check = state.range(1) != 0;
+  params.cast_backend = state.range(2) ? dwa3d::CastBackend::kOctomap : dwa3d::CastBackend::kDense;
   const dwa3d::Dwa3dPlanner planner(params);
-  const dwa3d::Pose pose{{0.0, 0.0, 1.2}, 0.1};  // where the first scan was taken
-  const dwa3d::Twist current{0.15, 0.0, 0.0};    // mid-range: the full 5 x 5 x 9 window
+  const dwa3d::Pose pose = kPose;
+  const dwa3d::Twist current = kCurrent;
   const Vector3d goal(2.5, 0.2, 1.2);
   dwa3d::Decision d;
+  // The dense backend's refresh, timed apart in each repetition (untimed for the cycle), in CPU
+  // time like the CPU column: the cycle's CPU time less this is the dense casting itself.
+  Vector3d lo, hi;
+  dwa3d::DenseCastBox(pose, current, params, fixture.map.resolution(), &lo, &hi);
+  dwa3d::BlockedGrid grid;
+  double refresh_s = 0.0;
   for (auto _ : state) {
+    if (params.cast_backend == dwa3d::CastBackend::kDense) {
+      state.PauseTiming();
+      const double t0 = ThreadCpuSeconds();
+      grid.refresh(fixture.map, lo, hi, params.unknown_is_obstacle);
+      refresh_s += ThreadCpuSeconds() - t0;
+      state.ResumeTiming();
+    }
     d = planner.plan(pose, current, goal, fixture.map);
     benchmark::DoNotOptimize(d);
+  }
+  if (params.cast_backend == dwa3d::CastBackend::kDense) {
+    state.counters["refresh_ms"] = 1e3 * refresh_s;  // one iteration per repetition
   }
   state.counters["candidates"] = static_cast<double>(d.candidates);
   state.counters["rays"] = static_cast<double>(d.rays_cast);
@@ -64,11 +96,36 @@ void BM_Dwa3dCycle(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Dwa3dCycle)
-    ->ArgNames({"vertical", "swept"})
-    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->ArgNames({"vertical", "swept", "backend"})
+    ->ArgsProduct({{0, 1}, {0, 1}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->Repetitions(200)
+    ->ComputeStatistics("p99", [](const std::vector<double>& v) { return Percentile(v, 0.99); })
+    ->ReportAggregatesOnly(true);
+
+// The dense backend's refresh alone: the box plan() mirrors, through blockedBits.
+void BM_DenseRefresh(benchmark::State& state) {
+  static const Fixture fixture;
+  dwa3d::Dwa3dParams params;
+  params.swept_check = state.range(0) != 0;
+  Vector3d lo, hi;
+  dwa3d::DenseCastBox(kPose, kCurrent, params, fixture.map.resolution(), &lo, &hi);
+  dwa3d::BlockedGrid grid;
+  for (auto _ : state) {
+    grid.refresh(fixture.map, lo, hi, params.unknown_is_obstacle);
+    benchmark::DoNotOptimize(grid);
+  }
+  state.counters["voxels"] = static_cast<double>(grid.size()[0]) * grid.size()[1] * grid.size()[2];
+}
+
+BENCHMARK(BM_DenseRefresh)
+    ->ArgNames({"swept"})
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(50)
     ->ComputeStatistics("p99", [](const std::vector<double>& v) { return Percentile(v, 0.99); })
     ->ReportAggregatesOnly(true);
 

@@ -1,0 +1,352 @@
+#include "dwa3d/map/blocked_grid.h"
+
+#include <algorithm>
+#include <bit>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace dwa3d {
+namespace {
+
+// The key of coordinate c, clamped into [0, 2 tree_max_val): OctoMap's coordToKey (floor(c / res)
+// + tree_max_val) on a coordinate clamped first, so that the int conversion cannot overflow.
+long ClampedKey(double c, double res, long half) {
+  const double limit = static_cast<double>(half + 1) * res;
+  const double cc = std::clamp(c, -limit, limit);
+  const long k = static_cast<long>(std::floor(cc / res)) + half;
+  return std::clamp(k, 0L, 2 * half - 1);
+}
+
+// The inner loop of castRay's walk for a walk that needs no fallback and no edge test: the same
+// t_max updates and the same axis choice, `t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) :
+// (t_max[1] < t_max[2] ? 1 : 2)`, as masks instead of branches (the comparisons are as
+// unpredictable as the ray's direction). t_max[dim] += t_delta[dim] becomes adding t_delta or
+// +0.0 to each axis; t_max is > 0 or +inf, which +0.0 leaves unchanged. The voxel is tracked as
+// its bit index only.
+#if defined(__SSE2__)
+class Lane {
+ public:
+  Lane(const double t_max[3], const double t_delta[3], const std::ptrdiff_t istep[3],
+       std::uint64_t at, double t_limit)
+      : t0_(_mm_set_sd(t_max[0])),
+        t1_(_mm_set_sd(t_max[1])),
+        t2_(_mm_set_sd(t_max[2])),
+        d0_(_mm_set_sd(t_delta[0])),
+        d1_(_mm_set_sd(t_delta[1])),
+        d2_(_mm_set_sd(t_delta[2])),
+        limit_(_mm_set_sd(t_limit)),
+        steps_{static_cast<std::uint64_t>(istep[2]), static_cast<std::uint64_t>(istep[0]),
+               static_cast<std::uint64_t>(istep[1]), static_cast<std::uint64_t>(istep[2])},
+        at_(at) {}
+  // Steps to the next voxel; false when it is entered past t_limit (the walk ends).
+  bool advance() {
+    const __m128d c01 = _mm_cmplt_sd(t0_, t1_);
+    const __m128d c02 = _mm_cmplt_sd(t0_, t2_);
+    const __m128d c12 = _mm_cmplt_sd(t1_, t2_);
+    const __m128d m0 = _mm_and_pd(c01, c02);
+    const __m128d m1 = _mm_andnot_pd(c01, c12);
+    const __m128d m2 = _mm_andnot_pd(_mm_or_pd(m0, m1), _mm_castsi128_pd(_mm_set1_epi32(-1)));
+    const __m128d entry =
+        _mm_or_pd(_mm_or_pd(_mm_and_pd(m0, t0_), _mm_and_pd(m1, t1_)), _mm_and_pd(m2, t2_));
+    at_ += steps_[(_mm_movemask_pd(m0) & 1) | ((_mm_movemask_pd(m1) & 1) << 1)];
+    t0_ = _mm_add_sd(t0_, _mm_and_pd(m0, d0_));
+    t1_ = _mm_add_sd(t1_, _mm_and_pd(m1, d1_));
+    t2_ = _mm_add_sd(t2_, _mm_and_pd(m2, d2_));
+    return _mm_comile_sd(entry, limit_) != 0;
+  }
+  std::uint64_t at() const { return at_; }
+
+ private:
+  __m128d t0_, t1_, t2_, d0_, d1_, d2_, limit_;
+  std::uint64_t steps_[4];  // by (x chosen) | (y chosen) << 1: z, x, y
+  std::uint64_t at_;
+};
+#else
+class Lane {
+ public:
+  Lane(const double t_max[3], const double t_delta[3], const std::ptrdiff_t istep[3],
+       std::uint64_t at, double t_limit)
+      : t0_(t_max[0]),
+        t1_(t_max[1]),
+        t2_(t_max[2]),
+        d0_(std::bit_cast<std::uint64_t>(t_delta[0])),
+        d1_(std::bit_cast<std::uint64_t>(t_delta[1])),
+        d2_(std::bit_cast<std::uint64_t>(t_delta[2])),
+        limit_(t_limit),
+        i0_(static_cast<std::uint64_t>(istep[0])),
+        i1_(static_cast<std::uint64_t>(istep[1])),
+        i2_(static_cast<std::uint64_t>(istep[2])),
+        at_(at) {}
+  bool advance() {
+    const std::uint64_t c01 = t0_ < t1_, c02 = t0_ < t2_, c12 = t1_ < t2_;
+    const std::uint64_t m0 = 0 - (c01 & c02);
+    const std::uint64_t m1 = 0 - ((c01 ^ 1) & c12);
+    const std::uint64_t m2 = ~(m0 | m1);
+    const double entry = std::bit_cast<double>((std::bit_cast<std::uint64_t>(t0_) & m0) |
+                                               (std::bit_cast<std::uint64_t>(t1_) & m1) |
+                                               (std::bit_cast<std::uint64_t>(t2_) & m2));
+    at_ += (i0_ & m0) | (i1_ & m1) | (i2_ & m2);
+    t0_ += std::bit_cast<double>(d0_ & m0);
+    t1_ += std::bit_cast<double>(d1_ & m1);
+    t2_ += std::bit_cast<double>(d2_ & m2);
+    return entry <= limit_;
+  }
+  std::uint64_t at() const { return at_; }
+
+ private:
+  double t0_, t1_, t2_;
+  std::uint64_t d0_, d1_, d2_;
+  double limit_;
+  std::uint64_t i0_, i1_, i2_;
+  std::uint64_t at_;
+};
+#endif
+
+}  // namespace
+
+void BlockedGrid::refresh(const OccupancyMap& map, const Eigen::Vector3d& lo_W,
+                          const Eigen::Vector3d& hi_W, bool unknown_is_obstacle) {
+  map_ = &map;
+  tree_ = &map.tree();
+  unknown_is_obstacle_ = unknown_is_obstacle;
+  const double res = tree_->getResolution();
+  cut_slack_m_ = 0.5 * std::sqrt(3.0) * res + 1e-6;
+  inv_res_ = 1.0 / res;
+  size_ = {0, 0, 0};
+  lo_ = octomap::OcTreeKey(0, 0, 0);
+  if (lo_W.allFinite() && hi_W.allFinite()) {
+    const long half = 1L << (tree_->getTreeDepth() - 1);
+    for (int i = 0; i < 3; ++i) {
+      const long a = ClampedKey(std::min(lo_W[i], hi_W[i]), res, half);
+      const long b = ClampedKey(std::max(lo_W[i], hi_W[i]), res, half);
+      lo_[i] = static_cast<octomap::key_type>(a);
+      size_[i] = static_cast<int>(std::min<long>(b - a + 1, kMaxSide));
+    }
+  }
+  map.blockedBits(lo_, size_, unknown_is_obstacle, &bits_);
+}
+
+bool BlockedGrid::fallback(const octomap::OcTreeKey& key) const {
+  const Occupancy o = map_->occupancyAt(key);
+  return o == Occupancy::kOccupied || (o == Occupancy::kUnknown && unknown_is_obstacle_);
+}
+
+bool BlockedGrid::anyBit(const int lo[3], const int hi[3]) const {
+  // Row by row; each x run is a few masked words.
+  for (int z = lo[2]; z <= hi[2]; ++z) {
+    for (int y = lo[1]; y <= hi[1]; ++y) {
+      const std::uint64_t row =
+          static_cast<std::uint64_t>(size_[0]) *
+          (static_cast<std::uint64_t>(y) + static_cast<std::uint64_t>(size_[1]) * z);
+      std::uint64_t a = row + static_cast<std::uint64_t>(lo[0]);
+      const std::uint64_t b = row + static_cast<std::uint64_t>(hi[0]) + 1;  // exclusive
+      while (a < b) {
+        const std::uint64_t word = a >> 6, offset = a & 63;
+        const std::uint64_t n = std::min<std::uint64_t>(64 - offset, b - a);
+        const std::uint64_t mask = (n == 64 ? ~std::uint64_t{0} : ((std::uint64_t{1} << n) - 1))
+                                   << offset;
+        if (bits_[word] & mask) return true;
+        a += n;
+      }
+    }
+  }
+  return false;
+}
+
+bool BlockedGrid::anyBlocked(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) const {
+  if (!lo_W.allFinite() || !hi_W.allFinite()) return true;
+  octomap::OcTreeKey klo, khi;
+  if (!tree_->coordToKeyChecked(lo_W.x(), lo_W.y(), lo_W.z(), klo) ||
+      !tree_->coordToKeyChecked(hi_W.x(), hi_W.y(), hi_W.z(), khi)) {
+    return true;
+  }
+  int a[3], b[3];
+  for (int i = 0; i < 3; ++i) {
+    a[i] = std::min(klo[i], khi[i]) - lo_[i] - 1;  // one voxel more: points on a voxel's face
+    b[i] = std::max(klo[i], khi[i]) - lo_[i] + 1;
+    if (a[i] < 0 || b[i] >= size_[i]) return true;  // not all mirrored
+  }
+  return anyBit(a, b);
+}
+
+bool BlockedGrid::blocked(const octomap::OcTreeKey& key) const {
+  return inBox(key) ? bit(bitIndex(key)) : fallback(key);
+}
+
+// OccupancyMap::castRay (planner/src/occupancy_map.cc) up to its loop, statement for statement.
+BlockedGrid::Origin BlockedGrid::origin(const Eigen::Vector3d& p_W, double clear_m) const {
+  Origin o;
+  o.p_W = p_W;
+  o.in_tree = p_W.allFinite() && tree_->coordToKeyChecked(p_W.x(), p_W.y(), p_W.z(), o.key);
+  o.clear_m = std::isfinite(clear_m) ? clear_m : 0.0;
+  return o;
+}
+
+double BlockedGrid::clearance(const Eigen::Vector3d& p_W, double max_m) const {
+  octomap::OcTreeKey key;
+  if (!p_W.allFinite() || !tree_->coordToKeyChecked(p_W.x(), p_W.y(), p_W.z(), key) ||
+      !inBox(key)) {
+    return 0.0;
+  }
+  const int c[3] = {key[0] - lo_[0], key[1] - lo_[1], key[2] - lo_[2]};
+  const int k_max = static_cast<int>(std::min(std::max(0.0, max_m) * inv_res_, 1e4)) + 1;
+  // The cube of L-infinity radius k around the voxel, row by row (x runs are masked words).
+  const auto cube_clear = [&](int k) {
+    for (int i = 0; i < 3; ++i) {
+      if (c[i] - k < 0 || c[i] + k >= size_[i]) return false;  // not all in the box
+    }
+    const int a[3] = {c[0] - k, c[1] - k, c[2] - k}, b[3] = {c[0] + k, c[1] + k, c[2] + k};
+    return !anyBit(a, b);
+  };
+  int k = 0;
+  while (k < k_max && cube_clear(k)) ++k;
+  // Cubes of radius < k are clear: every blocked voxel is >= k voxels away on some axis, so its
+  // centre is >= k res from this voxel's centre, which is within half a diagonal of p_W.
+  return std::max(0.0, k * tree_->getResolution() - 0.5 * std::sqrt(3.0) * tree_->getResolution());
+}
+
+// OccupancyMap::castRay (planner/src/occupancy_map.cc) up to its loop, statement for statement
+// (the origin's key looked up beforehand).
+bool BlockedGrid::setUp(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m,
+                        double cut_m, Walk* w, double* result) const {
+  const Eigen::Vector3d& origin_W = origin.p_W;
+  const double dir_norm = dir_W.norm();
+  if (!origin_W.allFinite() || !dir_W.allFinite() || !std::isfinite(max_length_m) ||
+      max_length_m < 0.0 || !(dir_norm > 0.0)) {
+    *result = -1.0;
+    return false;
+  }
+  const octomap::OcTree& tree = *tree_;
+  if (!origin.in_tree) {
+    *result = unknown_is_obstacle_ ? 0.0 : -1.0;
+    return false;
+  }
+  const double res = tree.getResolution();
+  // Past t_limit every voxel is entered beyond cut + half a diagonal: its centre is not nearer
+  // than the cut (the entry point lies in the voxel), so it cannot lower a minimum of cut_m.
+  w->t_limit = std::min(max_length_m + res, cut_m + cut_slack_m_);
+  // Every voxel the walk reads holds a point within t_limit of the origin, so its centre is
+  // within t_limit + half a diagonal (< t_limit + cut_slack): none is blocked when clear_m is
+  // beyond that, and the walk would find nothing.
+  if (w->t_limit + cut_slack_m_ < origin.clear_m) {
+    *result = -1.0;
+    return false;
+  }
+  const Eigen::Vector3d dir = dir_W / dir_norm;
+  w->key = origin.key;
+  for (int i = 0; i < 3; ++i) {
+    const double centre = tree.keyToCoord(w->key[i]);
+    if (dir[i] > 0.0) {
+      w->step[i] = 1;
+      w->t_max[i] = (centre + 0.5 * res - origin_W[i]) / dir[i];
+      w->t_delta[i] = res / dir[i];
+    } else if (dir[i] < 0.0) {
+      w->step[i] = -1;
+      w->t_max[i] = (centre - 0.5 * res - origin_W[i]) / dir[i];
+      w->t_delta[i] = -res / dir[i];
+    } else {
+      w->step[i] = 0;
+      w->t_max[i] = std::numeric_limits<double>::infinity();
+      w->t_delta[i] = std::numeric_limits<double>::infinity();
+    }
+  }
+  w->origin_W = &origin_W;
+  w->max_length_m = max_length_m;
+  // Every voxel the walk reads is entered at t <= t_limit, so it holds a point within t_limit of
+  // the origin: at most `reach` voxels from the origin's on each axis. When that neighbourhood
+  // lies in the box and off the tree's edges, no read falls back and the edge test never fires.
+  const long reach = static_cast<long>(std::min(w->t_limit * inv_res_, 1e6)) + 2;
+  const long key_max = (1L << tree.getTreeDepth()) - 1;
+  w->unchecked = true;
+  for (int i = 0; i < 3; ++i) {
+    const long k = w->key[i], l = k - lo_[i];
+    w->unchecked =
+        w->unchecked && l >= reach && l + reach < size_[i] && k >= reach && k + reach < key_max;
+  }
+  return true;
+}
+
+double BlockedGrid::walkChecked(Walk& w) const {
+  const octomap::OcTree& tree = *tree_;
+  const unsigned key_max = (1u << tree.getTreeDepth()) - 1u;
+  octomap::OcTreeKey& key = w.key;
+  double* t_max = w.t_max;
+  double t_entry = 0.0;
+  while (t_entry <= w.t_limit) {
+    if (blocked(key)) {
+      const Eigen::Vector3d centre(tree.keyToCoord(key[0]), tree.keyToCoord(key[1]),
+                                   tree.keyToCoord(key[2]));
+      const double centre_dist = (centre - *w.origin_W).norm();
+      if (centre_dist <= w.max_length_m) return centre_dist;
+    }
+    int dim = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    if ((w.step[dim] < 0 && key[dim] == 0) || (w.step[dim] > 0 && key[dim] == key_max)) break;
+    key[dim] = static_cast<octomap::key_type>(key[dim] + w.step[dim]);
+    t_entry = t_max[dim];
+    t_max[dim] += w.t_delta[dim];
+  }
+  return -1.0;
+}
+
+double BlockedGrid::hitAt(const Walk& w, std::uint64_t at) const {
+  const std::uint64_t sx = static_cast<std::uint64_t>(size_[0]);
+  const std::uint64_t plane = sx * static_cast<std::uint64_t>(size_[1]);
+  const std::uint64_t rem = at % plane;
+  const octomap::OcTree& tree = *tree_;
+  const Eigen::Vector3d centre(
+      tree.keyToCoord(static_cast<octomap::key_type>(lo_[0] + rem % sx)),
+      tree.keyToCoord(static_cast<octomap::key_type>(lo_[1] + rem / sx)),
+      tree.keyToCoord(static_cast<octomap::key_type>(lo_[2] + at / plane)));
+  const double centre_dist = (centre - *w.origin_W).norm();
+  return centre_dist <= w.max_length_m ? centre_dist : -1.0;
+}
+
+double BlockedGrid::castRayBelow(const Origin& origin, const Eigen::Vector3d& dir_W,
+                                 double max_length_m, double cut_m) const {
+  Walk w;
+  double result = -1.0;
+  if (!setUp(origin, dir_W, max_length_m, cut_m, &w, &result)) return result;
+  if (!w.unchecked) return walkChecked(w);
+  Lane lane(w.t_max, w.t_delta, bitSteps(w).data(), bitIndex(w.key), w.t_limit);
+  do {
+    if (bit(lane.at()) && (result = hitAt(w, lane.at())) >= 0.0) return result;
+  } while (lane.advance());
+  return -1.0;
+}
+
+void BlockedGrid::castRayPairBelow(const Origin& origin, const Eigen::Vector3d& dir_a,
+                                   double length_a, const Eigen::Vector3d& dir_b, double length_b,
+                                   double cut_m, double* result_a, double* result_b) const {
+  Walk wa, wb;
+  *result_a = *result_b = -1.0;
+  const bool walk_a = setUp(origin, dir_a, length_a, cut_m, &wa, result_a);
+  const bool walk_b = setUp(origin, dir_b, length_b, cut_m, &wb, result_b);
+  if (!walk_a || !wa.unchecked || !walk_b || !wb.unchecked) {
+    if (walk_a) *result_a = castRayBelow(origin, dir_a, length_a, cut_m);
+    if (walk_b) *result_b = castRayBelow(origin, dir_b, length_b, cut_m);
+    return;
+  }
+  Lane a(wa.t_max, wa.t_delta, bitSteps(wa).data(), bitIndex(wa.key), wa.t_limit);
+  Lane b(wb.t_max, wb.t_delta, bitSteps(wb).data(), bitIndex(wb.key), wb.t_limit);
+  double ra = bit(a.at()) ? hitAt(wa, a.at()) : -1.0;
+  double rb = bit(b.at()) ? hitAt(wb, b.at()) : -1.0;
+  bool live_a = ra < 0.0, live_b = rb < 0.0;
+  // Both walks interleaved while both go on, then whichever is left alone.
+  while (live_a && live_b) {
+    const bool more_a = a.advance();
+    const bool more_b = b.advance();
+    live_a = more_a && !(bit(a.at()) && (ra = hitAt(wa, a.at())) >= 0.0);
+    live_b = more_b && !(bit(b.at()) && (rb = hitAt(wb, b.at())) >= 0.0);
+  }
+  while (live_a && a.advance()) {
+    if (bit(a.at()) && (ra = hitAt(wa, a.at())) >= 0.0) break;
+  }
+  while (live_b && b.advance()) {
+    if (bit(b.at()) && (rb = hitAt(wb, b.at())) >= 0.0) break;
+  }
+  *result_a = ra;
+  *result_b = rb;
+}
+
+}  // namespace dwa3d
