@@ -1,4 +1,5 @@
-# GTest suites. Every ctest test carries one label: unit, integration, scenario or render.
+# GTest suites. Every ctest test carries one label: unit, integration, scenario, render or browser
+# (tests/report: the report in headless chromium).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -30,3 +31,4 @@ add_subdirectory(sim)
 add_subdirectory(scenarios)
 add_subdirectory(batch)
 add_subdirectory(figures)
+add_subdirectory(report)

@@ -161,6 +161,7 @@ NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, con
   }
   out.goal_index = goal_index_;
   last_decision_.reset();
+  last_evaluation_.reset();
   const Eigen::Vector3d p_W = X_WB.translation();
   if (params_.clear_own_volume && p_W.allFinite()) {
     const double half_h = 0.5 * params_.dwa.h_drone_m;
@@ -231,7 +232,8 @@ NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, con
   const auto t0 = Clock::now();
   final_approach_ = params_.goal_horizon && waypoint_index_ + 1 == path_.waypoints_W.size();
   approach_goal_W_ = out.subgoal_W;
-  out.dwa = dwa_.plan({p_W, YawOf(X_WB)}, velocity, out.subgoal_W, beamCast());
+  out.dwa = dwa_.plan({p_W, YawOf(X_WB)}, velocity, out.subgoal_W, beamCast(),
+                      keep_evaluation_ ? &last_evaluation_.emplace() : nullptr);
   out.times.dwa_s = Seconds(t0);
   out.command = out.dwa.command;
   last_decision_ = out.dwa;

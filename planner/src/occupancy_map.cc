@@ -128,7 +128,7 @@ void OccupancyMap::blockedBits(const octomap::OcTreeKey& lo, const std::array<in
                         static_cast<std::size_t>(std::max(0, size[1])) *
                         static_cast<std::size_t>(std::max(0, size[2]));
   bits->assign((n + 63) / 64, 0);
-  const long key_end = 2L * tree_->getTreeMaxVal();
+  const long key_end = 1L << tree_->getTreeDepth();  // 2 * tree_max_val
   std::size_t i = 0;
   for (int z = 0; z < size[2]; ++z) {
     for (int y = 0; y < size[1]; ++y) {

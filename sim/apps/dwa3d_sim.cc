@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   dwa3d::sim::apps::AddSuiteCommand(app, exit_code);
   dwa3d::sim::apps::AddSweepCommand(app, exit_code);
   dwa3d::sim::apps::AddMergeCommand(app, exit_code);
+  dwa3d::sim::apps::AddReportCommand(app, exit_code);
   dwa3d::sim::apps::AddTestFaultCommand(app, exit_code);
   try {
     app.parse(argc, argv);

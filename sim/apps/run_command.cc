@@ -1,8 +1,9 @@
 // dwa3d-sim run SCENARIO.yaml --out DIR [--set key=value]... [--seed N] [--snapshots]
-//                [--video [--video-fps F]]
+//                [--video [--video-fps F]] [--record replay]
 // Flies one scenario closed loop and writes its results (summary.json, trajectory.csv,
 // timing.csv, paths.json, world.xml, scenario.effective.yaml, and with --snapshots or the
-// scenario's snapshots section snapshots/, with --video video.mp4) into DIR.
+// scenario's snapshots section snapshots/, with --video video.mp4, with --record replay
+// replay.bin and world.json for dwa3d-sim report) into DIR.
 // Exit 0: the run passed its criteria; 1: it failed them; 2: bad input; 3: internal error.
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include "dwa3d/sim/atomic_file.h"
 #include "dwa3d/sim/mujoco_handle.h"
 #include "dwa3d/sim/render/run_renderer.h"
+#include "dwa3d/sim/report/replay.h"
 #include "dwa3d/sim/run/criteria.h"
 #include "dwa3d/sim/run/recorder.h"
 #include "dwa3d/sim/world/world_builder.h"
@@ -32,6 +34,7 @@ struct RunOptions {
   bool snapshots = false;
   bool video = false;
   std::optional<double> video_fps;
+  std::string record;  // "replay", or empty
   std::string vehicle =
       (std::filesystem::path(DWA3D_SOURCE_DIR) / "models" / "hexarotor_f550.xml").string();
 };
@@ -61,6 +64,8 @@ int Run(const RunOptions& o) {
     const fs::path world_file = out / "world.xml";
     WriteFileAtomically(world_file, world::BuildWorldMjcf(scenario, vehicle));
     run::SimulationConfig config = world::ToSimulationConfig(scenario, world_file);
+    const bool replay = o.record == "replay";  // CLI11 checks the value
+    config.record_evaluations = replay;
 
     const ModelPtr model = LoadModelFile(world_file);
     render::CheckRenderConfig(*model, scenario.snapshots, scenario.video, config.vehicle_body);
@@ -69,7 +74,19 @@ int Run(const RunOptions& o) {
     if (scenario.snapshots.enabled || scenario.video.enabled) {
       renderer.emplace(scenario.snapshots, scenario.video, out);
     }
-    const run::RunResult result = sim.Run(renderer ? &*renderer : nullptr);
+    std::optional<report::ReplayRecorder> recorder;
+    std::vector<run::RunObserver*> observers;
+    if (renderer) observers.push_back(&*renderer);
+    if (replay) {
+      std::vector<std::string> movers;
+      for (const auto& m : config.movers) movers.push_back(m.body);
+      recorder.emplace(report::ReplayConfig{}, config.navigator_period_s, movers);
+      observers.push_back(&*recorder);
+    }
+    report::ObserverList all(observers);
+    const run::RunResult result = sim.Run(observers.empty()       ? nullptr
+                                          : observers.size() == 1 ? observers[0]
+                                                                  : &all);
 
     run::PassCriteria criteria = world::ToPassCriteria(scenario);
     if (!criteria.avoidance.empty()) {
@@ -102,6 +119,7 @@ int Run(const RunOptions& o) {
     }
     const nlohmann::json render_report = renderer ? renderer->Report() : nlohmann::json::object();
     extra.update(render_report);
+    if (recorder) extra["replay"] = recorder->Write(out);
     run::WriteRun(out, result,
                   {{"scenario.effective.yaml", world::EffectiveScenarioYaml(scenario)}}, extra);
 
@@ -154,6 +172,10 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
                 "render snapshots (the scenario's snapshots section, or its defaults)");
   cmd->add_flag("--video", options->video, "record video.mp4 of the video camera (ffmpeg)");
   cmd->add_option("--video-fps", options->video_fps, "video frame rate (simulated time)");
+  cmd->add_option("--record", options->record,
+                  "record more for dwa3d-sim report: replay (DWA-3D candidates, beam, LiDAR, map "
+                  "voxels into replay.bin, the world into world.json)")
+      ->check(CLI::IsMember({"replay"}));
   cmd->add_option("--vehicle", options->vehicle, "vehicle MJCF model")->capture_default_str();
   cmd->callback([options, &exit_code] { exit_code = Run(*options); });
 }

@@ -28,6 +28,7 @@ struct SuiteOptions {
   std::string out;
   std::vector<std::string> overrides;
   double timeout_s = 0.0;  // wall clock per scenario; 0: none
+  bool no_report = false;
 };
 
 // Runs this program's `run` subcommand as a child (stdout to RUNS/NAME/run.log, stderr to
@@ -151,6 +152,8 @@ int Suite(const SuiteOptions& o) {
   std::printf("%zu scenarios: %zu passed, %d failed (JUnit: %s)\n", files.size(),
               files.size() - static_cast<std::size_t>(failures), failures,
               (fs::path(o.out) / "junit.xml").string().c_str());
+  // The report never changes the exit code: a failure to write it is one line on stderr.
+  if (!o.no_report) WriteReportAtEnd(o.out, "suite");
   return failures == 0 ? 0 : 1;
 }
 
@@ -164,6 +167,7 @@ void AddSuiteCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--set", options->overrides, "override a key in every scenario: key.path=value");
   cmd->add_option("--timeout-s", options->timeout_s,
                   "wall-clock limit per scenario in seconds, then it is killed (0: none)");
+  cmd->add_flag("--no-report", options->no_report, "do not write OUT/report (dwa3d-sim report)");
   cmd->callback([options, &exit_code] { exit_code = Suite(*options); });
 }
 

@@ -52,6 +52,7 @@ struct SweepOptions {
   std::string shard = "1/1";
   bool plan_only = false;
   double progress_every_s = 30.0;  // plain progress lines when stdout is not a terminal
+  bool no_report = false;
 };
 
 // DWA3D_TEST_FAULTS: run id -> "crash" | "hang". Throws std::invalid_argument.
@@ -336,6 +337,8 @@ int Sweep(const SweepOptions& o) {
               batch::AccountingLine(final_acc).c_str());
   std::printf("results: %s, %s\n", (out / "results.csv").string().c_str(),
               (out / "points.csv").string().c_str());
+  // The report never changes the exit code: a failure to write it is one line on stderr.
+  if (!o.no_report) WriteReportAtEnd(out.string(), "sweep");
   if (!final_acc.Balanced()) {
     std::cerr << me << "ACCOUNTING FAILED: " << batch::AccountingLine(final_acc)
               << "; the results are incomplete\n";
@@ -361,6 +364,7 @@ void AddSweepCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--progress-every-s", o->progress_every_s,
                   "seconds between progress lines when stdout is not a terminal")
       ->capture_default_str();
+  cmd->add_flag("--no-report", o->no_report, "do not write OUT/report (dwa3d-sim report)");
   cmd->callback([o, &exit_code] { exit_code = Sweep(*o); });
 }
 

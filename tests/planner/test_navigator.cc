@@ -170,6 +170,41 @@ TEST(Navigator, ChosenBeamIsTheBeamOfTheChosenCommand) {
   EXPECT_LT(nearest, d.r_search_m);  // the wall 1.4 m ahead is within the beam's reach
 }
 
+TEST(Navigator, KeepsTheLastEvaluationOnlyWhenAsked) {
+  BoxScene scene;
+  Navigator plain(Params(GlobalVariant::kNaive), {Eigen::Vector3d(2.5, 0, 1.0)});
+  Navigator kept(Params(GlobalVariant::kNaive), {Eigen::Vector3d(2.5, 0, 1.0)});
+  kept.setKeepEvaluation(true);
+  const Eigen::Vector3d p_W(1.6, 0, 1.0);
+  NavigatorOutput a, b;
+  for (int k = 0; k < 3; ++k) {
+    PointCloud cloud = scene.scan(PoseXYZYaw(p_W, 0.0), 32, 1024, 8.0);
+    cloud.stamp_s = k * kT;
+    a = plain.update(k * kT, PoseXYZYaw(p_W, 0.0), {}, &cloud);
+    b = kept.update(k * kT, PoseXYZYaw(p_W, 0.0), {}, &cloud);
+  }
+  EXPECT_EQ(plain.lastEvaluation(), nullptr);
+  ASSERT_NE(kept.lastEvaluation(), nullptr);
+  // Recording changes nothing: the same command and score.
+  EXPECT_EQ(a.command.vx_mps, b.command.vx_mps);
+  EXPECT_EQ(a.command.vz_mps, b.command.vz_mps);
+  EXPECT_EQ(a.command.wz_radps, b.command.wz_radps);
+  EXPECT_EQ(a.dwa.score, b.dwa.score);
+  const Evaluation& e = *kept.lastEvaluation();
+  EXPECT_EQ(e.candidates.size(), b.dwa.candidates);
+  // The chosen command is one of the candidates, admissible, with the decision's G.
+  bool found = false;
+  for (const CandidateEvaluation& c : e.candidates) {
+    if (c.v.vx_mps == b.command.vx_mps && c.v.vz_mps == b.command.vz_mps &&
+        c.v.wz_radps == b.command.wz_radps) {
+      found = true;
+      EXPECT_TRUE(c.admissible);
+      EXPECT_EQ(c.g, b.dwa.score);
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
 TEST(Navigator, TwoGoalMissionThereAndBack) {
   BoxScene scene;
   scene.obstacles.push_back({{-0.3, -0.3, 0.0}, {0.3, 0.3, 3.0}});  // a pillar on the way

@@ -114,6 +114,14 @@ class Navigator {
   // map, no path, an emergency brake). For display: it costs one beam, only when asked.
   std::vector<BeamRay> chosenBeam() const;
 
+  // Off by default. When on, each update() keeps DWA-3D's evaluation record (every candidate,
+  // dwa3d.h's Evaluation) of that cycle, for replays; when off it costs nothing.
+  void setKeepEvaluation(bool on) { keep_evaluation_ = on; }
+  // The last update()'s record; null when off or when that update ran no DWA-3D cycle.
+  const Evaluation* lastEvaluation() const {
+    return last_evaluation_ ? &*last_evaluation_ : nullptr;
+  }
+
  private:
   bool planTo(double t_s, const Eigen::Vector3d& p_W, NavigatorOutput* out);
   void advanceWaypoint(const Eigen::Vector3d& p_W);
@@ -137,6 +145,8 @@ class Navigator {
   bool final_approach_ = false;
   Eigen::Vector3d approach_goal_W_ = Eigen::Vector3d::Zero();
   std::optional<Decision> last_decision_;
+  bool keep_evaluation_ = false;
+  std::optional<Evaluation> last_evaluation_;
 };
 
 // Yaw of a pose about W's z axis.

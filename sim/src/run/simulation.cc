@@ -175,6 +175,7 @@ Simulation::Simulation(const SimulationConfig& config) : impl_(std::make_unique<
   NavigatorParams nav = config.navigator;
   nav.global.seed = static_cast<std::uint32_t>(config.seed);
   s.navigator = std::make_unique<Navigator>(nav, config.goals_W);
+  s.navigator->setKeepEvaluation(config.record_evaluations);
   const double dt = s.vehicle->timestep_s();
   s.physics_per_nav = StepsPer(config.navigator_period_s, dt, "navigator_period_s");
   s.physics_per_lidar = StepsPer(config.lidar.period_s(), dt, "lidar.rate_hz");

@@ -71,6 +71,9 @@ struct SimulationConfig {
   };
   std::vector<MovingBody> movers;
   std::uint64_t seed = 1;
+  // The navigator keeps each cycle's DWA-3D evaluation record (Navigator::lastEvaluation) for
+  // observers such as the replay recorder; off: it costs nothing and changes no decision.
+  bool record_evaluations = false;
 
   double navigator_period_s = 0.1;
   double initial_hover_s = 1.0;
