@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds everything and runs every test: the planner's standalone build (Eigen, OctoMap and OMPL
-# only), then the whole project's ctest suite (labels unit, integration, scenario, render).
+# only), then the whole project's ctest suite (labels unit, integration, scenario, render,
+# browser: the report in headless chromium, skipped without chromium or tools/report/node_modules).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/build.sh

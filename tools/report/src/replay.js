@@ -188,7 +188,7 @@ export function mount(root, page, b64) {
     geo.setAttribute('position', new THREE.BufferAttribute(pos, 3));
     geo.setAttribute('color', new THREE.BufferAttribute(col, 3));
     // Drawn over the voxels: the flight is what one looks for first.
-    const line = new THREE.Line(geo, new THREE.LineBasicMaterial({vertexColors: true, depthTest: false}));
+    const line = new THREE.Line(geo, new THREE.LineBasicMaterial({vertexColors: true, depthTest: false, transparent: true}));
     line.renderOrder = 2;
     scene.add(line);
   }
@@ -196,7 +196,7 @@ export function mount(root, page, b64) {
     const pts = (p.waypoints || p.waypoints_W || []).map((w) => new THREE.Vector3(w[0], w[1], w[2]));
     if (pts.length < 2) continue;
     const line = new THREE.Line(new THREE.BufferGeometry().setFromPoints(pts),
-        new THREE.LineDashedMaterial({color: 0xe67e22, dashSize: 0.15, gapSize: 0.1, depthTest: false}));
+        new THREE.LineDashedMaterial({color: 0xe67e22, dashSize: 0.15, gapSize: 0.1, depthTest: false, transparent: true}));
     line.computeLineDistances();
     line.renderOrder = 2;
     scene.add(line);
@@ -499,7 +499,9 @@ export function mount(root, page, b64) {
   });
 
   setCycle(0);
-  showCandidates(0);
+  let first = 0;  // the first cycle DWA-3D ran (after the initial hover)
+  while (R && first + 1 < N && candidatesOf(first).length === 0) ++first;
+  showCandidates(R ? first : 0);
   window.DWA3DReplayState = {cycles: N, setCycle, get cycle() { return current; }, replay: !!R};
   return window.DWA3DReplayState;
 }
