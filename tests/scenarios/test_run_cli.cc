@@ -117,7 +117,25 @@ TEST(SuiteCli, TableJunitAndExitCode) {
   EXPECT_TRUE(fs::exists(out / "wall_lateral" / "summary.json"));
   EXPECT_TRUE(fs::exists(out / "wall_lateral" / "run.log"));
   EXPECT_EQ(nlohmann::json::parse(Slurp(out / "suite.json")).size(), 2u);
+  // The report at the end: the table, the run that flew linked to its page; the scenario that
+  // could not start has no page. It changes no exit code.
+  EXPECT_TRUE(fs::exists(out / "report" / "index.html")) << r.out << r.err;
+  EXPECT_TRUE(fs::exists(out / "report" / "runs" / "wall_lateral" / "index.html"));
+  EXPECT_FALSE(fs::exists(out / "report" / "runs" / "negative_radius"));
+  EXPECT_NE(Slurp(out / "report" / "data.js").find("\"link\":\"runs/wall_lateral/index.html\""),
+            std::string::npos);
   EXPECT_EQ(RunCommand(kExe, "suite /nonexistent --out " + out.string()).exit_code, 2);
+}
+
+TEST(SuiteCli, NoReportWritesNone) {
+  const fs::path in = OutDir("suite_nr_in"), out = OutDir("suite_nr_out");
+  fs::create_directories(in);
+  fs::copy_file(kBad / "negative_radius.yaml", in / "negative_radius.yaml");
+  const CommandResult r =
+      RunCommand(kExe, "suite " + in.string() + " --out " + out.string() + " --no-report");
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_TRUE(fs::exists(out / "suite.json"));
+  EXPECT_FALSE(fs::exists(out / "report"));
 }
 
 }  // namespace
