@@ -9,3 +9,5 @@ add_test(NAME report.browser
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:dwa3d-sim>
     ${DWA3D_SOURCE_DIR} ${CMAKE_BINARY_DIR}/report_browser)
 set_tests_properties(report.browser PROPERTIES LABELS browser TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+dwa3d_add_gtest(test_replay LABEL unit SOURCES test_replay.cc LIBS dwa3d_sim_report)

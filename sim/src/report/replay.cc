@@ -36,8 +36,9 @@ void AppendKey(std::uint64_t packed, std::vector<std::uint16_t>* out) {
   out->push_back(static_cast<std::uint16_t>(packed));
 }
 
-// Every occupied voxel at full depth (pruned leaves expanded), sorted.
-std::vector<std::uint64_t> OccupiedKeys(const octomap::OcTree& tree) {
+}  // namespace
+
+std::vector<std::uint64_t> OccupiedVoxelKeys(const octomap::OcTree& tree) {
   std::vector<std::uint64_t> keys;
   const unsigned depth = tree.getTreeDepth();
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
@@ -63,6 +64,8 @@ std::vector<std::uint64_t> OccupiedKeys(const octomap::OcTree& tree) {
   std::sort(keys.begin(), keys.end());
   return keys;
 }
+
+namespace {
 
 const char* GeomTypeName(int type) {
   switch (type) {
@@ -237,7 +240,7 @@ void ReplayRecorder::Impl::Record(const run::RunView& v, const run::TrajectorySa
   }
 
   if (latest && cycle % static_cast<std::uint32_t>(config.map_every_cycles) == 0) {
-    std::vector<std::uint64_t> keys = OccupiedKeys(v.navigator->map().tree());
+    std::vector<std::uint64_t> keys = OccupiedVoxelKeys(v.navigator->map().tree());
     const bool key = row.t_s - last_keyframe_t >= config.map_keyframe_s - kEps;
     map_cycle.push_back(cycle);
     map_is_key.push_back(key ? 1 : 0);
