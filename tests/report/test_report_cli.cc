@@ -97,8 +97,8 @@ TEST_F(ReportCli, TheReplayHoldsEveryCycleWithItsCandidatesAndTheChosenOne) {
   EXPECT_EQ(r.header["cycles"].get<int>(), rows);
   const auto begin = r.Array<std::uint32_t>("eval_begin");
   const auto flags = r.Array<std::uint8_t>("cand_flags");
-  const auto terms = r.Array<float>("cand_terms");
-  const auto v = r.Array<float>("cand_v");
+  const auto terms = r.Array<std::uint16_t>("cand_terms");  // value * 65535
+  const auto v = r.Array<std::int16_t>("cand_v");           // mm/s, mrad/s
   ASSERT_EQ(begin.size(), static_cast<std::size_t>(rows) + 1);
   ASSERT_EQ(begin.back(), flags.size());
   ASSERT_EQ(terms.size(), 5 * flags.size());
@@ -125,9 +125,11 @@ TEST_F(ReportCli, TheReplayHoldsEveryCycleWithItsCandidatesAndTheChosenOne) {
         std::stringstream ss(line);
         for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
         for (int c = 0; c < 3; ++c) cmd[c] = std::stod(f[11 + c]);
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(v[3 * k + c], cmd[c], 1e-4) << "cycle " << i;
-        // G is the weighted sum of the terms: it lies in [0, 1] like them.
-        for (int t = 0; t < 5; ++t) EXPECT_TRUE(terms[5 * k + t] >= 0 && terms[5 * k + t] <= 1);
+        for (int c = 0; c < 3; ++c) {
+          EXPECT_NEAR(v[3 * k + c] / 1000.0, cmd[c], 6e-4) << "cycle " << i;
+        }
+        // The chosen G is above 0 (a stop scores 0 only as an emergency brake).
+        EXPECT_GT(terms[5 * k + 4], 0) << "cycle " << i;
       }
     }
     EXPECT_EQ(chosen, 1) << "cycle " << i;
@@ -135,7 +137,10 @@ TEST_F(ReportCli, TheReplayHoldsEveryCycleWithItsCandidatesAndTheChosenOne) {
   EXPECT_GT(tracked, 10);
   // The beam, the LiDAR frames and the map are there; voxel sets only grow in this static scene
   // once seen (keyframe first).
-  EXPECT_GT(r.Array<std::uint8_t>("beam_hit").size(), 0u);
+  const auto beam_begin = r.Array<std::uint32_t>("beam_begin");
+  EXPECT_GT(beam_begin.back(), 0u);
+  EXPECT_EQ(r.Array<std::uint8_t>("beam_hit").size(), (beam_begin.back() + 7) / 8);  // bits
+  EXPECT_EQ(r.Array<std::int16_t>("beam_end").size(), 3 * beam_begin.back());
   EXPECT_GT(r.Array<std::uint32_t>("lidar_cycle").size(), 0u);
   const auto is_key = r.Array<std::uint8_t>("map_is_key");
   ASSERT_FALSE(is_key.empty());

@@ -24,6 +24,14 @@ std::int16_t Centimetres(double m) {
   return static_cast<std::int16_t>(std::clamp(cm, -32767.0, 32767.0));
 }
 
+std::int16_t Milli(double x) {
+  return static_cast<std::int16_t>(std::clamp(std::round(x * 1000.0), -32767.0, 32767.0));
+}
+
+std::uint16_t Unit16(double v) {
+  return static_cast<std::uint16_t>(std::round(std::clamp(v, 0.0, 1.0) * 65535.0));
+}
+
 // One voxel key packed in 48 bits, so sets sort and diff as integers.
 std::uint64_t Pack(const octomap::OcTreeKey& k) {
   return (static_cast<std::uint64_t>(k[0]) << 32) | (static_cast<std::uint64_t>(k[1]) << 16) |
@@ -125,12 +133,14 @@ struct ReplayRecorder::Impl {
   double next_t = 0.0;
   std::vector<float> cycle_t;
   std::vector<std::uint32_t> eval_begin{0};
-  std::vector<float> cand_v, cand_terms;
+  std::vector<std::int16_t> cand_v;
+  std::vector<std::uint16_t> cand_terms;
   std::vector<std::uint8_t> cand_flags;
   std::vector<std::uint32_t> beam_begin{0};
   std::vector<float> beam_origin;
   std::vector<std::int16_t> beam_end;
-  std::vector<std::uint8_t> beam_hit;
+  std::vector<std::uint8_t> beam_hit;  // one bit per ray
+  std::size_t beam_rays = 0;
   std::vector<std::uint32_t> lidar_cycle, lidar_begin{0};
   std::vector<float> lidar_origin;
   std::vector<std::int16_t> lidar_pts;
@@ -193,12 +203,9 @@ void ReplayRecorder::Impl::Record(const run::RunView& v, const run::TrajectorySa
     const Twist& chosen = row.command;
     const bool brake = row.state == NavigatorState::kEmergencyBrake;
     for (const CandidateEvaluation& c : eval->candidates) {
-      cand_v.insert(cand_v.end(), {static_cast<float>(c.v.vx_mps), static_cast<float>(c.v.vz_mps),
-                                   static_cast<float>(c.v.wz_radps)});
-      cand_terms.insert(cand_terms.end(),
-                        {static_cast<float>(c.terms.head_psi), static_cast<float>(c.terms.head_z),
-                         static_cast<float>(c.terms.dist), static_cast<float>(c.terms.vel),
-                         static_cast<float>(c.g)});
+      cand_v.insert(cand_v.end(), {Milli(c.v.vx_mps), Milli(c.v.vz_mps), Milli(c.v.wz_radps)});
+      cand_terms.insert(cand_terms.end(), {Unit16(c.terms.head_psi), Unit16(c.terms.head_z),
+                                           Unit16(c.terms.dist), Unit16(c.terms.vel), Unit16(c.g)});
       const bool is_chosen = !brake && c.admissible && c.v.vx_mps == chosen.vx_mps &&
                              c.v.vz_mps == chosen.vz_mps && c.v.wz_radps == chosen.wz_radps;
       cand_flags.push_back(static_cast<std::uint8_t>((c.admissible ? 1 : 0) | (is_chosen ? 2 : 0)));
@@ -216,9 +223,11 @@ void ReplayRecorder::Impl::Record(const run::RunView& v, const run::TrajectorySa
     const Eigen::Vector3d end = r.origin_W + reach * r.dir_W - origin;
     beam_end.insert(beam_end.end(),
                     {Centimetres(end.x()), Centimetres(end.y()), Centimetres(end.z())});
-    beam_hit.push_back(r.hit_m >= 0 ? 1 : 0);
+    if (beam_rays % 8 == 0) beam_hit.push_back(0);
+    if (r.hit_m >= 0) beam_hit.back() |= static_cast<std::uint8_t>(1u << (beam_rays % 8));
+    ++beam_rays;
   }
-  beam_begin.push_back(static_cast<std::uint32_t>(beam_hit.size()));
+  beam_begin.push_back(static_cast<std::uint32_t>(beam_rays));
 
   if (latest && v.last_cloud &&
       cycle % static_cast<std::uint32_t>(config.lidar_every_cycles) == 0) {
@@ -279,8 +288,8 @@ nlohmann::json ReplayRecorder::Write(const std::filesystem::path& run_dir) const
   };
   add("cycle_t", "f32", s.cycle_t);
   add("eval_begin", "u32", s.eval_begin);
-  add("cand_v", "f32", s.cand_v);
-  add("cand_terms", "f32", s.cand_terms);
+  add("cand_v", "i16", s.cand_v);
+  add("cand_terms", "u16", s.cand_terms);
   add("cand_flags", "u8", s.cand_flags);
   add("beam_begin", "u32", s.beam_begin);
   add("beam_origin", "f32", s.beam_origin);
@@ -298,7 +307,7 @@ nlohmann::json ReplayRecorder::Write(const std::filesystem::path& run_dir) const
   add("map_del", "u16", s.map_del);
   add("mover_pos", "f32", s.mover_pos);
   nlohmann::json header = {{"format", "dwa3d-replay"},
-                           {"version", 1},
+                           {"version", 2},
                            {"cycles", s.cycle_t.size()},
                            {"navigator_period_s", s.period_s},
                            {"resolution_m", s.resolution_m},

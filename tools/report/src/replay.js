@@ -321,7 +321,7 @@ export function mount(root, page, b64) {
       const j = 2 * (i - b);
       pos.setXYZ(j, o[0], o[1], o[2]);
       pos.setXYZ(j + 1, o[0] + a.beam_end[3 * i] / 100, o[1] + a.beam_end[3 * i + 1] / 100, o[2] + a.beam_end[3 * i + 2] / 100);
-      const hit = a.beam_hit[i];
+      const hit = (a.beam_hit[i >> 3] >> (i & 7)) & 1;  // one bit per ray
       col.setXYZ(j, hit ? 0.9 : 0.36, hit ? 0.3 : 0.68, hit ? 0.24 : 0.89);
       col.setXYZ(j + 1, hit ? 0.9 : 0.36, hit ? 0.3 : 0.68, hit ? 0.24 : 0.89);
     }
@@ -334,9 +334,9 @@ export function mount(root, page, b64) {
     if (!R || c + 1 >= R.a.eval_begin.length) return [];
     const a = R.a, out = [];
     for (let i = a.eval_begin[c]; i < a.eval_begin[c + 1]; ++i) {
-      out.push({
-        vx: a.cand_v[3 * i], vz: a.cand_v[3 * i + 1], wz: a.cand_v[3 * i + 2],
-        terms: Array.from(a.cand_terms.subarray(5 * i, 5 * i + 5)),
+      out.push({  // mm/s, mrad/s; terms * 65535 (replay.h)
+        vx: a.cand_v[3 * i] / 1000, vz: a.cand_v[3 * i + 1] / 1000, wz: a.cand_v[3 * i + 2] / 1000,
+        terms: Array.from(a.cand_terms.subarray(5 * i, 5 * i + 5), (v) => v / 65535),
         admissible: (a.cand_flags[i] & 1) !== 0, chosen: (a.cand_flags[i] & 2) !== 0,
       });
     }

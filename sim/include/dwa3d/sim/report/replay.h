@@ -13,8 +13,10 @@
 // the blob starts 8-aligned), then the blob. The header names each array: {"arrays": {name:
 // {"type": "f32"|"u32"|"i16"|"u16"|"u8", "offset": bytes into the blob (8-aligned), "count"}},
 // ...}. docs/report.md lists the arrays. Positions: f32 metres in W; LiDAR points and beam ray
-// ends: i16 centimetres from their origin (the sensor, the beam's origin); voxels: three u16
-// OctoMap keys (centre = (key - key_origin + 0.5) * resolution).
+// ends: i16 centimetres from their origin (the sensor, the beam's origin); candidates' commands:
+// i16 mm/s and mrad/s; their terms and G: u16, value * 65535 (all lie in [0, 1]); the beam's
+// hits: one bit per ray; voxels: three u16 OctoMap keys (centre = (key - key_origin + 0.5) *
+// resolution).
 //
 // The recorder only reads the run (RunObserver); the navigator must keep its evaluation record
 // (SimulationConfig::record_evaluations) for the candidates to be there. Not thread-safe.
@@ -34,10 +36,11 @@
 namespace dwa3d::sim::report {
 
 struct ReplayConfig {
-  int lidar_every_cycles = 2;    // one LiDAR frame kept every this many navigator cycles
-  int lidar_max_points = 2048;   // of each kept frame (every k-th point)
-  int map_every_cycles = 5;      // the occupied voxels are sampled every this many cycles
-  double map_keyframe_s = 10.0;  // a sample holding the whole set, at least this often
+  // Defaults sized so that the 150 s tunnel run stays under 20 MB (docs/report.md).
+  int lidar_every_cycles = 4;    // one LiDAR frame kept every this many navigator cycles
+  int lidar_max_points = 1536;   // of each kept frame (every k-th point)
+  int map_every_cycles = 10;     // the occupied voxels are sampled every this many cycles
+  double map_keyframe_s = 30.0;  // a sample holding the whole set, at least this often
   void Validate() const;         // throws std::invalid_argument naming the field
 };
 
