@@ -502,6 +502,7 @@ export function mount(root, page, b64) {
   let first = 0;  // the first cycle DWA-3D ran (after the initial hover)
   while (R && first + 1 < N && candidatesOf(first).length === 0) ++first;
   showCandidates(R ? first : 0);
-  window.DWA3DReplayState = {cycles: N, setCycle, get cycle() { return current; }, replay: !!R};
+  window.DWA3DReplayState = {cycles: N, setCycle, get cycle() { return current; }, replay: !!R,
+    readyMs: performance.now()};  // since the navigation started: what measure_load.js reports
   return window.DWA3DReplayState;
 }
