@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The report in a real browser (ctest label browser): flies tests/data/batch/tiny.yaml with
 # --record replay, as a suite and as a two-run sweep, writes their reports, and drives Debian's
-# chromium (headless, puppeteer-core) over them: browser_test.js.
+# chromium (headless, puppeteer-core) over them: browser_test.js; exports the run to MCAP and
+# reads it back: mcap_test.js.
 #   browser_test.sh DWA3D_SIM SOURCE_DIR WORK_DIR [--update]
 # Exit 77 (ctest SKIP_RETURN_CODE) only when chromium or tools/report/node_modules is absent.
 set -euo pipefail
@@ -30,4 +31,6 @@ seeds: [1]
 timeout_s: 120
 YAML
 "$exe" sweep "$work/sweep.yaml" --out "$work/sweep" >"$work/sweep.log" || [ $? -eq 1 ]
+# The run as MCAP (tools/report/mcap_export.js), read back with @mcap/core.
+node "$src/tests/report/mcap_test.js" "$work/run" "$work/run.mcap"
 exec node "$src/tests/report/browser_test.js" --work "$work" --refs "$src/tests/data/report" "$@"
