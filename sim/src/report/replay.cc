@@ -148,6 +148,7 @@ struct ReplayRecorder::Impl {
   std::vector<std::uint8_t> map_is_key;
   std::vector<std::uint16_t> map_add, map_del;
   std::vector<std::uint64_t> map_prev;
+  std::size_t map_max = 0;  // the largest set: the browser sizes its voxel buffer with it
   double last_keyframe_t = -std::numeric_limits<double>::infinity();
   std::vector<float> mover_pos;
 
@@ -267,6 +268,7 @@ void ReplayRecorder::Impl::Record(const run::RunView& v, const run::TrajectorySa
     }
     map_add_begin.push_back(static_cast<std::uint32_t>(map_add.size() / 3));
     map_del_begin.push_back(static_cast<std::uint32_t>(map_del.size() / 3));
+    map_max = std::max(map_max, keys.size());
     map_prev = std::move(keys);
   }
 
@@ -317,6 +319,7 @@ nlohmann::json ReplayRecorder::Write(const std::filesystem::path& run_dir) const
                            {"lidar_max_points", s.config.lidar_max_points},
                            {"map_every_cycles", s.config.map_every_cycles},
                            {"map_keyframe_s", s.config.map_keyframe_s},
+                           {"map_max_voxels", s.map_max},
                            {"movers", s.mover_names},
                            {"error", s.error},
                            {"arrays", arrays}};

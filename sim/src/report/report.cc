@@ -346,8 +346,16 @@ json RunPage(Site& site, const fs::path& run, const fs::path& page, bool full,
   if (full && fs::exists(run / "replay.bin")) {
     json header;
     const std::string bin = ReadReplay(run / "replay.bin", &header);
-    WriteFileAtomically(page_dir / "replay_data.js",
-                        "window.DWA3D_REPLAY_B64 = \"" + Base64(bin) + "\";\n");
+    // Base64 in 1 MiB strings (each a whole number of 4-character groups): Chromium parses an
+    // array of them about twice as fast as one 18 MB literal.
+    const std::string b64 = Base64(bin);
+    std::string js = "window.DWA3D_REPLAY_B64 = [\n";
+    constexpr std::size_t kChunk = 1u << 20;
+    for (std::size_t i = 0; i < b64.size(); i += kChunk) {
+      js.append("\"").append(b64, i, kChunk).append(i + kChunk < b64.size() ? "\",\n" : "\"\n");
+    }
+    js += "];\n";
+    WriteFileAtomically(page_dir / "replay_data.js", js);
     replay = true;
     data["replay"] = {{"bytes", bin.size()}, {"cycles", header.value("cycles", 0)}};
   } else if (full) {

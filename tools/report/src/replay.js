@@ -10,10 +10,20 @@ import {OrbitControls} from 'three/addons/controls/OrbitControls.js';
 
 const TYPES = {f32: Float32Array, u32: Uint32Array, i16: Int16Array, u16: Uint16Array, u8: Uint8Array};
 
+// b64: replay.bin as base64, one string or an array of strings (each whole 4-character groups).
+function fromBase64(chunk) {
+  if (Uint8Array.fromBase64) return Uint8Array.fromBase64(chunk);  // native (Chromium 140+)
+  const raw = atob(chunk);
+  const out = new Uint8Array(raw.length);
+  for (let i = 0; i < raw.length; ++i) out[i] = raw.charCodeAt(i);
+  return out;
+}
+
 export function decodeReplay(b64) {
-  const raw = atob(b64);
-  const bytes = new Uint8Array(raw.length);
-  for (let i = 0; i < raw.length; ++i) bytes[i] = raw.charCodeAt(i);
+  const parts = (Array.isArray(b64) ? b64 : [b64]).map(fromBase64);
+  const bytes = new Uint8Array(parts.reduce((n, p) => n + p.length, 0));  // offset 0: aligned views
+  let at = 0;
+  for (const p of parts) { bytes.set(p, at); at += p.length; }
   const magic = String.fromCharCode(...bytes.subarray(0, 8));
   if (magic !== 'DWA3DRP1') throw new Error('not a replay (magic ' + magic + ')');
   const n = new DataView(bytes.buffer).getUint32(8, true);
@@ -93,7 +103,9 @@ export function mount(root, page, b64) {
   const T = page.trajectory;
   const N = T.t.length;
   if (N === 0) throw new Error('empty trajectory');
+  const timings = {start: performance.now()};
   const R = b64 ? decodeReplay(b64) : null;
+  timings.decoded = performance.now();
 
   // Layout.
   const wrap = el('div', {id: 'replay'});
@@ -213,8 +225,8 @@ export function mount(root, page, b64) {
   const mapState = {sample: -1, set: new Set()};
   if (R) {
     const a = R.a;
-    let maxVox = 1;
-    {  // the largest set over the run sizes the instanced mesh
+    let maxVox = Math.max(1, R.header.map_max_voxels || 0);  // the largest set of the run
+    if (!R.header.map_max_voxels) {  // an older file: find it
       const s = new Set();
       for (let k = 0; k < a.map_cycle.length; ++k) {
         applySample(s, k);
@@ -498,11 +510,13 @@ export function mount(root, page, b64) {
     }
   });
 
+  timings.built = performance.now();
   setCycle(0);
+  timings.drawn = performance.now();
   let first = 0;  // the first cycle DWA-3D ran (after the initial hover)
   while (R && first + 1 < N && candidatesOf(first).length === 0) ++first;
   showCandidates(R ? first : 0);
   window.DWA3DReplayState = {cycles: N, setCycle, get cycle() { return current; }, replay: !!R,
-    readyMs: performance.now()};  // since the navigation started: what measure_load.js reports
+    readyMs: performance.now(), timings};  // since the navigation started: what measure_load.js reports
   return window.DWA3DReplayState;
 }
