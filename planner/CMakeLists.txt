@@ -20,6 +20,7 @@ target_link_libraries(octomap_imported INTERFACE ${OCTOMAP_LIBRARIES})
 
 add_library(dwa3d_planner
   src/occupancy_map.cc
+  src/map/block_grid.cc
   src/dwa3d_params.cc
   src/terms.cc
   src/dwa3d.cc
@@ -29,7 +30,10 @@ add_library(dwa3d_planner
   src/localization/height_fusion.cc
 )
 add_library(dwa3d::planner ALIAS dwa3d_planner)
-target_include_directories(dwa3d_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(dwa3d_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# The fast map insertion repeats OctoMap's float arithmetic exactly: no fused multiply-adds.
+set_source_files_properties(src/map/block_grid.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(dwa3d_planner PUBLIC Eigen3::Eigen octomap_imported dwa3d::ompl)
 dwa3d_target_options(dwa3d_planner)
 

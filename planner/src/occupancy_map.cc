@@ -3,12 +3,29 @@
 #include <octomap/AbstractOcTree.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
+#include "map/block_grid.h"
+
 namespace dwa3d {
+
+// The grid beside the tree. kFast: the grid holds every voxel's log-odds and is ahead of the tree
+// by the dirty voxels (tree_stale). kOctomap: the grid's known/occupied bits follow the tree (its
+// log-odds are not kept up to date: logOddsAt reads the tree).
+struct OccupancyMap::Mirror {
+  map_internal::BlockGrid grid;
+  map_internal::ScanInserter inserter;
+  map_internal::TreeConstants consts;
+  std::vector<map_internal::Point3f> cloud_W;  // scratch: one scan's end points
+  std::mutex sync_mutex;
+  std::atomic<bool> tree_stale{false};
+};
+
 namespace {
 
 bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
@@ -24,6 +41,26 @@ std::string Lower(std::string s) {
 }
 
 }  // namespace
+
+const char* ToString(MapInsertion m) {
+  switch (m) {
+    case MapInsertion::kFast:
+      return "fast";
+    case MapInsertion::kOctomap:
+      return "octomap";
+  }
+  return "?";
+}
+
+bool ParseMapInsertion(const std::string& text, MapInsertion* out) {
+  for (MapInsertion m : {MapInsertion::kFast, MapInsertion::kOctomap}) {
+    if (text == ToString(m)) {
+      *out = m;
+      return true;
+    }
+  }
+  return false;
+}
 
 std::vector<std::string> OccupancyMapParams::Validate() const {
   std::vector<std::string> errors;
@@ -44,6 +81,8 @@ std::vector<std::string> OccupancyMapParams::Validate() const {
   check(std::isfinite(occupancy_threshold) && occupancy_threshold > clamp_min &&
             occupancy_threshold < clamp_max,
         "occupancy_threshold", "must lie between clamp_min and clamp_max");
+  check(insertion == MapInsertion::kFast || insertion == MapInsertion::kOctomap, "insertion",
+        "must be fast or octomap");
   return errors;
 }
 
@@ -56,6 +95,7 @@ OccupancyMap::OccupancyMap(const OccupancyMapParams& params) : params_(params) {
     throw std::invalid_argument(msg.str());
   }
   tree_ = std::make_unique<octomap::OcTree>(params_.resolution_m);
+  mirror_ = std::make_unique<Mirror>();
   applyParams();
 }
 
@@ -69,6 +109,71 @@ void OccupancyMap::applyParams() {
   tree_->setClampingThresMin(params_.clamp_min);
   tree_->setClampingThresMax(params_.clamp_max);
   tree_->setOccupancyThres(params_.occupancy_threshold);
+  tree_->enableChangeDetection(params_.insertion == MapInsertion::kOctomap);
+  map_internal::TreeConstants& c = mirror_->consts;
+  c.resolution = tree_->getResolution();
+  c.resolution_factor = 1. / c.resolution;  // as OcTreeBaseImpl::setResolution
+  c.hit_log = tree_->getProbHitLog();
+  c.miss_log = tree_->getProbMissLog();
+  c.clamp_min_log = tree_->getClampingThresMinLog();
+  c.clamp_max_log = tree_->getClampingThresMaxLog();
+  c.occupancy_log = tree_->getOccupancyThresLog();
+}
+
+void OccupancyMap::syncTree() const {
+  if (!mirror_->tree_stale.load(std::memory_order_acquire)) return;
+  std::lock_guard<std::mutex> lock(mirror_->sync_mutex);
+  if (!mirror_->tree_stale.load(std::memory_order_relaxed)) return;
+  // setNodeValue expands a pruned leaf it enters and prunes again after, as updateNode does, so
+  // the tree ends as insertPointCloud would have left it.
+  mirror_->grid.DrainDirty([this](const octomap::OcTreeKey& key, float log_odds) {
+    tree_->setNodeValue(key, log_odds, /*lazy_eval=*/false);
+  });
+  mirror_->tree_stale.store(false, std::memory_order_release);
+}
+
+void OccupancyMap::mirrorTreeChanges() {
+  // Change detection lists new leaves and leaves whose occupancy flipped: all the bits need.
+  for (auto it = tree_->changedKeysBegin(), end = tree_->changedKeysEnd(); it != end; ++it) {
+    if (const octomap::OcTreeNode* node = tree_->search(it->first)) {
+      mirror_->grid.Set(it->first, node->getLogOdds(), mirror_->consts.occupancy_log, false);
+    }
+  }
+  tree_->resetChangeDetection();
+}
+
+void OccupancyMap::setVoxel(const octomap::OcTreeKey& key, float log_odds) {
+  if (params_.insertion == MapInsertion::kOctomap) {
+    tree_->setNodeValue(key, log_odds);
+    mirrorTreeChanges();
+    return;
+  }
+  const map_internal::TreeConstants& c = mirror_->consts;
+  log_odds = std::min(std::max(log_odds, c.clamp_min_log), c.clamp_max_log);  // as setNodeValue
+  mirror_->grid.Set(key, log_odds, c.occupancy_log, /*dirty=*/true);
+  mirror_->tree_stale.store(true, std::memory_order_release);
+}
+
+void OccupancyMap::rebuildGrid() {
+  map_internal::BlockGrid& grid = mirror_->grid;
+  grid.Clear();
+  const float occupancy_log = mirror_->consts.occupancy_log;
+  const unsigned depth = tree_->getTreeDepth();
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+    const octomap::OcTreeKey lo = it.getIndexKey();
+    const unsigned n = 1u << (depth - it.getDepth());
+    const float v = it->getLogOdds();
+    for (unsigned z = 0; z < n; ++z) {
+      for (unsigned y = 0; y < n; ++y) {
+        for (unsigned x = 0; x < n; ++x) {
+          grid.Set(octomap::OcTreeKey(static_cast<octomap::key_type>(lo[0] + x),
+                                      static_cast<octomap::key_type>(lo[1] + y),
+                                      static_cast<octomap::key_type>(lo[2] + z)),
+                   v, occupancy_log, false);
+        }
+      }
+    }
+  }
 }
 
 bool OccupancyMap::keyFor(const Eigen::Vector3d& p_W, octomap::OcTreeKey* key) const {
@@ -86,8 +191,15 @@ InsertStats OccupancyMap::insertScan(const std::vector<Eigen::Vector3f>& points_
     stats.dropped_nonfinite = points_S.size();
     return stats;
   }
+  const bool fast = params_.insertion == MapInsertion::kFast;
+  std::vector<map_internal::Point3f>& cloud_W = mirror_->cloud_W;
+  cloud_W.clear();
   octomap::Pointcloud cloud;
-  cloud.reserve(points_S.size());
+  if (fast) {
+    cloud_W.reserve(points_S.size());
+  } else {
+    cloud.reserve(points_S.size());
+  }
   for (const Eigen::Vector3f& p_S : points_S) {
     if (!p_S.allFinite()) {
       ++stats.dropped_nonfinite;
@@ -100,65 +212,69 @@ InsertStats OccupancyMap::insertScan(const std::vector<Eigen::Vector3f>& points_
       continue;
     }
     if ((p_W - origin_W).norm() > params_.max_range_m) ++stats.beyond_max_range;
-    cloud.push_back(ToOcto(p_W));
+    const octomap::point3d p = ToOcto(p_W);
+    if (fast) {
+      cloud_W.push_back({{p.x(), p.y(), p.z()}});
+    } else {
+      cloud.push_back(p);
+    }
     ++stats.inserted;
   }
-  tree_->insertPointCloud(cloud, ToOcto(origin_W), params_.max_range_m, /*lazy_eval=*/false,
-                          /*discretize=*/true);
+  const octomap::point3d o = ToOcto(origin_W);
+  if (fast) {
+    if (mirror_->inserter.Insert(mirror_->consts, cloud_W, {{o.x(), o.y(), o.z()}},
+                                 params_.max_range_m, &mirror_->grid) > 0) {
+      mirror_->tree_stale.store(true, std::memory_order_release);
+    }
+  } else {
+    tree_->insertPointCloud(cloud, o, params_.max_range_m, /*lazy_eval=*/false,
+                            /*discretize=*/true);
+    mirrorTreeChanges();
+  }
   return stats;
 }
 
 Occupancy OccupancyMap::occupancy(const Eigen::Vector3d& p_W) const {
   octomap::OcTreeKey key;
   if (!keyFor(p_W, &key)) return Occupancy::kUnknown;
-  const octomap::OcTreeNode* node = tree_->search(key);
-  if (!node) return Occupancy::kUnknown;
-  return tree_->isNodeOccupied(node) ? Occupancy::kOccupied : Occupancy::kFree;
+  return occupancyAt(key);
 }
 
 Occupancy OccupancyMap::occupancyAt(const octomap::OcTreeKey& key) const {
+  switch (mirror_->grid.State(key)) {
+    case 1:
+      return Occupancy::kFree;
+    case 2:
+      return Occupancy::kOccupied;
+    default:
+      return Occupancy::kUnknown;
+  }
+}
+
+bool OccupancyMap::logOddsAt(const octomap::OcTreeKey& key, float* log_odds) const {
+  if (params_.insertion == MapInsertion::kFast) return mirror_->grid.LogOdds(key, log_odds);
   const octomap::OcTreeNode* node = tree_->search(key);
-  if (!node) return Occupancy::kUnknown;
-  return tree_->isNodeOccupied(node) ? Occupancy::kOccupied : Occupancy::kFree;
+  if (node == nullptr) return false;
+  *log_odds = node->getLogOdds();
+  return true;
 }
 
 void OccupancyMap::blockedBits(const octomap::OcTreeKey& lo, const std::array<int, 3>& size,
                                bool unknown_is_obstacle, std::vector<std::uint64_t>* bits) const {
-  const std::size_t n = static_cast<std::size_t>(std::max(0, size[0])) *
-                        static_cast<std::size_t>(std::max(0, size[1])) *
-                        static_cast<std::size_t>(std::max(0, size[2]));
-  bits->assign((n + 63) / 64, 0);
-  const long key_end = 2L * tree_->getTreeMaxVal();
-  std::size_t i = 0;
-  for (int z = 0; z < size[2]; ++z) {
-    for (int y = 0; y < size[1]; ++y) {
-      for (int x = 0; x < size[0]; ++x, ++i) {
-        const long kx = lo[0] + x, ky = lo[1] + y, kz = lo[2] + z;
-        Occupancy o = Occupancy::kUnknown;
-        if (kx < key_end && ky < key_end && kz < key_end) {
-          o = occupancyAt(octomap::OcTreeKey(static_cast<octomap::key_type>(kx),
-                                             static_cast<octomap::key_type>(ky),
-                                             static_cast<octomap::key_type>(kz)));
-        }
-        if (o == Occupancy::kOccupied || (o == Occupancy::kUnknown && unknown_is_obstacle)) {
-          (*bits)[i / 64] |= std::uint64_t{1} << (i % 64);
-        }
-      }
-    }
-  }
+  mirror_->grid.BlockedBits(lo, size, unknown_is_obstacle, bits);
 }
 
 bool OccupancyMap::setOccupied(const Eigen::Vector3d& p_W) {
   octomap::OcTreeKey key;
   if (!keyFor(p_W, &key)) return false;
-  tree_->setNodeValue(key, tree_->getClampingThresMaxLog());
+  setVoxel(key, tree_->getClampingThresMaxLog());
   return true;
 }
 
 bool OccupancyMap::setFree(const Eigen::Vector3d& p_W) {
   octomap::OcTreeKey key;
   if (!keyFor(p_W, &key)) return false;
-  tree_->setNodeValue(key, tree_->getClampingThresMinLog());
+  setVoxel(key, tree_->getClampingThresMinLog());
   return true;
 }
 
@@ -185,8 +301,8 @@ std::size_t OccupancyMap::markFreeIfUnknown(const Eigen::Vector3d& axis_W, doubl
                                      static_cast<octomap::key_type>(ky),
                                      static_cast<octomap::key_type>(kz));
         const double z = tree_->keyToCoord(key[2]);
-        if (z < z_min_m - 1e-9 || z > z_max_m + 1e-9 || tree_->search(key) != nullptr) continue;
-        tree_->setNodeValue(key, tree_->getClampingThresMinLog());
+        if (z < z_min_m - 1e-9 || z > z_max_m + 1e-9 || mirror_->grid.State(key) != 0) continue;
+        setVoxel(key, tree_->getClampingThresMinLog());
         ++n;
       }
     }
@@ -196,6 +312,7 @@ std::size_t OccupancyMap::markFreeIfUnknown(const Eigen::Vector3d& axis_W, doubl
 
 RayHit OccupancyMap::castRay(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
                              double max_length_m, bool unknown_is_obstacle) const {
+  syncTree();  // the reference cast reads the tree
   RayHit result;
   const double dir_norm = dir_W.norm();
   if (!Finite(origin_W) || !Finite(dir_W) || !std::isfinite(max_length_m) || max_length_m < 0.0 ||
@@ -256,6 +373,7 @@ RayHit OccupancyMap::castRay(const Eigen::Vector3d& origin_W, const Eigen::Vecto
 }
 
 void OccupancyMap::save(const std::filesystem::path& path) const {
+  syncTree();
   const std::string ext = Lower(path.extension().string());
   bool ok = false;
   if (ext == ".bt") {
@@ -291,22 +409,35 @@ void OccupancyMap::load(const std::filesystem::path& path) {
   } else {
     throw std::runtime_error(path.string() + ": map files must end in .bt or .ot");
   }
+  // The grid holds every finest-level voxel: refuse a map that would not fit.
+  std::size_t voxels = 0;
+  const unsigned depth = loaded->getTreeDepth();
+  for (auto it = loaded->begin_leafs(), end = loaded->end_leafs(); it != end; ++it) {
+    voxels += std::size_t{1} << (3 * (depth - it.getDepth()));
+    if (voxels > kMaxLoadedVoxels) {
+      throw std::runtime_error(path.string() + ": the map holds more than " +
+                               std::to_string(kMaxLoadedVoxels) +
+                               " finest-level voxels (coarse leaves expanded), the most load() "
+                               "takes");
+    }
+  }
+  std::lock_guard<std::mutex> lock(mirror_->sync_mutex);
   tree_ = std::move(loaded);
   params_.resolution_m = tree_->getResolution();
   applyParams();
+  rebuildGrid();
+  mirror_->tree_stale.store(false, std::memory_order_release);
 }
 
 double OccupancyMap::resolution() const { return tree_->getResolution(); }
 
-std::size_t OccupancyMap::occupiedVoxelCount() const {
-  std::size_t n = 0;
-  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
-    if (tree_->isNodeOccupied(*it)) {
-      const unsigned depth_diff = tree_->getTreeDepth() - it.getDepth();
-      n += std::size_t{1} << (3 * depth_diff);
-    }
-  }
-  return n;
+std::size_t OccupancyMap::occupiedVoxelCount() const { return mirror_->grid.OccupiedCount(); }
+
+std::size_t OccupancyMap::knownVoxelCount() const { return mirror_->grid.KnownCount(); }
+
+const octomap::OcTree& OccupancyMap::tree() const {
+  syncTree();
+  return *tree_;
 }
 
 }  // namespace dwa3d

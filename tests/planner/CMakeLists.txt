@@ -3,6 +3,7 @@ include_directories(${CMAKE_CURRENT_SOURCE_DIR})  # support/ helpers
 dwa3d_add_gtest(test_dwa3d_terms LABEL unit SOURCES test_terms.cc LIBS dwa3d_planner)
 dwa3d_add_gtest(test_dwa3d_params LABEL unit SOURCES test_params.cc LIBS dwa3d_planner)
 dwa3d_add_gtest(test_occupancy_map LABEL unit SOURCES test_occupancy_map.cc LIBS dwa3d_planner)
+dwa3d_add_gtest(test_map_insertion LABEL unit SOURCES test_map_insertion.cc LIBS dwa3d_planner)
 dwa3d_add_gtest(test_dwa3d_planner LABEL unit SOURCES test_dwa3d_planner.cc LIBS dwa3d_planner)
 dwa3d_add_gtest(test_navigator LABEL integration SOURCES test_navigator.cc LIBS dwa3d_planner)
 dwa3d_add_gtest(test_height_fusion LABEL unit SOURCES test_height_fusion.cc LIBS dwa3d_planner)

@@ -2,7 +2,17 @@
 //
 // Frames: scans arrive in the sensor frame S with the sensor pose X_WS; everything else is in the
 // world frame W. Units: metres. Not thread-safe: one thread inserts and queries (reads from
-// several threads are safe while nobody inserts).
+// several threads are safe while nobody inserts or sets voxels).
+//
+// The OctoMap tree is the map of record (saved, planned on, drawn, read by castRay). Beside it a
+// sparse block grid mirrors every voxel the tree knows (log-odds and occupied/known bits); the
+// fast readers (occupancy, occupancyAt, blockedBits) read the grid. Insertion backends:
+//   kFast     insertScan updates the grid, bit for bit as OctoMap's insertPointCloud would the
+//             tree, and remembers the changed voxels; the tree is brought up to date (under a
+//             lock) the next time it is read: tree(), castRay(), save().
+//   kOctomap  the reference: insertScan calls OcTree::insertPointCloud; the grid's bits follow
+//             the tree through OctoMap's change detection.
+// Both give the same tree, voxel for voxel (tests/planner/test_map_insertion.cc).
 #pragma once
 
 #include <octomap/OcTree.h>
@@ -19,6 +29,10 @@
 
 namespace dwa3d {
 
+enum class MapInsertion { kFast, kOctomap };  // text: "fast", "octomap"
+const char* ToString(MapInsertion m);
+bool ParseMapInsertion(const std::string& text, MapInsertion* out);
+
 struct OccupancyMapParams {
   double resolution_m = 0.10;  // voxel edge (the paper's 10 cm)
   double max_range_m = 20.0;   // insertion range: longer rays clear free space up to here only
@@ -27,6 +41,7 @@ struct OccupancyMapParams {
   double clamp_min = 0.1192;  // OctoMap's default clamping thresholds
   double clamp_max = 0.971;
   double occupancy_threshold = 0.5;
+  MapInsertion insertion = MapInsertion::kFast;  // see the class comment
 
   // Empty when valid; otherwise one message per bad field, naming it.
   std::vector<std::string> Validate() const;
@@ -86,8 +101,12 @@ class OccupancyMap {
                  bool unknown_is_obstacle) const;
 
   // The state of the voxel with this key: what castRay reads (occupied at or above the
-  // occupancy threshold; unknown where the tree holds no node).
+  // occupancy threshold; unknown where the tree holds no node). Reads the grid (no tree sync).
   Occupancy occupancyAt(const octomap::OcTreeKey& key) const;
+
+  // The log-odds the map holds for the voxel with this key (the tree's leaf value, also before
+  // the tree is synced); false where unknown. kFast reads the grid, kOctomap the tree.
+  bool logOddsAt(const octomap::OcTreeKey& key, float* log_odds) const;
 
   // For fast readers (DWA-3D's dense beam cast): one bit per voxel of the key box
   // [lo, lo + size) on each axis, x fastest, then y, then z (bit i is bit i % 64 of word i / 64),
@@ -97,21 +116,34 @@ class OccupancyMap {
                    bool unknown_is_obstacle, std::vector<std::uint64_t>* bits) const;
 
   // .bt stores occupancy only (binary); .ot stores the full tree. Both throw std::runtime_error
-  // naming the file on failure; load() keeps this map's insertion parameters.
+  // naming the file on failure; load() keeps this map's insertion parameters. load() fills the
+  // grid from the tree's leaves (coarse leaves expanded) and throws std::runtime_error, leaving
+  // the map as it was, when the file holds more than kMaxLoadedVoxels finest-level voxels.
   void save(const std::filesystem::path& path) const;
   void load(const std::filesystem::path& path);
+  static constexpr std::size_t kMaxLoadedVoxels = std::size_t{1} << 25;  // ~5.3 bytes each
 
   double resolution() const;
-  std::size_t occupiedVoxelCount() const;
-  const octomap::OcTree& tree() const { return *tree_; }
+  std::size_t occupiedVoxelCount() const;  // finest-level voxels (from the grid)
+  std::size_t knownVoxelCount() const;     // finest-level voxels the tree knows (from the grid)
+  // The tree, brought up to date first (kFast: applies the voxels changed since the last read,
+  // under a lock, so concurrent readers are safe while nobody inserts).
+  const octomap::OcTree& tree() const;
   const OccupancyMapParams& params() const { return params_; }
 
  private:
+  struct Mirror;  // the block grid, the scan scratch and the sync state (occupancy_map.cc)
+
   bool keyFor(const Eigen::Vector3d& p_W, octomap::OcTreeKey* key) const;
   void applyParams();
+  void syncTree() const;     // kFast: dirty grid voxels -> tree
+  void mirrorTreeChanges();  // kOctomap: the tree's changed keys -> grid bits
+  void setVoxel(const octomap::OcTreeKey& key, float log_odds);
+  void rebuildGrid();
 
   OccupancyMapParams params_;
   std::unique_ptr<octomap::OcTree> tree_;
+  std::unique_ptr<Mirror> mirror_;
 };
 
 }  // namespace dwa3d

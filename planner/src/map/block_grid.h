@@ -1,0 +1,159 @@
+// BlockGrid: the occupancy map's fast mirror of its OctoMap tree (private to the planner library).
+//
+// A sparse grid of 64 x 8 x 8-voxel blocks (x, y, z) addressed by OctoMap keys, in a hash map
+// keyed by block coordinates. Per voxel: the log-odds as a float (what the tree's leaf holds) and
+// a per-scan mark byte; per row of 64 voxels along x: a known word, an occupied word (log-odds >=
+// the occupancy threshold, OctoMap's isNodeOccupied) and a dirty word (changed since the tree was
+// last brought up to date). A row of 64 along x lets blockedBits copy whole words.
+//
+// ScanInserter reproduces OcTree::insertPointCloud(cloud, origin, maxrange, lazy_eval = false,
+// discretize = true) voxel for voxel and bit for bit (OccupancyOcTreeBase.hxx:
+// computeDiscreteUpdate, computeUpdate, updateNode, updateNodeLogOdds; OcTreeBaseImpl.hxx:
+// computeRayKeys), with the grid in place of the tree.
+//
+// Not thread-safe for writing; const members may run concurrently.
+#pragma once
+
+#include <octomap/octomap_types.h>  // OcTreeKey.h is not self-contained
+// clang-format off
+#include <octomap/OcTreeKey.h>
+// clang-format on
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace dwa3d::map_internal {
+
+inline constexpr int kBlockShiftX = 6;   // 64 voxels along x
+inline constexpr int kBlockShiftYZ = 3;  // 8 along y and z
+inline constexpr int kBlockRows = 64;    // rows of 64 voxels: row = ly + 8 lz
+inline constexpr int kBlockVoxels = 64 * kBlockRows;
+inline constexpr std::uint32_t kBlocksX = 65536u >> kBlockShiftX;
+
+struct VoxelBlock {
+  std::array<float, kBlockVoxels> log_odds;     // voxel lx + 64 (ly + 8 lz); valid where known
+  std::array<std::uint8_t, kBlockVoxels> mark;  // this scan's marks, valid if mark_epoch is now
+  std::array<std::uint64_t, kBlockRows> known;
+  std::array<std::uint64_t, kBlockRows> occupied;  // a subset of known
+  std::array<std::uint64_t, kBlockRows> dirty;     // a subset of known
+  std::uint32_t mark_epoch = 0;
+  bool listed_dirty = false;
+  std::uint16_t bx = 0, by = 0, bz = 0;  // block coordinates (key >> shift)
+
+  octomap::OcTreeKey Key(int row, int lx) const {
+    return octomap::OcTreeKey(static_cast<octomap::key_type>((bx << kBlockShiftX) + lx),
+                              static_cast<octomap::key_type>((by << kBlockShiftYZ) + (row & 7)),
+                              static_cast<octomap::key_type>((bz << kBlockShiftYZ) + (row >> 3)));
+  }
+};
+
+inline std::uint64_t PackBlock(std::uint32_t bx, std::uint32_t by, std::uint32_t bz) {
+  return std::uint64_t{bx} | (std::uint64_t{by} << 10) | (std::uint64_t{bz} << 23);
+}
+inline std::uint64_t BlockOf(const octomap::OcTreeKey& k) {
+  return PackBlock(k[0] >> kBlockShiftX, k[1] >> kBlockShiftYZ, k[2] >> kBlockShiftYZ);
+}
+inline int RowOf(const octomap::OcTreeKey& k) { return (k[1] & 7) | ((k[2] & 7) << 3); }
+inline int LxOf(const octomap::OcTreeKey& k) { return k[0] & 63; }
+
+// The constants of the tree the grid mirrors (read from it: the same floats and doubles).
+struct TreeConstants {
+  double resolution = 0.1;
+  double resolution_factor = 10.0;  // 1. / resolution, as OcTreeBaseImpl::setResolution
+  float hit_log = 0.0f, miss_log = 0.0f;
+  float clamp_min_log = 0.0f, clamp_max_log = 0.0f;
+  float occupancy_log = 0.0f;
+};
+
+class BlockGrid {
+ public:
+  BlockGrid();
+
+  void Clear();
+  const VoxelBlock* Find(std::uint64_t packed) const;
+  VoxelBlock* Find(std::uint64_t packed);
+  VoxelBlock* FindOrCreate(const octomap::OcTreeKey& key);
+
+  // Known voxel's log-odds; false where unknown.
+  bool LogOdds(const octomap::OcTreeKey& key, float* log_odds) const;
+  // 0 unknown, 1 free, 2 occupied.
+  int State(const octomap::OcTreeKey& key) const;
+  // Sets a voxel known with this value; marks it dirty when `dirty`.
+  void Set(const octomap::OcTreeKey& key, float log_odds, float occupancy_log, bool dirty);
+
+  std::size_t KnownCount() const;
+  std::size_t OccupiedCount() const;
+
+  // See OccupancyMap::blockedBits.
+  void BlockedBits(const octomap::OcTreeKey& lo, const std::array<int, 3>& size,
+                   bool unknown_is_obstacle, std::vector<std::uint64_t>* bits) const;
+
+  // Calls f(key, log_odds) once for each dirty voxel, then clears the dirty state.
+  template <class F>
+  void DrainDirty(F&& f) {
+    for (VoxelBlock* b : dirty_blocks_) {
+      for (int r = 0; r < kBlockRows; ++r) {
+        std::uint64_t w = b->dirty[static_cast<std::size_t>(r)];
+        while (w != 0) {
+          const int lx = __builtin_ctzll(w);
+          w &= w - 1;
+          f(b->Key(r, lx), b->log_odds[static_cast<std::size_t>(lx + 64 * r)]);
+        }
+        b->dirty[static_cast<std::size_t>(r)] = 0;
+      }
+      b->listed_dirty = false;
+    }
+    dirty_blocks_.clear();
+  }
+  bool HasDirty() const { return !dirty_blocks_.empty(); }
+  void ListDirty(VoxelBlock* b) {
+    if (!b->listed_dirty) {
+      b->listed_dirty = true;
+      dirty_blocks_.push_back(b);
+    }
+  }
+
+  std::size_t BlockCount() const { return blocks_.size(); }
+  const std::vector<std::unique_ptr<VoxelBlock>>& blocks() const { return blocks_; }
+
+ private:
+  void Grow();
+
+  std::vector<std::unique_ptr<VoxelBlock>> blocks_;
+  std::vector<std::uint64_t> slot_key_;  // kEmpty where free
+  std::vector<VoxelBlock*> slot_block_;
+  std::size_t slot_mask_ = 0;
+  std::vector<VoxelBlock*> dirty_blocks_;
+};
+
+struct Point3f {
+  float x[3];
+};
+
+// Inserts scans into a BlockGrid exactly as OcTree::insertPointCloud(..., lazy_eval = false,
+// discretize = true) would into the tree the grid mirrors. Holds reusable scratch buffers.
+class ScanInserter {
+ public:
+  // cloud: end points in W (floats, as the octomap::Pointcloud would hold them); origin: the
+  // sensor origin in W (float); maxrange as insertPointCloud's (negative: no limit). Changed
+  // voxels are marked dirty in `grid`. Returns the number of voxels updated.
+  std::size_t Insert(const TreeConstants& c, const std::vector<Point3f>& cloud,
+                     const Point3f& origin, double maxrange, BlockGrid* grid);
+
+ private:
+  struct EndSlot {
+    std::uint64_t key = 0;
+    std::uint32_t gen = 0;
+  };
+  std::vector<EndSlot> end_table_;
+  std::uint32_t end_gen_ = 0;
+  std::vector<Point3f> ends_;             // discretized end points (voxel centres), deduplicated
+  std::vector<Point3f> ray_ends_;         // where each ray's free walk ends
+  std::vector<octomap::OcTreeKey> hits_;  // occupied voxels of this scan, each once
+  std::uint32_t epoch_ = 0;
+};
+
+}  // namespace dwa3d::map_internal

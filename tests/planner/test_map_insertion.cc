@@ -1,0 +1,284 @@
+// The fast map insertion against OctoMap's insertPointCloud (the kOctomap backend): random scans
+// built to hit the corner cases, every voxel's log-odds compared bit for bit, in the grid and in
+// the synced tree; the readers (occupancyAt, blockedBits) against the reference tree; the sync
+// through pruning; files round trip; the backend parameter.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+
+#include "dwa3d/map/occupancy_map.h"
+#include "support/map_compare.h"
+
+namespace dwa3d {
+namespace {
+
+using testing::BlockedBitsMatchTree;
+using testing::GridMatchesTree;
+using testing::SameVoxelSets;
+using testing::Voxels;
+
+OccupancyMapParams WithBackend(OccupancyMapParams p, MapInsertion m) {
+  p.insertion = m;
+  return p;
+}
+
+struct Pair {
+  explicit Pair(const OccupancyMapParams& p)
+      : fast(WithBackend(p, MapInsertion::kFast)), ref(WithBackend(p, MapInsertion::kOctomap)) {}
+  OccupancyMap fast;
+  OccupancyMap ref;
+};
+
+// A random scan around a sensor pose: uniform points (some beyond the max range), points that
+// share voxels, points on voxel borders (exact multiples of the resolution in W, pushed back to
+// S), points straight along an axis, far (out of key range) and non-finite points.
+std::vector<Eigen::Vector3f> RandomScan(std::mt19937_64& rng, const Eigen::Isometry3d& X_WS,
+                                        double res, double max_range) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> kind(0, 9);
+  std::vector<Eigen::Vector3f> pts;
+  const int n = std::uniform_int_distribution<int>(1, 800)(rng);
+  const Eigen::Isometry3d X_SW = X_WS.inverse();
+  for (int i = 0; i < n; ++i) {
+    const double reach = 1.6 * max_range;
+    switch (kind(rng)) {
+      case 0:  // a copy of an earlier point, or one a hair away (same voxel)
+        if (!pts.empty()) {
+          Eigen::Vector3f p =
+              pts[std::uniform_int_distribution<std::size_t>(0, pts.size() - 1)(rng)];
+          if (std::isfinite(p.x())) p.x() += static_cast<float>(1e-4 * u(rng));
+          pts.push_back(p);
+          break;
+        }
+        [[fallthrough]];
+      case 1: {  // on voxel borders in W
+        Eigen::Vector3d p_W = X_WS.translation() + reach * Eigen::Vector3d(u(rng), u(rng), u(rng));
+        for (int a = 0; a < 3; ++a) {
+          if (kind(rng) < 6) p_W[a] = std::round(p_W[a] / res) * res;
+        }
+        pts.push_back((X_SW * p_W).cast<float>());
+        break;
+      }
+      case 2: {  // along a sensor axis or a diagonal
+        Eigen::Vector3d d = Eigen::Vector3d::Zero();
+        d[kind(rng) % 3] = u(rng) > 0 ? 1.0 : -1.0;
+        if (kind(rng) < 3) d[(kind(rng) + 1) % 3] = 1.0;
+        pts.push_back((reach * std::abs(u(rng)) * d).cast<float>());
+        break;
+      }
+      case 3:
+        if (kind(rng) == 0) {
+          pts.emplace_back(std::numeric_limits<float>::quiet_NaN(), 0.f, 1.f);
+        } else if (kind(rng) == 0) {
+          pts.emplace_back(1e7f, 0.f, 0.f);  // beyond the key range
+        } else {                             // far beyond the max range
+          pts.push_back((30.0 * max_range * Eigen::Vector3d(u(rng), u(rng), u(rng))).cast<float>());
+        }
+        break;
+      default:
+        pts.push_back((reach * Eigen::Vector3d(u(rng), u(rng), u(rng))).cast<float>());
+    }
+  }
+  return pts;
+}
+
+Eigen::Isometry3d RandomPose(std::mt19937_64& rng, double spread) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (std::uniform_int_distribution<int>(0, 3)(rng) != 0) {
+    X.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+  }
+  X.translation() = spread * Eigen::Vector3d(u(rng), u(rng), u(rng));
+  if (std::uniform_int_distribution<int>(0, 4)(rng) == 0) {  // an origin on a voxel border
+    X.translation() = (X.translation() / 0.1).array().round() * 0.1;
+  }
+  return X;
+}
+
+void ExpectSame(const Pair& m, const char* when) {
+  SCOPED_TRACE(when);
+  const auto ref_voxels = Voxels(m.ref.tree());
+  ASSERT_TRUE(GridMatchesTree(m.fast, m.ref, ref_voxels));  // before any tree sync
+  ASSERT_TRUE(SameVoxelSets(Voxels(m.fast.tree()), ref_voxels, "synced tree"));
+  EXPECT_EQ(m.fast.tree().size(), m.ref.tree().size());  // the same pruning, node for node
+}
+
+TEST(MapInsertion, RandomScansGiveTheReferenceLogOddsBitForBit) {
+  std::mt19937_64 rng(20261215);
+  const double resolutions[] = {0.1, 0.05, 0.2, 0.13, 0.25};
+  for (int trial = 0; trial < 10; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    OccupancyMapParams p;
+    p.resolution_m = resolutions[trial % 5];
+    p.max_range_m = 0.5 + 4.0 * u01(rng);
+    if (trial % 3 == 1) {  // other sensor models: fast clamping makes pruning common
+      p.prob_hit = 0.55 + 0.4 * u01(rng);
+      p.prob_miss = 0.1 + 0.35 * u01(rng);
+      p.clamp_min = 0.3;
+      p.clamp_max = 0.8;
+      p.occupancy_threshold = 0.3 + 0.4 * u01(rng);
+    }
+    Pair m(p);
+    // Scans from a few nearby origins (so voxels see many updates and reach the clamps), some
+    // far apart and at negative coordinates.
+    const double spread = trial % 2 == 0 ? 1.0 : 40.0;
+    for (int scan = 0; scan < 16; ++scan) {
+      const Eigen::Isometry3d X_WS = RandomPose(rng, spread);
+      const auto pts = RandomScan(rng, X_WS, p.resolution_m, p.max_range_m);
+      const InsertStats a = m.fast.insertScan(pts, X_WS);
+      const InsertStats b = m.ref.insertScan(pts, X_WS);
+      ASSERT_EQ(a.inserted, b.inserted);
+      ASSERT_EQ(a.beyond_max_range, b.beyond_max_range);
+      if (scan % 6 == 5) {  // edits between scans, and a sync in the middle of the run
+        const Eigen::Vector3d c = X_WS.translation();
+        EXPECT_EQ(m.fast.markFreeIfUnknown(c, 0.4, c.z() - 0.5, c.z() + 0.5),
+                  m.ref.markFreeIfUnknown(c, 0.4, c.z() - 0.5, c.z() + 0.5));
+        EXPECT_EQ(m.fast.setOccupied(c + Eigen::Vector3d(0.3, 0, 0)),
+                  m.ref.setOccupied(c + Eigen::Vector3d(0.3, 0, 0)));
+        EXPECT_EQ(m.fast.setFree(c - Eigen::Vector3d(0.3, 0, 0)),
+                  m.ref.setFree(c - Eigen::Vector3d(0.3, 0, 0)));
+        ExpectSame(m, "mid-run");
+      }
+    }
+    ExpectSame(m, "end");
+    // The readers against the reference tree, on boxes around the origins and at odd offsets.
+    const octomap::OcTree& ref_tree = m.ref.tree();
+    for (int box = 0; box < 6; ++box) {
+      const Eigen::Vector3d c = RandomPose(rng, spread).translation();
+      const octomap::OcTreeKey k = ref_tree.coordToKey(c.x(), c.y(), c.z());
+      std::uniform_int_distribution<int> side(1, 90);
+      const std::array<int, 3> size = {side(rng), side(rng), side(rng)};
+      const octomap::OcTreeKey lo(static_cast<octomap::key_type>(k[0] - size[0] / 2),
+                                  static_cast<octomap::key_type>(k[1] - size[1] / 2),
+                                  static_cast<octomap::key_type>(k[2] - size[2] / 2));
+      for (bool unknown : {false, true}) {
+        ASSERT_TRUE(BlockedBitsMatchTree(m.fast, ref_tree, lo, size, unknown));
+        ASSERT_TRUE(BlockedBitsMatchTree(m.ref, ref_tree, lo, size, unknown));
+      }
+    }
+    for (int q = 0; q < 2000; ++q) {
+      const Eigen::Vector3d p_W = RandomPose(rng, spread + 3.0).translation();
+      ASSERT_EQ(m.fast.occupancy(p_W), m.ref.occupancy(p_W));
+    }
+  }
+}
+
+TEST(MapInsertion, BlockedBitsAtTheEdgesOfTheKeyRange) {
+  Pair m(OccupancyMapParams{});
+  const Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 200; ++i) pts.emplace_back(0.01f * i, 0.5f, -0.3f);
+  m.fast.insertScan(pts, X);
+  m.ref.insertScan(pts, X);
+  const std::array<std::array<int, 3>, 4> sizes = {{{1, 1, 1}, {64, 1, 1}, {130, 3, 2}, {0, 5, 5}}};
+  const octomap::key_type top = 65535 - 40;
+  for (const auto& size : sizes) {
+    for (const octomap::OcTreeKey& lo :
+         {octomap::OcTreeKey(32760, 32770, 32760), octomap::OcTreeKey(top, top, top),
+          octomap::OcTreeKey(0, 0, 0), octomap::OcTreeKey(32704, 32768, 32765)}) {
+      for (bool unknown : {false, true}) {
+        ASSERT_TRUE(BlockedBitsMatchTree(m.fast, m.ref.tree(), lo, size, unknown));
+      }
+    }
+  }
+}
+
+TEST(MapInsertion, SyncThroughPrunedNodesAndFilesRoundTrip) {
+  OccupancyMapParams p;
+  p.max_range_m = 4.0;
+  Pair m(p);
+  std::mt19937_64 rng(7);
+  // The same dense scan many times: free space clamps, the tree prunes it into coarse leaves, and
+  // later scans from elsewhere must expand them again.
+  for (int scan = 0; scan < 14; ++scan) {
+    const Eigen::Isometry3d X = RandomPose(rng, scan < 8 ? 0.0 : 1.5);
+    std::vector<Eigen::Vector3f> pts;
+    for (int i = 0; i < 40; ++i)
+      for (int j = 0; j < 40; ++j)
+        pts.emplace_back(3.0f, -1.0f + 0.05f * static_cast<float>(i),
+                         -1.0f + 0.05f * static_cast<float>(j));
+    m.fast.insertScan(pts, X);
+    m.ref.insertScan(pts, X);
+    if (scan % 3 == 0) ExpectSame(m, "pruning");
+  }
+  ExpectSame(m, "end");
+  std::size_t coarse = 0;
+  for (auto it = m.ref.tree().begin_leafs(); it != m.ref.tree().end_leafs(); ++it)
+    coarse += it.getDepth() < 16;
+  EXPECT_GT(coarse, 0u) << "the scans should have made the tree prune";
+
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("dwa3d_map_insertion_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  for (const char* ext : {".ot", ".bt"}) {
+    SCOPED_TRACE(ext);
+    const auto file = dir / (std::string("map") + ext);
+    m.fast.save(file);
+    Pair loaded(p);
+    loaded.fast.load(file);
+    loaded.ref.load(file);
+    const auto saved = Voxels(m.fast.tree());
+    if (std::string(ext) == ".ot") {
+      EXPECT_TRUE(SameVoxelSets(Voxels(loaded.fast.tree()), saved, "loaded .ot"));
+    }
+    ExpectSame(loaded, "loaded");
+    // Both go on inserting from the loaded tree (the grid filled from coarse leaves).
+    for (int scan = 0; scan < 4; ++scan) {
+      const Eigen::Isometry3d X = RandomPose(rng, 2.0);
+      const auto pts = RandomScan(rng, X, p.resolution_m, p.max_range_m);
+      loaded.fast.insertScan(pts, X);
+      loaded.ref.insertScan(pts, X);
+    }
+    ExpectSame(loaded, "after loading and inserting");
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(MapInsertion, LoadRefusesMapsPastTheVoxelLimit) {
+  // A tree whose root is one free leaf: 2^48 finest-level voxels (an .ot file written by hand:
+  // header, then the root's log-odds and its child bits, none).
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("dwa3d_map_huge_" + std::to_string(::getpid()) + ".ot");
+  {
+    std::ofstream out(file, std::ios::binary);
+    out << "# Octomap OcTree file\nid OcTree\nsize 1\nres 0.1\ndata\n";
+    const float log_odds = -2.0f;
+    const char no_children = 0;
+    out.write(reinterpret_cast<const char*>(&log_odds), sizeof log_odds);
+    out.write(&no_children, 1);
+  }
+  OccupancyMap map;
+  map.setOccupied({1, 1, 1});
+  try {
+    map.load(file);
+    ADD_FAILURE() << "load() took a map of 2^48 voxels";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("finest-level voxels"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(map.occupancy({1, 1, 1}), Occupancy::kOccupied);  // left as it was
+  EXPECT_EQ(map.knownVoxelCount(), 1u);
+  std::filesystem::remove(file);
+}
+
+TEST(MapInsertion, BackendParameter) {
+  MapInsertion m = MapInsertion::kFast;
+  EXPECT_TRUE(ParseMapInsertion("octomap", &m));
+  EXPECT_EQ(m, MapInsertion::kOctomap);
+  EXPECT_TRUE(ParseMapInsertion("fast", &m));
+  EXPECT_EQ(m, MapInsertion::kFast);
+  EXPECT_FALSE(ParseMapInsertion("Fast", &m));
+  EXPECT_STREQ(ToString(MapInsertion::kOctomap), "octomap");
+  EXPECT_EQ(OccupancyMapParams{}.insertion, MapInsertion::kFast);
+  OccupancyMapParams bad;
+  bad.insertion = static_cast<MapInsertion>(7);
+  ASSERT_EQ(bad.Validate().size(), 1u);
+  EXPECT_NE(bad.Validate()[0].find("insertion"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace dwa3d
