@@ -57,6 +57,8 @@ constexpr EnumName<GlobalVariant> kVariants[] = {
 constexpr EnumName<ReplanPolicy> kPolicies[] = {{"never", ReplanPolicy::kNever},
                                                 {"periodic", ReplanPolicy::kPeriodic},
                                                 {"when_invalid", ReplanPolicy::kWhenInvalid}};
+constexpr EnumName<MapInsertion> kMapInsertions[] = {{"fast", MapInsertion::kFast},
+                                                     {"octomap", MapInsertion::kOctomap}};
 
 template <class E, std::size_t N>
 std::string EnumChoices(const EnumName<E> (&table)[N]) {
@@ -651,6 +653,7 @@ void VisitPlanner(V& v, NavigatorParams& n) {
     m.Field("clamp_min", &p.clamp_min);
     m.Field("clamp_max", &p.clamp_max);
     m.Field("occupancy_threshold", &p.occupancy_threshold);
+    m.Enum("insertion", &p.insertion, kMapInsertions);
   });
 }
 

@@ -234,6 +234,18 @@ TEST(Scenario, Overrides) {
 }
 
 // tests/data/scenarios/bad/*.yaml: line 1 is "# expect: <line> <key.path>".
+TEST(Scenario, MapInsertionBackend) {
+  Scenario s = LoadScenario(kSource / "scenarios/wall_lateral.yaml");
+  EXPECT_EQ(s.planner.navigator.map.insertion, MapInsertion::kFast);  // the library default
+  EXPECT_NE(EffectiveScenarioYaml(s).find("insertion: fast"), std::string::npos);
+  ApplyOverride(&s, "planner.map.insertion=octomap");
+  EXPECT_EQ(s.planner.navigator.map.insertion, MapInsertion::kOctomap);
+  const std::string yaml = EffectiveScenarioYaml(s);
+  EXPECT_NE(yaml.find("insertion: octomap"), std::string::npos);
+  EXPECT_TRUE(ParseScenario(yaml, "effective.yaml", ".") == s);
+  EXPECT_THROW(ApplyOverride(&s, "planner.map.insertion=tree"), ScenarioError);
+}
+
 TEST(Scenario, BadFilesGiveFileLineKey) {
   const fs::path dir = kSource / "tests/data/scenarios/bad";
   int files = 0;
