@@ -1,0 +1,59 @@
+// The fast map insertion against OctoMap's on real OS0-32 frames (Embree LiDAR emulator, the
+// scenario's noise and dust) in the wall arena and the tunnel: 50 scans each, every voxel's
+// log-odds compared bit for bit in the grid and in the synced tree, and the readers.
+#include <gtest/gtest.h>
+
+#include "real_scans.h"
+#include "support/map_compare.h"
+
+namespace dwa3d {
+namespace {
+
+void ExpectSameMaps(const testing::RealScans& scans) {
+  ASSERT_EQ(scans.X_WS.size(), 50u);
+  OccupancyMapParams p = scans.map;
+  p.insertion = MapInsertion::kFast;
+  OccupancyMap fast(p);
+  p.insertion = MapInsertion::kOctomap;
+  OccupancyMap ref(p);
+  std::size_t points = 0;
+  for (std::size_t i = 0; i < scans.X_WS.size(); ++i) {
+    const InsertStats a = fast.insertScan(scans.points_S[i], scans.X_WS[i]);
+    const InsertStats b = ref.insertScan(scans.points_S[i], scans.X_WS[i]);
+    ASSERT_EQ(a.inserted, b.inserted);
+    points += a.inserted;
+    if (i == 24) {  // halfway: compare, and sync the fast tree once mid-run
+      const auto ref_voxels = testing::Voxels(ref.tree());
+      ASSERT_TRUE(testing::GridMatchesTree(fast, ref, ref_voxels));
+      ASSERT_TRUE(testing::SameVoxelSets(testing::Voxels(fast.tree()), ref_voxels, "tree"));
+    }
+  }
+  EXPECT_GT(points, 50u * 10000u) << "real frames have tens of thousands of returns";
+  const auto ref_voxels = testing::Voxels(ref.tree());
+  EXPECT_GT(ref_voxels.size(), 50000u);
+  ASSERT_TRUE(testing::GridMatchesTree(fast, ref, ref_voxels));
+  ASSERT_TRUE(testing::SameVoxelSets(testing::Voxels(fast.tree()), ref_voxels, "tree"));
+  EXPECT_EQ(fast.tree().size(), ref.tree().size());
+  // DWA-3D's box (84^3 voxels) around a few poses.
+  for (std::size_t i = 0; i < scans.X_WS.size(); i += 10) {
+    const Eigen::Vector3d c = scans.X_WS[i].translation();
+    const octomap::OcTreeKey k = ref.tree().coordToKey(c.x(), c.y(), c.z());
+    const octomap::OcTreeKey lo(static_cast<octomap::key_type>(k[0] - 42),
+                                static_cast<octomap::key_type>(k[1] - 42),
+                                static_cast<octomap::key_type>(k[2] - 42));
+    for (bool unknown : {false, true}) {
+      ASSERT_TRUE(testing::BlockedBitsMatchTree(fast, ref.tree(), lo, {84, 84, 84}, unknown));
+    }
+  }
+}
+
+TEST(MapRealScans, WallArenaFastEqualsOctomap) {
+  ExpectSameMaps(testing::WallArenaScans(DWA3D_SOURCE_DIR, 50));
+}
+
+TEST(MapRealScans, TunnelFastEqualsOctomap) {
+  ExpectSameMaps(testing::TunnelScans(DWA3D_SOURCE_DIR, 50));
+}
+
+}  // namespace
+}  // namespace dwa3d
