@@ -136,7 +136,7 @@ void OccupancyMap::mirrorTreeChanges() {
   // Change detection lists new leaves and leaves whose occupancy flipped: all the bits need.
   for (auto it = tree_->changedKeysBegin(), end = tree_->changedKeysEnd(); it != end; ++it) {
     if (const octomap::OcTreeNode* node = tree_->search(it->first)) {
-      mirror_->grid.Set(it->first, node->getLogOdds(), mirror_->consts.occupancy_log, false);
+      mirror_->grid.Set(it->first, node->getLogOdds(), mirror_->consts, false);
     }
   }
   tree_->resetChangeDetection();
@@ -150,14 +150,14 @@ void OccupancyMap::setVoxel(const octomap::OcTreeKey& key, float log_odds) {
   }
   const map_internal::TreeConstants& c = mirror_->consts;
   log_odds = std::min(std::max(log_odds, c.clamp_min_log), c.clamp_max_log);  // as setNodeValue
-  mirror_->grid.Set(key, log_odds, c.occupancy_log, /*dirty=*/true);
+  mirror_->grid.Set(key, log_odds, c, /*dirty=*/true);
   mirror_->tree_stale.store(true, std::memory_order_release);
 }
 
 void OccupancyMap::rebuildGrid() {
   map_internal::BlockGrid& grid = mirror_->grid;
   grid.Clear();
-  const float occupancy_log = mirror_->consts.occupancy_log;
+  const map_internal::TreeConstants& c = mirror_->consts;
   const unsigned depth = tree_->getTreeDepth();
   for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
     const octomap::OcTreeKey lo = it.getIndexKey();
@@ -169,7 +169,7 @@ void OccupancyMap::rebuildGrid() {
           grid.Set(octomap::OcTreeKey(static_cast<octomap::key_type>(lo[0] + x),
                                       static_cast<octomap::key_type>(lo[1] + y),
                                       static_cast<octomap::key_type>(lo[2] + z)),
-                   v, occupancy_log, false);
+                   v, c, false);
         }
       }
     }

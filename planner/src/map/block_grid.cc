@@ -53,88 +53,117 @@ inline bool SameKey(const octomap::OcTreeKey& a, const octomap::OcTreeKey& b) {
   return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
 }
 
-// OcTreeBaseImpl::computeRayKeys(origin, end, ray), calling visit(key) for each key it would add
-// to the ray, in order. Returns false where computeRayKeys does (origin or end out of range).
-template <class Visit>
-inline bool RayKeys(const TreeConstants& c, const Point3f& origin, const Point3f& end,
-                    Visit&& visit) {
-  octomap::OcTreeKey key_origin, key_end;
-  if (!CoordToKeyChecked(c.resolution_factor, origin, &key_origin) ||
-      !CoordToKeyChecked(c.resolution_factor, end, &key_end)) {
-    return false;
-  }
-  if (SameKey(key_origin, key_end)) return true;
-  visit(key_origin);
+// OcTreeBaseImpl::computeRayKeys(origin, end, ray), split into its initialization phase
+// (RayStart) and its incremental phase (RayWalk), which visits the keys instead of storing them.
+struct RayLane {
+  double t_max[3];
+  double t_delta[3];
+  double length;
+  int key[3];  // current key (key_type arithmetic, kept in [0, 65536))
+  int step[3];
+  int key_end[3];
+  std::uint64_t block_packed;  // the block `block` holds (a lookup cache for the walk)
+  VoxelBlock* block;
+};
+
+// The initialization phase. Returns false when computeRayKeys would add no key (end out of range,
+// or in the origin's voxel); otherwise the ray's first key is key_origin (the caller visits it).
+inline bool RayStart(const TreeConstants& c, const Point3f& origin,
+                     const octomap::OcTreeKey& key_origin, const Point3f& end, RayLane* lane) {
+  octomap::OcTreeKey key_end;
+  if (!CoordToKeyChecked(c.resolution_factor, end, &key_end)) return false;
+  if (SameKey(key_origin, key_end)) return false;
 
   float direction[3] = {end.x[0] - origin.x[0], end.x[1] - origin.x[1], end.x[2] - origin.x[2]};
   const float length = static_cast<float>(Norm(direction));
   for (float& d : direction) d /= length;
-
-  int step[3];
-  double t_max[3];
-  double t_delta[3];
-  octomap::OcTreeKey current_key = key_origin;
+  lane->length = length;  // float, compared as double (as `dist_from_origin > length`)
   for (unsigned i = 0; i < 3; ++i) {
+    lane->key[i] = key_origin[i];
+    lane->key_end[i] = key_end[i];
     if (direction[i] > 0.0) {
-      step[i] = 1;
+      lane->step[i] = 1;
     } else if (direction[i] < 0.0) {
-      step[i] = -1;
+      lane->step[i] = -1;
     } else {
-      step[i] = 0;
+      lane->step[i] = 0;
     }
-    if (step[i] != 0) {
-      double voxel_border = KeyToCoord(c.resolution, current_key[i]);
-      voxel_border += static_cast<float>(step[i] * c.resolution * 0.5);
-      t_max[i] = (voxel_border - origin.x[i]) / direction[i];
-      t_delta[i] = c.resolution / std::fabs(direction[i]);
+    if (lane->step[i] != 0) {
+      double voxel_border = KeyToCoord(c.resolution, key_origin[i]);
+      voxel_border += static_cast<float>(lane->step[i] * c.resolution * 0.5);
+      lane->t_max[i] = (voxel_border - origin.x[i]) / direction[i];
+      lane->t_delta[i] = c.resolution / std::fabs(direction[i]);
     } else {
-      t_max[i] = std::numeric_limits<double>::max();
-      t_delta[i] = std::numeric_limits<double>::max();
+      lane->t_max[i] = std::numeric_limits<double>::max();
+      lane->t_delta[i] = std::numeric_limits<double>::max();
     }
-  }
-  while (true) {
-    unsigned dim;
-    if (t_max[0] < t_max[1]) {
-      dim = t_max[0] < t_max[2] ? 0 : 2;
-    } else {
-      dim = t_max[1] < t_max[2] ? 1 : 2;
-    }
-    current_key[dim] = static_cast<octomap::key_type>(current_key[dim] + step[dim]);
-    t_max[dim] += t_delta[dim];
-    if (SameKey(current_key, key_end)) break;
-    const double dist_from_origin = std::min(std::min(t_max[0], t_max[1]), t_max[2]);
-    if (dist_from_origin > length) break;
-    visit(current_key);
   }
   return true;
 }
 
+// The incremental phase for one ray, its state in registers (no lane memory): visit(k0, k1, k2)
+// for each key added after key_origin.
+template <class Visit>
+inline void RayWalk(const RayLane& start, Visit&& visit) {
+  double t0 = start.t_max[0], t1 = start.t_max[1], t2 = start.t_max[2];
+  const double d0 = start.t_delta[0], d1 = start.t_delta[1], d2 = start.t_delta[2];
+  const double length = start.length;
+  int k0 = start.key[0], k1 = start.key[1], k2 = start.key[2];
+  const int s0 = start.step[0], s1 = start.step[1], s2 = start.step[2];
+  const int e0 = start.key_end[0], e1 = start.key_end[1], e2 = start.key_end[2];
+  while (true) {
+    const bool x_lt_y = t0 < t1;
+    const bool along_x = x_lt_y & (t0 < t2);
+    const bool along_y = !x_lt_y & (t1 < t2);
+    const bool along_z = !(along_x | along_y);
+    t0 = along_x ? t0 + d0 : t0;
+    t1 = along_y ? t1 + d1 : t1;
+    t2 = along_z ? t2 + d2 : t2;
+    k0 = (k0 + (along_x ? s0 : 0)) & 0xFFFF;
+    k1 = (k1 + (along_y ? s1 : 0)) & 0xFFFF;
+    k2 = (k2 + (along_z ? s2 : 0)) & 0xFFFF;
+    if ((k0 == e0) & (k1 == e1) & (k2 == e2)) return;
+    const double m01 = t1 < t0 ? t1 : t0;  // std::min(std::min(t0, t1), t2), by value
+    const double dist_from_origin = t2 < m01 ? t2 : m01;
+    if (dist_from_origin > length) return;
+    visit(k0, k1, k2);
+  }
+}
+
+inline void SetBits(const TreeConstants& c, VoxelBlock* b, std::size_t row, std::uint64_t bit,
+                    float v) {
+  auto put = [bit](std::uint64_t& word, bool on) { word = on ? (word | bit) : (word & ~bit); };
+  put(b->occupied[row], v >= c.occupancy_log);
+  put(b->at_min[row], v <= c.clamp_min_log);
+  put(b->at_max[row], v >= c.clamp_max_log);
+}
+
 // updateNode(key, log_odds_update) on one voxel: the early abort at the clamping thresholds
-// (updateNode), else a new node starts at 0 (OcTreeNode()), then add and clamp
-// (updateNodeLogOdds). Returns true when the voxel changed.
+// (updateNode; from the at_min / at_max bits, equal to its float comparisons), else a new node
+// starts at 0 (OcTreeNode()), then add and clamp (updateNodeLogOdds). Returns true when the voxel
+// changed.
 inline bool UpdateVoxel(const TreeConstants& c, VoxelBlock* b, int row, int lx, float update) {
   const std::uint64_t bit = std::uint64_t{1} << lx;
   const auto r = static_cast<std::size_t>(row);
   float& v = b->log_odds[static_cast<std::size_t>(lx + 64 * row)];
+  float value;
   if (b->known[r] & bit) {
-    if ((update >= 0 && v >= c.clamp_max_log) || (update <= 0 && v <= c.clamp_min_log)) {
+    if ((update >= 0 && (b->at_max[r] & bit)) || (update <= 0 && (b->at_min[r] & bit))) {
       return false;
     }
+    value = v;
   } else {
-    v = 0.0f;
+    value = 0.0f;
     b->known[r] |= bit;
   }
-  v += update;
-  if (v < c.clamp_min_log) {
-    v = c.clamp_min_log;
-  } else if (v > c.clamp_max_log) {
-    v = c.clamp_max_log;
+  value += update;
+  if (value < c.clamp_min_log) {
+    value = c.clamp_min_log;
+  } else if (value > c.clamp_max_log) {
+    value = c.clamp_max_log;
   }
-  if (v >= c.occupancy_log) {
-    b->occupied[r] |= bit;
-  } else {
-    b->occupied[r] &= ~bit;
-  }
+  v = value;
+  SetBits(c, b, r, bit, value);
   b->dirty[r] |= bit;
   return true;
 }
@@ -188,8 +217,10 @@ VoxelBlock* BlockGrid::FindOrCreate(const octomap::OcTreeKey& key) {
   auto block = std::make_unique<VoxelBlock>();
   block->known.fill(0);
   block->occupied.fill(0);
+  block->at_min.fill(0);
+  block->at_max.fill(0);
   block->dirty.fill(0);
-  block->mark.fill(0);
+  block->seen.fill(0);
   block->bx = static_cast<std::uint16_t>(key[0] >> kBlockShiftX);
   block->by = static_cast<std::uint16_t>(key[1] >> kBlockShiftYZ);
   block->bz = static_cast<std::uint16_t>(key[2] >> kBlockShiftYZ);
@@ -219,7 +250,7 @@ int BlockGrid::State(const octomap::OcTreeKey& key) const {
   return ((b->occupied[row] >> lx) & 1u) ? 2 : 1;
 }
 
-void BlockGrid::Set(const octomap::OcTreeKey& key, float log_odds, float occupancy_log,
+void BlockGrid::Set(const octomap::OcTreeKey& key, float log_odds, const TreeConstants& c,
                     bool dirty) {
   VoxelBlock* b = FindOrCreate(key);
   const auto row = static_cast<std::size_t>(RowOf(key));
@@ -227,11 +258,7 @@ void BlockGrid::Set(const octomap::OcTreeKey& key, float log_odds, float occupan
   const std::uint64_t bit = std::uint64_t{1} << lx;
   b->log_odds[static_cast<std::size_t>(lx) + 64 * row] = log_odds;
   b->known[row] |= bit;
-  if (log_odds >= occupancy_log) {
-    b->occupied[row] |= bit;
-  } else {
-    b->occupied[row] &= ~bit;
-  }
+  SetBits(c, b, row, bit, log_odds);
   if (dirty) {
     b->dirty[row] |= bit;
     ListDirty(b);
@@ -367,22 +394,15 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
   }
 
   // computeUpdate: the occupied end points first (occupied wins over free), then the free walks.
-  VoxelBlock* cached = nullptr;
-  std::uint64_t cached_packed = kEmpty;
   const std::uint32_t epoch = epoch_;
   auto block_for = [&](const octomap::OcTreeKey& k) {
-    const std::uint64_t packed = BlockOf(k);
-    if (packed != cached_packed) {
-      cached = grid->FindOrCreate(k);
-      cached_packed = packed;
-      if (cached->mark_epoch != epoch) {
-        std::memset(cached->mark.data(), 0, cached->mark.size());
-        cached->mark_epoch = epoch;
-      }
+    VoxelBlock* b = grid->FindOrCreate(k);
+    if (b->mark_epoch != epoch) {
+      b->seen.fill(0);
+      b->mark_epoch = epoch;
     }
-    return cached;
+    return b;
   };
-  constexpr std::uint8_t kMarkOccupied = 1, kMarkFree = 2;
   ray_ends_.clear();
   hits_.clear();
   for (const Point3f& p : ends_) {
@@ -393,9 +413,10 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
       octomap::OcTreeKey k;
       if (CoordToKeyChecked(c.resolution_factor, p, &k)) {
         VoxelBlock* b = block_for(k);
-        std::uint8_t& m = b->mark[static_cast<std::size_t>(LxOf(k) + 64 * RowOf(k))];
-        if (m != kMarkOccupied) {
-          m = kMarkOccupied;
+        std::uint64_t& seen = b->seen[static_cast<std::size_t>(RowOf(k))];
+        const std::uint64_t bit = std::uint64_t{1} << LxOf(k);
+        if (!(seen & bit)) {  // before any free walk, seen means occupied
+          seen |= bit;
           hits_.push_back(k);
         }
       }
@@ -412,18 +433,38 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
   }
 
   std::size_t updated = 0;
-  auto visit_free = [&](const octomap::OcTreeKey& k) {
-    VoxelBlock* b = block_for(k);
-    const int row = RowOf(k), lx = LxOf(k);
-    std::uint8_t& m = b->mark[static_cast<std::size_t>(lx + 64 * row)];
-    if (m != 0) return;  // occupied this scan, or already updated as free
-    m = kMarkFree;
+  // A free voxel: updated once per scan, unless it is one of the scan's occupied voxels.
+  auto visit_free = [&](RayLane* lane, int kx, int ky, int kz) {
+    const std::uint64_t packed = PackBlock(static_cast<std::uint32_t>(kx >> kBlockShiftX),
+                                           static_cast<std::uint32_t>(ky >> kBlockShiftYZ),
+                                           static_cast<std::uint32_t>(kz >> kBlockShiftYZ));
+    if (packed != lane->block_packed) {
+      lane->block = block_for(octomap::OcTreeKey(static_cast<octomap::key_type>(kx),
+                                                 static_cast<octomap::key_type>(ky),
+                                                 static_cast<octomap::key_type>(kz)));
+      lane->block_packed = packed;
+    }
+    VoxelBlock* b = lane->block;
+    const int row = (ky & 7) | ((kz & 7) << 3), lx = kx & 63;
+    std::uint64_t& seen = b->seen[static_cast<std::size_t>(row)];
+    const std::uint64_t bit = std::uint64_t{1} << lx;
+    if (seen & bit) return;  // occupied this scan, or already updated as free
+    seen |= bit;
     if (UpdateVoxel(c, b, row, lx, c.miss_log)) {
       grid->ListDirty(b);
       ++updated;
     }
   };
-  for (const Point3f& e : ray_ends_) RayKeys(c, origin, e, visit_free);
+  octomap::OcTreeKey key_origin;
+  if (CoordToKeyChecked(c.resolution_factor, origin, &key_origin)) {
+    RayLane lane;
+    for (const Point3f& e : ray_ends_) {
+      if (!RayStart(c, origin, key_origin, e, &lane)) continue;
+      lane.block_packed = kEmpty;
+      visit_free(&lane, key_origin[0], key_origin[1], key_origin[2]);
+      RayWalk(lane, [&](int kx, int ky, int kz) { visit_free(&lane, kx, ky, kz); });
+    }
+  }
   for (const octomap::OcTreeKey& k : hits_) {
     VoxelBlock* b = block_for(k);
     if (UpdateVoxel(c, b, RowOf(k), LxOf(k), c.hit_log)) {

@@ -1,10 +1,12 @@
 // BlockGrid: the occupancy map's fast mirror of its OctoMap tree (private to the planner library).
 //
 // A sparse grid of 64 x 8 x 8-voxel blocks (x, y, z) addressed by OctoMap keys, in a hash map
-// keyed by block coordinates. Per voxel: the log-odds as a float (what the tree's leaf holds) and
-// a per-scan mark byte; per row of 64 voxels along x: a known word, an occupied word (log-odds >=
-// the occupancy threshold, OctoMap's isNodeOccupied) and a dirty word (changed since the tree was
-// last brought up to date). A row of 64 along x lets blockedBits copy whole words.
+// keyed by block coordinates. Per voxel: the log-odds as a float (what the tree's leaf holds);
+// per row of 64 voxels along x, one bit per voxel in each of: known, occupied (log-odds >= the
+// occupancy threshold, OctoMap's isNodeOccupied), at_min / at_max (log-odds <= / >= the clamping
+// thresholds: updateNode's early abort, decided without touching the floats), dirty (changed
+// since the tree was last brought up to date) and seen (visited by the scan being inserted). A
+// row of 64 along x lets blockedBits copy whole words. 16 KiB of floats + 3 KiB of bits a block.
 //
 // ScanInserter reproduces OcTree::insertPointCloud(cloud, origin, maxrange, lazy_eval = false,
 // discretize = true) voxel for voxel and bit for bit (OccupancyOcTreeBase.hxx:
@@ -34,11 +36,13 @@ inline constexpr int kBlockVoxels = 64 * kBlockRows;
 inline constexpr std::uint32_t kBlocksX = 65536u >> kBlockShiftX;
 
 struct VoxelBlock {
-  std::array<float, kBlockVoxels> log_odds;     // voxel lx + 64 (ly + 8 lz); valid where known
-  std::array<std::uint8_t, kBlockVoxels> mark;  // this scan's marks, valid if mark_epoch is now
+  std::array<float, kBlockVoxels> log_odds;  // voxel lx + 64 (ly + 8 lz); valid where known
   std::array<std::uint64_t, kBlockRows> known;
-  std::array<std::uint64_t, kBlockRows> occupied;  // a subset of known
-  std::array<std::uint64_t, kBlockRows> dirty;     // a subset of known
+  std::array<std::uint64_t, kBlockRows> occupied;  // these four are subsets of known
+  std::array<std::uint64_t, kBlockRows> at_min;
+  std::array<std::uint64_t, kBlockRows> at_max;
+  std::array<std::uint64_t, kBlockRows> dirty;
+  std::array<std::uint64_t, kBlockRows> seen;  // valid while mark_epoch is the scan's epoch
   std::uint32_t mark_epoch = 0;
   bool listed_dirty = false;
   std::uint16_t bx = 0, by = 0, bz = 0;  // block coordinates (key >> shift)
@@ -81,8 +85,8 @@ class BlockGrid {
   bool LogOdds(const octomap::OcTreeKey& key, float* log_odds) const;
   // 0 unknown, 1 free, 2 occupied.
   int State(const octomap::OcTreeKey& key) const;
-  // Sets a voxel known with this value; marks it dirty when `dirty`.
-  void Set(const octomap::OcTreeKey& key, float log_odds, float occupancy_log, bool dirty);
+  // Sets a voxel known with this value (bits from `c`'s thresholds); marks it dirty when `dirty`.
+  void Set(const octomap::OcTreeKey& key, float log_odds, const TreeConstants& c, bool dirty);
 
   std::size_t KnownCount() const;
   std::size_t OccupiedCount() const;
