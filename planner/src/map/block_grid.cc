@@ -221,6 +221,7 @@ VoxelBlock* BlockGrid::FindOrCreate(const octomap::OcTreeKey& key) {
   block->at_max.fill(0);
   block->dirty.fill(0);
   block->seen.fill(0);
+  block->end_seen.fill(0);
   block->bx = static_cast<std::uint16_t>(key[0] >> kBlockShiftX);
   block->by = static_cast<std::uint16_t>(key[1] >> kBlockShiftYZ);
   block->bz = static_cast<std::uint16_t>(key[2] >> kBlockShiftYZ);
@@ -353,7 +354,33 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
     for (const auto& b : grid->blocks()) b->mark_epoch = 0;
     epoch_ = 1;
   }
-  // computeDiscreteUpdate: each end point to its voxel centre, each voxel once, in scan order.
+  const std::uint32_t epoch = epoch_;
+  auto block_for = [&](const octomap::OcTreeKey& k) {
+    VoxelBlock* b = grid->FindOrCreate(k);
+    if (b->mark_epoch != epoch) {
+      b->seen.fill(0);
+      b->end_seen.fill(0);
+      b->mark_epoch = epoch;
+    }
+    return b;
+  };
+  VoxelBlock* last_block = nullptr;
+  std::uint64_t last_packed = kEmpty;
+  auto cached_block_for = [&](const octomap::OcTreeKey& k) {
+    const std::uint64_t packed = BlockOf(k);
+    if (packed != last_packed) {
+      last_block = block_for(k);
+      last_packed = packed;
+    }
+    return last_block;
+  };
+
+  // computeDiscreteUpdate: each end point to its voxel centre (coordToKey, keyToCoord), each
+  // voxel once; then computeUpdate's classification of each centre: within maxrange, a free ray
+  // to it and its voxel occupied (occupied wins over free: marked before any free walk); beyond,
+  // a free ray to origin + direction * maxrange. Duplicates of an end point have its centre, hence
+  // its class: deduplicating within each class is deduplicating them all. In-range end points
+  // are deduplicated with the grid's end_seen bits, the others in a small hash set.
   std::size_t cap = 1024;
   while (cap < 2 * cloud.size()) cap *= 2;
   if (end_table_.size() < cap) {
@@ -365,16 +392,42 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
     end_gen_ = 1;
   }
   const std::size_t table_mask = end_table_.size() - 1;
-  ends_.clear();
+  ray_ends_.clear();
+  hits_.clear();
   for (const Point3f& p : cloud) {
-    octomap::OcTreeKey k(CoordToKey(c.resolution_factor, p.x[0]),
-                         CoordToKey(c.resolution_factor, p.x[1]),
-                         CoordToKey(c.resolution_factor, p.x[2]));
+    const octomap::OcTreeKey k(CoordToKey(c.resolution_factor, p.x[0]),
+                               CoordToKey(c.resolution_factor, p.x[1]),
+                               CoordToKey(c.resolution_factor, p.x[2]));
+    // keyToCoord(OcTreeKey): each coordinate rounded to float.
+    const Point3f centre{{static_cast<float>(KeyToCoord(c.resolution, k[0])),
+                          static_cast<float>(KeyToCoord(c.resolution, k[1])),
+                          static_cast<float>(KeyToCoord(c.resolution, k[2]))}};
+    const float d[3] = {centre.x[0] - origin.x[0], centre.x[1] - origin.x[1],
+                        centre.x[2] - origin.x[2]};
+    const double norm = Norm(d);
+    if (maxrange < 0.0 || norm <= maxrange) {
+      VoxelBlock* b = cached_block_for(k);
+      std::uint64_t& end_seen = b->end_seen[static_cast<std::size_t>(RowOf(k))];
+      const std::uint64_t end_bit = std::uint64_t{1} << LxOf(k);
+      if (end_seen & end_bit) continue;
+      end_seen |= end_bit;
+      ray_ends_.push_back(centre);
+      octomap::OcTreeKey ko;
+      if (CoordToKeyChecked(c.resolution_factor, centre, &ko)) {
+        VoxelBlock* bo = cached_block_for(ko);
+        std::uint64_t& seen = bo->seen[static_cast<std::size_t>(RowOf(ko))];
+        const std::uint64_t bit = std::uint64_t{1} << LxOf(ko);
+        if (!(seen & bit)) {  // before any free walk, seen means occupied
+          seen |= bit;
+          hits_.push_back(ko);
+        }
+      }
+      continue;
+    }
     const std::uint64_t packed =
         std::uint64_t{k[0]} | (std::uint64_t{k[1]} << 16) | (std::uint64_t{k[2]} << 32);
-    std::size_t s = Hash(packed) & table_mask;
     bool fresh = true;
-    for (;; s = (s + 1) & table_mask) {
+    for (std::size_t s = Hash(packed) & table_mask;; s = (s + 1) & table_mask) {
       EndSlot& slot = end_table_[s];
       if (slot.gen != end_gen_) {
         slot.gen = end_gen_;
@@ -386,50 +439,16 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
         break;
       }
     }
-    if (fresh) {  // keyToCoord(OcTreeKey): each coordinate rounded to float
-      ends_.push_back(Point3f{{static_cast<float>(KeyToCoord(c.resolution, k[0])),
-                               static_cast<float>(KeyToCoord(c.resolution, k[1])),
-                               static_cast<float>(KeyToCoord(c.resolution, k[2]))}});
+    if (!fresh) continue;
+    // (p - origin).normalized(), then origin + direction * (float) maxrange.
+    float dir[3] = {d[0], d[1], d[2]};
+    const double len = Norm(dir);
+    if (len > 0) {
+      for (float& v : dir) v /= static_cast<float>(len);
     }
-  }
-
-  // computeUpdate: the occupied end points first (occupied wins over free), then the free walks.
-  const std::uint32_t epoch = epoch_;
-  auto block_for = [&](const octomap::OcTreeKey& k) {
-    VoxelBlock* b = grid->FindOrCreate(k);
-    if (b->mark_epoch != epoch) {
-      b->seen.fill(0);
-      b->mark_epoch = epoch;
-    }
-    return b;
-  };
-  ray_ends_.clear();
-  hits_.clear();
-  for (const Point3f& p : ends_) {
-    const float d[3] = {p.x[0] - origin.x[0], p.x[1] - origin.x[1], p.x[2] - origin.x[2]};
-    const double norm = Norm(d);
-    if (maxrange < 0.0 || norm <= maxrange) {
-      ray_ends_.push_back(p);
-      octomap::OcTreeKey k;
-      if (CoordToKeyChecked(c.resolution_factor, p, &k)) {
-        VoxelBlock* b = block_for(k);
-        std::uint64_t& seen = b->seen[static_cast<std::size_t>(RowOf(k))];
-        const std::uint64_t bit = std::uint64_t{1} << LxOf(k);
-        if (!(seen & bit)) {  // before any free walk, seen means occupied
-          seen |= bit;
-          hits_.push_back(k);
-        }
-      }
-    } else {  // (p - origin).normalized(), then origin + direction * (float) maxrange
-      float dir[3] = {d[0], d[1], d[2]};
-      const double len = Norm(dir);
-      if (len > 0) {
-        for (float& v : dir) v /= static_cast<float>(len);
-      }
-      const float range = static_cast<float>(maxrange);
-      ray_ends_.push_back(Point3f{{origin.x[0] + dir[0] * range, origin.x[1] + dir[1] * range,
-                                   origin.x[2] + dir[2] * range}});
-    }
+    const float range = static_cast<float>(maxrange);
+    ray_ends_.push_back(Point3f{{origin.x[0] + dir[0] * range, origin.x[1] + dir[1] * range,
+                                 origin.x[2] + dir[2] * range}});
   }
 
   std::size_t updated = 0;

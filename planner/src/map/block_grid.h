@@ -42,7 +42,10 @@ struct VoxelBlock {
   std::array<std::uint64_t, kBlockRows> at_min;
   std::array<std::uint64_t, kBlockRows> at_max;
   std::array<std::uint64_t, kBlockRows> dirty;
-  std::array<std::uint64_t, kBlockRows> seen;  // valid while mark_epoch is the scan's epoch
+  // Valid while mark_epoch is the scan's epoch: voxels the scan has updated or marked occupied,
+  // and voxels holding one of its (discretized, in-range) end points.
+  std::array<std::uint64_t, kBlockRows> seen;
+  std::array<std::uint64_t, kBlockRows> end_seen;
   std::uint32_t mark_epoch = 0;
   bool listed_dirty = false;
   std::uint16_t bx = 0, by = 0, bz = 0;  // block coordinates (key >> shift)
