@@ -21,7 +21,8 @@ struct OccupancyMap::Mirror {
   map_internal::BlockGrid grid;
   map_internal::ScanInserter inserter;
   map_internal::TreeConstants consts;
-  std::vector<map_internal::Point3f> cloud_W;  // scratch: one scan's end points
+  std::vector<map_internal::Point3f> cloud_W;               // scratch: one scan's end points
+  std::vector<std::pair<std::uint64_t, float>> sync_batch;  // scratch: (Morton code, log-odds)
   std::mutex sync_mutex;
   std::atomic<bool> tree_stale{false};
 };
@@ -29,6 +30,66 @@ struct OccupancyMap::Mirror {
 namespace {
 
 bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+// 16 bits spread to every third bit.
+std::uint64_t Spread3(std::uint64_t v) {
+  v = (v | (v << 32)) & 0x0000FFFF0000FFFFull;  // (only 16 bits: the first mask is a no-op)
+  v = (v | (v << 16)) & 0x00FF0000FF0000FFull;
+  v = (v | (v << 8)) & 0xF00F00F00F00F00Full;
+  v = (v | (v << 4)) & 0x30C30C30C30C30C3ull;
+  v = (v | (v << 2)) & 0x9249249249249249ull;
+  return v;
+}
+// Morton code whose 3-bit group at depth d (from the root) is OctoMap's child index there
+// (computeChildIdx: x in bit 0, y in bit 1, z in bit 2), so sorting groups keys by subtree.
+std::uint64_t Morton(const octomap::OcTreeKey& k) {
+  return Spread3(k[0]) | (Spread3(k[1]) << 1) | (Spread3(k[2]) << 2);
+}
+octomap::OcTreeKey Unmorton(std::uint64_t m) {
+  auto compact = [](std::uint64_t v) {
+    v &= 0x9249249249249249ull;
+    v = (v | (v >> 2)) & 0x30C30C30C30C30C3ull;
+    v = (v | (v >> 4)) & 0xF00F00F00F00F00Full;
+    v = (v | (v >> 8)) & 0x00FF0000FF0000FFull;
+    v = (v | (v >> 16)) & 0x0000FFFF0000FFFFull;
+    return static_cast<octomap::key_type>(v);
+  };
+  return octomap::OcTreeKey(compact(m), compact(m >> 1), compact(m >> 2));
+}
+
+using Batch = std::vector<std::pair<std::uint64_t, float>>;
+
+// setNodeValueRecurs for many leaves in one descent: `node` at `depth` holds the leaves
+// [begin, end) (sorted by Morton code). Each node is entered once, created or expanded as
+// setNodeValueRecurs would (a pruned leaf is expanded, a missing child created), and pruned or
+// given its children's maximum after all its leaves are set, which is what the last of a series
+// of setNodeValue calls through it would leave: the same leaves, the same pruning.
+void SetLeaves(octomap::OcTree& tree, octomap::OcTreeNode* node, bool node_just_created,
+               unsigned depth, Batch::const_iterator begin, Batch::const_iterator end) {
+  const unsigned tree_depth = tree.getTreeDepth();
+  if (depth == tree_depth) {
+    node->setLogOdds(begin->second);  // one leaf: the dirty keys are distinct
+    return;
+  }
+  const unsigned shift = 3 * (tree_depth - 1 - depth);
+  for (auto it = begin; it != end;) {
+    const auto pos = static_cast<unsigned>((it->first >> shift) & 7u);
+    auto group_end = it;
+    while (group_end != end && ((group_end->first >> shift) & 7u) == pos) ++group_end;
+    bool created = false;
+    if (!tree.nodeChildExists(node, pos)) {
+      if (!tree.nodeHasChildren(node) && !node_just_created) {
+        tree.expandNode(node);
+      } else {
+        tree.createNodeChild(node, pos);
+        created = true;
+      }
+    }
+    SetLeaves(tree, tree.getNodeChild(node, pos), created, depth + 1, it, group_end);
+    it = group_end;
+  }
+  if (!tree.pruneNode(node)) node->updateOccupancyChildren();
+}
 
 octomap::point3d ToOcto(const Eigen::Vector3d& v) {
   return octomap::point3d(static_cast<float>(v.x()), static_cast<float>(v.y()),
@@ -124,11 +185,25 @@ void OccupancyMap::syncTree() const {
   if (!mirror_->tree_stale.load(std::memory_order_acquire)) return;
   std::lock_guard<std::mutex> lock(mirror_->sync_mutex);
   if (!mirror_->tree_stale.load(std::memory_order_relaxed)) return;
-  // setNodeValue expands a pruned leaf it enters and prunes again after, as updateNode does, so
-  // the tree ends as insertPointCloud would have left it.
-  mirror_->grid.DrainDirty([this](const octomap::OcTreeKey& key, float log_odds) {
-    tree_->setNodeValue(key, log_odds, /*lazy_eval=*/false);
+  // The dirty voxels, each once, as setNodeValue(key, value) calls would set them (updateNode
+  // and setNodeValue leave the same tree for the same leaf values: see SetLeaves), in one descent.
+  Batch& batch = mirror_->sync_batch;
+  batch.clear();
+  const map_internal::TreeConstants& c = mirror_->consts;
+  mirror_->grid.DrainDirty([&](const octomap::OcTreeKey& key, float log_odds) {
+    // setNodeValue's clamp (a no-op here: the grid's values are clamped).
+    batch.emplace_back(Morton(key), std::min(std::max(log_odds, c.clamp_min_log), c.clamp_max_log));
   });
+  if (!batch.empty()) {
+    std::sort(batch.begin(), batch.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    auto first = batch.cbegin();
+    if (tree_->getRoot() == nullptr) {  // the root can only be made through the tree's own calls
+      tree_->setNodeValue(Unmorton(first->first), first->second, /*lazy_eval=*/false);
+      ++first;
+    }
+    if (first != batch.cend()) SetLeaves(*tree_, tree_->getRoot(), false, 0, first, batch.cend());
+  }
   mirror_->tree_stale.store(false, std::memory_order_release);
 }
 
