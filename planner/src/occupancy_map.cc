@@ -14,9 +14,8 @@
 
 namespace dwa3d {
 
-// The grid beside the tree. kFast: the grid holds every voxel's log-odds and is ahead of the tree
-// by the dirty voxels (tree_stale). kOctomap: the grid's known/occupied bits follow the tree (its
-// log-odds are not kept up to date: logOddsAt reads the tree).
+// The grid beside the tree (kFast only; kOctomap leaves it empty and reads the tree): it holds
+// every voxel's log-odds and is ahead of the tree by its dirty voxels (tree_stale).
 struct OccupancyMap::Mirror {
   map_internal::BlockGrid grid;
   map_internal::ScanInserter inserter;
@@ -170,7 +169,6 @@ void OccupancyMap::applyParams() {
   tree_->setClampingThresMin(params_.clamp_min);
   tree_->setClampingThresMax(params_.clamp_max);
   tree_->setOccupancyThres(params_.occupancy_threshold);
-  tree_->enableChangeDetection(params_.insertion == MapInsertion::kOctomap);
   map_internal::TreeConstants& c = mirror_->consts;
   c.resolution = tree_->getResolution();
   c.resolution_factor = 1. / c.resolution;  // as OcTreeBaseImpl::setResolution
@@ -207,20 +205,9 @@ void OccupancyMap::syncTree() const {
   mirror_->tree_stale.store(false, std::memory_order_release);
 }
 
-void OccupancyMap::mirrorTreeChanges() {
-  // Change detection lists new leaves and leaves whose occupancy flipped: all the bits need.
-  for (auto it = tree_->changedKeysBegin(), end = tree_->changedKeysEnd(); it != end; ++it) {
-    if (const octomap::OcTreeNode* node = tree_->search(it->first)) {
-      mirror_->grid.Set(it->first, node->getLogOdds(), mirror_->consts, false);
-    }
-  }
-  tree_->resetChangeDetection();
-}
-
 void OccupancyMap::setVoxel(const octomap::OcTreeKey& key, float log_odds) {
   if (params_.insertion == MapInsertion::kOctomap) {
     tree_->setNodeValue(key, log_odds);
-    mirrorTreeChanges();
     return;
   }
   const map_internal::TreeConstants& c = mirror_->consts;
@@ -304,7 +291,6 @@ InsertStats OccupancyMap::insertScan(const std::vector<Eigen::Vector3f>& points_
   } else {
     tree_->insertPointCloud(cloud, o, params_.max_range_m, /*lazy_eval=*/false,
                             /*discretize=*/true);
-    mirrorTreeChanges();
   }
   return stats;
 }
@@ -316,6 +302,11 @@ Occupancy OccupancyMap::occupancy(const Eigen::Vector3d& p_W) const {
 }
 
 Occupancy OccupancyMap::occupancyAt(const octomap::OcTreeKey& key) const {
+  if (params_.insertion == MapInsertion::kOctomap) {  // the reference reading
+    const octomap::OcTreeNode* node = tree_->search(key);
+    if (!node) return Occupancy::kUnknown;
+    return tree_->isNodeOccupied(node) ? Occupancy::kOccupied : Occupancy::kFree;
+  }
   switch (mirror_->grid.State(key)) {
     case 1:
       return Occupancy::kFree;
@@ -336,7 +327,33 @@ bool OccupancyMap::logOddsAt(const octomap::OcTreeKey& key, float* log_odds) con
 
 void OccupancyMap::blockedBits(const octomap::OcTreeKey& lo, const std::array<int, 3>& size,
                                bool unknown_is_obstacle, std::vector<std::uint64_t>* bits) const {
-  mirror_->grid.BlockedBits(lo, size, unknown_is_obstacle, bits);
+  if (params_.insertion == MapInsertion::kFast) {
+    mirror_->grid.BlockedBits(lo, size, unknown_is_obstacle, bits);
+    return;
+  }
+  // The reference: one tree search per voxel.
+  const std::size_t n = static_cast<std::size_t>(std::max(0, size[0])) *
+                        static_cast<std::size_t>(std::max(0, size[1])) *
+                        static_cast<std::size_t>(std::max(0, size[2]));
+  bits->assign((n + 63) / 64, 0);
+  const long key_end = 2L * (1L << (tree_->getTreeDepth() - 1));  // 2 tree_max_val
+  std::size_t i = 0;
+  for (int z = 0; z < size[2]; ++z) {
+    for (int y = 0; y < size[1]; ++y) {
+      for (int x = 0; x < size[0]; ++x, ++i) {
+        const long kx = lo[0] + x, ky = lo[1] + y, kz = lo[2] + z;
+        Occupancy o = Occupancy::kUnknown;
+        if (kx < key_end && ky < key_end && kz < key_end) {
+          o = occupancyAt(octomap::OcTreeKey(static_cast<octomap::key_type>(kx),
+                                             static_cast<octomap::key_type>(ky),
+                                             static_cast<octomap::key_type>(kz)));
+        }
+        if (o == Occupancy::kOccupied || (o == Occupancy::kUnknown && unknown_is_obstacle)) {
+          (*bits)[i / 64] |= std::uint64_t{1} << (i % 64);
+        }
+      }
+    }
+  }
 }
 
 bool OccupancyMap::setOccupied(const Eigen::Vector3d& p_W) {
@@ -376,7 +393,9 @@ std::size_t OccupancyMap::markFreeIfUnknown(const Eigen::Vector3d& axis_W, doubl
                                      static_cast<octomap::key_type>(ky),
                                      static_cast<octomap::key_type>(kz));
         const double z = tree_->keyToCoord(key[2]);
-        if (z < z_min_m - 1e-9 || z > z_max_m + 1e-9 || mirror_->grid.State(key) != 0) continue;
+        if (z < z_min_m - 1e-9 || z > z_max_m + 1e-9 || occupancyAt(key) != Occupancy::kUnknown) {
+          continue;
+        }
         setVoxel(key, tree_->getClampingThresMinLog());
         ++n;
       }
@@ -487,7 +506,8 @@ void OccupancyMap::load(const std::filesystem::path& path) {
   // The grid holds every finest-level voxel: refuse a map that would not fit.
   std::size_t voxels = 0;
   const unsigned depth = loaded->getTreeDepth();
-  for (auto it = loaded->begin_leafs(), end = loaded->end_leafs(); it != end; ++it) {
+  const bool fast = params_.insertion == MapInsertion::kFast;
+  for (auto it = loaded->begin_leafs(), end = loaded->end_leafs(); fast && it != end; ++it) {
     voxels += std::size_t{1} << (3 * (depth - it.getDepth()));
     if (voxels > kMaxLoadedVoxels) {
       throw std::runtime_error(path.string() + ": the map holds more than " +
@@ -500,15 +520,34 @@ void OccupancyMap::load(const std::filesystem::path& path) {
   tree_ = std::move(loaded);
   params_.resolution_m = tree_->getResolution();
   applyParams();
-  rebuildGrid();
+  if (fast) {
+    rebuildGrid();
+  } else {
+    mirror_->grid.Clear();
+  }
   mirror_->tree_stale.store(false, std::memory_order_release);
 }
 
 double OccupancyMap::resolution() const { return tree_->getResolution(); }
 
-std::size_t OccupancyMap::occupiedVoxelCount() const { return mirror_->grid.OccupiedCount(); }
+std::size_t OccupancyMap::occupiedVoxelCount() const {
+  if (params_.insertion == MapInsertion::kFast) return mirror_->grid.OccupiedCount();
+  std::size_t n = 0;
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+    if (tree_->isNodeOccupied(*it))
+      n += std::size_t{1} << (3 * (tree_->getTreeDepth() - it.getDepth()));
+  }
+  return n;
+}
 
-std::size_t OccupancyMap::knownVoxelCount() const { return mirror_->grid.KnownCount(); }
+std::size_t OccupancyMap::knownVoxelCount() const {
+  if (params_.insertion == MapInsertion::kFast) return mirror_->grid.KnownCount();
+  std::size_t n = 0;
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+    n += std::size_t{1} << (3 * (tree_->getTreeDepth() - it.getDepth()));
+  }
+  return n;
+}
 
 const octomap::OcTree& OccupancyMap::tree() const {
   syncTree();

@@ -138,6 +138,63 @@ BENCHMARK(BM_OctomapInsertPointCloud)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
+// Both side by side, scan by scan (fast, then OctoMap's insertPointCloud on its own tree, the
+// same scan): on a shared machine both see the same load. Counters: each one's per-scan median
+// and the median of the per-scan ratios.
+void BM_SideBySide(benchmark::State& state) {
+  const int scene = static_cast<int>(state.range(0));
+  const testing::RealScans& scans = Scans(scene);
+  const OccupancyMapParams& p = scans.map;
+  std::vector<double> fast_s, octo_s, ratio;
+  for (auto _ : state) {
+    OccupancyMap map(p);
+    octomap::OcTree tree(p.resolution_m);
+    tree.setProbHit(p.prob_hit);
+    tree.setProbMiss(p.prob_miss);
+    tree.setClampingThresMin(p.clamp_min);
+    tree.setClampingThresMax(p.clamp_max);
+    tree.setOccupancyThres(p.occupancy_threshold);
+    double total_s = 0.0;
+    for (std::size_t i = 0; i < scans.X_WS.size(); ++i) {
+      const auto t0 = Clock::now();
+      benchmark::DoNotOptimize(map.insertScan(scans.points_S[i], scans.X_WS[i]));
+      const auto t1 = Clock::now();
+      const Eigen::Isometry3d& X_WS = scans.X_WS[i];
+      octomap::Pointcloud cloud;
+      cloud.reserve(scans.points_S[i].size());
+      for (const Eigen::Vector3f& p_S : scans.points_S[i]) {
+        const Eigen::Vector3d p_W = X_WS * p_S.cast<double>();
+        cloud.push_back(static_cast<float>(p_W.x()), static_cast<float>(p_W.y()),
+                        static_cast<float>(p_W.z()));
+      }
+      const Eigen::Vector3d o = X_WS.translation();
+      tree.insertPointCloud(cloud,
+                            octomap::point3d(static_cast<float>(o.x()), static_cast<float>(o.y()),
+                                             static_cast<float>(o.z())),
+                            p.max_range_m, false, true);
+      const auto t2 = Clock::now();
+      fast_s.push_back(std::chrono::duration<double>(t1 - t0).count());
+      octo_s.push_back(std::chrono::duration<double>(t2 - t1).count());
+      ratio.push_back(octo_s.back() / fast_s.back());
+      total_s += fast_s.back();
+    }
+    state.SetIterationTime(total_s);
+  }
+  state.counters["fast_median_ms"] = 1e3 * Percentile(fast_s, 0.5);
+  state.counters["octomap_median_ms"] = 1e3 * Percentile(octo_s, 0.5);
+  state.counters["ratio_median"] = Percentile(ratio, 0.5);
+  state.SetLabel(std::string(SceneName(scene)) + " fast | OctoMap, scan by scan");
+  const std::string key = std::string(SceneName(scene)) + "/side_by_side_";
+  Medians()[key + "fast"] = 1e3 * Percentile(fast_s, 0.5);
+  Medians()[key + "octomap"] = 1e3 * Percentile(octo_s, 0.5);
+  Medians()[key + "ratio"] = Percentile(ratio, 0.5);
+}
+BENCHMARK(BM_SideBySide)
+    ->ArgsProduct({{0, 1}})
+    ->ArgNames({"scene"})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
 // What a reader of the tree pays after each fast scan: insertScan then tree() (the sync).
 void BM_FastInsertThenSync(benchmark::State& state) {
   const int scene = static_cast<int>(state.range(0));
@@ -221,6 +278,12 @@ int main(int argc, char** argv) {
   auto& m = dwa3d::Medians();
   for (const char* scene : {"wall_arena", "tunnel"}) {
     const std::string s = scene;
+    if (m.count(s + "/side_by_side_fast")) {
+      std::printf(
+          "%-10s scan by scan: fast %.3f ms, OctoMap %.3f ms per scan (medians), ratio %.1f\n",
+          scene, m[s + "/side_by_side_fast"], m[s + "/side_by_side_octomap"],
+          m[s + "/side_by_side_ratio"]);
+    }
     if (!m.count(s + "/fast")) continue;
     std::printf("%-10s per-scan median: fast %.3f ms", scene, m[s + "/fast"]);
     if (m.count(s + "/octomap")) {

@@ -4,15 +4,18 @@
 // world frame W. Units: metres. Not thread-safe: one thread inserts and queries (reads from
 // several threads are safe while nobody inserts or sets voxels).
 //
-// The OctoMap tree is the map of record (saved, planned on, drawn, read by castRay). Beside it a
-// sparse block grid mirrors every voxel the tree knows (log-odds and occupied/known bits); the
-// fast readers (occupancy, occupancyAt, blockedBits) read the grid. Insertion backends:
-//   kFast     insertScan updates the grid, bit for bit as OctoMap's insertPointCloud would the
-//             tree, and remembers the changed voxels; the tree is brought up to date (under a
-//             lock) the next time it is read: tree(), castRay(), save().
-//   kOctomap  the reference: insertScan calls OcTree::insertPointCloud; the grid's bits follow
-//             the tree through OctoMap's change detection.
-// Both give the same tree, voxel for voxel (tests/planner/test_map_insertion.cc).
+// The OctoMap tree is the map of record (saved, planned on, drawn, read by castRay). Insertion
+// backends:
+//   kFast     a sparse block grid beside the tree holds every voxel the tree knows (log-odds,
+//             occupied/known bits); insertScan updates the grid, bit for bit as OctoMap's
+//             insertPointCloud would the tree, and remembers the changed voxels; the tree is
+//             brought up to date (under a lock) the next time it is read: tree(), castRay(),
+//             save(). The fast readers (occupancy, occupancyAt, blockedBits, the counts) read
+//             the grid and never wait for the tree.
+//   kOctomap  the reference, the code this replaced: insertScan calls OcTree::insertPointCloud
+//             and every reader searches the tree (no grid).
+// Both give the same tree and the same readings, voxel for voxel
+// (tests/planner/test_map_insertion.cc, tests/sim/map/test_map_real_scans.cc).
 #pragma once
 
 #include <octomap/OcTree.h>
@@ -101,7 +104,7 @@ class OccupancyMap {
                  bool unknown_is_obstacle) const;
 
   // The state of the voxel with this key: what castRay reads (occupied at or above the
-  // occupancy threshold; unknown where the tree holds no node). Reads the grid (no tree sync).
+  // occupancy threshold; unknown where the tree holds no node). kFast reads the grid (no sync).
   Occupancy occupancyAt(const octomap::OcTreeKey& key) const;
 
   // The log-odds the map holds for the voxel with this key (the tree's leaf value, also before
@@ -116,16 +119,16 @@ class OccupancyMap {
                    bool unknown_is_obstacle, std::vector<std::uint64_t>* bits) const;
 
   // .bt stores occupancy only (binary); .ot stores the full tree. Both throw std::runtime_error
-  // naming the file on failure; load() keeps this map's insertion parameters. load() fills the
-  // grid from the tree's leaves (coarse leaves expanded) and throws std::runtime_error, leaving
-  // the map as it was, when the file holds more than kMaxLoadedVoxels finest-level voxels.
+  // naming the file on failure; load() keeps this map's insertion parameters. kFast: load()
+  // fills the grid from the tree's leaves (coarse leaves expanded) and throws std::runtime_error,
+  // leaving the map as it was, when the file holds more than kMaxLoadedVoxels such voxels.
   void save(const std::filesystem::path& path) const;
   void load(const std::filesystem::path& path);
   static constexpr std::size_t kMaxLoadedVoxels = std::size_t{1} << 25;  // ~5.3 bytes each
 
   double resolution() const;
-  std::size_t occupiedVoxelCount() const;  // finest-level voxels (from the grid)
-  std::size_t knownVoxelCount() const;     // finest-level voxels the tree knows (from the grid)
+  std::size_t occupiedVoxelCount() const;  // finest-level voxels (coarse leaves count all theirs)
+  std::size_t knownVoxelCount() const;     // finest-level voxels the tree knows
   // The tree, brought up to date first (kFast: applies the voxels changed since the last read,
   // under a lock, so concurrent readers are safe while nobody inserts).
   const octomap::OcTree& tree() const;
@@ -137,7 +140,6 @@ class OccupancyMap {
   bool keyFor(const Eigen::Vector3d& p_W, octomap::OcTreeKey* key) const;
   void applyParams();
   void syncTree() const;     // kFast: dirty grid voxels -> tree
-  void mirrorTreeChanges();  // kOctomap: the tree's changed keys -> grid bits
   void setVoxel(const octomap::OcTreeKey& key, float log_odds);
   void rebuildGrid();
 
