@@ -6,7 +6,8 @@
 // occupancy threshold, OctoMap's isNodeOccupied), at_min / at_max (log-odds <= / >= the clamping
 // thresholds: updateNode's early abort, decided without touching the floats), dirty (changed
 // since the tree was last brought up to date) and seen (visited by the scan being inserted). A
-// row of 64 along x lets blockedBits copy whole words. 16 KiB of floats + 3 KiB of bits a block.
+// row of 64 along x lets blockedBits copy whole words. A block is 19,984 bytes (16 KiB of
+// floats, 3.5 KiB of bits): 4.9 bytes a voxel.
 //
 // ScanInserter reproduces OcTree::insertPointCloud(cloud, origin, maxrange, lazy_eval = false,
 // discretize = true) voxel for voxel and bit for bit (OccupancyOcTreeBase.hxx:

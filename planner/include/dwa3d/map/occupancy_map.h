@@ -124,7 +124,7 @@ class OccupancyMap {
   // leaving the map as it was, when the file holds more than kMaxLoadedVoxels such voxels.
   void save(const std::filesystem::path& path) const;
   void load(const std::filesystem::path& path);
-  static constexpr std::size_t kMaxLoadedVoxels = std::size_t{1} << 25;  // ~5.3 bytes each
+  static constexpr std::size_t kMaxLoadedVoxels = std::size_t{1} << 25;  // ~4.9 bytes each
 
   double resolution() const;
   std::size_t occupiedVoxelCount() const;  // finest-level voxels (coarse leaves count all theirs)
@@ -139,7 +139,7 @@ class OccupancyMap {
 
   bool keyFor(const Eigen::Vector3d& p_W, octomap::OcTreeKey* key) const;
   void applyParams();
-  void syncTree() const;     // kFast: dirty grid voxels -> tree
+  void syncTree() const;  // kFast: dirty grid voxels -> tree
   void setVoxel(const octomap::OcTreeKey& key, float log_odds);
   void rebuildGrid();
 
