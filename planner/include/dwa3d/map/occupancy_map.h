@@ -132,6 +132,10 @@ class OccupancyMap {
   // The tree, brought up to date first (kFast: applies the voxels changed since the last read,
   // under a lock, so concurrent readers are safe while nobody inserts).
   const octomap::OcTree& tree() const;
+  // The tree for its key arithmetic only (coordToKey, keyToCoord, resolution, depth), not brought
+  // up to date: its nodes may be stale. For readers that address the map by key (BlockedGrid) and
+  // read voxels through occupancyAt() / blockedBits().
+  const octomap::OcTree& keySpace() const { return *tree_; }
   const OccupancyMapParams& params() const { return params_; }
 
  private:
