@@ -10,7 +10,7 @@ target_include_directories(bench_lidar PRIVATE ${DWA3D_SOURCE_DIR}/tests/sim/sen
 dwa3d_target_options(bench_lidar)
 # Vehicle: physics + controller steps per second at 1 kHz.
 add_executable(bench_vehicle bench_vehicle.cc)
-target_link_libraries(bench_vehicle PRIVATE dwa3d_sim_vehicle benchmark::benchmark)
+target_link_libraries(bench_vehicle PRIVATE dwa3d_sim_vehicle dwa3d_sim_world benchmark::benchmark)
 target_compile_definitions(bench_vehicle PRIVATE DWA3D_SOURCE_DIR="${DWA3D_SOURCE_DIR}")
 dwa3d_target_options(bench_vehicle)
 # Global planning: time to a first solution, cost after 1 s.

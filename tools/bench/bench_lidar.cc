@@ -3,6 +3,9 @@
 // motion distortion and of moving-body updates. Run: build/bin/bench_lidar
 #include <benchmark/benchmark.h>
 
+#include <optional>
+#include <vector>
+
 #include "dwa3d/sim/mujoco_handle.h"
 #include "dwa3d/sim/sensors/embree_scene.h"
 #include "dwa3d/sim/sensors/lidar.h"
@@ -60,6 +63,39 @@ void BM_EmbreeFrame(benchmark::State& state) {
 BENCHMARK(BM_EmbreeFrame)
     ->ArgsProduct({{0, 1}, {0, 1}})
     ->ArgNames({"scene", "distortion"})
+    ->Unit(benchmark::kMillisecond);
+
+// A frame's 32 x 1024 rays through Embree only: one rtcIntersect1 per ray (arg 0, the way the
+// emulator cast before) or one rtcIntersect16 packet per 16 rings of a column (arg 1, as now).
+void BM_EmbreeRays(benchmark::State& state) {
+  const Scene s = MakeScene(static_cast<int>(state.range(0)));
+  const bool packets = state.range(1) != 0;
+  const LidarEmulator lidar(Os0Config{}, 1);
+  std::vector<Eigen::Vector3d> dirs_W;
+  for (int c = 0; c < 1024; ++c) {
+    for (int r = 0; r < 32; ++r)
+      dirs_W.push_back(s.motion.X_WS.linear() * lidar.BeamDirection_S(r, c));
+  }
+  const Eigen::Vector3d o = s.motion.X_WS.translation();
+  std::vector<std::optional<RayHit>> hits(dirs_W.size());
+  for (auto _ : state) {
+    if (packets) {
+      for (std::size_t i = 0; i < dirs_W.size(); i += EmbreeScene::kPacketSize) {
+        s.embree->CastPacket(o, &dirs_W[i], EmbreeScene::kPacketSize, 0.0, 100.0, &hits[i]);
+      }
+    } else {
+      for (std::size_t i = 0; i < dirs_W.size(); ++i)
+        hits[i] = s.embree->Cast(o, dirs_W[i], 0.0, 100.0);
+    }
+    benchmark::DoNotOptimize(hits.data());
+  }
+  state.SetLabel(std::string(Name(static_cast<int>(state.range(0)))) +
+                 (packets ? ", packets of 16" : ", single rays"));
+  ReportFrame(state, 32 * 1024);
+}
+BENCHMARK(BM_EmbreeRays)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->ArgNames({"scene", "packets"})
     ->Unit(benchmark::kMillisecond);
 
 // The same rays through MuJoCo's mj_ray, one call per ray (what a LiDAR built on mj_ray costs).

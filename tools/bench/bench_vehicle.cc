@@ -5,6 +5,7 @@
 
 #include "dwa3d/sim/mujoco_handle.h"
 #include "dwa3d/sim/vehicle/vehicle_sim.h"
+#include "dwa3d/sim/world/world_builder.h"
 
 namespace {
 
@@ -58,6 +59,34 @@ void BM_ControllerAndMixer(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_ControllerAndMixer);
+
+// The vehicle in the wall arena (scenarios/wall_lateral.yaml's world), hovering 1 m clear of
+// everything: 100 physics steps (one navigator cycle) with MuJoCo's collision detection on
+// (arg 1, as before) and skipped (arg 0, what the loop does while the clearance exceeds the geoms'
+// margin by 5 cm: no contact can appear, the steps are the same).
+void BM_CycleInTheWallArena(benchmark::State& state) {
+  const auto scenario = world::LoadScenario(DWA3D_SOURCE_DIR "/scenarios/wall_lateral.yaml");
+  VehicleSim sim(LoadModelString(world::BuildWorldMjcf(scenario, kModel)), VehicleSimConfig{});
+  sim.ResetToHover(Eigen::Vector3d(-2.0, 0.0, 1.0), 0.0);
+  sim.SetCollisionDetection(state.range(0) != 0);
+  for (auto _ : state) {
+    for (int i = 0; i < 100; ++i) {
+      if (!sim.Step({0.0, 0.0, 0.0})) state.SkipWithError(sim.divergence_reason().c_str());
+    }
+    if (sim.time_s() > 20.0) {
+      state.PauseTiming();
+      sim.ResetToHover(Eigen::Vector3d(-2.0, 0.0, 1.0), 0.0);
+      state.ResumeTiming();
+    }
+  }
+  state.SetLabel(state.range(0) ? "collision detection on" : "collision detection skipped");
+  state.SetItemsProcessed(100 * state.iterations());
+}
+BENCHMARK(BM_CycleInTheWallArena)
+    ->Arg(1)
+    ->Arg(0)
+    ->ArgName("collisions")
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
