@@ -13,6 +13,13 @@
 namespace dwa3d {
 namespace {
 
+bool Finite(const Twist& v);
+
+bool InputsFinite(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W) {
+  return pose.p_W.allFinite() && std::isfinite(pose.yaw_rad) && Finite(current) &&
+         subgoal_W.allFinite();
+}
+
 bool Finite(const Twist& v) {
   return std::isfinite(v.vx_mps) && std::isfinite(v.vz_mps) && std::isfinite(v.wz_radps);
 }
@@ -154,8 +161,7 @@ Decision Dwa3dPlanner::planDense(const Pose& pose, const Twist& current,
   const Dwa3dParams& p = params_;
   Decision decision;
   if (evaluation) evaluation->candidates.clear();
-  if (!pose.p_W.allFinite() || !std::isfinite(pose.yaw_rad) || !Finite(current) ||
-      !subgoal_W.allFinite()) {
+  if (!InputsFinite(pose, current, subgoal_W)) {
     decision.emergency_brake = true;  // command: a stop
     return decision;
   }
@@ -251,8 +257,7 @@ Decision Dwa3dPlanner::plan(const Pose& pose, const Twist& current,
   const Dwa3dParams& p = params_;
   Decision decision;
   if (evaluation) evaluation->candidates.clear();
-  if (!pose.p_W.allFinite() || !std::isfinite(pose.yaw_rad) || !Finite(current) ||
-      !subgoal_W.allFinite()) {
+  if (!InputsFinite(pose, current, subgoal_W)) {
     decision.emergency_brake = true;  // command: a stop
     return decision;
   }

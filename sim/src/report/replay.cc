@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "dwa3d/sim/atomic_file.h"
+#include "dwa3d/sim/sensors/embree_scene.h"
 
 namespace dwa3d::sim::report {
 namespace {
@@ -74,27 +75,6 @@ std::vector<std::uint64_t> OccupiedVoxelKeys(const octomap::OcTree& tree) {
 }
 
 namespace {
-
-const char* GeomTypeName(int type) {
-  switch (type) {
-    case mjGEOM_PLANE:
-      return "plane";
-    case mjGEOM_SPHERE:
-      return "sphere";
-    case mjGEOM_CAPSULE:
-      return "capsule";
-    case mjGEOM_ELLIPSOID:
-      return "ellipsoid";
-    case mjGEOM_CYLINDER:
-      return "cylinder";
-    case mjGEOM_BOX:
-      return "box";
-    case mjGEOM_MESH:
-      return "mesh";
-    default:
-      return nullptr;  // height fields and the rest: not drawn
-  }
-}
 
 nlohmann::json Vec(const double* v, int n) {
   nlohmann::json a = nlohmann::json::array();
@@ -350,7 +330,10 @@ nlohmann::json WorldJson(const mjModel& m, const mjData& d, const std::string& v
   nlohmann::json meshes = nlohmann::json::array();
   std::vector<int> mesh_index(static_cast<std::size_t>(m.nmesh), -1);
   for (int g = 0; g < m.ngeom; ++g) {
-    const char* type = GeomTypeName(m.geom_type[g]);
+    // Height fields and unnamed types are not drawn.
+    const int geom_type = m.geom_type[g];
+    const char* type = geom_type == mjGEOM_HFIELD ? nullptr : sensors::GeomTypeName(geom_type);
+    if (type && std::strcmp(type, "unknown") == 0) type = nullptr;
     const int mat = m.geom_matid[g];
     const float* rgba = mat >= 0 ? m.mat_rgba + 4 * mat : m.geom_rgba + 4 * g;
     if (!type || rgba[3] <= 0.0f || m.geom_group[g] >= 3) continue;

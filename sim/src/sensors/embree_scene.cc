@@ -31,7 +31,9 @@ bool AllFinite(const double* v, int n) {
   return true;
 }
 
-const char* TypeName(int type) {
+}  // namespace
+
+const char* GeomTypeName(int type) {
   switch (type) {
     case mjGEOM_PLANE:
       return "plane";
@@ -53,6 +55,8 @@ const char* TypeName(int type) {
       return "unknown";
   }
 }
+
+namespace {
 
 // Nearest root-of-ray intersection kept while scanning candidates.
 struct Nearest {
@@ -271,7 +275,7 @@ void OccludedFn(const RTCOccludedFunctionNArguments* args) {
 void AddGeom(const mjModel& model, int g, const Eigen::Matrix3d& R, const Eigen::Vector3d& p,
              EmbreeScene::Space& space, std::vector<std::string>& warnings) {
   const int type = model.geom_type[g];
-  const std::string who = "geom '" + GeomName(model, g) + "' (" + TypeName(type) + ")";
+  const std::string who = "geom '" + GeomName(model, g) + "' (" + GeomTypeName(type) + ")";
   if (!R.allFinite() || !p.allFinite()) throw SceneError(who + ": pose is not finite");
   const double* size = model.geom_size + 3 * g;
   if (!AllFinite(size, 3)) throw SceneError(who + ": size is not finite");

@@ -125,5 +125,7 @@ class EmbreeScene {
 
 // "name" of a MuJoCo geom, or "#id" when it has none.
 std::string GeomName(const mjModel& model, int geom_id);
+// MJCF's name of a geom type ("box", "mesh", ...), "unknown" for a value it does not name.
+const char* GeomTypeName(int type);
 
 }  // namespace dwa3d::sim::sensors
