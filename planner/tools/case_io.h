@@ -1,4 +1,4 @@
-// Planning cases: one DWA-3D planning problem as JSON (the schema is in README.md, "dwa3d-plan"),
+// Planning cases: one DWA-3D planning problem as JSON (the schema: docs/planner.md, "dwa3d-plan"),
 // parsed strictly into validated structs, and the planner's decision back as JSON.
 #pragma once
 

@@ -46,9 +46,7 @@ struct Evaluation {
 struct Decision {
   Twist command;  // always finite
   // No admissible candidate (or a non-finite input): the command is a stop, (0, 0, 0), and the
-  // vehicle's own controller sets how hard it brakes. Not the window's command nearest a stop:
-  // that stays a_max T below the measured speed, which a lagging vehicle follows at a fraction
-  // of a_max (narrow_gaps: 0.27 m/s^2 instead of 1, into a column).
+  // vehicle's own controller sets how hard it brakes (docs/decisions.md, "Emergency brake").
   bool emergency_brake = false;
   double score = 0.0;          // G of the chosen command (0 on emergency brake)
   Terms terms;                 // of the chosen command

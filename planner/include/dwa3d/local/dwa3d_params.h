@@ -62,7 +62,7 @@ struct Dwa3dParams {
   // Not in the paper: a candidate is admissible only if the body, swept along the arc the
   // command flies for prediction_dt_s, meets nothing (CastSweep). The paper's beam looks only
   // from the predicted pose, forward: an obstacle the drone passes within prediction_dt_s,
-  // beside it and behind the predicted pose, is never seen (narrow_gaps collided so at 0.7 m/s).
+  // beside it and behind the predicted pose, is never seen (docs/decisions.md, "Swept body").
   bool swept_check = true;
   double swept_spacing_m = 0.1;  // ray lattice spacing; at most the map's voxel size
 

@@ -3,7 +3,7 @@
 //
 // Frames: W (world, z up, the ground plane at z = 0 of the vehicle model). Units SI: metres,
 // seconds, radians (keys carry the unit: *_m, *_s, *_rad, *_mps). The YAML keys are the field
-// names below; the schema is in README.md ("Scenario files").
+// names below; the schema is in docs/scenarios.md ("Scenario files").
 //
 // Errors: every problem is a ScenarioError whose what() is exactly "file:line: key.path: reason"
 // (line 1-based; "--set:1: ..." for ApplyOverride). Relative file paths (meshes, MJCF includes,
