@@ -1,5 +1,5 @@
-# GTest suites. Every ctest test carries one label: unit, integration, scenario, render or browser
-# (tests/report: the report in headless chromium).
+# GTest suites. Every ctest test carries one label: unit, integration, scenario, render, browser
+# (tests/report: the report in headless chromium) or lint.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -32,3 +32,7 @@ add_subdirectory(scenarios)
 add_subdirectory(batch)
 add_subdirectory(figures)
 add_subdirectory(report)
+
+# Lint: every C++ source formatted by .clang-format (tools/check_format.sh --fix repairs it).
+add_test(NAME lint.format COMMAND bash ${DWA3D_SOURCE_DIR}/tools/check_format.sh)
+set_tests_properties(lint.format PROPERTIES LABELS lint TIMEOUT 300)

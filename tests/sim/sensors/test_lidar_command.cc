@@ -1,7 +1,7 @@
 // `dwa3d-sim lidar` end to end: the CSV it writes, and exit code 2 with no output on bad input.
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>

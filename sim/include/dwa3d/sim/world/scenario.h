@@ -173,9 +173,9 @@ struct Scenario {
   std::string name;  // required
   std::string description;
   std::uint64_t seed = 1;
-  double time_limit_s = 120.0;        // the run stops (timeout) at this simulated time
-  double initial_hover_s = 1.0;       // hover scan before the mission starts
-  double stuck_after_s = 30.0;        // stuck: no 0.1 m progress to the current goal for this long
+  double time_limit_s = 120.0;   // the run stops (timeout) at this simulated time
+  double initial_hover_s = 1.0;  // hover scan before the mission starts
+  double stuck_after_s = 30.0;   // stuck: no 0.1 m progress to the current goal for this long
   // The clearance monitor's tolerance (run::SimulationConfig::clearance_tolerance_m); 0: exact
   // at every physics step.
   double clearance_tolerance_m = 0.005;
