@@ -1,7 +1,9 @@
 #include "dwa3d/sim/mujoco_handle.h"
 
 #include <array>
+#include <cctype>
 #include <mutex>
+#include <string>
 
 namespace dwa3d::sim {
 namespace {
@@ -23,7 +25,15 @@ ModelPtr Compile(const char* filename, const mjVFS* vfs, const std::string& show
   std::array<char, 1024> error{};
   ModelPtr model(mj_loadXML(filename, vfs, error.data(), static_cast<int>(error.size())));
   if (!model) {
-    throw MujocoError(shown_name + ": " + (error[0] ? error.data() : "MuJoCo could not load it"));
+    std::string message = error[0] ? error.data() : "MuJoCo could not load it";
+    // Compiler errors end with "\nObject name = ..., line = ...": a refusal is one line.
+    while (!message.empty() && std::isspace(static_cast<unsigned char>(message.back()))) {
+      message.pop_back();
+    }
+    for (std::size_t at; (at = message.find('\n')) != std::string::npos;) {
+      message.replace(at, 1, "; ");
+    }
+    throw MujocoError(shown_name + ": " + message);
   }
   return model;
 }

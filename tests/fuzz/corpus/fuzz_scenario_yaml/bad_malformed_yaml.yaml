@@ -1,0 +1,5 @@
+# expect: 5 (yaml)
+name: bad
+world:
+  arena: {type: box
+  obstacles: [ #<

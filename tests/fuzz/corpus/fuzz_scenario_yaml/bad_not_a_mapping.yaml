@@ -1,0 +1,3 @@
+# expect: 2 (document)
+- name: bad #<
+- seed: 1
