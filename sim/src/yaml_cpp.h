@@ -2,11 +2,16 @@
 // key-path joining both use in their messages.
 #pragma once
 
-// GCC 12 reports a false -Wdangling-pointer inside yaml-cpp 0.7's inlined node code.
+// GCC 12 reports a false -Wdangling-pointer inside yaml-cpp 0.7's inlined node code (clang has
+// no such warning, and warns about the unknown name).
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wdangling-pointer"
+#endif
 #include <yaml-cpp/yaml.h>
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 
 #include <string>
 

@@ -2,6 +2,7 @@
 // a YAML::Node, with line marks, unknown-key and type checks) and the Writer (the effective
 // scenario) both walk it, so parsing, writing and the round trip cannot drift apart.
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -448,6 +449,31 @@ class Writer {
 
 // ---- visitors (one list of keys per struct) ----------------------------------------------------
 
+// MuJoCo 2.2's OBJ reader reads past its buffers when a file has normals (`vn`) and a face
+// vertex names none (`f 1 2 3`, `f 1/1 2/2 3/3`): found by tests/fuzz/fuzz_mesh_obj.
+bool ObjFaceWithoutNormal(const fs::path& file) {
+  std::string ext = file.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".obj") return false;
+  std::ifstream in(file, std::ios::binary);
+  bool normals = false, bare_vertex = false;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream tokens(line);
+    std::string tag, vertex;
+    tokens >> tag;
+    if (tag == "vn") normals = true;
+    if (tag != "f") continue;
+    while (tokens >> vertex) {
+      const std::size_t second = vertex.find('/', vertex.find('/') + 1);
+      if (vertex.find('/') == std::string::npos || second == std::string::npos ||
+          second + 1 == vertex.size()) {
+        bare_vertex = true;
+      }
+    }
+  }
+  return normals && bare_vertex;
+}
+
 template <class V>
 void CheckPositive(V& v, const std::string& key, double x) {
   v.Check(x > 0.0, key, "must be > 0");
@@ -539,6 +565,11 @@ void VisitObstacle(V& v, Obstacle& o) {
       break;
     case T::kMesh:
       v.Path("file", &o.file, true);
+      if constexpr (V::kReading) {
+        v.Check(
+            !ObjFaceWithoutNormal(o.file), "file",
+            "an OBJ file with normals (vn) needs one on every face vertex (f v//vn or v/vt/vn)");
+      }
       v.Field("scale", &o.scale);
       CheckPositive(v, "scale", o.scale);
       break;
