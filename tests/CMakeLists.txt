@@ -32,6 +32,7 @@ add_subdirectory(scenarios)
 add_subdirectory(batch)
 add_subdirectory(figures)
 add_subdirectory(report)
+add_subdirectory(fuzz)
 
 # Lint: every C++ source formatted by .clang-format (tools/check_format.sh --fix repairs it).
 add_test(NAME lint.format COMMAND bash ${DWA3D_SOURCE_DIR}/tools/check_format.sh)
