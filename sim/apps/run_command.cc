@@ -60,6 +60,7 @@ int Run(const RunOptions& o) {
       std::cerr << "dwa3d-sim run: " << out.string() << ": cannot create the folder\n";
       return 2;
     }
+    run::InvalidateRun(out);  // first: a run killed from here on leaves no summary.json
     const fs::path vehicle = o.vehicle;
     const fs::path world_file = out / "world.xml";
     WriteFileAtomically(world_file, world::BuildWorldMjcf(scenario, vehicle));

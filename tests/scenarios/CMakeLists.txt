@@ -30,3 +30,9 @@ foreach(name wall_lateral wall_vertical wall_lateral_rrt_star wall_vertical_rrt_
       ${DWA3D_SOURCE_DIR}/scenarios/${name}.yaml --sim $<TARGET_FILE:dwa3d-sim>)
   set_tests_properties(identical.${name} PROPERTIES LABELS scenario TIMEOUT 900)
 endforeach()
+
+# SIGKILL at 20 moments: run never leaves a partial or stale summary.json; a killed and resumed
+# sweep ends with the uninterrupted results (docs/hardening.md, "Crash consistency").
+dwa3d_add_gtest(test_crash_consistency LABEL integration SOURCES test_crash_consistency.cc
+  LIBS nlohmann_json::nlohmann_json TIMEOUT 600)
+add_dependencies(test_crash_consistency dwa3d-sim)

@@ -154,13 +154,19 @@ nlohmann::json PathsJson(const RunResult& r) {
   return all;
 }
 
+void InvalidateRun(const std::filesystem::path& out_dir) {
+  std::error_code ec;
+  std::filesystem::remove(out_dir / "summary.json", ec);
+  if (ec) throw std::runtime_error((out_dir / "summary.json").string() + ": cannot remove it");
+}
+
 void WriteRun(const std::filesystem::path& out_dir, const RunResult& r,
               const std::vector<std::pair<std::string, std::string>>& extra,
               const nlohmann::json& summary_extra) {
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw std::runtime_error(out_dir.string() + ": cannot create the folder");
-  std::filesystem::remove(out_dir / "summary.json", ec);  // a stale summary must not survive
+  InvalidateRun(out_dir);  // a stale summary must not survive
   for (const auto& [name, text] : extra) WriteFileAtomically(out_dir / name, text);
   WriteFileAtomically(out_dir / "trajectory.csv", TrajectoryCsv(r));
   WriteFileAtomically(out_dir / "timing.csv", TimingCsv(r));

@@ -140,7 +140,7 @@ class Reader {
     if (!node_.IsMap()) Throw(*ctx_, node_.Mark(), PathOr("(document)"), "must be a mapping");
     std::set<std::string> seen;
     for (auto it = node_.begin(); it != node_.end(); ++it) {
-      const YAML::Node& k = it->first;
+      const YAML::Node k = it->first;  // a copy: it-> is a temporary proxy
       if (!k.IsScalar()) Throw(*ctx_, k.Mark(), PathOr("(document)"), "keys must be scalars");
       if (!seen.insert(k.Scalar()).second) {
         Throw(*ctx_, k.Mark(), JoinKey(path_, k.Scalar()), "duplicate key");

@@ -23,6 +23,11 @@ std::string TimingCsv(const RunResult& r);
 nlohmann::json SummaryJson(const RunResult& r);
 nlohmann::json PathsJson(const RunResult& r);
 
+// Removes out_dir/summary.json, the mark of a finished run (written last), before a run changes
+// anything in `out_dir`: a run killed midway then leaves no summary.json, rather than the previous
+// run's beside its own files. Throws std::runtime_error when it cannot.
+void InvalidateRun(const std::filesystem::path& out_dir);
+
 // Creates `out_dir` if needed and writes (each atomically; std::runtime_error naming the file
 // when one cannot be written) the files (and `extra` files first, e.g. the effective
 // scenario), summary.json last, with `summary_extra`'s keys (an object) added to it.
