@@ -62,6 +62,8 @@ const char* ToString(NavigatorState s) {
       return "no_path";
     case NavigatorState::kEmergencyBrake:
       return "emergency_brake";
+    case NavigatorState::kSensorStale:
+      return "sensor_stale";
   }
   return "?";
 }
@@ -71,6 +73,11 @@ std::vector<std::string> NavigatorParams::Validate() const {
   for (const auto& s : dwa3d::Validate(dwa).errors) e.push_back("dwa." + s);
   for (const auto& s : map.Validate()) e.push_back("map." + s);
   for (const auto& s : global.Validate()) e.push_back("global." + s);
+  if (e.empty()) {
+    if (const std::string s = CheckGridSize(global, map.resolution_m); !s.empty()) {
+      e.push_back("global." + s);
+    }
+  }
   auto positive = [&e](const char* name, double v) {
     if (!(std::isfinite(v) && v > 0.0)) e.push_back(std::string(name) + ": must be finite and > 0");
   };
@@ -78,6 +85,7 @@ std::vector<std::string> NavigatorParams::Validate() const {
   positive("validity_check_period_s", validity_check_period_s);
   positive("acceptance_radius_m", acceptance_radius_m);
   positive("goal_tolerance_m", goal_tolerance_m);
+  positive("scan_timeout_s", scan_timeout_s);
   if (!(std::isfinite(rangefinder_margin_m) && rangefinder_margin_m >= 0.0)) {
     e.push_back("rangefinder_margin_m: must be finite and >= 0");
   }
@@ -112,10 +120,17 @@ bool Navigator::planTo(double t_s, const Eigen::Vector3d& p_W, NavigatorOutput* 
   if (!params_.global.bounds_W.contains(p_W) || !params_.global.bounds_W.contains(goal)) {
     path.reason = "the drone or the goal is outside the planning bounds";
   } else {
-    path = global_->plan(map_, p_W, goal);
+    try {
+      path = global_->plan(map_, p_W, goal);
+    } catch (const std::invalid_argument& e) {  // an endpoint it refuses: no path, retried
+      path = GlobalPath{};
+      path.reason = e.what();
+    }
   }
   out->times.global_plan_s += Seconds(t0);
   out->replanned = true;
+  out->plan_iterations = path.iterations;
+  out->plan_ended_by = path.ended_by;
   if (!path.ok()) {
     no_path_ = true;
     return false;
@@ -149,9 +164,30 @@ void Navigator::advanceWaypoint(const Eigen::Vector3d& p_W) {
   }
 }
 
+bool Navigator::acceptCloud(double t_s, const PointCloud& cloud) {
+  if (!std::isfinite(t_s) || !std::isfinite(cloud.stamp_s) || !cloud.X_WS.matrix().allFinite()) {
+    return false;
+  }
+  if (have_scan_ &&
+      (cloud.stamp_s <= last_scan_stamp_s_ || (cloud.X_WS.matrix() == last_scan_X_WS_.matrix() &&
+                                               cloud.points_S.size() == last_scan_points_))) {
+    return false;  // a repeat: a frozen sensor or driver
+  }
+  have_scan_ = true;
+  last_scan_t_s_ = t_s;
+  last_scan_stamp_s_ = cloud.stamp_s;
+  last_scan_X_WS_ = cloud.X_WS;
+  last_scan_points_ = cloud.points_S.size();
+  return true;
+}
+
 NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, const Twist& velocity,
                                   const PointCloud* cloud, const RangeReading* range) {
   NavigatorOutput out;
+  if (cloud && !acceptCloud(t_s, *cloud)) {
+    out.cloud_rejected = true;
+    cloud = nullptr;
+  }
   if (cloud) {
     const auto t0 = Clock::now();
     out.insert = map_.insertScan(cloud->points_S, cloud->X_WS);
@@ -163,7 +199,10 @@ NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, con
   last_decision_.reset();
   last_evaluation_.reset();
   const Eigen::Vector3d p_W = X_WB.translation();
-  if (params_.clear_own_volume && p_W.allFinite()) {
+  out.pose_rejected = !X_WB.matrix().allFinite() || !std::isfinite(t_s) ||
+                      !std::isfinite(velocity.vx_mps) || !std::isfinite(velocity.vz_mps) ||
+                      !std::isfinite(velocity.wz_radps);
+  if (params_.clear_own_volume && !out.pose_rejected) {
     const double half_h = 0.5 * params_.dwa.h_drone_m;
     map_.markFreeIfUnknown(p_W, params_.dwa.r_drone_m, p_W.z() - half_h, p_W.z() + half_h);
   }
@@ -181,9 +220,10 @@ NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, con
     out.state = NavigatorState::kGoalReached;
     return out;
   }
-  if (!p_W.allFinite() || !std::isfinite(t_s)) {
-    out.command = Twist{};  // a stop, as DWA-3D's emergency brake
-    out.state = NavigatorState::kEmergencyBrake;
+  // Stale or non-finite inputs: hover (a zero command, as DWA-3D's emergency brake) until they
+  // are fresh again; the path and the map are kept.
+  if (out.pose_rejected || t_s - last_scan_t_s_ > params_.scan_timeout_s) {
+    out.state = NavigatorState::kSensorStale;
     return out;
   }
 

@@ -1,6 +1,8 @@
 #include "case_io.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -38,6 +40,34 @@ double Number(const json& j, const std::string& key) {
 Eigen::Vector3d Vec3(const json& j, const std::string& key) {
   if (!j.is_array() || j.size() != 3) Fail(key, "must be an array of 3 numbers");
   return {Number(j[0], key + "[0]"), Number(j[1], key + "[1]"), Number(j[2], key + "[2]")};
+}
+
+// A number within [-limit, limit]: magnitudes far beyond any flight are typos (limits are
+// choices, docs/hardening.md "Planner tools").
+double Bounded(const json& j, const std::string& key, double limit, const char* unit) {
+  const double v = Number(j, key);
+  if (std::abs(v) > limit) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "must be within +-%g %s", limit, unit);
+    Fail(key, buf);
+  }
+  return v;
+}
+
+// A point the map can hold: OctoMap's 16-bit keys reach +-32768 voxels from the origin.
+Eigen::Vector3d MapPoint(const json& j, const std::string& key, double resolution_m) {
+  const Eigen::Vector3d p = Vec3(j, key);
+  const double reach = 32767.0 * resolution_m;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(p[i]) >= reach) {
+      char buf[128];
+      std::snprintf(buf, sizeof buf,
+                    "must lie within +-%g m (the map's range at map.resolution %g m)", reach,
+                    resolution_m);
+      Fail(key + "[" + std::to_string(i) + "]", buf);
+    }
+  }
+  return p;
 }
 
 struct ParamField {
@@ -137,12 +167,15 @@ CaseMap ParseMap(const json& map) {
   if (!occ.is_array()) Fail("map.occupied", "must be an array of [x, y, z] points");
   c.occupied_W.reserve(occ.size());
   for (std::size_t i = 0; i < occ.size(); ++i) {
-    c.occupied_W.push_back(Vec3(occ[i], "map.occupied[" + std::to_string(i) + "]"));
+    c.occupied_W.push_back(
+        MapPoint(occ[i], "map.occupied[" + std::to_string(i) + "]", c.resolution_m));
   }
   if (auto it = map.find("free_box"); it != map.end()) {
     ExpectObject(*it, "map.free_box", {"min", "max"});
-    const Eigen::Vector3d lo = Vec3(Member(*it, "map.free_box.", "min"), "map.free_box.min");
-    const Eigen::Vector3d hi = Vec3(Member(*it, "map.free_box.", "max"), "map.free_box.max");
+    const Eigen::Vector3d lo =
+        MapPoint(Member(*it, "map.free_box.", "min"), "map.free_box.min", c.resolution_m);
+    const Eigen::Vector3d hi =
+        MapPoint(Member(*it, "map.free_box.", "max"), "map.free_box.max", c.resolution_m);
     if ((hi.array() < lo.array()).any()) Fail("map.free_box", "max must be >= min on every axis");
     const Eigen::Vector3d cells = (hi - lo) / c.resolution_m;
     if ((cells.array() + 1.0).prod() > kMaxFreeBoxVoxels) {
@@ -160,23 +193,30 @@ PlanningCase ParseCase(const json& j) {
   PlanningCase c;
   if (auto it = j.find("params"); it != j.end()) c.params = ParseParams(*it);
 
+  c.map = ParseMap(Member(j, "", "map"));  // first: its resolution bounds the points
   const json& state = Member(j, "", "state");
   ExpectObject(state, "state", {"position", "yaw", "velocity"});
-  c.pose.p_W = Vec3(Member(state, "state.", "position"), "state.position");
-  c.pose.yaw_rad = Number(Member(state, "state.", "yaw"), "state.yaw");
+  c.pose.p_W = MapPoint(Member(state, "state.", "position"), "state.position", c.map.resolution_m);
+  c.pose.yaw_rad = Bounded(Member(state, "state.", "yaw"), "state.yaw", 1e3, "rad");
   const json& vel = Member(state, "state.", "velocity");
   ExpectObject(vel, "state.velocity", {"vx", "vz", "wz"});
-  c.velocity.vx_mps = Number(Member(vel, "state.velocity.", "vx"), "state.velocity.vx");
-  c.velocity.vz_mps = Number(Member(vel, "state.velocity.", "vz"), "state.velocity.vz");
-  c.velocity.wz_radps = Number(Member(vel, "state.velocity.", "wz"), "state.velocity.wz");
+  // As the params' own limits on v_max and w_max (dwa3d_params.cc).
+  c.velocity.vx_mps =
+      Bounded(Member(vel, "state.velocity.", "vx"), "state.velocity.vx", 100, "m/s");
+  c.velocity.vz_mps =
+      Bounded(Member(vel, "state.velocity.", "vz"), "state.velocity.vz", 100, "m/s");
+  c.velocity.wz_radps =
+      Bounded(Member(vel, "state.velocity.", "wz"), "state.velocity.wz", 100, "rad/s");
 
-  c.subgoal_W = Vec3(Member(j, "", "subgoal"), "subgoal");
-
-  c.map = ParseMap(Member(j, "", "map"));
+  c.subgoal_W = MapPoint(Member(j, "", "subgoal"), "subgoal", c.map.resolution_m);
   return c;
 }
 
 json LoadJson(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw CaseError(path.string() + ": cannot open the case file: it is a folder");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CaseError(path.string() + ": cannot open the case file");
   std::stringstream buffer;
@@ -213,9 +253,9 @@ json LoadJson(const std::filesystem::path& path) {
 GlobalCase ParseGlobalCase(const json& j) {
   ExpectObject(j, "", {"start", "goal", "planner", "map"});
   GlobalCase c;
-  c.start_W = Vec3(Member(j, "", "start"), "start");
-  c.goal_W = Vec3(Member(j, "", "goal"), "goal");
-  c.map = ParseMap(Member(j, "", "map"));
+  c.map = ParseMap(Member(j, "", "map"));  // first: its resolution bounds the points
+  c.start_W = MapPoint(Member(j, "", "start"), "start", c.map.resolution_m);
+  c.goal_W = MapPoint(Member(j, "", "goal"), "goal", c.map.resolution_m);
   const json& p = Member(j, "", "planner");
   ExpectObject(p, "planner",
                {"variant", "seed", "max_iterations", "time_limit_s", "safety_distance_m",
@@ -238,7 +278,8 @@ GlobalCase ParseGlobalCase(const json& j) {
     }
   };
   whole("seed", 0, 4294967295.0, &g.seed);
-  whole("max_iterations", 0, 1e9, &g.max_iterations);
+  whole("max_iterations", 0, 1e6, &g.max_iterations);
+  if (g.max_iterations > 0 && !p.contains("time_limit_s")) g.time_limit_s = kSafetyNetTimeLimit_s;
   for (const auto& [key, member] :
        {std::pair{"time_limit_s", &GlobalPlannerParams::time_limit_s},
         std::pair{"safety_distance_m", &GlobalPlannerParams::safety_distance_m},
@@ -265,6 +306,9 @@ GlobalCase ParseGlobalCase(const json& j) {
                           Vec3(Member(bounds, "planner.bounds.", "max"), "planner.bounds.max"));
   if (const auto errors = g.Validate(); !errors.empty())
     throw CaseError("planner." + errors.front());
+  if (const std::string e = CheckGridSize(g, c.map.resolution_m); !e.empty()) {
+    throw CaseError("planner." + e);
+  }
   for (const auto& [what, x] : {std::pair{"start", c.start_W}, std::pair{"goal", c.goal_W}}) {
     if (!g.bounds_W.contains(x)) Fail(what, "lies outside planner.bounds");
   }
@@ -273,14 +317,46 @@ GlobalCase ParseGlobalCase(const json& j) {
 
 namespace {
 
-// Parses a file with `parse`, prefixing its key errors with the file name.
+// The line of the key path (e.g. "planner.bounds.min[0]") in the JSON text: each named key
+// searched for after the one before it (an index stays at its array's key); 0 when not found.
+std::size_t KeyLine(const std::string& text, const std::string& key_path) {
+  std::size_t at = 0, found = std::string::npos;
+  std::size_t i = 0;
+  while (i < key_path.size()) {
+    const std::size_t end = key_path.find_first_of(".[", i);
+    const std::string name = key_path.substr(i, end == std::string::npos ? end : end - i);
+    if (!name.empty()) {
+      const std::size_t hit = text.find("\"" + name + "\"", at);
+      if (hit == std::string::npos) break;
+      found = at = hit;
+    }
+    if (end == std::string::npos) break;
+    i = key_path[end] == '[' ? key_path.find(']', end) : end;
+    if (i == std::string::npos) break;
+    ++i;
+  }
+  if (found == std::string::npos) return 0;
+  return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + found, '\n'));
+}
+
+// Parses a file with `parse`, prefixing its key errors with the file name and the key's line.
 template <typename Case>
 Case LoadWith(const std::filesystem::path& path, Case (*parse)(const json&)) {
   const json j = LoadJson(path);
   try {
     return parse(j);
   } catch (const CaseError& e) {
-    throw CaseError(path.string() + ": " + e.what());
+    const std::string what = e.what();
+    const std::size_t colon = what.find(": ");
+    std::string text;
+    if (std::ifstream in{path, std::ios::binary}) {
+      std::stringstream buffer;
+      buffer << in.rdbuf();
+      text = buffer.str();
+    }
+    const std::size_t line = colon == std::string::npos ? 0 : KeyLine(text, what.substr(0, colon));
+    throw CaseError(path.string() + ":" + (line > 0 ? std::to_string(line) + ":" : "") + " " +
+                    what);
   }
 }
 
@@ -365,6 +441,7 @@ json GlobalPathToJson(const GlobalPath& path, bool with_timing) {
   out["length_m"] = path.length_m;
   if (with_timing) out["planning_time_s"] = path.planning_time_s;
   out["iterations"] = path.iterations;
+  out["ended_by"] = ToString(path.ended_by);
   if (!path.ok()) out["reason"] = path.reason;
   return out;
 }

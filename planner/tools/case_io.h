@@ -44,6 +44,10 @@ struct GlobalCase {
   CaseMap map;
 };
 
+// dwa3d-global's time limit when a case gives max_iterations but no time_limit_s: a wall-clock
+// safety net only (as the scenarios' 30 s), so that the iteration budget ends the search.
+inline constexpr double kSafetyNetTimeLimit_s = 30.0;
+
 // Limits the free box so that a typo cannot ask for billions of voxels.
 inline constexpr double kMaxFreeBoxVoxels = 2.0e7;
 

@@ -16,9 +16,12 @@ int main(int argc, char** argv) {
                "leave out planning_time_s (wall-clock), so that reruns are byte-identical");
   try {
     app.parse(argc, argv);
+  } catch (const CLI::Success& e) {  // --help
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    // One line, as every refusal (CLI11's own exit() adds a second).
+    std::cerr << "dwa3d-global: " << e.what() << " (--help lists the options)\n";
+    return 2;
   }
   try {
     const dwa3d::io::GlobalCase c = dwa3d::io::LoadGlobalCase(case_path);
@@ -26,6 +29,16 @@ int main(int argc, char** argv) {
     const dwa3d::OccupancyMap map = dwa3d::io::BuildCaseMap(c.map);
     const auto planner = dwa3d::MakeGlobalPlanner(c.planner);
     const dwa3d::GlobalPath path = planner->plan(map, c.start_W, c.goal_W);
+    if (path.ended_by == dwa3d::Termination::kTimeLimit) {
+      // The wall clock chose this path: say so (the output's "ended_by" says it too).
+      std::cerr << "dwa3d-global: warning: " << case_path << ": planner.time_limit_s ("
+                << c.planner.time_limit_s << " s of wall-clock time) ended the search after "
+                << path.iterations << " iterations"
+                << (c.planner.max_iterations > 0
+                        ? " of max_iterations " + std::to_string(c.planner.max_iterations)
+                        : std::string())
+                << ": another run may give another path\n";
+    }
     std::cout << dwa3d::io::GlobalPathToJson(path, !no_timing).dump(2) << "\n";
     return 0;
   } catch (const dwa3d::io::CaseError& e) {

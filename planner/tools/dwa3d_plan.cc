@@ -15,9 +15,12 @@ int main(int argc, char** argv) {
   app.add_flag("--candidates", candidates, "also print every evaluated candidate (\"evaluated\")");
   try {
     app.parse(argc, argv);
+  } catch (const CLI::Success& e) {  // --help
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    // One line, as every refusal (CLI11's own exit() adds a second).
+    std::cerr << "dwa3d-plan: " << e.what() << " (--help lists the options)\n";
+    return 2;
   }
   try {
     const dwa3d::io::PlanningCase c = dwa3d::io::LoadCase(case_path);

@@ -522,6 +522,7 @@ TEST(DenseCast, NavigatorBackendsFlyTheSameMission) {
     if (k % 2 == 0) {
       cloud = scene.scan(testing::PoseXYZYaw(pose.p_W + Eigen::Vector3d(0, 0, 0.1), pose.yaw_rad),
                          32, 512, 6.0);
+      cloud.stamp_s = 0.1 * k;  // a repeated stamp is a frozen sensor to the navigator
     }
     const NavigatorOutput a = dense.update(0.1 * k, X_WB, v, k % 2 == 0 ? &cloud : nullptr);
     const NavigatorOutput b = reference.update(0.1 * k, X_WB, v, k % 2 == 0 ? &cloud : nullptr);

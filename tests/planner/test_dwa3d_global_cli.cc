@@ -2,6 +2,7 @@
 // bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -74,6 +75,42 @@ TEST(Dwa3dGlobalCli, SameCaseAndSeedGiveByteIdenticalOutputInTwoProcesses) {
   }
 }
 
+// Issue 16: a seed and max_iterations 20000 gave different paths in two processes, because the
+// default time limit (1 s of wall clock) ended the search first and the output did not say so.
+// Now a case with an iteration budget and no time limit gets the 30 s safety net, the output
+// names what ended the search, and a time limit that ends it is warned about.
+TEST(Dwa3dGlobalCli, AnIterationBudgetDecidesTheSeededPathInTwoProcesses) {
+  json c = Case("narrow_gaps.json");
+  c["planner"]["max_iterations"] = 20000;
+  c["planner"].erase("time_limit_s");
+  const CommandResult a = RunCase(c, "budget_a", "--no-timing");
+  const CommandResult b = RunCase(c, "budget_b", "--no-timing");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const json d = json::parse(a.out);
+  EXPECT_EQ(d["ended_by"], "iterations");
+  EXPECT_EQ(d["iterations"], 20000);
+  EXPECT_EQ(d["status"], "ok");
+  EXPECT_EQ(a.out, b.out) << "the same path, byte for byte";
+  EXPECT_TRUE(a.err.empty()) << a.err;
+}
+
+TEST(Dwa3dGlobalCli, SaysWhenTheWallClockEndedTheSearch) {
+  json c = Case("narrow_gaps.json");
+  c["planner"]["max_iterations"] = 0;  // the time limit is the only ending
+  c["planner"]["time_limit_s"] = 0.05;
+  const CommandResult r = RunCase(c, "timed", "--no-timing");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["ended_by"], "time_limit");
+  EXPECT_NE(r.err.find("warning: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("planner.time_limit_s (0.05 s of wall-clock time) ended the search"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  c["planner"]["variant"] = "naive";
+  EXPECT_EQ(json::parse(RunCase(c, "naive", "--no-timing").out)["ended_by"], "none");
+}
+
 TEST(Dwa3dGlobalCli, BadInput) {
   json c = Case("wall.json");
   c["planner"]["variant"] = "prm";
@@ -96,6 +133,19 @@ TEST(Dwa3dGlobalCli, BadInput) {
   c = Case("wall.json");
   c["map"]["occupied"][0] = {0, "x", 0};
   ExpectBadInput(c, "occ", "map.occupied[0][1]: must be a number");
+  // Absurd sizes (issue 16): refused, naming the key and its line.
+  c = Case("wall.json");
+  c["planner"]["bounds"]["max"] = {1e308, 3, 3};
+  ExpectBadInput(c, "huge_bounds", "planner.bounds: must lie within +-1e4 m");
+  c = Case("wall.json");
+  c["planner"]["bounds"] = {{"min", {-500, -500, 0}}, {"max", {500, 500, 50}}};
+  ExpectBadInput(c, "grid", "planner.bounds: the planning grid would have");
+  c = Case("wall.json");
+  c["planner"]["range_m"] = 1e-9;
+  ExpectBadInput(c, "step", "planner.range_m: must be 0 (OMPL's choice) or in [0.01, 1e4] m");
+  c = Case("wall.json");
+  c["start"] = {1e300, 0, 0.7};
+  ExpectBadInput(c, "far_start", "start[0]: must lie within");
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "case_io.h"
 #include "dwa3d/global/global_planner.h"
+#include "dwa3d/navigator.h"
 
 namespace dwa3d {
 namespace {
@@ -257,6 +258,60 @@ TEST(GlobalPlanner, TinyTimeBudgetIsHonoured) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_LT(elapsed, c.planner.time_limit_s + 0.1) << ToString(v);
     EXPECT_LT(path.planning_time_s, c.planner.time_limit_s + 0.1) << ToString(v);
+    EXPECT_EQ(path.ended_by, Termination::kTimeLimit) << ToString(v);
+  }
+}
+
+TEST(GlobalPlanner, SaysWhichConditionEndedTheSearch) {
+  for (GlobalVariant v : {GlobalVariant::kRrtStar, GlobalVariant::kRrtStarSizeAware}) {
+    auto [c, map] = Load("narrow_gaps.json", v);
+    c.planner.max_iterations = 300;
+    c.planner.time_limit_s = 600;  // a safety net only
+    GlobalPath path = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+    EXPECT_EQ(path.ended_by, Termination::kIterations) << ToString(v);
+    EXPECT_EQ(path.iterations, 300u);
+    c.planner.max_iterations = 100000;
+    c.planner.stop_at_first_solution = true;
+    path = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+    ASSERT_TRUE(path.ok()) << ToString(v);
+    EXPECT_EQ(path.ended_by, Termination::kFirstSolution) << ToString(v);
+    EXPECT_LT(path.iterations, 100000u);
+  }
+  auto [c, map] = Load("narrow_gaps.json", GlobalVariant::kNaive);
+  EXPECT_EQ(MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W).ended_by,
+            Termination::kNone);
+  EXPECT_STREQ(ToString(Termination::kTimeLimit), "time_limit");
+}
+
+TEST(GlobalPlanner, RefusesPlanningVolumesItCannotHold) {
+  GlobalPlannerParams p;
+  p.bounds_W = Eigen::AlignedBox3d(Eigen::Vector3d(-3, -3, 0), Eigen::Vector3d(1e308, 3, 3));
+  EXPECT_FALSE(p.Validate().empty());
+  EXPECT_THROW(MakeGlobalPlanner(p), std::invalid_argument);
+  // Within +-1e4 m but 1000 x 1000 x 50 m at 0.1 m: 5e9 cells.
+  p.bounds_W = Eigen::AlignedBox3d(Eigen::Vector3d(-500, -500, 0), Eigen::Vector3d(500, 500, 50));
+  EXPECT_TRUE(p.Validate().empty());
+  EXPECT_GT(GridCells(p, 0.1), 4e9);
+  EXPECT_NE(CheckGridSize(p, 0.1).find("bounds: the planning grid would have"), std::string::npos);
+  // The grid itself refuses it too (it used to overflow a float-to-int cast into one cell).
+  OccupancyMap map;
+  EXPECT_THROW(MakeGlobalPlanner(p)->plan(map, {0, 0, 1}, {1, 0, 1}), std::invalid_argument);
+  p.variant = GlobalVariant::kNaive;  // no grid
+  EXPECT_EQ(CheckGridSize(p, 0.1), "");
+  // The navigator refuses it at construction.
+  NavigatorParams n;
+  n.global.bounds_W = p.bounds_W;
+  n.global.variant = GlobalVariant::kRrtStar;
+  EXPECT_FALSE(n.Validate().empty());
+  for (const auto& [field, value] : {std::pair{"range_m", 1e-9}, std::pair{"time_limit_s", 1e300},
+                                     std::pair{"safety_distance_m", 1e300}}) {
+    GlobalPlannerParams q;
+    if (std::string(field) == "range_m") q.range_m = value;
+    if (std::string(field) == "time_limit_s") q.time_limit_s = value;
+    if (std::string(field) == "safety_distance_m") q.safety_distance_m = value;
+    const auto e = q.Validate();
+    ASSERT_FALSE(e.empty()) << field;
+    EXPECT_EQ(e.front().rfind(field, 0), 0u) << e.front();
   }
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "dwa3d/navigator.h"
 #include "support/box_scene.h"
@@ -301,6 +302,132 @@ TEST(Navigator, NoPathHoversAndSaysSo) {
   EXPECT_EQ(out.state, NavigatorState::kNoPath);
   EXPECT_EQ(out.command.vx_mps, 0.0);
   EXPECT_TRUE(nav.path().empty());
+}
+
+// Stale and non-finite inputs (NavigatorParams::scan_timeout_s; docs/hardening.md "Faults").
+// A drone flying in the room toward a goal, scanned every cycle; `scan(k)` says whether cycle k
+// gets a fresh frame.
+class StaleInputs : public ::testing::Test {
+ protected:
+  StaleInputs() : nav_(Params(GlobalVariant::kNaive), {{2.0, 0.0, 1.0}}) {
+    nav_.mutableMap().markFreeIfUnknown(pose_.p_W, 0.4, 0.0, pose_.p_W.z());
+  }
+  PointCloud Scan(double t) const {
+    PointCloud c = scene_.scan(PoseXYZYaw(pose_.p_W + Eigen::Vector3d(0, 0, 0.1), pose_.yaw_rad),
+                               32, 512, 8.0);
+    c.stamp_s = t;
+    return c;
+  }
+  // One cycle with a fresh frame (or the given cloud, or none); the kinematic drone flies on.
+  NavigatorOutput Cycle(int k, const PointCloud* cloud, bool fresh) {
+    const double t = k * kT;
+    PointCloud own;
+    if (fresh) own = Scan(t);
+    const NavigatorOutput out =
+        nav_.update(t, PoseXYZYaw(pose_.p_W, pose_.yaw_rad), v_, fresh ? &own : cloud);
+    v_ = out.command;
+    pose_ = PredictPose(pose_, v_, kT);
+    return out;
+  }
+  static bool IsHover(const Twist& c) {
+    return c.vx_mps == 0.0 && c.vz_mps == 0.0 && c.wz_radps == 0.0;
+  }
+
+  BoxScene scene_;
+  Navigator nav_;
+  Pose pose_{{-2.0, 0.0, 1.0}, 0.0};
+  Twist v_;
+};
+
+TEST_F(StaleInputs, NoFreshScanForTheTimeoutMeansHoverThenItResumes) {
+  int k = 0;
+  for (; k < 15; ++k) Cycle(k, nullptr, true);
+  ASSERT_GT(v_.vx_mps, 0.0) << "flying toward the goal";
+  const std::vector<Eigen::Vector3d> path = nav_.path();
+  const int last_scan = k - 1;
+  // Within the timeout the navigator flies on the map it has; past it, it hovers.
+  for (; k < 30; ++k) {
+    const NavigatorOutput out = Cycle(k, nullptr, false);
+    if (k * kT - last_scan * kT <= nav_.params().scan_timeout_s) {
+      EXPECT_NE(out.state, NavigatorState::kSensorStale) << k;
+    } else {
+      EXPECT_EQ(out.state, NavigatorState::kSensorStale) << k;
+      EXPECT_TRUE(IsHover(out.command)) << k;
+    }
+  }
+  // Fresh frames again: it resumes on the same path, with a command that moves it.
+  const NavigatorOutput back = Cycle(k++, nullptr, true);
+  EXPECT_EQ(back.state, NavigatorState::kTracking);
+  EXPECT_EQ(nav_.path(), path);
+  for (int i = 0; i < 5; ++i) Cycle(k++, nullptr, true);
+  EXPECT_GT(v_.vx_mps, 0.0);
+}
+
+TEST_F(StaleInputs, RepeatedFramesAreRefusedAndGoStale) {
+  int k = 0;
+  for (; k < 10; ++k) Cycle(k, nullptr, true);
+  // A frozen driver: the last frame again, as is (its stamp frozen) or stamped anew.
+  PointCloud frozen = Scan(k * kT);
+  NavigatorOutput out = Cycle(k++, &frozen, false);
+  EXPECT_FALSE(out.cloud_rejected) << "a new frame the first time";
+  for (const bool restamp : {false, true}) {
+    SCOPED_TRACE(restamp ? "restamped" : "stamp frozen");
+    for (int i = 0; i < 8; ++i, ++k) {
+      if (restamp) frozen.stamp_s = k * kT;
+      out = Cycle(k, &frozen, false);
+      EXPECT_TRUE(out.cloud_rejected) << k;
+      EXPECT_EQ(out.insert.inserted, 0u);
+    }
+    EXPECT_EQ(out.state, NavigatorState::kSensorStale);
+    EXPECT_TRUE(IsHover(out.command));
+  }
+  // An older stamp is refused too.
+  PointCloud old = Scan(0.0);
+  EXPECT_TRUE(Cycle(k++, &old, false).cloud_rejected);
+  EXPECT_EQ(Cycle(k++, nullptr, true).state, NavigatorState::kTracking);
+}
+
+TEST_F(StaleInputs, NonFiniteInputsAreRefusedAtTheBoundaryAndNeverPoisonTheMap) {
+  int k = 0;
+  for (; k < 10; ++k) Cycle(k, nullptr, true);
+  const std::vector<Eigen::Vector3d> path = nav_.path();
+  const std::size_t nodes = nav_.map().tree().size();
+  const double nan = std::nan("");
+  Eigen::Isometry3d bad_pose = PoseXYZYaw(pose_.p_W, pose_.yaw_rad);
+  bad_pose.translation().x() = nan;
+  PointCloud bad_cloud = Scan(k * kT);
+  bad_cloud.X_WS.matrix().setConstant(nan);  // the sensor pose carries the estimate's NaN
+  PointCloud bad_stamp = Scan(k * kT);
+  bad_stamp.stamp_s = std::numeric_limits<double>::infinity();
+  Twist bad_velocity;
+  bad_velocity.wz_radps = nan;
+  const RangeReading bad_range{{nan, 0, 1}, 1.0};
+  for (int i = 0; i < 3; ++i, ++k) {
+    NavigatorOutput out = nav_.update(k * kT, bad_pose, v_, &bad_cloud, &bad_range);
+    EXPECT_TRUE(out.pose_rejected);
+    EXPECT_TRUE(out.cloud_rejected);
+    EXPECT_EQ(out.state, NavigatorState::kSensorStale);
+    EXPECT_TRUE(IsHover(out.command));
+    out = nav_.update(k * kT + 0.01, PoseXYZYaw(pose_.p_W, 0), bad_velocity, &bad_stamp);
+    EXPECT_TRUE(out.pose_rejected);
+    EXPECT_TRUE(out.cloud_rejected);
+    EXPECT_TRUE(IsHover(out.command));
+    out = nav_.update(nan, PoseXYZYaw(pose_.p_W, 0), v_, nullptr);
+    EXPECT_TRUE(out.pose_rejected);
+    EXPECT_TRUE(IsHover(out.command));
+  }
+  EXPECT_EQ(nav_.map().tree().size(), nodes) << "nothing of them reached the map";
+  EXPECT_EQ(nav_.path(), path);
+  // A finite pose and a fresh frame: it flies on.
+  EXPECT_EQ(Cycle(k++, nullptr, true).state, NavigatorState::kTracking);
+}
+
+TEST(Navigator, ScanTimeoutMustBePositive) {
+  for (const double bad : {0.0, -1.0, std::nan("")}) {
+    NavigatorParams p = Params(GlobalVariant::kNaive);
+    p.scan_timeout_s = bad;
+    EXPECT_THROW(Navigator(p, {{1, 0, 1}}), std::invalid_argument) << bad;
+  }
 }
 
 }  // namespace

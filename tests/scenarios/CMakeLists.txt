@@ -9,6 +9,16 @@ foreach(scenario ${DWA3D_SCENARIOS})
   set_tests_properties(scenario.${name} PROPERTIES LABELS scenario TIMEOUT 900
     FIXTURES_SETUP scenario_runs)
 endforeach()
+# The faults family: scenarios/faults/*.yaml (sensor and planner faults in the closed loop,
+# docs/hardening.md "Faults"), results in build/runs/faults/<name>/.
+file(GLOB DWA3D_FAULT_SCENARIOS CONFIGURE_DEPENDS ${DWA3D_SOURCE_DIR}/scenarios/faults/*.yaml)
+foreach(scenario ${DWA3D_FAULT_SCENARIOS})
+  get_filename_component(name ${scenario} NAME_WE)
+  add_test(NAME scenario.faults.${name}
+    COMMAND dwa3d-sim run ${scenario} --out ${CMAKE_BINARY_DIR}/runs/faults/${name})
+  set_tests_properties(scenario.faults.${name} PROPERTIES LABELS scenario TIMEOUT 900
+    FIXTURES_SETUP scenario_runs)
+endforeach()
 
 # Scenario-specific checks on those results (build/runs/<name>/summary.json, trajectory.csv).
 dwa3d_add_gtest(test_scenario_results LABEL scenario FIXTURE scenario_runs

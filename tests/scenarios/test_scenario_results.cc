@@ -9,6 +9,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -112,6 +114,135 @@ TEST(ScenarioResults, EveryRunHasItsFilesAndConsistentClearanceTimes) {
     ++seen;
   }
   EXPECT_GE(seen, 16);
+}
+
+// The faults family (scenarios/faults/*.yaml, docs/hardening.md "Faults"): trajectory.csv rows.
+struct Row {
+  double t, speed_xy, cmd_vx, cmd_vz, cmd_wz, est_x;
+  std::string state;
+  bool Hover() const { return cmd_vx == 0.0 && cmd_vz == 0.0 && cmd_wz == 0.0; }
+};
+
+std::vector<Row> Trajectory(const std::string& name) {
+  std::ifstream in(RunFile(name, "trajectory.csv"));
+  EXPECT_TRUE(in) << name;
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  for (std::istringstream h(line); std::getline(h, line, ',');) header.push_back(line);
+  auto column = [&header](const char* n) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), n) - header.begin());
+  };
+  const std::size_t t = column("t"), vx = column("vx"), vy = column("vy"), cvx = column("cmd_vx"),
+                    cvz = column("cmd_vz"), cwz = column("cmd_wz"), ex = column("est_x"),
+                    st = column("state");
+  EXPECT_LT(st, header.size()) << name;
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    for (std::istringstream r(line); std::getline(r, line, ',');) f.push_back(line);
+    if (f.size() != header.size()) {
+      ADD_FAILURE() << name << ": a row of " << f.size() << " fields";
+      break;
+    }
+    rows.push_back({std::stod(f[t]), std::hypot(std::stod(f[vx]), std::stod(f[vy])),
+                    std::stod(f[cvx]), std::stod(f[cvz]), std::stod(f[cwz]), std::stod(f[ex]),
+                    f[st]});
+  }
+  return rows;
+}
+
+TEST(Faults, EveryFaultFlightReachesTheGoalUntouchedOnFiniteCommands) {
+  int seen = 0;
+  for (const auto& f :
+       fs::directory_iterator(fs::path(DWA3D_SOURCE_DIR) / "scenarios" / "faults")) {
+    if (f.path().extension() != ".yaml") continue;
+    const std::string name = "faults/" + f.path().stem().string();
+    SCOPED_TRACE(name);
+    const nlohmann::json s = Summary(name);
+    EXPECT_EQ(s["outcome"], "success");
+    EXPECT_EQ(s["contacts"], 0);
+    EXPECT_EQ(s["plans_ended_by_time_limit"], 0);
+    const std::vector<Row> rows = Trajectory(name);
+    EXPECT_GT(rows.size(), 20u);
+    for (const Row& r : rows) {
+      ASSERT_TRUE(std::isfinite(r.cmd_vx) && std::isfinite(r.cmd_vz) && std::isfinite(r.cmd_wz))
+          << "t = " << r.t;
+    }
+    ++seen;
+  }
+  EXPECT_GE(seen, 7);
+}
+
+// Frames stop (outage) or repeat (frozen) over [8, 10) s, beside the wall: after the 0.5 s scan
+// timeout the drone hovers, braked to a stop within a second, and flies on once fresh frames
+// return.
+TEST(Faults, StaleLidarMeansHoverThenResume) {
+  for (const char* name :
+       {"faults/lidar_outage", "faults/lidar_frozen", "faults/lidar_frozen_restamped"}) {
+    SCOPED_TRACE(name);
+    const std::vector<Row> rows = Trajectory(name);
+    double first_stale = -1.0, last_stale = -1.0;
+    int stale = 0;
+    bool resumed = false;
+    for (const Row& r : rows) {
+      if (r.state == "sensor_stale") {
+        ++stale;
+        if (first_stale < 0) first_stale = r.t;
+        last_stale = r.t;
+        EXPECT_TRUE(r.Hover()) << "t = " << r.t;
+        if (r.t >= first_stale + 1.0) {
+          EXPECT_LT(r.speed_xy, 0.1) << "t = " << r.t;
+        }
+      }
+      resumed = resumed || (r.t > 10.0 && r.state == "tracking" && r.cmd_vx > 0.0);
+    }
+    EXPECT_GE(first_stale, 8.35);  // not before the timeout (the last frame accepted: 7.9 s)
+    EXPECT_LE(first_stale, 8.0 + 0.7);
+    EXPECT_LE(last_stale, 10.0 + 0.2);  // fresh frames end it at once
+    EXPECT_GE(stale, 12);               // 1.5 s of 0.1 s cycles, give or take
+    EXPECT_TRUE(resumed);
+  }
+}
+
+// The pose estimate is NaN over [8, 9) s: refused at once (hover on every such cycle), and the
+// drone flies on after.
+TEST(Faults, NanPoseIsRefusedAtOnceAndTheFlightGoesOn) {
+  const std::vector<Row> rows = Trajectory("faults/pose_nan");
+  int nan_rows = 0;
+  for (const Row& r : rows) {
+    if (std::isnan(r.est_x)) {
+      ++nan_rows;
+      EXPECT_EQ(r.state, "sensor_stale") << "t = " << r.t;
+      EXPECT_TRUE(r.Hover()) << "t = " << r.t;
+    } else {
+      EXPECT_NE(r.state, "sensor_stale") << "t = " << r.t;
+    }
+  }
+  EXPECT_GE(nan_rows, 9);
+}
+
+// Commands 2 periods late over [7.5, 10.5) s, every other cycle skipped: the command the drone
+// holds changes at most every other cycle there.
+TEST(Faults, OverrunningCyclesHoldEachCommandForTwoPeriods) {
+  const std::vector<Row> rows = Trajectory("faults/planner_overrun");
+  int inside = 0, changes = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (rows[i].t < 7.6 || rows[i].t >= 10.5) continue;
+    ++inside;
+    const Row& a = rows[i - 1];
+    const Row& b = rows[i];
+    const bool changed = a.cmd_vx != b.cmd_vx || a.cmd_vz != b.cmd_vz || a.cmd_wz != b.cmd_wz;
+    changes += changed ? 1 : 0;
+    if (changed && i >= 2 && rows[i - 1].t >= 7.6) {
+      const Row& z = rows[i - 2];
+      EXPECT_TRUE(z.cmd_vx == a.cmd_vx && z.cmd_vz == a.cmd_vz && z.cmd_wz == a.cmd_wz)
+          << "two changes in a row at t = " << b.t;
+    }
+  }
+  EXPECT_GE(inside, 25);
+  EXPECT_GT(changes, 3);
+  EXPECT_LE(changes, inside / 2 + 1);
 }
 
 }  // namespace

@@ -55,6 +55,16 @@ struct NavigatorParams {
   // outscored hovering in front of an arena wall 1.2 m beyond the goal, and the drone hovered
   // above the goal instead of reaching it. Off: the paper's beam everywhere.
   bool goal_horizon = true;
+  // Stale sensors (docs/hardening.md "Faults"). The navigator never flies on data it cannot
+  // trust: with no fresh LiDAR frame for more than scan_timeout_s (by the t_s of update()), or
+  // a pose estimate, velocity or t_s that is not finite, update() commands hover (zero
+  // velocities: the flight controller brakes to a stop) and reports kSensorStale; it resumes,
+  // keeping its path, on the first cycle whose inputs are fresh again. A frame is not fresh
+  // when it is refused: a non-finite stamp or sensor pose, or a repeat of the last frame
+  // accepted (a stamp not newer than its stamp, or the very same sensor pose and point count,
+  // as a frozen driver republishes its last buffer). 0.5 s: five frames missed at 10 Hz, about
+  // 0.5 m flown blind at the presets' 1 m/s.
+  double scan_timeout_s = 0.5;
 
   std::vector<std::string> Validate() const;  // all sub-parameters too, prefixed "dwa.", ...
 };
@@ -66,6 +76,7 @@ enum class NavigatorState {
   kGoalReached,     // a goal was reached this cycle, or the mission is complete: hover
   kNoPath,          // the global planner found no path: hover, retry after replan_period_s
   kEmergencyBrake,  // DWA-3D found no admissible command
+  kSensorStale,     // no fresh scan for scan_timeout_s, or a non-finite pose: hover
 };
 const char* ToString(NavigatorState s);
 
@@ -83,8 +94,13 @@ struct NavigatorOutput {
   std::size_t waypoint_index = 0;  // index into path() of the tracked waypoint
   Eigen::Vector3d subgoal_W = Eigen::Vector3d::Zero();
   bool replanned = false;
-  Decision dwa;        // the DWA-3D decision (when it ran)
-  InsertStats insert;  // of the cloud inserted this cycle, if any
+  // When replanned: the global search's iterations and which condition ended it.
+  unsigned plan_iterations = 0;
+  Termination plan_ended_by = Termination::kNone;
+  Decision dwa;                 // the DWA-3D decision (when it ran)
+  InsertStats insert;           // of the cloud inserted this cycle, if any
+  bool cloud_rejected = false;  // a cloud was given and refused (non-finite or a repeat)
+  bool pose_rejected = false;   // the pose, velocity or t_s given was not finite: not used
   StageTimes times;
 };
 
@@ -98,7 +114,9 @@ class Navigator {
 
   // One control cycle at time t_s. X_WB: the pose estimate; velocity: measured (v_x along the
   // heading, v_z up, w_z); cloud: a new LiDAR frame (points in S with X_WS), or null; range: a
-  // new downward rangefinder reading, or null.
+  // new downward rangefinder reading, or null. Never throws on bad inputs and always returns a
+  // finite command: non-finite inputs are refused at this boundary (nothing of them reaches the
+  // map or the planners) and stale ones make it hover (NavigatorParams::scan_timeout_s).
   NavigatorOutput update(double t_s, const Eigen::Isometry3d& X_WB, const Twist& velocity,
                          const PointCloud* cloud, const RangeReading* range = nullptr);
 
@@ -140,6 +158,13 @@ class Navigator {
   double last_plan_t_s_ = 0.0;
   double last_check_t_s_ = 0.0;
   bool map_changed_ = false;
+  // The last LiDAR frame accepted: when it arrived (update()'s t_s), its stamp, pose and size.
+  bool have_scan_ = false;
+  double last_scan_t_s_ = 0.0;
+  double last_scan_stamp_s_ = 0.0;
+  Eigen::Isometry3d last_scan_X_WS_ = Eigen::Isometry3d::Identity();
+  std::size_t last_scan_points_ = 0;
+  bool acceptCloud(double t_s, const PointCloud& cloud);
   // The ray limit of the final approach (applied while final_approach_), with the cast backend
   // of params().dwa for update() and chosenBeam() alike.
   RayHorizon approachHorizon() const;

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+
+#include "dwa3d/global/global_planner.h"
 
 namespace dwa3d::internal {
 namespace {
@@ -51,7 +54,12 @@ ClearanceGrid::ClearanceGrid(const OccupancyMap& map, const Eigen::AlignedBox3d&
   const Eigen::Vector3d lo = ((bounds_W.min().array() - pad_m) / res_).floor() * res_;
   const Eigen::Vector3d hi = ((bounds_W.max().array() + pad_m) / res_).ceil() * res_;
   origin_W_ = lo;
-  n_ = ((hi - lo) / res_).array().round().cast<int>().max(1);
+  // Counted in double first: a cast of a huge or non-finite count to int is undefined.
+  const Eigen::Array3d cells = ((hi - lo) / res_).array().round().max(1.0);
+  if (!cells.allFinite() || cells.prod() > kMaxGridCells) {
+    throw std::invalid_argument("the planning bounds span too many grid cells at this resolution");
+  }
+  n_ = cells.cast<int>();
   const std::size_t total = static_cast<std::size_t>(n_.x()) * static_cast<std::size_t>(n_.y()) *
                             static_cast<std::size_t>(n_.z());
   blocked_.assign(total, 0);

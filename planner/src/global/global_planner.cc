@@ -12,8 +12,10 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -47,6 +49,20 @@ bool ParseGlobalVariant(const std::string& text, GlobalVariant* out) {
   return false;
 }
 
+const char* ToString(Termination t) {
+  switch (t) {
+    case Termination::kNone:
+      return "none";
+    case Termination::kIterations:
+      return "iterations";
+    case Termination::kFirstSolution:
+      return "first_solution";
+    case Termination::kTimeLimit:
+      return "time_limit";
+  }
+  return "?";
+}
+
 std::vector<std::string> GlobalPlannerParams::Validate() const {
   std::vector<std::string> e;
   auto check = [&e](bool ok, const char* field, const char* reason) {
@@ -63,10 +79,46 @@ std::vector<std::string> GlobalPlannerParams::Validate() const {
   check(bounds_W.min().allFinite() && bounds_W.max().allFinite(), "bounds", "must be finite");
   check((bounds_W.max().array() > bounds_W.min().array()).all(), "bounds",
         "max must exceed min on every axis");
-  check(std::isfinite(range_m) && range_m >= 0.0, "range_m", "must be finite and >= 0");
+  // Magnitude limits are choices (docs/hardening.md, "Global plans"): far beyond any flight,
+  // short of what would hang the search or overflow its arithmetic.
+  check(max_iterations <= 1000000, "max_iterations", "must be <= 1e6");
+  check(time_limit_s <= 3600.0, "time_limit_s", "must be <= 3600 s");
+  check(safety_distance_m <= 10.0, "safety_distance_m", "must be <= 10 m");
+  check(k_length <= 1e6 && k_height <= 1e6, k_length > 1e6 ? "k_length" : "k_height",
+        "must be <= 1e6");
+  for (int i = 0; i < 3; ++i) {
+    check(std::abs(bounds_W.min()[i]) <= 1e4 && std::abs(bounds_W.max()[i]) <= 1e4, "bounds",
+          "must lie within +-1e4 m");
+  }
+  check(std::isfinite(range_m) && (range_m == 0.0 || (range_m >= 0.01 && range_m <= 1e4)),
+        "range_m", "must be 0 (OMPL's choice) or in [0.01, 1e4] m");
+  check(goal_tolerance_m <= 100.0, "goal_tolerance_m", "must be <= 100 m");
   check(std::isfinite(goal_tolerance_m) && goal_tolerance_m > 0.0, "goal_tolerance_m",
         "must be finite and > 0");
   return e;
+}
+
+double GridCells(const GlobalPlannerParams& p, double resolution_m) {
+  const double pad = (p.variant == GlobalVariant::kRrtStarSizeAware ? p.safety_distance_m : 0.0) +
+                     2.0 * resolution_m;
+  double cells = 1.0;
+  for (int i = 0; i < 3; ++i) {
+    cells *= std::max(1.0, std::ceil((p.bounds_W.max()[i] + pad) / resolution_m) -
+                               std::floor((p.bounds_W.min()[i] - pad) / resolution_m));
+  }
+  return cells;  // NaN or inf for non-finite bounds
+}
+
+std::string CheckGridSize(const GlobalPlannerParams& p, double resolution_m) {
+  if (p.variant == GlobalVariant::kNaive) return "";
+  const double cells = GridCells(p, resolution_m);
+  if (cells <= kMaxGridCells) return "";
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "bounds: the planning grid would have %.3g cells at resolution %g m, more than "
+                "2e7 (shrink the bounds or coarsen the map)",
+                cells, resolution_m);
+  return buf;
 }
 
 double PathLength(const std::vector<Eigen::Vector3d>& w) {
@@ -322,6 +374,14 @@ class RrtStarPlanner final : public GlobalPlanner {
     }
     const ob::PlannerStatus status = planner_->solve(ptc);
     path.iterations = planner_->numIterations();
+    // solve() returns only once ptc holds; the reproducible conditions are named first.
+    if (max_it > 0 && path.iterations >= static_cast<unsigned>(max_it)) {
+      path.ended_by = Termination::kIterations;
+    } else if (params_.stop_at_first_solution && std::isfinite(planner_->bestCost().value())) {
+      path.ended_by = Termination::kFirstSolution;
+    } else {
+      path.ended_by = Termination::kTimeLimit;
+    }
     path.planning_time_s = elapsed();
     if (status != ob::PlannerStatus::EXACT_SOLUTION) {
       path.reason = "no connection found within the budget";

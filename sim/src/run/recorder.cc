@@ -121,6 +121,11 @@ nlohmann::json SummaryJson(const RunResult& r) {
   j["contacts"] = r.contacts;
   j["emergency_brakes"] = r.emergency_brakes;
   j["replans"] = r.replans;
+  // Global plans whose search the wall clock ended (not reproducible; 0 with an iteration budget
+  // and the time limit as a safety net).
+  j["plans_ended_by_time_limit"] =
+      std::count_if(r.paths.begin(), r.paths.end(),
+                    [](const PlannedPath& p) { return p.ended_by == Termination::kTimeLimit; });
   j["cycle_time_s"] = {{"map_insertion", ToJson(Summarise(insert), insert.size())},
                        {"global_plan", ToJson(Summarise(global), global.size())},
                        {"dwa3d", ToJson(Summarise(dwa), dwa.size())}};
@@ -149,7 +154,10 @@ nlohmann::json PathsJson(const RunResult& r) {
   for (const PlannedPath& p : r.paths) {
     nlohmann::json pts = nlohmann::json::array();
     for (const auto& w : p.waypoints_W) pts.push_back({w.x(), w.y(), w.z()});
-    all.push_back({{"t", p.t_s}, {"waypoints", std::move(pts)}});
+    all.push_back({{"t", p.t_s},
+                   {"waypoints", std::move(pts)},
+                   {"iterations", p.iterations},
+                   {"ended_by", ToString(p.ended_by)}});
   }
   return all;
 }

@@ -106,6 +106,7 @@ void SimulationConfig::Validate() const {
   lidar.Validate();
   rangefinder.Validate();
   localization.Validate();
+  faults.Validate();
   for (const auto& m : movers) m.script.Validate();
 }
 
@@ -225,6 +226,14 @@ RunResult Simulation::Run(RunObserver* observer) {
   const mjModel& m = s.vehicle->model();
   Twist command;
   std::optional<PointCloud> pending_cloud;
+  // Fault state (sensors::LoopFaults): the frame a frozen LiDAR repeats, the reading a stuck
+  // rangefinder repeats, an overrunning planner's late command.
+  std::optional<PointCloud> frozen_cloud;
+  std::optional<std::optional<double>> stuck_range;
+  std::optional<Twist> late_command;
+  long late_command_step = 0, planner_busy_until_step = 0;
+  Eigen::Vector3d last_subgoal = Eigen::Vector3d::Zero();
+  NavigatorState last_state = NavigatorState::kWaitingForMap;
   double cycle_clearance = c.clearance_range_m;
   double best_goal_distance = std::numeric_limits<double>::infinity();
   double best_goal_t = 0.0;
@@ -273,19 +282,29 @@ RunResult Simulation::Run(RunObserver* observer) {
 
       if (step % s.physics_per_lidar == 0) {
         s.scene->Update(s.vehicle->data());
-        const auto frame =
-            s.lidar->Scan(*s.scene, sensors::SiteMotion(m, s.vehicle->data(), c.lidar_site), t);
-        if (frame) {
+        const sensors::LidarFrozen* frozen = sensors::ActiveAt(c.faults.lidar_frozen, t);
+        std::optional<sensors::LidarFrame> frame;
+        if (!frozen || !frozen_cloud) {
+          frame =
+              s.lidar->Scan(*s.scene, sensors::SiteMotion(m, s.vehicle->data(), c.lidar_site), t);
+        }
+        if (frame || (frozen && frozen_cloud)) {
           PointCloud cloud;
-          cloud.X_WS = frame->X_WS;
-          cloud.stamp_s = frame->stamp_s;
-          cloud.points_S.reserve(frame->points.size());
-          for (const auto& p : frame->points) cloud.points_S.push_back(p.p_S);
+          if (frame) {
+            cloud.X_WS = frame->X_WS;
+            cloud.stamp_s = frame->stamp_s;
+            cloud.points_S.reserve(frame->points.size());
+            for (const auto& p : frame->points) cloud.points_S.push_back(p.p_S);
+            if (!c.faults.lidar_frozen.empty()) frozen_cloud = cloud;
+          } else {  // fault: the last frame again
+            cloud = *frozen_cloud;
+            if (frozen->restamp) cloud.stamp_s = t;
+          }
           if (observer) {
             observed_cloud = cloud;
-            for (const auto& p : frame->points) {
-              if (obstacle_seen) break;
-              obstacle_seen = p.geom_id >= 0 && s.is_obstacle_geom[static_cast<size_t>(p.geom_id)];
+            for (std::size_t i = 0; frame && i < frame->points.size() && !obstacle_seen; ++i) {
+              const int g = frame->points[i].geom_id;
+              obstacle_seen = g >= 0 && s.is_obstacle_geom[static_cast<size_t>(g)];
               if (obstacle_seen) events |= kEventFirstObstacle;
             }
           }
@@ -322,6 +341,11 @@ RunResult Simulation::Run(RunObserver* observer) {
         if (navigating) {
           rf = sensors::SiteMotion(m, s.vehicle->data(), c.rangefinder_site);
           range = s.rangefinder->Measure(*s.scene, rf->X_WS, t);
+          if (sensors::ActiveAt(c.faults.rangefinder_stuck, t) && stuck_range) {
+            range = *stuck_range;  // fault: the last reading again
+          } else {
+            stuck_range = range;
+          }
         }
         // Ground truth: the true poses as they are (byte-identical runs); drift: the estimate and
         // its correction C_W applied to every sensor pose the navigator sees.
@@ -345,17 +369,53 @@ RunResult Simulation::Run(RunObserver* observer) {
             pending_cloud.reset();
           }
         }
+        // Fault: the estimate (and with it every sensor pose the navigator sees) jumps or is NaN.
+        const sensors::PoseFault* pose_fault =
+            navigating ? sensors::ActiveAt(c.faults.pose, t) : nullptr;
+        if (pose_fault) {
+          Eigen::Isometry3d F = Eigen::Isometry3d::Identity();
+          if (pose_fault->nan) {
+            F.matrix().setConstant(std::numeric_limits<double>::quiet_NaN());
+          } else {
+            F.translation() = pose_fault->offset_W;
+          }
+          X_WB_nav = F * X_WB_nav;
+          C_W = F * C_W;
+          if (pending_cloud) pending_cloud->X_WS = F * pending_cloud->X_WS;
+        }
         row.X_WB_estimate = X_WB_nav;
-        if (navigating) {
-          const Eigen::Vector3d p_WR = s.drift ? Eigen::Vector3d(C_W * rf->X_WS.translation())
-                                               : Eigen::Vector3d(rf->X_WS.translation());
+        // Fault: a late command arrives (before this cycle's own, which replaces it).
+        if (late_command && step >= late_command_step) {
+          command = *late_command;
+          late_command.reset();
+        }
+        if (navigating && step < planner_busy_until_step) {  // fault: this cycle is skipped
+          pending_cloud.reset();                             // the busy planner drops the frame
+          row.subgoal_W = last_subgoal;
+          row.state = last_state;
+        } else if (navigating) {
+          const Eigen::Vector3d p_WR = s.drift || pose_fault
+                                           ? Eigen::Vector3d(C_W * rf->X_WS.translation())
+                                           : Eigen::Vector3d(rf->X_WS.translation());
           RangeReading reading{p_WR, range.value_or(0.0)};
           const NavigatorOutput out =
               s.navigator->update(t, X_WB_nav, measured, pending_cloud ? &*pending_cloud : nullptr,
                                   range ? &reading : nullptr);
           pending_cloud.reset();
           lap.Reset();  // the navigator times its own stages
-          command = out.command;
+          if (!std::isfinite(out.command.vx_mps) || !std::isfinite(out.command.vz_mps) ||
+              !std::isfinite(out.command.wz_radps)) {
+            throw std::logic_error("the navigator returned a non-finite command");
+          }
+          if (const sensors::PlannerOverrun* o = sensors::ActiveAt(c.faults.planner_overruns, t)) {
+            late_command = out.command;  // fault: the command arrives late_cycles periods late
+            late_command_step = step + static_cast<long>(o->late_cycles) * s.physics_per_nav;
+            planner_busy_until_step = late_command_step;
+          } else {
+            command = out.command;
+          }
+          last_subgoal = out.subgoal_W;
+          last_state = out.state;
           row.subgoal_W = out.subgoal_W;
           row.state = out.state;
           row.times = out.times;
@@ -363,7 +423,7 @@ RunResult Simulation::Run(RunObserver* observer) {
           r.replans += out.replanned ? 1 : 0;
           if (out.replanned && !s.navigator->path().empty() &&
               (r.paths.empty() || r.paths.back().waypoints_W != s.navigator->path())) {
-            r.paths.push_back({t, s.navigator->path()});
+            r.paths.push_back({t, s.navigator->path(), out.plan_iterations, out.plan_ended_by});
           }
           if (!started) events |= kEventStart;
           started = true;
@@ -375,6 +435,8 @@ RunResult Simulation::Run(RunObserver* observer) {
             goal_index = out.goal_index;
             best_goal_distance = std::numeric_limits<double>::infinity();
           }
+        }
+        if (navigating) {
           const double speed = std::hypot(x.v_W.x(), x.v_W.y());
           speed_sum += speed;
           ++speed_samples;

@@ -68,6 +68,35 @@ void LidarFaults::Validate() const {
   }
 }
 
+void LoopFaults::Validate() const {
+  auto name = [](const char* list, size_t i) {
+    return std::string(list).append("[").append(std::to_string(i)).append("]");
+  };
+  for (size_t i = 0; i < lidar_frozen.size(); ++i) {
+    RequireInterval(lidar_frozen[i].start_s, lidar_frozen[i].end_s, name("lidar_frozen", i));
+  }
+  for (size_t i = 0; i < pose.size(); ++i) {
+    RequireInterval(pose[i].start_s, pose[i].end_s, name("pose", i));
+    if (!pose[i].offset_W.allFinite()) {
+      throw SensorConfigError(name("pose", i) + ".offset_W must be finite");
+    }
+    if (pose[i].offset_W.norm() > 100.0) {  // a choice: a jump, not a teleport
+      throw SensorConfigError(name("pose", i) + ".offset_W must be at most 100 m long");
+    }
+  }
+  for (size_t i = 0; i < rangefinder_stuck.size(); ++i) {
+    RequireInterval(rangefinder_stuck[i].start_s, rangefinder_stuck[i].end_s,
+                    name("rangefinder_stuck", i));
+  }
+  for (size_t i = 0; i < planner_overruns.size(); ++i) {
+    const std::string f = name("planner_overruns", i);
+    RequireInterval(planner_overruns[i].start_s, planner_overruns[i].end_s, f);
+    if (planner_overruns[i].late_cycles < 1 || planner_overruns[i].late_cycles > 100) {
+      throw SensorConfigError(f + ".late_cycles must be in [1, 100]");
+    }
+  }
+}
+
 std::uint64_t StreamSeed(std::uint64_t seed, std::string_view name, double stamp_s) {
   std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a of the stream name
   for (char c : name) {

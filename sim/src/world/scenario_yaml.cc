@@ -647,6 +647,7 @@ void VisitPlanner(V& v, NavigatorParams& n) {
   v.Field("clear_own_volume", &n.clear_own_volume);
   v.Field("rangefinder_margin_m", &n.rangefinder_margin_m);
   v.Field("goal_horizon", &n.goal_horizon);
+  v.Field("scan_timeout_s", &n.scan_timeout_s);
   v.Section("map", [&](V& m) {
     OccupancyMapParams& p = n.map;
     m.Field("resolution_m", &p.resolution_m);
@@ -759,6 +760,31 @@ void VisitLocalization(V& v, LocalizationConfig& l) {
   v.Check(l.drift_z_m_per_sqrt_s >= 0.0, "drift_z_m_per_sqrt_s", "must be >= 0");
   v.Check(l.drift_yaw_rad_per_sqrt_s >= 0.0, "drift_yaw_rad_per_sqrt_s", "must be >= 0");
   v.Check(l.fusion_weight >= 0.0 && l.fusion_weight <= 1.0, "fusion_weight", "must be in [0, 1]");
+}
+
+// The closed loop's faults (sensors::LoopFaults; the LiDAR's own are sensors.lidar.faults).
+template <class V>
+void VisitLoopFaults(V& v, sensors::LoopFaults& f) {
+  v.List("lidar_frozen", &f.lidar_frozen, [](V& d, sensors::LidarFrozen& e) {
+    d.Field("start_s", &e.start_s, true);
+    d.Field("end_s", &e.end_s, true);
+    d.Field("restamp", &e.restamp);
+  });
+  v.List("pose", &f.pose, [](V& d, sensors::PoseFault& e) {
+    d.Field("start_s", &e.start_s, true);
+    d.Field("end_s", &e.end_s, true);
+    d.Field("nan", &e.nan);
+    d.Field("offset_W", &e.offset_W);
+  });
+  v.List("rangefinder_stuck", &f.rangefinder_stuck, [](V& d, sensors::TimeInterval& e) {
+    d.Field("start_s", &e.start_s, true);
+    d.Field("end_s", &e.end_s, true);
+  });
+  v.List("planner_overruns", &f.planner_overruns, [](V& d, sensors::PlannerOverrun& e) {
+    d.Field("start_s", &e.start_s, true);
+    d.Field("end_s", &e.end_s, true);
+    d.Field("late_cycles", &e.late_cycles);
+  });
 }
 
 template <class V>
@@ -969,6 +995,7 @@ void VisitScenario(V& v, Scenario& s) {
   v.Section("vehicle", [&](V& ve) { ve.Field("controller_rate_hz", &s.controller_rate_hz); });
   v.Section("wind", [&](V& w) { VisitWind(w, s.wind); });
   v.Section("localization", [&](V& l) { VisitLocalization(l, s.localization); });
+  v.Section("faults", [&](V& f) { VisitLoopFaults(f, s.faults); });
   // The criteria's time limit defaults to the run's.
   if constexpr (V::kReading) s.criteria.time_limit_s = s.time_limit_s;
   v.Section("criteria", [&](V& c) {
@@ -1047,6 +1074,11 @@ Scenario ParseDocument(const YAML::Node& doc, const Context& ctx) {
     s.localization.Validate();  // the run module's own check (e.g. infinite intensities)
   } catch (const sensors::SensorConfigError& e) {
     located.Fail("localization", e.what());
+  }
+  try {
+    s.faults.Validate();
+  } catch (const sensors::SensorConfigError& e) {
+    located.Fail("faults", e.what());
   }
   vehicle::VehicleSimConfig vc;
   vc.controller.rate_hz = s.controller_rate_hz;

@@ -329,6 +329,7 @@ run::SimulationConfig ToSimulationConfig(const Scenario& scenario,
   c.lidar = scenario.sensors.lidar;
   c.rangefinder = scenario.sensors.rangefinder;
   c.localization = scenario.localization;
+  c.faults = scenario.faults;
   c.initial_hover_s = scenario.initial_hover_s;
   c.stuck_after_s = scenario.stuck_after_s;
   c.clearance_tolerance_m = scenario.clearance_tolerance_m;

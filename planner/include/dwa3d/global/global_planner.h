@@ -26,7 +26,9 @@ struct GlobalPlannerParams {
   GlobalVariant variant = GlobalVariant::kRrtStarSizeAware;
   std::uint32_t seed = 1;
   // Termination: after max_iterations RRT* iterations (reproducible) when > 0, and in any case
-  // after time_limit_s of wall-clock time (not reproducible when it is what stops the search).
+  // after time_limit_s of wall-clock time (not reproducible when it is what stops the search:
+  // GlobalPath::ended_by says which did; with an iteration budget, make the time limit a safety
+  // net, as the scenarios' 30 s).
   int max_iterations = 0;
   double time_limit_s = 1.0;
   bool stop_at_first_solution = false;  // end the search as soon as any path is found
@@ -50,6 +52,25 @@ struct GlobalPlannerParams {
   std::vector<std::string> Validate() const;  // "<field>: <reason>" per problem
 };
 
+// RRT* plans on a clearance grid over bounds_W (padded by the safety distance and two voxels) at
+// the map's resolution, 9 bytes a cell: at most kMaxGridCells cells (about 180 MB), a choice
+// (docs/hardening.md, "Global plans").
+inline constexpr double kMaxGridCells = 2e7;
+// The number of cells of that grid (as a double: it may not fit an integer).
+double GridCells(const GlobalPlannerParams& p, double resolution_m);
+// "bounds: <reason>" when the RRT* variants' grid at resolution_m has more than kMaxGridCells
+// cells; empty when it fits or for the naive planner (no grid).
+std::string CheckGridSize(const GlobalPlannerParams& p, double resolution_m);
+
+// Which condition ended a search. Only kTimeLimit depends on the wall clock.
+enum class Termination {
+  kNone,           // no search ran (the naive planner, or an endpoint refused before it)
+  kIterations,     // max_iterations reached
+  kFirstSolution,  // stop_at_first_solution and a path was found
+  kTimeLimit,      // time_limit_s of wall-clock time: the path depends on the machine's speed
+};
+const char* ToString(Termination t);  // "none", "iterations", "first_solution", "time_limit"
+
 struct GlobalPath {
   enum class Status { kOk, kNoPath } status = Status::kNoPath;
   std::string reason;                        // why there is no path (empty when kOk)
@@ -58,6 +79,7 @@ struct GlobalPath {
   double length_m = 0.0;
   double planning_time_s = 0.0;  // wall-clock, for reporting only
   unsigned iterations = 0;       // RRT* iterations run
+  Termination ended_by = Termination::kNone;
   bool ok() const { return status == Status::kOk; }
 };
 

@@ -63,6 +63,7 @@ struct SimulationConfig {
   }();
   std::string rangefinder_site = "rangefinder";
   sensors::LocalizationConfig localization;  // ground truth by default
+  sensors::LoopFaults faults;                // none by default (sensors/faults.h)
   // Scripted obstacles: each moves the mocap body of that name (run/mover.h) every physics step,
   // seen by the LiDAR and the clearance probe where it is.
   struct MovingBody {
@@ -120,6 +121,8 @@ struct TrajectorySample {
 struct PlannedPath {
   double t_s = 0.0;
   std::vector<Eigen::Vector3d> waypoints_W;
+  unsigned iterations = 0;                    // the global search's
+  Termination ended_by = Termination::kNone;  // kTimeLimit: decided by the wall clock
 };
 
 inline constexpr double kClearanceThresholds_m[] = {0.1, 0.2, 0.3, 0.5};

@@ -64,6 +64,49 @@ struct LidarFaults {
   void Validate() const;
 };
 
+// Faults of the closed loop around the sensors and the navigator (the scenario's top-level
+// `faults` section; the LiDAR's own outages, dropouts and dust are LidarFaults). Intervals are
+// [start_s, end_s) in simulated time; all off by default. What the navigator does about each:
+// docs/hardening.md "Faults".
+struct LidarFrozen {  // the last frame delivered before start_s is delivered again at each frame
+  double start_s = 0.0;
+  double end_s = 0.0;
+  bool restamp = false;  // false: republished as is (its stamp frozen); true: stamped anew
+};
+struct PoseFault {  // the navigator's pose estimate (and the sensor poses it sees) corrupted
+  double start_s = 0.0;
+  double end_s = 0.0;
+  bool nan = false;  // true: every component NaN; false: shifted by offset_W
+  Eigen::Vector3d offset_W = Eigen::Vector3d::Zero();
+};
+// A navigator cycle started inside overruns: its command reaches the drone late_cycles periods
+// late (the previous command is held meanwhile), and the late_cycles - 1 cycles between are
+// skipped (their LiDAR frames dropped); the next cycle starts when the late command arrives.
+struct PlannerOverrun {
+  double start_s = 0.0;
+  double end_s = 0.0;
+  int late_cycles = 1;
+};
+struct LoopFaults {
+  std::vector<LidarFrozen> lidar_frozen;
+  std::vector<PoseFault> pose;
+  std::vector<TimeInterval> rangefinder_stuck;  // each reading repeats the last one before
+  std::vector<PlannerOverrun> planner_overruns;
+
+  // Throws SensorConfigError naming the field.
+  void Validate() const;
+};
+
+// Whether t_s lies in [start_s, end_s) of one of `intervals` (anything with start_s, end_s);
+// the first such one, or null.
+template <class T>
+const T* ActiveAt(const std::vector<T>& intervals, double t_s) {
+  for (const T& i : intervals) {
+    if (t_s >= i.start_s && t_s < i.end_s) return &i;
+  }
+  return nullptr;
+}
+
 // 64-bit seed of stream `name` for the event at `stamp_s` (bit pattern of the double), derived
 // from `seed` by FNV-1a and SplitMix64. Streams with different names are independent.
 std::uint64_t StreamSeed(std::uint64_t seed, std::string_view name, double stamp_s);

@@ -188,6 +188,7 @@ struct Scenario {
   double controller_rate_hz = 250.0;  // vehicle: flight controller rate
   vehicle::WindConfig wind;
   LocalizationConfig localization;
+  sensors::LoopFaults faults;  // section `faults:` (the LiDAR's own: sensors.lidar.faults)
   Criteria criteria;
   render::SnapshotConfig snapshots;  // section `snapshots:`
   render::VideoConfig video;         // section `video:`
