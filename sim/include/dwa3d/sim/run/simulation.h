@@ -23,6 +23,9 @@
 // (one frame per cycle, as while navigating). Velocities, clearance, metrics and stuck detection
 // stay true.
 //
+// Faults (config.faults, sensors/faults.h; docs/hardening.md "Faults") corrupt what the
+// navigator is given (frames, pose, rangefinder) or delay its commands, in simulated time.
+//
 // Clearance is the distance from the drone's collision geoms to every other geom, every physics
 // step (run/clearance.h); a collision is a MuJoCo contact between the drone and another geom.
 //
