@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "../one_line.h"
 #include "../yaml_cpp.h"
 
 namespace dwa3d::sim::batch {
@@ -30,7 +31,7 @@ int LineOf(const YAML::Node& n) { return n.Mark().is_null() ? 1 : n.Mark().line 
 
 [[noreturn]] void Fail(const Context& ctx, int line, const std::string& key,
                        const std::string& reason) {
-  throw SweepError(ctx.source + ":" + std::to_string(line) + ": " + key + ": " + reason);
+  throw SweepError(OneLine(ctx.source + ":" + std::to_string(line) + ": " + key + ": " + reason));
 }
 
 // The entries of a mapping, in file order, rejecting non-scalar and duplicate keys.

@@ -8,6 +8,8 @@
 #include <numbers>
 #include <string>
 
+#include "../one_line.h"
+
 namespace dwa3d::sim::sensors {
 namespace {
 
@@ -23,7 +25,8 @@ class Reader {
 
   [[noreturn]] void Fail(const std::string& why, const std::string& key = "") const {
     const std::string where = key.empty() ? path_ : (path_.empty() ? key : path_ + "." + key);
-    throw SensorConfigError(file_ + ": " + (where.empty() ? "" : "key '" + where + "' ") + why);
+    throw SensorConfigError(
+        OneLine(file_ + ": " + (where.empty() ? "" : "key '" + where + "' ") + why));
   }
 
   void OnlyKeys(std::initializer_list<const char*> keys) const {

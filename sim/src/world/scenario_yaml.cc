@@ -2,6 +2,7 @@
 // a YAML::Node, with line marks, unknown-key and type checks) and the Writer (the effective
 // scenario) both walk it, so parsing, writing and the round trip cannot drift apart.
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "../one_line.h"
 #include "../yaml_cpp.h"
 #include "dwa3d/sim/world/scenario.h"
 
@@ -93,7 +95,7 @@ struct Context {
                         const std::string& reason) {
   const int line = ctx.override_mode || mark.is_null() ? 1 : mark.line + 1;
   const std::string where = ctx.override_mode ? std::string("--set") : ctx.source;
-  throw ScenarioError(where + ":" + std::to_string(line) + ": " + key + ": " + reason);
+  throw ScenarioError(OneLine(where + ":" + std::to_string(line) + ": " + key + ": " + reason));
 }
 
 // The mark of `dotted` (keys and list indices) below `node`: a map entry's key, a list element,
@@ -449,29 +451,70 @@ class Writer {
 
 // ---- visitors (one list of keys per struct) ----------------------------------------------------
 
-// MuJoCo 2.2's OBJ reader reads past its buffers when a file has normals (`vn`) and a face
-// vertex names none (`f 1 2 3`, `f 1/1 2/2 3/3`): found by tests/fuzz/fuzz_mesh_obj.
-bool ObjFaceWithoutNormal(const fs::path& file) {
+// MuJoCo 2.2's OBJ reader reads outside its buffers for a face index past the file's vertices,
+// texture coordinates or normals, and when a file has normals (`vn`) and a face vertex names
+// none (found by tests/fuzz/fuzz_mesh_obj): the reason such a file is refused, empty if none.
+std::string ObjMeshProblem(const fs::path& file) {
   std::string ext = file.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext != ".obj") return false;
+  if (ext != ".obj") return "";
+  // Two passes, no copy: positive indices may name what comes later in the file.
   std::ifstream in(file, std::ios::binary);
-  bool normals = false, bare_vertex = false;
+  long total[3] = {0, 0, 0};  // v, vt, vn
   for (std::string line; std::getline(in, line);) {
+    std::istringstream tokens(line);
+    std::string tag;
+    tokens >> tag;
+    if (tag == "v" || tag == "vt" || tag == "vn") ++total[tag == "v" ? 0 : tag == "vt" ? 1 : 2];
+  }
+  in.clear();
+  in.seekg(0);
+  const std::string name = file.filename().string();
+  long so_far[3] = {0, 0, 0};  // a negative index counts back from the last one so far
+  bool bare_vertex = false;    // a face vertex without a normal
+  std::size_t line_number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_number;
     std::istringstream tokens(line);
     std::string tag, vertex;
     tokens >> tag;
-    if (tag == "vn") normals = true;
+    if (tag == "v" || tag == "vt" || tag == "vn") ++so_far[tag == "v" ? 0 : tag == "vt" ? 1 : 2];
     if (tag != "f") continue;
     while (tokens >> vertex) {
-      const std::size_t second = vertex.find('/', vertex.find('/') + 1);
-      if (vertex.find('/') == std::string::npos || second == std::string::npos ||
-          second + 1 == vertex.size()) {
-        bare_vertex = true;
+      // "v", "v/vt", "v//vn", "v/vt/vn": the vertex index is required.
+      std::size_t begin = 0;
+      for (int k = 0; k < 3; ++k) {
+        const std::size_t end = std::min(vertex.find('/', begin), vertex.size());
+        const std::string part = vertex.substr(begin, end - begin);
+        if (part.empty()) {
+          bare_vertex |= k == 2;
+        } else {
+          long index = 0;
+          const auto [at, ec] = std::from_chars(part.data(), part.data() + part.size(), index);
+          const bool number = ec == std::errc() && at == part.data() + part.size();
+          if (number && index < 0) index += so_far[k] + 1;
+          if (!number || index < 1 || index > total[k]) {
+            return name + ":" + std::to_string(line_number) + ": face vertex '" + vertex +
+                   "' names a vertex, texture coordinate or normal that the file does not have";
+          }
+        }
+        if (part.empty() && k == 0) {
+          return name + ":" + std::to_string(line_number) + ": face vertex '" + vertex +
+                 "' has no vertex index";
+        }
+        if (end == vertex.size()) {
+          bare_vertex |= k < 2;
+          break;
+        }
+        begin = end + 1;
       }
     }
   }
-  return normals && bare_vertex;
+  if (total[2] > 0 && bare_vertex) {
+    return name +
+           ": an OBJ file with normals (vn) needs one on every face vertex (v//vn or v/vt/vn)";
+  }
+  return "";
 }
 
 template <class V>
@@ -566,9 +609,8 @@ void VisitObstacle(V& v, Obstacle& o) {
     case T::kMesh:
       v.Path("file", &o.file, true);
       if constexpr (V::kReading) {
-        v.Check(
-            !ObjFaceWithoutNormal(o.file), "file",
-            "an OBJ file with normals (vn) needs one on every face vertex (f v//vn or v/vt/vn)");
+        const std::string problem = ObjMeshProblem(o.file);
+        v.Check(problem.empty(), "file", problem);
       }
       v.Field("scale", &o.scale);
       CheckPositive(v, "scale", o.scale);

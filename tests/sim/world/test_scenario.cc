@@ -298,20 +298,24 @@ TEST(Scenario, RelativePathsResolveAgainstTheFile) {
 }
 
 // MuJoCo 2.2 reads past its buffers for such files (tests/fuzz/regressions/fuzz_mesh_obj).
-TEST(Scenario, ObjMeshWithNormalsNeedsThemOnEveryFaceVertex) {
+TEST(Scenario, ObjMeshIndicesAndNormalsAreChecked) {
   const fs::path dir = fs::temp_directory_path() / "dwa3d_test_scenario_obj";
   fs::create_directories(dir);
   const std::string v = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvn 0 0 1\n";
   { std::ofstream(dir / "bad.obj") << v << "f 1//1 3//1 2//1\nf 1 2 4\n"; }
-  { std::ofstream(dir / "good.obj") << v << "f 1//1 3//1 2//1\nf 1/1/1 2//1 4//1\n"; }
+  { std::ofstream(dir / "good.obj") << v << "vt 0 0\nf 1//1 3//1 2//1\nf 1/1/1 2//-1 4/-1/1\n"; }
   { std::ofstream(dir / "plain.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"; }
   const auto yaml = [](const std::string& file) {
     return "name: x\nworld:\n  obstacles:\n    - {name: m, type: mesh, pos_W: [1, 1, 1], file: " +
            file + "}\nmission: {goal_W: [1, 0, 1]}\n";
   };
   EXPECT_EQ(Message([&] { ParseScenario(yaml("bad.obj"), "s.yaml", dir); }),
-            "s.yaml:4: world.obstacles.0.file: an OBJ file with normals (vn) needs one on every "
-            "face vertex (f v//vn or v/vt/vn)");
+            "s.yaml:4: world.obstacles.0.file: bad.obj: an OBJ file with normals (vn) needs one on "
+            "every face vertex (v//vn or v/vt/vn)");
+  { std::ofstream(dir / "range.obj") << v << "f 1//1 3//1 2//2\n"; }
+  EXPECT_EQ(Message([&] { ParseScenario(yaml("range.obj"), "s.yaml", dir); }),
+            "s.yaml:4: world.obstacles.0.file: range.obj:6: face vertex '2//2' names a vertex, "
+            "texture coordinate or normal that the file does not have");
   EXPECT_NO_THROW(ParseScenario(yaml("good.obj"), "s.yaml", dir));
   EXPECT_NO_THROW(ParseScenario(yaml("plain.obj"), "s.yaml", dir));
   fs::remove_all(dir);

@@ -1,0 +1,3 @@
+name: s
+scenarios: [../tiny.yaml]
+"bad\nkey": 1
