@@ -7,7 +7,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
-add_library(dwa3d_sim_core src/mujoco_handle.cc src/atomic_file.cc)
+add_library(dwa3d_sim_core src/mujoco_handle.cc src/atomic_file.cc src/input_file.cc)
 target_include_directories(dwa3d_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(dwa3d_sim_core PUBLIC mujoco::mujoco Eigen3::Eigen)
 dwa3d_target_options(dwa3d_sim_core)

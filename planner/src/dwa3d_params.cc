@@ -5,6 +5,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "dwa3d/local/terms.h"
+
 namespace dwa3d {
 
 const char* ToString(CastBackend b) {
@@ -42,6 +44,96 @@ std::string Num(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
+}
+
+// Bounds on magnitudes and on the work of one plan (docs/hardening.md, "Limits"): absurd values
+// would otherwise take minutes or gigabytes per plan, or overflow the planner's integer grids.
+template <class Err>
+void CheckSizeLimits(const Dwa3dParams& p, Err&& err) {
+  struct Max {
+    const char* name;
+    double value, max;
+    const char* unit;
+  };
+  const Max maxima[] = {
+      {"control_period_s", p.control_period_s, 10.0, "s"},
+      {"prediction_dt_s", p.prediction_dt_s, 100.0, "s"},
+      {"window_horizon_s", p.window_horizon_s, 100.0, "s"},
+      {"r_search_m", p.r_search_m, 100.0, "m"},
+      {"r_drone_m", p.r_drone_m, 10.0, "m"},
+      {"h_drone_m", p.h_drone_m, 10.0, "m"},
+      {"swept_spacing_m", p.swept_spacing_m, 10.0, "m"},
+      {"v_max_x", p.v_max_x, 100.0, "m/s"},
+      {"v_max_z", p.v_max_z, 100.0, "m/s"},
+      {"w_max_z", p.w_max_z, 100.0, "rad/s"},
+      {"a_max_x", p.a_max_x, 1000.0, "m/s^2"},
+      {"a_max_z", p.a_max_z, 1000.0, "m/s^2"},
+      {"w_acc_max_z", p.w_acc_max_z, 1000.0, "rad/s^2"},
+  };
+  bool ok = true;
+  for (const Max& m : maxima) {
+    if (m.value > m.max) {
+      err(m.name, "must be at most " + Num(m.max) + " " + m.unit + " (a planner limit), got " +
+                      Num(m.value));
+      ok = false;
+    }
+  }
+  if (!ok) return;
+  // Beam rays (BeamAngles: 2 max/step + 1 values, plus both ends).
+  const double n_psi = 2.0 * std::floor(p.psi_max_beam_rad / p.delta_psi_rad + 1e-9) + 3.0;
+  const double n_theta = 2.0 * std::floor(p.theta_max_beam_rad / p.delta_theta_rad + 1e-9) + 3.0;
+  const double beam = n_psi * n_theta;
+  const char* finer_beam = n_psi >= n_theta ? "delta_psi_rad" : "delta_theta_rad";
+  if (beam > 1e4) {
+    err(finer_beam, "gives a beam of up to " + Num(beam) + " rays, more than the limit of 10000");
+    return;
+  }
+  // Candidates of the dynamic window, over any current velocity (each axis: its window clamped
+  // into V_s, on the step's grid).
+  struct Axis {
+    const char* step_name;
+    double range, step, v_max;
+  };
+  const double h = p.window_horizon_s;
+  const Axis axes[] = {
+      {"v_step_x", std::min(2.0 * p.a_max_x * h, p.v_max_x), p.v_step_x, p.v_max_x},
+      {"v_step_z", std::min(2.0 * p.a_max_z * h, 2.0 * p.v_max_z), p.v_step_z, p.v_max_z},
+      {"w_step_z", std::min(2.0 * p.w_acc_max_z * h, 2.0 * p.w_max_z), p.w_step_z, p.w_max_z},
+  };
+  double candidates = 1.0, most = 0.0;
+  const char* finest = axes[0].step_name;
+  for (const Axis& a : axes) {
+    if (a.v_max / a.step > 1e6) {
+      err(a.step_name, "must be at least 1e-6 of its maximum velocity (a planner limit)");
+      return;
+    }
+    const double n = std::floor(a.range / a.step + 1e-9) + 2.0;
+    candidates *= n;
+    if (n > most) {
+      most = n;
+      finest = a.step_name;
+    }
+  }
+  if (candidates > 1e4) {
+    err(finest, "gives a dynamic window of up to " + Num(candidates) +
+                    " candidates, more than the limit of 10000");
+    return;
+  }
+  // Swept check: lattice points of one chord, chords per candidate.
+  const double lattice =
+      (std::ceil(2.0 * p.r_drone_m / p.swept_spacing_m) + 1.0) *
+      (std::ceil(2.0 * std::max(0.5 * p.h_drone_m, p.r_drone_m) / p.swept_spacing_m) + 1.0);
+  if (p.swept_check && lattice > 1e3) {
+    err("swept_spacing_m",
+        "gives " + Num(lattice) + " rays per swept chord, more than the limit of 1000");
+    return;
+  }
+  const double chords = std::max(1.0, std::ceil(p.prediction_dt_s / kSweepChord_s));
+  const double rays = candidates * (beam + (p.swept_check ? chords * lattice : 0.0));
+  if (rays > 4e6) {
+    err(beam >= chords * lattice ? finer_beam : finest,
+        "gives up to " + Num(rays) + " rays per plan, more than the limit of 4e6");
+  }
 }
 
 }  // namespace
@@ -143,6 +235,8 @@ ValidationReport Validate(const Dwa3dParams& p) {
   if (p.cast_backend != CastBackend::kDense && p.cast_backend != CastBackend::kOctomap) {
     err("cast_backend", "must be dense or octomap");
   }
+  if (!r.ok()) return r;
+  CheckSizeLimits(p, err);
   if (!r.ok()) return r;
 
   auto warn = [&r](bool holds, const std::string& inequality, const std::string& values) {

@@ -4,8 +4,54 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+namespace dwa3d::sim::world {
+struct Scenario;
+}  // namespace dwa3d::sim::world
 
 namespace dwa3d::sim::apps {
+
+// One line for stderr: MuJoCo's and CLI11's messages may span several.
+inline std::string OneLine(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  for (char& c : s) {
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+  }
+  return s;
+}
+
+// --seed's check: digits only, at most 2^64 - 1 (CLI11 alone wraps "-1" and saturates past 2^64).
+inline CLI::Validator SeedText() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (text.empty() || text[0] == '-' || text[0] == '+' || r.ec != std::errc() ||
+            r.ptr != text.data() + text.size()) {
+          return "must be an integer in [0, 2^64 - 1], got '" + text + "'";
+        }
+        return std::string();
+      },
+      "SEED");
+}
+
+// A finite number check for options CLI11 would take as nan or inf.
+inline CLI::Validator FiniteNumber() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0;
+        const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (r.ec != std::errc() || r.ptr != text.data() + text.size() || !std::isfinite(v)) {
+          return "must be a finite number, got '" + text + "'";
+        }
+        return std::string();
+      },
+      "NUMBER");
+}
 
 void AddFlyCommand(CLI::App& app, int& exit_code);
 void AddLidarCommand(CLI::App& app, int& exit_code);
@@ -18,6 +64,11 @@ void AddReportCommand(CLI::App& app, int& exit_code);
 // The report step at the end of suite and sweep: writes DIR/report (report/report.h) and says
 // where on stdout; a failure is one line on stderr and never changes the caller's exit code.
 void WriteReportAtEnd(const std::string& dir, const char* command);
+// Where a MuJoCo error compiling the scenario's world comes from, as one stderr line: the
+// vehicle (compiled alone), the MJCF include (the world compiles without it), a mesh (named in
+// the message), else the world (run_command.cc).
+std::string LocateWorldError(const world::Scenario& scenario, const std::string& vehicle,
+                             const std::string& what);
 // Test only (hidden): crashes or hangs on purpose, for the sweep tests.
 void AddTestFaultCommand(CLI::App& app, int& exit_code);
 

@@ -1,5 +1,6 @@
 // dwa3d-sim: the simulator's command line. Usage errors exit 2.
 #include <iostream>
+#include <string>
 
 #include "commands.h"
 
@@ -19,8 +20,14 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    // One line (CLI11's own adds "Run with --help for more information.").
+    std::string what = e.what();
+    for (char& c : what) {
+      if (c == '\n') c = ' ';
+    }
+    std::cerr << "dwa3d-sim: " << what << " (see --help)\n";
+    return 2;
   }
   return exit_code;
 }

@@ -89,6 +89,10 @@ vehicle::WindConfig MakeWind(const FlyOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("wind options: ") + e.what());
   }
+  // The scenario's wind limit (docs/hardening.md, "Limits").
+  bool calm = wind.constant_W_mps.norm() <= 50.0 && wind.random.speed_max_mps <= 50.0;
+  for (const auto& g : wind.gusts) calm = calm && g.amplitude_W_mps.norm() <= 50.0;
+  if (!calm) throw InputError("wind options: every wind speed must be at most 50 m/s");
   return wind;
 }
 
@@ -122,14 +126,14 @@ int Fly(const FlyOptions& o) {
     config.wind = MakeWind(o);
     model = LoadModelFile(o.model);
   } catch (const std::exception& e) {  // InputError, MujocoError
-    std::cerr << "dwa3d-sim fly: " << e.what() << "\n";
+    std::cerr << "dwa3d-sim fly: " << OneLine(e.what()) << "\n";
     return 2;
   }
   std::unique_ptr<vehicle::VehicleSim> sim;
   try {
     sim = std::make_unique<vehicle::VehicleSim>(std::move(model), config);
   } catch (const std::exception& e) {
-    std::cerr << "dwa3d-sim fly: " << o.model << ": " << e.what() << "\n";
+    std::cerr << "dwa3d-sim fly: " << o.model << ": " << OneLine(e.what()) << "\n";
     return 2;
   }
   const double dt = sim->timestep_s();
@@ -188,12 +192,7 @@ void AddFlyCommand(CLI::App& app, int& exit_code) {
       ->delimiter(',')
       ->expected(2);
   fly->add_option("--seed", options->seed, "seed of the random gusts")
-      ->check(CLI::Validator(  // CLI11 would wrap "-3" into a huge unsigned value
-          [](std::string& text) {
-            return text.find('-') == std::string::npos ? std::string()
-                                                       : std::string("must not be negative");
-          },
-          ""))
+      ->check(SeedText())
       ->capture_default_str();
   fly->callback([options, &exit_code] {
     try {

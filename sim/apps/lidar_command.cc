@@ -82,6 +82,23 @@ int RunLidar(const LidarOptions& opt) {
   for (double v : opt.pose) {
     if (!std::isfinite(v)) throw InputError("--pose: every value must be finite");
   }
+  // Embree works in floats: positions past the coordinate limit (docs/hardening.md) are refused.
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(opt.pose[i]) > 1e4) throw InputError("--pose: x, y and z must be within +-1e4 m");
+    if (std::abs(opt.pose[i + 3]) > 100.0) {
+      throw InputError("--pose: roll, pitch and yaw must be within +-100 rad");
+    }
+  }
+  if (std::abs(opt.stamp_s) > 1e6) throw InputError("--stamp: must be within +-1e6 s");
+  // Both outputs' folders before any work, so that a refusal writes neither.
+  for (const std::string& f : {opt.out, opt.range_image}) {
+    const std::filesystem::path p(f);
+    std::error_code ec;
+    if (!f.empty() && !std::filesystem::is_directory(
+                          p.has_parent_path() ? p.parent_path() : std::filesystem::path("."), ec)) {
+      throw InputError(f + ": the output folder does not exist");
+    }
+  }
   sensors::Os0Config config =
       opt.config.empty() ? sensors::Os0Config{} : sensors::LoadOs0ConfigJson(opt.config);
   if (!opt.beams.empty()) config.beams = sensors::LoadOusterBeamIntrinsics(opt.beams);
@@ -140,8 +157,11 @@ void AddLidarCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--beams", opt->beams, "Ouster sensor metadata JSON with the beam angles");
   cmd->add_option("--range-image", opt->range_image, "also write the range image as CSV");
   cmd->add_option("--seed", opt->seed, "seed of the noise and fault streams")
+      ->check(SeedText())
       ->capture_default_str();
-  cmd->add_option("--stamp", opt->stamp_s, "frame time (s)")->capture_default_str();
+  cmd->add_option("--stamp", opt->stamp_s, "frame time (s)")
+      ->check(FiniteNumber())
+      ->capture_default_str();
   cmd->add_option("--exclude-body", opt->exclude_body,
                   "root body whose subtree the sensor does not see (\"\" for none)")
       ->capture_default_str();
@@ -149,7 +169,7 @@ void AddLidarCommand(CLI::App& app, int& exit_code) {
     try {
       exit_code = RunLidar(*opt);
     } catch (const std::exception& e) {
-      std::cerr << "dwa3d-sim lidar: " << e.what() << "\n";
+      std::cerr << "dwa3d-sim lidar: " << OneLine(e.what()) << "\n";
       exit_code = 2;
     }
   });

@@ -79,8 +79,8 @@ int Render(const RenderOptions& o) {
     std::cerr << "dwa3d-sim render: " << e.what() << "\n";
     return 2;
   }
-  if (!std::isfinite(o.time_s) || o.time_s < 0) {
-    std::cerr << "dwa3d-sim render: --time: must be a finite time >= 0 s\n";
+  if (!std::isfinite(o.time_s) || o.time_s < 0 || o.time_s > 3600) {
+    std::cerr << "dwa3d-sim render: --time: must be a time in [0, 3600] s\n";
     return 2;
   }
   const fs::path out = o.out;
@@ -89,9 +89,9 @@ int Render(const RenderOptions& o) {
     std::cerr << "dwa3d-sim render: " << out.string() << ": no such folder\n";
     return 2;
   }
-  // world.xml lives beside the frame while it is rendered (its includes are relative).
-  const fs::path work = (out.has_parent_path() ? out.parent_path() : fs::path(".")) /
-                        (".render-" + std::to_string(getpid()));
+  // world.xml lives in a temporary folder while the frame is rendered (its includes and meshes
+  // are absolute paths), never beside --out (which may be a device such as /dev/null).
+  const fs::path work = fs::temp_directory_path() / ("dwa3d-render-" + std::to_string(getpid()));
   struct Cleanup {
     fs::path dir;
     ~Cleanup() {
@@ -124,6 +124,9 @@ int Render(const RenderOptions& o) {
     return 0;
   } catch (const std::invalid_argument& e) {
     std::cerr << "dwa3d-sim render: " << o.scenario << ": " << e.what() << "\n";
+    return 2;
+  } catch (const MujocoError& e) {  // a mesh, the MJCF include or --vehicle MuJoCo refuses
+    std::cerr << "dwa3d-sim render: " << LocateWorldError(scenario, o.vehicle, e.what()) << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "dwa3d-sim render: internal error: " << e.what() << "\n";

@@ -5,6 +5,10 @@
 // scenario's snapshots section snapshots/, with --video video.mp4, with --record replay
 // replay.bin and world.json for dwa3d-sim report) into DIR.
 // Exit 0: the run passed its criteria; 1: it failed them; 2: bad input; 3: internal error.
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -39,6 +43,39 @@ struct RunOptions {
       (std::filesystem::path(DWA3D_SOURCE_DIR) / "models" / "hexarotor_f550.xml").string();
 };
 
+std::string FormatFps(double fps) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", fps);
+  return buf;
+}
+
+// A file in the system's temporary folder, removed with this object.
+class TempFile {
+ public:
+  explicit TempFile(const std::string& contents) {
+    std::string name = "dwa3d-world-XXXXXX";
+    const fs::path tmpl = fs::temp_directory_path() / name;
+    std::string buf = tmpl.string();
+    const int fd = ::mkstemp(buf.data());
+    if (fd < 0) throw std::runtime_error(buf + ": cannot create a temporary file");
+    const bool ok =
+        ::write(fd, contents.data(), contents.size()) == static_cast<ssize_t>(contents.size());
+    ::close(fd);
+    path_ = buf;
+    if (!ok) throw std::runtime_error(buf + ": cannot write a temporary file");
+  }
+  ~TempFile() {
+    std::error_code ec;
+    fs::remove(path_, ec);
+  }
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
 int Run(const RunOptions& o) {
   world::Scenario scenario;
   try {
@@ -47,12 +84,45 @@ int Run(const RunOptions& o) {
     if (o.seed) world::ApplyOverride(&scenario, "seed=" + std::to_string(*o.seed));
     if (o.snapshots) world::ApplyOverride(&scenario, "snapshots.enabled=true");
     if (o.video) world::ApplyOverride(&scenario, "video.enabled=true");
-    if (o.video_fps) world::ApplyOverride(&scenario, "video.fps=" + std::to_string(*o.video_fps));
+    if (o.video_fps) world::ApplyOverride(&scenario, "video.fps=" + FormatFps(*o.video_fps));
   } catch (const world::ScenarioError& e) {
     std::cerr << "dwa3d-sim run: " << e.what() << "\n";
     return 2;
   }
   const fs::path out = o.out;
+  // Everything that can refuse the input runs before anything is written to `out`: the world is
+  // built and compiled in memory, and the simulation is set up from a temporary copy of it.
+  std::string world_xml;
+  ModelPtr model;
+  std::optional<run::Simulation> sim;
+  run::SimulationConfig config;
+  try {
+    world_xml = world::BuildWorldMjcf(scenario, o.vehicle);
+    model = LoadModelString(world_xml, "world.xml");
+    render::CheckRenderConfig(*model, scenario.snapshots, scenario.video,
+                              run::SimulationConfig{}.vehicle_body);
+    const TempFile tmp(world_xml);
+    config = world::ToSimulationConfig(scenario, tmp.path());
+    sim.emplace(config);
+  } catch (const world::ScenarioError& e) {
+    std::cerr << "dwa3d-sim run: " << e.what() << "\n";
+    return 2;
+  } catch (const MujocoError& e) {
+    std::cerr << "dwa3d-sim run: " << LocateWorldError(scenario, o.vehicle, e.what()) << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    // The simulation's own checks against the vehicle model (e.g. the controller rate must
+    // divide its physics step), located at the scenario key they concern.
+    const std::string what = OneLine(e.what());
+    const std::string key =
+        what.find("controller") != std::string::npos ? "vehicle.controller_rate_hz" : "(scenario)";
+    std::cerr << "dwa3d-sim run: " << o.scenario << ":" << world::KeyLine(o.scenario, key) << ": "
+              << key << ": " << what << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "dwa3d-sim run: internal error: " << OneLine(e.what()) << "\n";
+    return 3;
+  }
   try {
     std::error_code ec;
     fs::create_directories(out, ec);
@@ -60,16 +130,12 @@ int Run(const RunOptions& o) {
       std::cerr << "dwa3d-sim run: " << out.string() << ": cannot create the folder\n";
       return 2;
     }
-    const fs::path vehicle = o.vehicle;
     const fs::path world_file = out / "world.xml";
-    WriteFileAtomically(world_file, world::BuildWorldMjcf(scenario, vehicle));
-    run::SimulationConfig config = world::ToSimulationConfig(scenario, world_file);
+    WriteFileAtomically(world_file, world_xml);
+    config.world_mjcf = world_file;
     const bool replay = o.record == "replay";  // CLI11 checks the value
     config.record_evaluations = replay;
 
-    const ModelPtr model = LoadModelFile(world_file);
-    render::CheckRenderConfig(*model, scenario.snapshots, scenario.video, config.vehicle_body);
-    run::Simulation sim(config);
     std::optional<render::RunRenderer> renderer;
     if (scenario.snapshots.enabled || scenario.video.enabled) {
       renderer.emplace(scenario.snapshots, scenario.video, out);
@@ -84,9 +150,9 @@ int Run(const RunOptions& o) {
       observers.push_back(&*recorder);
     }
     report::ObserverList all(observers);
-    const run::RunResult result = sim.Run(observers.empty()       ? nullptr
-                                          : observers.size() == 1 ? observers[0]
-                                                                  : &all);
+    const run::RunResult result = sim->Run(observers.empty()       ? nullptr
+                                           : observers.size() == 1 ? observers[0]
+                                                                   : &all);
 
     run::PassCriteria criteria = world::ToPassCriteria(scenario);
     if (!criteria.avoidance.empty()) {
@@ -120,6 +186,10 @@ int Run(const RunOptions& o) {
     const nlohmann::json render_report = renderer ? renderer->Report() : nlohmann::json::object();
     extra.update(render_report);
     if (recorder) extra["replay"] = recorder->Write(out);
+    // Peak resident memory of the process (a host measure like loop_time_s, not simulated).
+    rusage usage{};
+    ::getrusage(RUSAGE_SELF, &usage);
+    extra["peak_memory_mb"] = std::round(static_cast<double>(usage.ru_maxrss) / 1024.0 * 10) / 10;
     run::WriteRun(out, result,
                   {{"scenario.effective.yaml", world::EffectiveScenarioYaml(scenario)}}, extra);
 
@@ -150,16 +220,44 @@ int Run(const RunOptions& o) {
     for (const std::string& f : verdict.failures) std::printf("  failed: %s\n", f.c_str());
     std::printf("  results in %s\n", out.string().c_str());
     return verdict.pass ? 0 : 1;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "dwa3d-sim run: " << o.scenario << ": " << e.what() << "\n";
-    return 2;
   } catch (const std::exception& e) {
-    std::cerr << "dwa3d-sim run: internal error: " << e.what() << "\n";
+    std::cerr << "dwa3d-sim run: internal error: " << OneLine(e.what()) << "\n";
     return 3;
   }
 }
 
 }  // namespace
+
+std::string LocateWorldError(const world::Scenario& s, const std::string& vehicle,
+                             const std::string& what) {
+  const std::string vehicle_path =
+      fs::absolute(vehicle).lexically_normal().relative_path().string();
+  try {
+    LoadModelFile(vehicle);
+    if (what.find(vehicle_path) != std::string::npos) throw MujocoError(what);  // as an include
+  } catch (const MujocoError& e) {
+    return "--vehicle: " + vehicle + ": MuJoCo cannot load it: " + OneLine(e.what());
+  }
+  std::string key = "world";
+  if (!s.world.mjcf_include.empty()) {
+    world::Scenario without = s;
+    without.world.mjcf_include.clear();
+    try {
+      LoadModelString(world::BuildWorldMjcf(without, vehicle), "world.xml");
+      key = "world.mjcf_include";
+    } catch (const std::exception&) {
+    }
+  }
+  for (std::size_t i = 0; i < s.world.obstacles.size() && key == "world"; ++i) {
+    // BuildWorldMjcf names a mesh asset NAME_mesh.
+    if (s.world.obstacles[i].type == world::ObstacleType::kMesh &&
+        what.find("name = " + s.world.obstacles[i].name + "_mesh") != std::string::npos) {
+      key = "world.obstacles." + std::to_string(i) + ".file";
+    }
+  }
+  return s.source_file.string() + ":" + std::to_string(world::KeyLine(s.source_file, key)) + ": " +
+         key + ": MuJoCo cannot load the world: " + OneLine(what);
+}
 
 void AddRunCommand(CLI::App& app, int& exit_code) {
   auto options = std::make_shared<RunOptions>();
@@ -167,11 +265,12 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("scenario", options->scenario, "scenario file (YAML)")->required();
   cmd->add_option("--out", options->out, "results folder")->required();
   cmd->add_option("--set", options->overrides, "override a scenario key: key.path=value");
-  cmd->add_option("--seed", options->seed, "override the scenario's seed");
+  cmd->add_option("--seed", options->seed, "override the scenario's seed")->check(SeedText());
   cmd->add_flag("--snapshots", options->snapshots,
                 "render snapshots (the scenario's snapshots section, or its defaults)");
   cmd->add_flag("--video", options->video, "record video.mp4 of the video camera (ffmpeg)");
-  cmd->add_option("--video-fps", options->video_fps, "video frame rate (simulated time)");
+  cmd->add_option("--video-fps", options->video_fps, "video frame rate (simulated time)")
+      ->check(FiniteNumber());
   cmd->add_option("--record", options->record,
                   "record more for dwa3d-sim report: replay (DWA-3D candidates, beam, LiDAR, map "
                   "voxels into replay.bin, the world into world.json)")

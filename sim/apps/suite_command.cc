@@ -166,7 +166,9 @@ void AddSuiteCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", options->out, "results folder (one subfolder per scenario)")->required();
   cmd->add_option("--set", options->overrides, "override a key in every scenario: key.path=value");
   cmd->add_option("--timeout-s", options->timeout_s,
-                  "wall-clock limit per scenario in seconds, then it is killed (0: none)");
+                  "wall-clock limit per scenario in seconds, then it is killed (0: none)")
+      ->check(FiniteNumber())
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-report", options->no_report, "do not write OUT/report (dwa3d-sim report)");
   cmd->callback([options, &exit_code] { exit_code = Suite(*options); });
 }

@@ -363,6 +363,8 @@ void AddSweepCommand(CLI::App& app, int& exit_code) {
                 "write the manifest and list the runs to do, run nothing");
   cmd->add_option("--progress-every-s", o->progress_every_s,
                   "seconds between progress lines when stdout is not a terminal")
+      ->check(FiniteNumber())
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_flag("--no-report", o->no_report, "do not write OUT/report (dwa3d-sim report)");
   cmd->callback([o, &exit_code] { exit_code = Sweep(*o); });

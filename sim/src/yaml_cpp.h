@@ -12,6 +12,23 @@
 
 namespace dwa3d::sim {
 
+// Whether `n` has at most `budget` nodes (counting every visit: aliases repeat their target, so
+// an alias bomb, a few lines that expand exponentially, is caught before anything expands it).
+inline bool WithinNodes(const YAML::Node& n, std::size_t* budget, int depth = 0) {
+  if (*budget == 0 || depth > 64) return false;
+  --*budget;
+  if (n.IsSequence() || n.IsMap()) {
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      if (n.IsSequence() ? !WithinNodes(*it, budget, depth + 1)
+                         : !WithinNodes(it->first, budget, depth + 1) ||
+                               !WithinNodes(it->second, budget, depth + 1)) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
 // "path.key" ("key" at the top level).
 inline std::string JoinKey(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;

@@ -142,7 +142,7 @@ def main():
     total, failed, peak_seen = 0, [], 0.0
     slowest = (0.0, "")
     for program in programs:
-        exe = os.path.join(args.bin, program)
+        exe = os.path.abspath(os.path.join(args.bin, program))
         if not os.access(exe, os.X_OK):
             print(f"{exe}: not built", file=sys.stderr)
             return 1

@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "../planner/support/run_command.h"
@@ -33,6 +35,33 @@ TEST(RunCli, BadScenarioFilesExit2WithFileAndLineAndWriteNothing) {
     EXPECT_FALSE(fs::exists(out / "summary.json")) << e.path();
   }
   EXPECT_GE(files, 20);
+}
+
+// A world of 2950 boxes (within the geom limit, docs/hardening.md) flies: 10,000 were an internal
+// error (MuJoCo's contact buffer and stack), and summary.json reports the peak memory.
+TEST(RunCli, AWorldOfAlmostThreeThousandBoxesRunsAndReportsItsPeakMemory) {
+  const fs::path dir = OutDir("boxes");
+  fs::create_directories(dir);
+  std::string yaml =
+      "name: ten_thousand_boxes\ntime_limit_s: 1\nworld:\n"
+      "  arena: {type: box, min_W: [-21, -21, 0], max_W: [21, 21, 4]}\n  obstacles:\n";
+  for (int i = 0; i < 50; ++i) {
+    for (int j = 0; j < 59; ++j) {
+      char line[128];
+      std::snprintf(line, sizeof line,
+                    "  - {name: b%d, type: box, pos_W: [%.1f, %.1f, 3.8], size_m: [.1, .1, .1]}\n",
+                    i * 59 + j, -19.8 + 0.8 * i, -19.8 + 0.6 * j);
+      yaml += line;
+    }
+  }
+  yaml += "start: {pos_W: [0, 0, 1]}\nmission: {goal_W: [2, 0, 1]}\n";
+  { std::ofstream(dir / "boxes.yaml") << yaml; }
+  const CommandResult r =
+      RunCommand(kExe, "run " + (dir / "boxes.yaml").string() + " --out " + (dir / "out").string());
+  EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.exit_code << ": " << r.err;
+  const auto summary = nlohmann::json::parse(Slurp(dir / "out" / "summary.json"));
+  EXPECT_GT(summary["peak_memory_mb"].get<double>(), 10.0);
+  fs::remove_all(dir);
 }
 
 TEST(RunCli, BadOverrideExits2) {

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "../yaml_cpp.h"
+#include "dwa3d/sim/input_file.h"
 
 namespace dwa3d::sim::batch {
 namespace {
@@ -20,6 +21,10 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kManifestFormat = "dwa3d-sweep-manifest/1";
+
+// Limits (docs/hardening.md, "Limits"): a sweep is expanded and validated whole before it runs.
+constexpr std::size_t kMaxRuns = 10000;       // scenarios x grid points x seeds
+constexpr std::size_t kMaxValueNodes = 1000;  // YAML nodes of one value (a list, a map)
 
 struct Context {
   std::string source;
@@ -76,6 +81,11 @@ std::string ValueText(const YAML::Node& n) {
 
 SweepValue Value(const Context& ctx, const YAML::Node& n, const std::string& key) {
   if (!n.IsDefined() || n.IsNull()) Fail(ctx, LineOf(n), key, "a value is required");
+  std::size_t budget = kMaxValueNodes;
+  if (!WithinNodes(n, &budget)) {
+    Fail(ctx, LineOf(n), key,
+         "too large a value (more than " + std::to_string(kMaxValueNodes) + " YAML nodes)");
+  }
   return {ValueText(n), LineOf(n)};
 }
 
@@ -145,6 +155,11 @@ SweepFile ParseDocument(const YAML::Node& doc, const Context& ctx) {
           if (!av.IsSequence() || av.size() == 0) {
             Fail(ctx, LineOf(av), where, "expected a non-empty list of values");
           }
+          if (av.size() > kMaxRuns) {
+            Fail(ctx, LineOf(av), where,
+                 std::to_string(av.size()) + " values, more than a sweep's " +
+                     std::to_string(kMaxRuns) + " runs");
+          }
           if (!axis.values.empty() && av.size() != axis.size()) {
             Fail(ctx, LineOf(av), where,
                  "zipped with " + axis.keys.front() + ": " + std::to_string(av.size()) +
@@ -163,6 +178,11 @@ SweepFile ParseDocument(const YAML::Node& doc, const Context& ctx) {
       sw.seeds.clear();
       if (v.IsSequence()) {
         if (v.size() == 0) Fail(ctx, LineOf(v), key, "expected at least one seed");
+        if (v.size() > kMaxRuns) {
+          Fail(ctx, LineOf(v), key,
+               std::to_string(v.size()) + " seeds, more than a sweep's " +
+                   std::to_string(kMaxRuns) + " runs");
+        }
         std::set<std::uint64_t> seen;
         for (std::size_t i = 0; i < v.size(); ++i) {
           const std::string where = JoinKey(key, std::to_string(i));
@@ -179,7 +199,10 @@ SweepFile ParseDocument(const YAML::Node& doc, const Context& ctx) {
             first = ToUint64(ctx, sv, where);
           } else if (sk.Scalar() == "count") {
             count = ToUint64(ctx, sv, where);
-            if (count == 0 || count > 1000000) Fail(ctx, LineOf(sv), where, "must be in [1, 1e6]");
+            if (count == 0 || count > kMaxRuns) {
+              Fail(ctx, LineOf(sv), where,
+                   "must be in [1, " + std::to_string(kMaxRuns) + "] (a sweep's runs)");
+            }
             have_count = true;
           } else {
             Fail(ctx, LineOf(sk), where, "unknown key (expected first, count)");
@@ -208,15 +231,23 @@ SweepFile ParseDocument(const YAML::Node& doc, const Context& ctx) {
   }
   if (!have_name) Fail(ctx, LineOf(doc), "name", "required");
   if (!have_scenarios) Fail(ctx, LineOf(doc), "scenarios", "required");
+  // Every factor is at most kMaxRuns, so the running product cannot overflow.
+  std::size_t runs = sw.scenarios.size() * sw.seeds.size();
+  for (std::size_t a = 0; a < sw.grid.size() && runs <= kMaxRuns; ++a) runs *= sw.grid[a].size();
+  if (runs > kMaxRuns) {
+    Fail(ctx, LineOf(doc[sw.grid.empty() ? "seeds" : "grid"]), sw.grid.empty() ? "seeds" : "grid",
+         "more than " + std::to_string(kMaxRuns) +
+             " runs (scenarios x grid points x seeds); split the sweep");
+  }
   return sw;
 }
 
 std::string ReadFile(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::runtime_error(file.string() + ": cannot open");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  try {
+    return ReadInputFile(file);
+  } catch (const InputFileError& e) {
+    throw std::runtime_error(file.string() + ": " + e.what());
+  }
 }
 
 // The sweep file's line and key path for a scenario error that names `error_key`.
@@ -246,8 +277,9 @@ SweepFile LoadSweepFile(const fs::path& file) {
   std::string text;
   try {
     text = ReadFile(file);
-  } catch (const std::runtime_error&) {
-    throw SweepError(file.string() + ":1: (file): cannot open");
+  } catch (const std::runtime_error& e) {
+    throw SweepError(file.string() +
+                     ":1: (file): " + std::string(e.what()).substr(file.string().size() + 2));
   }
   return ParseSweepFile(text, file.string(), fs::absolute(file).parent_path());
 }

@@ -94,7 +94,8 @@ void SimulationConfig::Validate() const {
   Require(Positive(navigator_period_s), "navigator_period_s", "must be finite and > 0");
   Require(std::isfinite(initial_hover_s) && initial_hover_s >= 0, "initial_hover_s",
           "must be >= 0");
-  Require(Positive(time_limit_s), "time_limit_s", "must be finite and > 0");
+  // At most 1e6 s: the step count (time / timestep) must fit a long (docs/hardening.md).
+  Require(Positive(time_limit_s) && time_limit_s <= 1e6, "time_limit_s", "must be in (0, 1e6] s");
   Require(Positive(clearance_range_m), "clearance_range_m", "must be finite and > 0");
   Require(std::isfinite(clearance_tolerance_m) && clearance_tolerance_m >= 0.0 &&
               clearance_tolerance_m <= 0.05,

@@ -8,6 +8,8 @@
 #include <random>
 #include <string>
 
+#include "dwa3d/sim/input_file.h"
+
 namespace dwa3d::sim::sensors {
 namespace {
 
@@ -72,8 +74,12 @@ void BeamIntrinsics::Validate() const {
 
 BeamIntrinsics LoadOusterBeamIntrinsics(const std::filesystem::path& json_path) {
   const std::string file = json_path.string();
-  std::ifstream in(json_path);
-  if (!in) throw SensorConfigError(file + ": cannot open the beam metadata file");
+  std::string in;
+  try {
+    in = ReadInputFile(json_path);  // capped (docs/hardening.md, "Limits")
+  } catch (const InputFileError& e) {
+    throw SensorConfigError(file + ": the beam metadata file: " + e.what());
+  }
   nlohmann::json root;
   try {
     root = nlohmann::json::parse(in);

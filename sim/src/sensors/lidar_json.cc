@@ -8,6 +8,8 @@
 #include <numbers>
 #include <string>
 
+#include "dwa3d/sim/input_file.h"
+
 namespace dwa3d::sim::sensors {
 namespace {
 
@@ -121,8 +123,12 @@ void ReadFaults(const Reader& r, LidarFaults& f) {
 
 Os0Config LoadOs0ConfigJson(const std::filesystem::path& json_path) {
   const std::string file = json_path.string();
-  std::ifstream in(json_path);
-  if (!in) throw SensorConfigError(file + ": cannot open the LiDAR config file");
+  std::string in;
+  try {
+    in = ReadInputFile(json_path);  // capped (docs/hardening.md, "Limits")
+  } catch (const InputFileError& e) {
+    throw SensorConfigError(file + ": the LiDAR config file: " + e.what());
+  }
   json root;
   try {
     root = json::parse(in);

@@ -4,7 +4,9 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
+#include <sstream>
+
+#include "dwa3d/sim/input_file.h"
 
 namespace dwa3d::sim::vehicle {
 namespace {
@@ -71,6 +73,9 @@ CommandSchedule ParseCommandCsv(std::istream& in, const std::string& file_name) 
     if (times.empty() && v[0] != 0.0) fail("the first row must start at t=0");
     if (!times.empty() && v[0] <= times.back()) fail("t must strictly increase");
     if (v[0] > kMaxCommandDuration_s) fail("t beyond the 3600 s limit");
+    // The command limits (docs/hardening.md, "Limits"): far above what the airframe can fly.
+    if (std::abs(v[1]) > 50.0 || std::abs(v[2]) > 50.0) fail("vx and vz must be within +-50 m/s");
+    if (std::abs(v[3]) > 20.0) fail("wz must be within +-20 rad/s");
     times.push_back(v[0]);
     rows.push_back(VelocityCommand{v[1], v[2], v[3]});
   }
@@ -89,8 +94,13 @@ CommandSchedule ParseCommandCsv(std::istream& in, const std::string& file_name) 
 }
 
 CommandSchedule LoadCommandCsv(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ":0: cannot open the file");
+  std::string text;
+  try {
+    text = ReadInputFile(path);
+  } catch (const InputFileError& e) {
+    throw InputError(path.string() + ":0: " + e.what());
+  }
+  std::istringstream in(text);
   return ParseCommandCsv(in, path.string());
 }
 

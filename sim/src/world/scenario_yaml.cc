@@ -2,20 +2,36 @@
 // a YAML::Node, with line marks, unknown-key and type checks) and the Writer (the effective
 // scenario) both walk it, so parsing, writing and the round trip cannot drift apart.
 
+#include <Eigen/Geometry>
+#include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <set>
 #include <sstream>
 
 #include "../yaml_cpp.h"
+#include "dwa3d/sim/input_file.h"
 #include "dwa3d/sim/world/scenario.h"
 
 namespace dwa3d::sim::world {
 namespace {
 
 namespace fs = std::filesystem;
+
+// ---- limits (docs/hardening.md, "Limits") -------------------------------------------------------
+
+constexpr std::size_t kMaxListLength = 10000;  // any list: obstacles, waypoints, gusts, times...
+constexpr double kMaxMagnitude = 1e6;          // any number
+constexpr double kMaxCoordinate_m = 1e4;       // any position, the arena's corners (10 km)
+constexpr double kMaxArenaVoxels = 2.5e7;      // arena volume / resolution^3 (clearance grid)
+constexpr double kMaxTimeLimit_s = 3600.0;     // simulated time of one run
+constexpr double kMaxAngle_rad = 100.0;        // yaw angles (about 16 turns)
+constexpr double kMaxWind_mps = 50.0;          // constant wind, gusts, random gusts (each)
+constexpr double kMaxDrift = 1.0;              // odometry drift, per sqrt(s)
+constexpr std::size_t kMaxNameBytes = 256;
 
 // ---- enums -------------------------------------------------------------------------------------
 
@@ -210,7 +226,19 @@ class Reader {
     }
   }
   void Field(const std::string& key, std::string* v, bool required = false) {
-    if (auto n = Get(key, required)) *v = Scalar(n, key);
+    if (auto n = Get(key, required)) {
+      *v = Scalar(n, key);
+      // Names become MJCF names and file names: no control characters (a NUL ends a C string).
+      for (const char c : *v) {
+        const bool text = key == "description" && (c == '\t' || c == '\n');
+        if (static_cast<unsigned char>(c) < 0x20 && !text) {
+          Throw(*ctx_, n.Mark(), Key(key), "must not contain control characters");
+        }
+      }
+      if (v->size() > kMaxNameBytes && key != "description") {
+        Throw(*ctx_, n.Mark(), Key(key), "longer than 256 bytes");
+      }
+    }
   }
   void Field(const std::string& key, Eigen::Vector3d* v, bool required = false) {
     if (auto n = Get(key, required)) *v = ToVector(n, key);
@@ -218,6 +246,7 @@ class Reader {
   void Field(const std::string& key, std::vector<Eigen::Vector3d>* v, bool required = false) {
     if (auto n = Get(key, required)) {
       if (!n.IsSequence()) Throw(*ctx_, n.Mark(), Key(key), "expected a list of [x, y, z]");
+      CheckLength(n, key);
       v->clear();
       for (std::size_t i = 0; i < n.size(); ++i) {
         v->push_back(ToVector(n[i], key + "." + std::to_string(i)));
@@ -227,6 +256,7 @@ class Reader {
   void Field(const std::string& key, std::vector<double>* v, bool required = false) {
     if (auto n = Get(key, required)) {
       if (!n.IsSequence()) Throw(*ctx_, n.Mark(), Key(key), "expected a list of numbers");
+      CheckLength(n, key);
       v->clear();
       for (std::size_t i = 0; i < n.size(); ++i) {
         v->push_back(ToDouble(n[i], key + "." + std::to_string(i), false));
@@ -236,6 +266,7 @@ class Reader {
   void Field(const std::string& key, std::vector<std::string>* v, bool required = false) {
     if (auto n = Get(key, required)) {
       if (!n.IsSequence()) Throw(*ctx_, n.Mark(), Key(key), "expected a list of names");
+      CheckLength(n, key);
       v->clear();
       for (std::size_t i = 0; i < n.size(); ++i) {
         v->push_back(Scalar(n[i], key + "." + std::to_string(i)));
@@ -287,6 +318,7 @@ class Reader {
   void List(const std::string& key, std::vector<T>* v, F&& fn) {
     if (auto n = Get(key, false)) {
       if (!n.IsSequence()) Throw(*ctx_, n.Mark(), Key(key), "expected a list");
+      CheckLength(n, key);
       v->clear();
       for (std::size_t i = 0; i < n.size(); ++i) {
         Reader child(n[i], Key(key) + "." + std::to_string(i), ctx_);
@@ -312,6 +344,14 @@ class Reader {
     if (!n.IsScalar()) Throw(*ctx_, n.Mark(), Key(key), "expected a scalar");
     return n.Scalar();
   }
+  // A list node of at most kMaxListLength elements.
+  void CheckLength(const YAML::Node& n, const std::string& key) const {
+    if (n.size() > kMaxListLength) {
+      Throw(*ctx_, MarkOf(key), Key(key),
+            std::to_string(n.size()) + " elements, more than the limit of " +
+                std::to_string(kMaxListLength));
+    }
+  }
   double ToDouble(const YAML::Node& n, const std::string& key, bool allow_inf) const {
     const std::string s = Scalar(n, key);
     double out = 0.0;
@@ -334,6 +374,9 @@ class Reader {
     }
     if (std::isnan(out) || (!allow_inf && !std::isfinite(out))) {
       Throw(*ctx_, n.Mark(), Key(key), allow_inf ? "must not be NaN" : "must be finite");
+    }
+    if (std::isfinite(out) && std::abs(out) > kMaxMagnitude) {
+      Throw(*ctx_, n.Mark(), Key(key), "out of range: " + s + " (numbers are at most 1e6)");
     }
     return out;
   }
@@ -457,6 +500,54 @@ void CheckPositive(V& v, const std::string& key, const Eigen::Vector3d& x) {
   v.Check((x.array() > 0.0).all(), key, "every component must be > 0");
 }
 
+// What is wrong with a mesh file, or "": the checks MuJoCo would otherwise fail on (as an
+// internal-looking error), and the mesh limits (docs/hardening.md, "Limits").
+constexpr std::uint32_t kMaxMeshTriangles = 200000;
+std::string MeshProblem(const fs::path& file) {
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(file, ec);
+  if (ec) return "cannot read " + file.string();
+  if (size > kMaxMeshFileBytes) return "larger than 64 MiB (the mesh limit)";
+  std::string ext = file.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".stl") {
+    std::ifstream in(file, std::ios::binary);
+    char header[84] = {};
+    if (size < 84 || !in.read(header, sizeof header)) {
+      return "not a binary STL (shorter than its 84-byte header)";
+    }
+    std::uint32_t n = 0;
+    std::memcpy(&n, header + 80, sizeof n);  // little endian, as x86 and arm64
+    if (n == 0) return "an STL without triangles";
+    if (84 + 50 * static_cast<std::uintmax_t>(n) != size) {
+      return "not a binary STL: its header counts " + std::to_string(n) + " triangles (" +
+             std::to_string(84 + 50 * static_cast<std::uintmax_t>(n)) + " bytes), the file has " +
+             std::to_string(size) + " bytes (ASCII STL is not supported)";
+    }
+    if (n > kMaxMeshTriangles) return "more than 200000 triangles (the mesh limit)";
+    return "";
+  }
+  if (ext == ".obj") {
+    std::string text;
+    try {
+      text = ReadInputFile(file, kMaxMeshFileBytes);
+    } catch (const InputFileError& e) {
+      return e.what();
+    }
+    std::size_t vertices = 0, faces = 0;
+    std::istringstream lines(text);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind("v ", 0) == 0) ++vertices;
+      if (line.rfind("f ", 0) == 0) ++faces;
+    }
+    if (vertices < 3 || faces == 0) return "an OBJ without faces (no 'v' and 'f' lines)";
+    if (faces > kMaxMeshTriangles) return "more than 200000 faces (the mesh limit)";
+    return "";
+  }
+  if (ext == ".msh") return "";
+  return "must be an .stl, .obj or .msh file";
+}
+
 template <class V>
 void VisitObstacle(V& v, Obstacle& o) {
   v.Field("name", &o.name, true);
@@ -539,6 +630,10 @@ void VisitObstacle(V& v, Obstacle& o) {
       break;
     case T::kMesh:
       v.Path("file", &o.file, true);
+      if constexpr (V::kReading) {
+        const std::string problem = MeshProblem(o.file);
+        v.Check(problem.empty(), "file", problem);
+      }
       v.Field("scale", &o.scale);
       CheckPositive(v, "scale", o.scale);
       break;
@@ -881,6 +976,12 @@ void VisitScenario(V& v, Scenario& s) {
     w.List("moving_obstacles", &s.world.moving_obstacles,
            [](V& o, MovingObstacle& e) { VisitMover(o, e); });
     w.Path("mjcf_include", &s.world.mjcf_include);
+    if constexpr (V::kReading) {
+      std::error_code ec;
+      w.Check(s.world.mjcf_include.empty() ||
+                  fs::file_size(s.world.mjcf_include, ec) <= kMaxModelFileBytes,
+              "mjcf_include", "larger than 16 MiB (the input limit)");
+    }
     w.List("cameras", &s.world.cameras, [](V& c, NamedCamera& e) {
       c.Field("name", &e.name, true);
       c.Field("pos_W", &e.pos_W, true);
@@ -1001,6 +1102,134 @@ class RootReader {
   const Context* ctx_;
 };
 
+// ---- limits and cross-checks on the parsed scenario ---------------------------------------------
+
+std::string Dotted(const std::string& a, std::size_t i, const std::string& b) {
+  return a + "." + std::to_string(i) + "." + b;
+}
+
+// Whether p lies inside obstacle o (primitives; rooms and meshes are not checked).
+bool InsideObstacle(const Obstacle& o, const Eigen::Vector3d& p) {
+  using T = ObstacleType;
+  const Eigen::Vector3d d = p - o.pos_W;
+  const Eigen::Vector3d local = Eigen::AngleAxisd(-o.yaw_rad, Eigen::Vector3d::UnitZ()) * d;
+  switch (o.type) {
+    case T::kBox:
+      return (local.array().abs() < (o.size_m / 2).array()).all();
+    case T::kSlope: {
+      const Eigen::Vector3d q = Eigen::AngleAxisd(-o.pitch_rad, Eigen::Vector3d::UnitY()) * local;
+      return (q.array().abs() < (o.size_m / 2).array()).all();
+    }
+    case T::kWall:
+      return std::abs(local.x()) < o.length_m / 2 && std::abs(local.y()) < o.thickness_m / 2 &&
+             local.z() > 0.0 && local.z() < o.height_m;
+    case T::kCylinder:
+      return local.head<2>().norm() < o.radius_m && std::abs(local.z()) < o.height_m / 2;
+    case T::kSphere:
+      return d.norm() < o.radius_m;
+    case T::kPipe: {
+      const Eigen::Vector3d axis = o.to_W - o.from_W;
+      const double t = (p - o.from_W).dot(axis) / axis.squaredNorm();
+      return t > 0.0 && t < 1.0 && (o.from_W + t * axis - p).norm() < o.radius_m;
+    }
+    case T::kRing: {
+      const Eigen::Vector3d n = o.axis_W.normalized();
+      const Eigen::Vector3d in_plane = d - d.dot(n) * n;
+      const double off = in_plane.norm() - o.radius_m;
+      return std::hypot(off, d.dot(n)) < o.tube_radius_m;
+    }
+    case T::kRoom:
+    case T::kMesh:
+      return false;
+  }
+  return false;
+}
+
+template <class R>
+void CheckPlace(const R& at, const std::string& key, const Eigen::Vector3d& p) {
+  if ((p.array().abs() > kMaxCoordinate_m).any()) {
+    at.Fail(key, "must lie within +-10000 m of the origin (the coordinate limit)");
+  }
+}
+
+template <class R>
+void CheckLimits(const Scenario& s, const R& at) {
+  if (s.time_limit_s > kMaxTimeLimit_s) {
+    at.Fail("time_limit_s", "must be at most 3600 s of simulated time (one run's limit)");
+  }
+  if (s.criteria.time_limit_s > kMaxTimeLimit_s) {
+    at.Fail("criteria.time_limit_s", "must be at most 3600 s");
+  }
+  const Arena& a = s.world.arena;
+  CheckPlace(at, "world.arena.min_W", a.min_W);
+  CheckPlace(at, "world.arena.max_W", a.max_W);
+  const double res = s.planner.navigator.map.resolution_m;
+  if (res > 0.0) {
+    const Eigen::Vector3d cells = (a.max_W - a.min_W) / res;
+    if (cells.x() * cells.y() * cells.z() > kMaxArenaVoxels) {
+      at.Fail("world.arena.max_W",
+              "the arena holds more than 2.5e7 voxels of planner.map.resolution_m (the limit of "
+              "the planners' grids): make it smaller or the resolution coarser");
+    }
+    // OctoMap's 16-level keys reach +-2^15 voxels from the origin.
+    const double reach = res * 32768.0 * 0.9;
+    if ((a.min_W.array().abs() > reach).any() || (a.max_W.array().abs() > reach).any()) {
+      at.Fail("world.arena.max_W", "lies beyond the map's reach of +-" +
+                                       std::to_string(static_cast<int>(reach)) +
+                                       " m at planner.map.resolution_m");
+    }
+  }
+  if (std::abs(s.start.yaw_rad) > kMaxAngle_rad) at.Fail("start.yaw_rad", "must be in [-100, 100]");
+  for (std::size_t i = 0; i < s.world.obstacles.size(); ++i) {
+    const Obstacle& o = s.world.obstacles[i];
+    const std::string key = "world.obstacles." + std::to_string(i);
+    if (o.type == ObstacleType::kPipe) {
+      CheckPlace(at, key + ".from_W", o.from_W);
+      CheckPlace(at, key + ".to_W", o.to_W);
+    } else {
+      CheckPlace(at, key + ".pos_W", o.pos_W);
+    }
+    if (std::abs(o.yaw_rad) > kMaxAngle_rad) at.Fail(key + ".yaw_rad", "must be in [-100, 100]");
+    if (InsideObstacle(o, s.start.pos_W)) {
+      at.Fail("start.pos_W", "inside obstacle '" + o.name + "' (" + key + ")");
+    }
+    for (std::size_t g = 0; g < s.goals_W.size(); ++g) {
+      if (InsideObstacle(o, s.goals_W[g])) {
+        at.Fail(s.goals_W.size() == 1 ? "mission.goal_W" : "mission.goals_W." + std::to_string(g),
+                "inside obstacle '" + o.name + "' (" + key + ")");
+      }
+    }
+  }
+  for (std::size_t i = 0; i < s.world.moving_obstacles.size(); ++i) {
+    const auto& w = s.world.moving_obstacles[i].script.waypoints_W;
+    for (std::size_t k = 0; k < w.size(); ++k) {
+      CheckPlace(at, Dotted("world.moving_obstacles", i, "waypoints_W." + std::to_string(k)), w[k]);
+    }
+  }
+  for (std::size_t i = 0; i < s.world.cameras.size(); ++i) {
+    CheckPlace(at, Dotted("world.cameras", i, "pos_W"), s.world.cameras[i].pos_W);
+    CheckPlace(at, Dotted("world.cameras", i, "lookat_W"), s.world.cameras[i].lookat_W);
+  }
+  const vehicle::WindConfig& w = s.wind;
+  if (w.constant_W_mps.norm() > kMaxWind_mps) {
+    at.Fail("wind.constant_W_mps", "must be at most 50 m/s (the wind limit)");
+  }
+  for (std::size_t i = 0; i < w.gusts.size(); ++i) {
+    if (w.gusts[i].amplitude_W_mps.norm() > kMaxWind_mps) {
+      at.Fail(Dotted("wind.gusts", i, "amplitude_W_mps"), "must be at most 50 m/s");
+    }
+  }
+  if (w.random.enabled && w.random.speed_max_mps > kMaxWind_mps) {
+    at.Fail("wind.random.speed_max_mps", "must be at most 50 m/s");
+  }
+  const LocalizationConfig& l = s.localization;
+  for (const auto& [key, v] : {std::pair{"drift_xy_m_per_sqrt_s", l.drift_xy_m_per_sqrt_s},
+                               std::pair{"drift_z_m_per_sqrt_s", l.drift_z_m_per_sqrt_s},
+                               std::pair{"drift_yaw_rad_per_sqrt_s", l.drift_yaw_rad_per_sqrt_s}}) {
+    if (v > kMaxDrift) at.Fail(std::string("localization.") + key, "must be at most 1 per sqrt(s)");
+  }
+}
+
 Scenario ParseDocument(const YAML::Node& doc, const Context& ctx) {
   Scenario s;
   {
@@ -1009,6 +1238,7 @@ Scenario ParseDocument(const YAML::Node& doc, const Context& ctx) {
     root.Finish();
   }
   const RootReader located(doc, &ctx);
+  CheckLimits(s, located);
   NavigatorParams& nav = s.planner.navigator;
   nav.global.bounds_W = Eigen::AlignedBox3d(s.world.arena.min_W, s.world.arena.max_W);
   nav.global.seed = static_cast<std::uint32_t>(s.seed & 0xffffffffu);
@@ -1101,13 +1331,24 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source_n
 }
 
 Scenario LoadScenario(const std::filesystem::path& yaml_file) {
-  std::ifstream in(yaml_file, std::ios::binary);
-  if (!in) throw ScenarioError(yaml_file.string() + ":1: (file): cannot open");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  Scenario s = ParseScenario(ss.str(), yaml_file.string(), fs::absolute(yaml_file).parent_path());
+  std::string text;
+  try {
+    text = ReadInputFile(yaml_file);
+  } catch (const InputFileError& e) {
+    throw ScenarioError(yaml_file.string() + ":1: (file): " + e.what());
+  }
+  Scenario s = ParseScenario(text, yaml_file.string(), fs::absolute(yaml_file).parent_path());
   s.source_file = yaml_file;
   return s;
+}
+
+int KeyLine(const std::filesystem::path& yaml_file, const std::string& key_path) {
+  try {
+    const YAML::Mark m = MarkAt(YAML::Load(ReadInputFile(yaml_file)), key_path);
+    return m.is_null() ? 1 : m.line + 1;
+  } catch (const std::exception&) {
+    return 1;
+  }
 }
 
 std::string EffectiveScenarioYaml(const Scenario& scenario) {
@@ -1140,6 +1381,10 @@ void EditDocument(YAML::Node& doc, const Context& ctx, const std::string& key_eq
     value_node = YAML::Load(value);
   } catch (const YAML::ParserException& e) {
     Throw(ctx, e.mark, key, "bad value: " + e.msg);
+  }
+  std::size_t budget = 10000;  // an alias bomb would expand when the document is written
+  if (!WithinNodes(value_node, &budget)) {
+    Throw(ctx, YAML::Mark::null_mark(), key, "too large a value (more than 10000 YAML nodes)");
   }
   // Walk to the parent; sequence elements by index or by their `name`.
   std::vector<std::string> parts;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "dwa3d/sim/input_file.h"
 #include "dwa3d/sim/sensors/faults.h"
 
 namespace dwa3d::sim::world {
@@ -17,6 +18,12 @@ namespace fs = std::filesystem;
 // contacts one geom pair can report (box-box).
 constexpr int kDroneGeomBudget = 64;
 constexpr int kContactsPerPair = 8;
+// MuJoCo's contact buffer: enough for the drone's geoms near many obstacles, without allocating
+// gigabytes for a world of 10^4 geoms (docs/hardening.md, "Limits").
+constexpr int kMaxContacts = 100000;
+constexpr int kLargeWorldGeoms = 1000;
+constexpr int kMaxWorldGeoms = 3000;  // 5000 overflow MuJoCo's stack even at 2000 mjtNum a geom
+constexpr int kStackPerGeom = 2000;   // mjtNum per world geom: 48 MB at the limit
 
 std::string Num(double v) {
   char buf[64];
@@ -266,16 +273,26 @@ std::string BuildWorldMjcf(const Scenario& scenario, const fs::path& vehicle_mod
     throw ScenarioError(scenario.source_file.string() +
                         ":1: vehicle_model: file not found: " + vehicle_model_file.string());
   }
+  if (fs::file_size(vehicle_model_file, ec) > kMaxModelFileBytes) {
+    throw ScenarioError(scenario.source_file.string() + ":1: vehicle_model: " +
+                        vehicle_model_file.string() + ": larger than 16 MiB (the input limit)");
+  }
   Doc body;
   std::ostringstream assets;
   AddArena(&body, scenario.world.arena);
   for (const Obstacle& o : scenario.world.obstacles) AddObstacle(&body, &assets, o);
   for (const MovingObstacle& m : scenario.world.moving_obstacles) AddMover(&body, m);
+  if (body.geoms() > kMaxWorldGeoms) {
+    throw ScenarioError(scenario.source_file.string() + ":" +
+                        std::to_string(KeyLine(scenario.source_file, "world.obstacles")) +
+                        ": world.obstacles: the world has " + std::to_string(body.geoms()) +
+                        " geoms, more than the limit of 3000 (MuJoCo's collision stack)");
+  }
 
   // Every drone geom may see every world geom (and the ground, and an include's geoms, counted
   // generously) within the runner's 2 m clearance margin.
   const int world_geoms = body.geoms() + 1 + (scenario.world.mjcf_include.empty() ? 0 : 64);
-  const int nconmax = kDroneGeomBudget * kContactsPerPair * world_geoms;
+  const int nconmax = std::min(kMaxContacts, kDroneGeomBudget * kContactsPerPair * world_geoms);
   // Rows only for active contacts (real collisions); efc_AR is njmax^2 doubles in MuJoCo 2.2.
   const int njmax = 1000;
 
@@ -287,7 +304,11 @@ std::string BuildWorldMjcf(const Scenario& scenario, const fs::path& vehicle_mod
   if (!scenario.world.mjcf_include.empty()) {
     s << "  <include file=\"" << XmlEscape(IncludePath(scenario.world.mjcf_include)) << "\"/>\n";
   }
-  s << "  <size nconmax=\"" << nconmax << "\" njmax=\"" << njmax << "\"/>\n";
+  s << "  <size nconmax=\"" << nconmax << "\" njmax=\"" << njmax << "\"";
+  // MuJoCo's default stack overflows with thousands of geoms: one that grows with them, for large
+  // worlds only (smaller ones keep MuJoCo's default).
+  if (world_geoms > kLargeWorldGeoms) s << " nstack=\"" << kStackPerGeom * world_geoms << "\"";
+  s << "/>\n";
   // The offscreen buffer holds the largest frame the scenario asks for (at least 1280 x 720).
   const int offwidth = std::max({1280, scenario.snapshots.width, scenario.video.width});
   const int offheight = std::max({720, scenario.snapshots.height, scenario.video.height});

@@ -1,6 +1,7 @@
 // Atomic file output: every result file of the simulator is written through a temporary file in
 // the same folder and renamed into place, so that a reader (or a resumed batch) never sees a
-// half-written file.
+// half-written file. A target that exists and is not a regular file (a character device such as
+// /dev/null, a FIFO) is written to directly: renaming over it would replace the device.
 #pragma once
 
 #include <filesystem>

@@ -173,9 +173,9 @@ struct Scenario {
   std::string name;  // required
   std::string description;
   std::uint64_t seed = 1;
-  double time_limit_s = 120.0;        // the run stops (timeout) at this simulated time
-  double initial_hover_s = 1.0;       // hover scan before the mission starts
-  double stuck_after_s = 30.0;        // stuck: no 0.1 m progress to the current goal for this long
+  double time_limit_s = 120.0;   // the run stops (timeout) at this simulated time
+  double initial_hover_s = 1.0;  // hover scan before the mission starts
+  double stuck_after_s = 30.0;   // stuck: no 0.1 m progress to the current goal for this long
   // The clearance monitor's tolerance (run::SimulationConfig::clearance_tolerance_m); 0: exact
   // at every physics step.
   double clearance_tolerance_m = 0.005;
@@ -195,6 +195,11 @@ struct Scenario {
 
 // Reads and validates a scenario file. Throws ScenarioError.
 Scenario LoadScenario(const std::filesystem::path& yaml_file);
+
+// The 1-based line of `key_path` (dot-separated keys and list indices, e.g.
+// "world.obstacles.2.file") in a scenario file: of its deepest part present; 1 when the file
+// cannot be read. For messages about a scenario found wrong after loading.
+int KeyLine(const std::filesystem::path& yaml_file, const std::string& key_path);
 // The same from text; `source_name` stands for the file in messages and relative paths resolve
 // against `base_dir`.
 Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name,

@@ -1,0 +1,3 @@
+import sys
+with open(sys.argv[1] + '/huge.yaml', 'wb') as f:
+    f.truncate(1 << 30)

@@ -1,0 +1,1 @@
+<mujoco><worldbody><geom type="sphere" size="x"/></worldbody></mujoco>

@@ -1,0 +1,11 @@
+name: bad
+world:
+  arena: {type: box, min_W: [-3, -3, 0], max_W: [3, 3, 6]}
+  obstacles:
+    - {name: wall, type: wall, pos_W: [0, 0, 0], length_m: 1.5, thickness_m: 0.3, height_m: 1}
+    - {name: s, type: sphere, pos_W: [1, 1, 1], radius_m: 0.4}
+start: {pos_W: [-2, 0, 1]}
+mission:
+  goals_W:
+    - [2, 0, 1]
+    - [1, 1, 1.1]

@@ -1,0 +1,2 @@
+name: a/b
+scenarios: [../../../../data/batch/tiny.yaml]

@@ -1,0 +1,2 @@
+name: s
+scenarios: [/dev/zero]

@@ -1,0 +1,4 @@
+name: s
+scenarios: [../../../../data/batch/tiny.yaml]
+set:
+  seed: 3

@@ -1,0 +1,3 @@
+name: s
+scenarios: [../../../../data/batch/tiny.yaml]
+seeds: {first: 1, count: 1000000}

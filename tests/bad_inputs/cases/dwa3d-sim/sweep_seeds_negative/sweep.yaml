@@ -1,0 +1,3 @@
+name: s
+scenarios: [../../../../data/batch/tiny.yaml]
+seeds: [1, -2]

@@ -1,0 +1,3 @@
+name: s
+scenarios: [../../../../data/batch/tiny.yaml]
+timeout_s: .nan
