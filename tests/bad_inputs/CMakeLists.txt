@@ -1,6 +1,7 @@
 # The bad-input corpus (README.md): one test per program folder under cases/ (label integration).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-file(GLOB programs RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/cases ${CMAKE_CURRENT_SOURCE_DIR}/cases/*)
+file(GLOB programs LIST_DIRECTORIES true CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/cases
+     ${CMAKE_CURRENT_SOURCE_DIR}/cases/*)
 foreach(program ${programs})
   add_test(NAME bad_inputs.${program}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_inputs.py
