@@ -196,6 +196,11 @@ struct Scenario {
 
 // Reads and validates a scenario file. Throws ScenarioError.
 Scenario LoadScenario(const std::filesystem::path& yaml_file);
+
+// The 1-based line of `key_path` (dot-separated keys and list indices, e.g.
+// "world.obstacles.2.file") in a scenario file: of its deepest part present; 1 when the file
+// cannot be read. For messages about a scenario found wrong after loading.
+int KeyLine(const std::filesystem::path& yaml_file, const std::string& key_path);
 // The same from text; `source_name` stands for the file in messages and relative paths resolve
 // against `base_dir`.
 Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name,
