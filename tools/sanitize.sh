@@ -14,7 +14,7 @@ if [ "${1:-}" = "-j" ]; then
   jobs=$2
   shift 2
 fi
-build=build-asan
+build="build-asan"
 werror=${DWA3D_WERROR:-OFF}
 [ "${CI:-}" = "true" ] && werror=ON
 
