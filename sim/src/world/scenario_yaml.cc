@@ -453,7 +453,8 @@ class Writer {
 
 // MuJoCo 2.2's OBJ reader reads outside its buffers for a face index past the file's vertices,
 // texture coordinates or normals, and when a file has normals (`vn`) and a face vertex names
-// none (found by tests/fuzz/fuzz_mesh_obj): the reason such a file is refused, empty if none.
+// none; it dereferences null for vertices without faces (all found by tests/fuzz/fuzz_mesh_obj).
+// The reason such a file is refused, empty if none.
 std::string ObjMeshProblem(const fs::path& file) {
   std::string ext = file.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -472,6 +473,7 @@ std::string ObjMeshProblem(const fs::path& file) {
   const std::string name = file.filename().string();
   long so_far[3] = {0, 0, 0};  // a negative index counts back from the last one so far
   bool bare_vertex = false;    // a face vertex without a normal
+  bool face = false;
   std::size_t line_number = 0;
   for (std::string line; std::getline(in, line);) {
     ++line_number;
@@ -481,6 +483,7 @@ std::string ObjMeshProblem(const fs::path& file) {
     if (tag == "v" || tag == "vt" || tag == "vn") ++so_far[tag == "v" ? 0 : tag == "vt" ? 1 : 2];
     if (tag != "f") continue;
     while (tokens >> vertex) {
+      face = true;
       // "v", "v/vt", "v//vn", "v/vt/vn": the vertex index is required.
       std::size_t begin = 0;
       for (int k = 0; k < 3; ++k) {
@@ -510,6 +513,7 @@ std::string ObjMeshProblem(const fs::path& file) {
       }
     }
   }
+  if (total[0] > 0 && !face) return name + ": an OBJ file with vertices needs faces (f)";
   if (total[2] > 0 && bare_vertex) {
     return name +
            ": an OBJ file with normals (vn) needs one on every face vertex (v//vn or v/vt/vn)";

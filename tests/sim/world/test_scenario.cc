@@ -316,6 +316,10 @@ TEST(Scenario, ObjMeshIndicesAndNormalsAreChecked) {
   EXPECT_EQ(Message([&] { ParseScenario(yaml("range.obj"), "s.yaml", dir); }),
             "s.yaml:4: world.obstacles.0.file: range.obj:6: face vertex '2//2' names a vertex, "
             "texture coordinate or normal that the file does not have");
+  { std::ofstream(dir / "no_faces.obj") << v; }
+  EXPECT_EQ(Message([&] { ParseScenario(yaml("no_faces.obj"), "s.yaml", dir); }),
+            "s.yaml:4: world.obstacles.0.file: no_faces.obj: an OBJ file with vertices needs faces "
+            "(f)");
   EXPECT_NO_THROW(ParseScenario(yaml("good.obj"), "s.yaml", dir));
   EXPECT_NO_THROW(ParseScenario(yaml("plain.obj"), "s.yaml", dir));
   fs::remove_all(dir);

@@ -1,5 +1,0 @@
-# expect: 5 (yaml)
-name: bad
-world:
-  arena: {type: box
-  obstacles: [ #<

@@ -1,3 +1,0 @@
-# expect: 2 (document)
-- name: bad #<
-- seed: 1

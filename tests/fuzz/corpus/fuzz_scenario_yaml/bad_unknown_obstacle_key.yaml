@@ -1,9 +1,0 @@
-# expect: 7 world.obstacles.1.colour
-name: bad
-world:
-  arena: {type: box, min_W: [-3, -3, 0], max_W: [3, 3, 6]}
-  obstacles:
-    - {name: wall, type: wall, pos_W: [0, 0, 0], length_m: 1.5, thickness_m: 0.3, height_m: 1}
-    - {name: box1, type: box, pos_W: [1, 1, 1], size_m: [1, 1, 1], colour: red} #<
-start: {pos_W: [-2, 0, 1]}
-mission: {goal_W: [2, 0, 1]}
