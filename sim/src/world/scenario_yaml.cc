@@ -454,6 +454,7 @@ class Writer {
 // MuJoCo 2.2's OBJ reader reads outside its buffers for a face index past the file's vertices,
 // texture coordinates or normals, and when a file has normals (`vn`) and a face vertex names
 // none; it dereferences null for vertices without faces (all found by tests/fuzz/fuzz_mesh_obj).
+// Malformed `v`, `vt`, `vn` lines are refused too, so that the counts below are MuJoCo's.
 // The reason such a file is refused, empty if none.
 std::string ObjMeshProblem(const fs::path& file) {
   std::string ext = file.extension().string();
@@ -461,20 +462,38 @@ std::string ObjMeshProblem(const fs::path& file) {
   if (ext != ".obj") return "";
   // Two passes, no copy: positive indices may name what comes later in the file.
   std::ifstream in(file, std::ios::binary);
+  const std::string name = file.filename().string();
   long total[3] = {0, 0, 0};  // v, vt, vn
+  std::size_t line_number = 0;
   for (std::string line; std::getline(in, line);) {
+    ++line_number;
+    const std::string where = name + ":" + std::to_string(line_number) + ": ";
+    for (const char c : line) {
+      if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\r') {
+        return where + "a control character";
+      }
+    }
     std::istringstream tokens(line);
-    std::string tag;
+    std::string tag, number;
     tokens >> tag;
-    if (tag == "v" || tag == "vt" || tag == "vn") ++total[tag == "v" ? 0 : tag == "vt" ? 1 : 2];
+    if (tag != "v" && tag != "vt" && tag != "vn") continue;
+    // Numbers only (x y z [w | r g b], u [v [w]], x y z), so that the counts are MuJoCo's.
+    int n = 0;
+    for (double x = 0; tokens >> number; ++n) {
+      const auto [at, ec] = std::from_chars(number.data(), number.data() + number.size(), x);
+      if (ec != std::errc() || at != number.data() + number.size()) n = 99;
+    }
+    const int k = tag == "v" ? 0 : tag == "vt" ? 1 : 2;
+    const int min_n[3] = {3, 1, 3}, max_n[3] = {7, 3, 3};
+    if (n < min_n[k] || n > max_n[k]) return where + "a malformed '" + tag + "' line";
+    ++total[k];
   }
   in.clear();
   in.seekg(0);
-  const std::string name = file.filename().string();
   long so_far[3] = {0, 0, 0};  // a negative index counts back from the last one so far
   bool bare_vertex = false;    // a face vertex without a normal
   bool face = false;
-  std::size_t line_number = 0;
+  line_number = 0;
   for (std::string line; std::getline(in, line);) {
     ++line_number;
     std::istringstream tokens(line);

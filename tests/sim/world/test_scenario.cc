@@ -320,6 +320,9 @@ TEST(Scenario, ObjMeshIndicesAndNormalsAreChecked) {
   EXPECT_EQ(Message([&] { ParseScenario(yaml("no_faces.obj"), "s.yaml", dir); }),
             "s.yaml:4: world.obstacles.0.file: no_faces.obj: an OBJ file with vertices needs faces "
             "(f)");
+  { std::ofstream(dir / "short_v.obj") << "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n"; }
+  EXPECT_EQ(Message([&] { ParseScenario(yaml("short_v.obj"), "s.yaml", dir); }),
+            "s.yaml:4: world.obstacles.0.file: short_v.obj:2: a malformed 'v' line");
   EXPECT_NO_THROW(ParseScenario(yaml("good.obj"), "s.yaml", dir));
   EXPECT_NO_THROW(ParseScenario(yaml("plain.obj"), "s.yaml", dir));
   fs::remove_all(dir);
