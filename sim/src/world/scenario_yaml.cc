@@ -453,7 +453,7 @@ class Writer {
 
 // MuJoCo 2.2's OBJ reader reads outside its buffers for a face index past the file's vertices,
 // texture coordinates or normals, and when a file has normals (`vn`) and a face vertex names
-// none; it dereferences null for vertices without faces (all found by tests/fuzz/fuzz_mesh_obj).
+// none; it dereferences null for vertices without a face of 3 or more (found by fuzz_mesh_obj).
 // Malformed `v`, `vt`, `vn` lines are refused too, so that the counts below are MuJoCo's.
 // The reason such a file is refused, empty if none.
 std::string ObjMeshProblem(const fs::path& file) {
@@ -494,6 +494,7 @@ std::string ObjMeshProblem(const fs::path& file) {
   bool bare_vertex = false;    // a face vertex without a normal
   bool face = false;
   line_number = 0;
+  const auto where = [&] { return name + ":" + std::to_string(line_number) + ": "; };
   for (std::string line; std::getline(in, line);) {
     ++line_number;
     std::istringstream tokens(line);
@@ -501,8 +502,10 @@ std::string ObjMeshProblem(const fs::path& file) {
     tokens >> tag;
     if (tag == "v" || tag == "vt" || tag == "vn") ++so_far[tag == "v" ? 0 : tag == "vt" ? 1 : 2];
     if (tag != "f") continue;
+    face = true;
+    int corners = 0;
     while (tokens >> vertex) {
-      face = true;
+      ++corners;
       // "v", "v/vt", "v//vn", "v/vt/vn": the vertex index is required.
       std::size_t begin = 0;
       for (int k = 0; k < 3; ++k) {
@@ -516,13 +519,12 @@ std::string ObjMeshProblem(const fs::path& file) {
           const bool number = ec == std::errc() && at == part.data() + part.size();
           if (number && index < 0) index += so_far[k] + 1;
           if (!number || index < 1 || index > total[k]) {
-            return name + ":" + std::to_string(line_number) + ": face vertex '" + vertex +
+            return where() + "face vertex '" + vertex +
                    "' names a vertex, texture coordinate or normal that the file does not have";
           }
         }
         if (part.empty() && k == 0) {
-          return name + ":" + std::to_string(line_number) + ": face vertex '" + vertex +
-                 "' has no vertex index";
+          return where() + "face vertex '" + vertex + "' has no vertex index";
         }
         if (end == vertex.size()) {
           bare_vertex |= k < 2;
@@ -531,6 +533,7 @@ std::string ObjMeshProblem(const fs::path& file) {
         begin = end + 1;
       }
     }
+    if (corners < 3) return where() + "a face of fewer than 3 vertices";
   }
   if (total[0] > 0 && !face) return name + ": an OBJ file with vertices needs faces (f)";
   if (total[2] > 0 && bare_vertex) {

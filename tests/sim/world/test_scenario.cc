@@ -323,6 +323,9 @@ TEST(Scenario, ObjMeshIndicesAndNormalsAreChecked) {
   { std::ofstream(dir / "short_v.obj") << "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n"; }
   EXPECT_EQ(Message([&] { ParseScenario(yaml("short_v.obj"), "s.yaml", dir); }),
             "s.yaml:4: world.obstacles.0.file: short_v.obj:2: a malformed 'v' line");
+  { std::ofstream(dir / "line.obj") << v << "f 1//1 2//1\n"; }
+  EXPECT_EQ(Message([&] { ParseScenario(yaml("line.obj"), "s.yaml", dir); }),
+            "s.yaml:4: world.obstacles.0.file: line.obj:6: a face of fewer than 3 vertices");
   EXPECT_NO_THROW(ParseScenario(yaml("good.obj"), "s.yaml", dir));
   EXPECT_NO_THROW(ParseScenario(yaml("plain.obj"), "s.yaml", dir));
   fs::remove_all(dir);
