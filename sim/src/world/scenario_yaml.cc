@@ -496,26 +496,48 @@ class Writer {
 
 // MuJoCo 2.2's OBJ reader reads outside its buffers for a face index past the file's vertices,
 // texture coordinates or normals, and when a file has normals (`vn`) and a face vertex names
-// none (found by tests/fuzz/fuzz_mesh_obj): the reason such a file is refused, empty if none.
+// none; it dereferences null for vertices without a face of 3 or more (found by fuzz_mesh_obj).
+// Malformed `v`, `vt`, `vn` lines are refused too, so that the counts below are MuJoCo's.
+// The reason such a file is refused, empty if none.
 std::string ObjMeshProblem(const fs::path& file) {
   std::string ext = file.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext != ".obj") return "";
   // Two passes, no copy: positive indices may name what comes later in the file.
   std::ifstream in(file, std::ios::binary);
+  const std::string name = file.filename().string();
   long total[3] = {0, 0, 0};  // v, vt, vn
+  std::size_t line_number = 0;
   for (std::string line; std::getline(in, line);) {
+    ++line_number;
+    const std::string where = name + ":" + std::to_string(line_number) + ": ";
+    for (const char c : line) {
+      if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\r') {
+        return where + "a control character";
+      }
+    }
     std::istringstream tokens(line);
-    std::string tag;
+    std::string tag, number;
     tokens >> tag;
-    if (tag == "v" || tag == "vt" || tag == "vn") ++total[tag == "v" ? 0 : tag == "vt" ? 1 : 2];
+    if (tag != "v" && tag != "vt" && tag != "vn") continue;
+    // Numbers only (x y z [w | r g b], u [v [w]], x y z), so that the counts are MuJoCo's.
+    int n = 0;
+    for (double x = 0; tokens >> number; ++n) {
+      const auto [at, ec] = std::from_chars(number.data(), number.data() + number.size(), x);
+      if (ec != std::errc() || at != number.data() + number.size()) n = 99;
+    }
+    const int k = tag == "v" ? 0 : tag == "vt" ? 1 : 2;
+    const int min_n[3] = {3, 1, 3}, max_n[3] = {7, 3, 3};
+    if (n < min_n[k] || n > max_n[k]) return where + "a malformed '" + tag + "' line";
+    ++total[k];
   }
   in.clear();
   in.seekg(0);
-  const std::string name = file.filename().string();
   long so_far[3] = {0, 0, 0};  // a negative index counts back from the last one so far
   bool bare_vertex = false;    // a face vertex without a normal
-  std::size_t line_number = 0;
+  bool face = false;
+  line_number = 0;
+  const auto where = [&] { return name + ":" + std::to_string(line_number) + ": "; };
   for (std::string line; std::getline(in, line);) {
     ++line_number;
     std::istringstream tokens(line);
@@ -523,7 +545,10 @@ std::string ObjMeshProblem(const fs::path& file) {
     tokens >> tag;
     if (tag == "v" || tag == "vt" || tag == "vn") ++so_far[tag == "v" ? 0 : tag == "vt" ? 1 : 2];
     if (tag != "f") continue;
+    face = true;
+    int corners = 0;
     while (tokens >> vertex) {
+      ++corners;
       // "v", "v/vt", "v//vn", "v/vt/vn": the vertex index is required.
       std::size_t begin = 0;
       for (int k = 0; k < 3; ++k) {
@@ -537,13 +562,12 @@ std::string ObjMeshProblem(const fs::path& file) {
           const bool number = ec == std::errc() && at == part.data() + part.size();
           if (number && index < 0) index += so_far[k] + 1;
           if (!number || index < 1 || index > total[k]) {
-            return name + ":" + std::to_string(line_number) + ": face vertex '" + vertex +
+            return where() + "face vertex '" + vertex +
                    "' names a vertex, texture coordinate or normal that the file does not have";
           }
         }
         if (part.empty() && k == 0) {
-          return name + ":" + std::to_string(line_number) + ": face vertex '" + vertex +
-                 "' has no vertex index";
+          return where() + "face vertex '" + vertex + "' has no vertex index";
         }
         if (end == vertex.size()) {
           bare_vertex |= k < 2;
@@ -552,7 +576,9 @@ std::string ObjMeshProblem(const fs::path& file) {
         begin = end + 1;
       }
     }
+    if (corners < 3) return where() + "a face of fewer than 3 vertices";
   }
+  if (total[0] > 0 && !face) return name + ": an OBJ file with vertices needs faces (f)";
   if (total[2] > 0 && bare_vertex) {
     return name +
            ": an OBJ file with normals (vn) needs one on every face vertex (v//vn or v/vt/vn)";

@@ -316,6 +316,16 @@ TEST(Scenario, ObjMeshIndicesAndNormalsAreChecked) {
   EXPECT_EQ(Message([&] { ParseScenario(yaml("range.obj"), "s.yaml", dir); }),
             "s.yaml:4: world.obstacles.0.file: range.obj:6: face vertex '2//2' names a vertex, "
             "texture coordinate or normal that the file does not have");
+  { std::ofstream(dir / "no_faces.obj") << v; }
+  EXPECT_EQ(Message([&] { ParseScenario(yaml("no_faces.obj"), "s.yaml", dir); }),
+            "s.yaml:4: world.obstacles.0.file: no_faces.obj: an OBJ file with vertices needs faces "
+            "(f)");
+  { std::ofstream(dir / "short_v.obj") << "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n"; }
+  EXPECT_EQ(Message([&] { ParseScenario(yaml("short_v.obj"), "s.yaml", dir); }),
+            "s.yaml:4: world.obstacles.0.file: short_v.obj:2: a malformed 'v' line");
+  { std::ofstream(dir / "line.obj") << v << "f 1//1 2//1\n"; }
+  EXPECT_EQ(Message([&] { ParseScenario(yaml("line.obj"), "s.yaml", dir); }),
+            "s.yaml:4: world.obstacles.0.file: line.obj:6: a face of fewer than 3 vertices");
   EXPECT_NO_THROW(ParseScenario(yaml("good.obj"), "s.yaml", dir));
   EXPECT_NO_THROW(ParseScenario(yaml("plain.obj"), "s.yaml", dir));
   fs::remove_all(dir);
