@@ -2,7 +2,8 @@
 # Builds everything and runs every test: the planner's standalone build (Eigen, OctoMap and OMPL
 # only), then the whole project's ctest suite (labels unit, integration, scenario, render,
 # browser: the report in headless chromium, skipped without chromium or tools/report/node_modules),
-# then the sanitized build and its tests (tools/sanitize.sh: ASan, UBSan, LSan; build-asan/).
+# then, with DWA3D_SANITIZE_TESTS=1, the sanitized build and its tests (tools/sanitize.sh: ASan,
+# UBSan, LSan; build-asan/). Off by default until its cost fits CI's budget (docs/hardening.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/build.sh
@@ -12,4 +13,6 @@ cmake -S planner -B build/planner-standalone -DCMAKE_BUILD_TYPE=Release -DDWA3D_
 cmake --build build/planner-standalone -j2
 echo "== ctest"
 ctest --test-dir build --output-on-failure -j2 "$@"
-bash tools/sanitize.sh
+if [ "${DWA3D_SANITIZE_TESTS:-0}" = "1" ]; then
+  bash tools/sanitize.sh
+fi
