@@ -103,6 +103,7 @@ int Run(const RunOptions& o) {
                               run::SimulationConfig{}.vehicle_body);
     const TempFile tmp(world_xml);
     config = world::ToSimulationConfig(scenario, tmp.path());
+    config.record_evaluations = o.record == "replay";  // CLI11 checks the value
     sim.emplace(config);
   } catch (const world::ScenarioError& e) {
     std::cerr << "dwa3d-sim run: " << e.what() << "\n";
@@ -134,8 +135,7 @@ int Run(const RunOptions& o) {
     const fs::path world_file = out / "world.xml";
     WriteFileAtomically(world_file, world_xml);
     config.world_mjcf = world_file;
-    const bool replay = o.record == "replay";  // CLI11 checks the value
-    config.record_evaluations = replay;
+    const bool replay = config.record_evaluations;
 
     std::optional<render::RunRenderer> renderer;
     if (scenario.snapshots.enabled || scenario.video.enabled) {

@@ -3,7 +3,6 @@
 // scenario) both walk it, so parsing, writing and the round trip cannot drift apart.
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cctype>
 #include <charconv>

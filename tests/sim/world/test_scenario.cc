@@ -318,8 +318,7 @@ TEST(Scenario, ObjMeshIndicesAndNormalsAreChecked) {
             "texture coordinate or normal that the file does not have");
   { std::ofstream(dir / "no_faces.obj") << v; }
   EXPECT_EQ(Message([&] { ParseScenario(yaml("no_faces.obj"), "s.yaml", dir); }),
-            "s.yaml:4: world.obstacles.0.file: no_faces.obj: an OBJ file with vertices needs faces "
-            "(f)");
+            "s.yaml:4: world.obstacles.0.file: an OBJ without faces (no 'v' and 'f' lines)");
   { std::ofstream(dir / "short_v.obj") << "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n"; }
   EXPECT_EQ(Message([&] { ParseScenario(yaml("short_v.obj"), "s.yaml", dir); }),
             "s.yaml:4: world.obstacles.0.file: short_v.obj:2: a malformed 'v' line");
