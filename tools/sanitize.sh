@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # tools/sanitize.sh [-j N] [ctest args...]: AddressSanitizer + UndefinedBehaviorSanitizer (with
 # float-cast-overflow) and LeakSanitizer over the project (docs/hardening.md, "Sanitizers").
-# Builds build-asan/ (-DDWA3D_SANITIZE=address,undefined, -O1 -g; dwa3d-sim, the planner's tools and
-# the test programs, not the benchmarks nor the render tests), then runs the unit and integration
-# tests (ctest -L 'unit|integration') and three scenarios, one of each family, cut short: a wall
-# (wall_lateral, whole), a moving obstacle (moving_obstacle_continue, whole) and the start of the
-# tunnel (tunnel, 15 s). Any finding fails: sanitizers exit 86, and a sanitizer report on stderr
-# fails a scenario whatever its exit code. tools/test.sh runs it under CI.
+# Builds build-asan/ (-DDWA3D_SANITIZE=address,undefined, -O1 -g; dwa3d-sim, the planner's tools,
+# the test programs and the fuzz replays, not the benchmarks nor the render tests), then runs the
+# unit and integration tests (ctest -L 'unit|integration') and three scenarios, one of each
+# family, cut short: a wall (wall_lateral, whole), a moving obstacle (moving_obstacle_continue,
+# whole) and the start of the tunnel (tunnel, 15 s). Any finding fails: sanitizers exit 86, and a
+# sanitizer report on stderr fails a scenario whatever its exit code. tools/test.sh runs it under
+# CI.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=2
@@ -22,8 +23,9 @@ echo "== sanitized build ($build: address,undefined, -O1 -g)"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DDWA3D_SANITIZE=address,undefined \
   -DDWA3D_WERROR="$werror" >/dev/null
-# The test programs the unit and integration labels need (the render tests need EGL: see the docs).
-tests=$(cmake --build "$build" --target help | sed -n 's/^\.\.\. \(test_[A-Za-z0-9_]*\)$/\1/p' |
+# The test programs the unit and integration labels need, the fuzz replays among them (the render
+# tests need EGL: see the docs).
+tests=$(cmake --build "$build" --target help | sed -n 's/^\.\.\. \(\(test\|fuzz\)_[A-Za-z0-9_]*\)$/\1/p' |
   grep -vxE 'test_renderer|test_snapshots_cli|test_scenario_results' | tr '\n' ' ')
 # shellcheck disable=SC2086  # a list of target names
 cmake --build "$build" -j"$jobs" --target dwa3d-sim dwa3d-plan dwa3d-global $tests

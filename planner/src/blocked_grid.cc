@@ -6,6 +6,8 @@
 #include <emmintrin.h>
 #endif
 
+#include "map/tree_key.h"
+
 namespace dwa3d {
 namespace {
 
@@ -157,8 +159,8 @@ bool BlockedGrid::anyBit(const int lo[3], const int hi[3]) const {
 bool BlockedGrid::anyBlocked(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) const {
   if (!lo_W.allFinite() || !hi_W.allFinite()) return true;
   octomap::OcTreeKey klo, khi;
-  if (!tree_->coordToKeyChecked(lo_W.x(), lo_W.y(), lo_W.z(), klo) ||
-      !tree_->coordToKeyChecked(hi_W.x(), hi_W.y(), hi_W.z(), khi)) {
+  if (!map_internal::TreeKeyChecked(*tree_, lo_W, &klo) ||
+      !map_internal::TreeKeyChecked(*tree_, hi_W, &khi)) {
     return true;
   }
   int a[3], b[3];
@@ -178,14 +180,14 @@ bool BlockedGrid::blocked(const octomap::OcTreeKey& key) const {
 BlockedGrid::Origin BlockedGrid::origin(const Eigen::Vector3d& p_W, double clear_m) const {
   Origin o;
   o.p_W = p_W;
-  o.in_tree = p_W.allFinite() && tree_->coordToKeyChecked(p_W.x(), p_W.y(), p_W.z(), o.key);
+  o.in_tree = map_internal::TreeKeyChecked(*tree_, p_W, &o.key);
   o.clear_m = std::isfinite(clear_m) ? clear_m : 0.0;
   return o;
 }
 
 double BlockedGrid::clearance(const Eigen::Vector3d& p_W, double max_m) const {
   octomap::OcTreeKey key;
-  if (!p_W.allFinite() || !tree_->coordToKeyChecked(p_W.x(), p_W.y(), p_W.z(), key) ||
+  if (!map_internal::TreeKeyChecked(*tree_, p_W, &key) ||
       !inBox(key)) {
     return 0.0;
   }

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "map/block_grid.h"
+#include "map/tree_key.h"
 
 namespace dwa3d {
 
@@ -239,9 +240,7 @@ void OccupancyMap::rebuildGrid() {
 }
 
 bool OccupancyMap::keyFor(const Eigen::Vector3d& p_W, octomap::OcTreeKey* key) const {
-  // coordToKey is undefined behaviour on NaN/inf; the checked variant rejects out-of-range.
-  if (!Finite(p_W)) return false;
-  return tree_->coordToKeyChecked(p_W.x(), p_W.y(), p_W.z(), *key);
+  return map_internal::TreeKeyChecked(*tree_, p_W, key);
 }
 
 InsertStats OccupancyMap::insertScan(const std::vector<Eigen::Vector3f>& points_S,

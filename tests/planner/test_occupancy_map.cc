@@ -125,6 +125,26 @@ TEST(OccupancyMap, CastRayRejectsBadInput) {
   EXPECT_FALSE(map.setOccupied({0, std::nan(""), 0}));
 }
 
+// Coordinates far past the tree's cube are refused before OctoMap's int cast (undefined
+// behaviour past 2^31 voxels; the sanitized build's float-cast-overflow check reports it).
+TEST(OccupancyMap, FarCoordinatesAreRefusedBeforeTheKeyCast) {
+  for (const MapInsertion insertion : {MapInsertion::kFast, MapInsertion::kOctomap}) {
+    OccupancyMapParams params;
+    params.insertion = insertion;
+    OccupancyMap map(params);
+    for (const double far : {1e10, -1e10, 1e300, -1e300}) {
+      EXPECT_FALSE(map.setOccupied({0, far, 0}));
+      EXPECT_EQ(map.occupancy({far, 0, 1}), Occupancy::kUnknown);
+      EXPECT_EQ(map.castRay({0, 0, far}, {1, 0, 0}, 1, true).kind, RayHit::Kind::kUnknown);
+      const InsertStats from_far = map.insertScan(WallAhead(1.0f), Pose({far, 0, 1}, 0));
+      EXPECT_EQ(from_far.inserted, 0u);
+      const InsertStats to_far =
+          map.insertScan({Eigen::Vector3f(static_cast<float>(far), 0, 0)}, Pose({0, 0, 1}, 0));
+      EXPECT_EQ(to_far.inserted, 0u);
+    }
+  }
+}
+
 TEST(OccupancyMap, MovedObstacleIsClearedByLaterScans) {
   OccupancyMap map;
   const auto X = Pose({0, 0, 1}, 0);

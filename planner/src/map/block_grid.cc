@@ -9,6 +9,8 @@
 #include <cstring>
 #include <limits>
 
+#include "map/tree_key.h"
+
 namespace dwa3d::map_internal {
 namespace {
 
@@ -20,7 +22,9 @@ std::size_t Hash(std::uint64_t packed) {
 }
 
 // OcTreeBaseImpl::coordToKeyChecked(double, key_type&).
+// The magnitude checked first: OctoMap's int cast is undefined past 2^31 (tree_key.h).
 inline bool CoordToKeyChecked(double resolution_factor, double coordinate, octomap::key_type* key) {
+  if (!ScaledCoordinateFitsInt(resolution_factor, coordinate)) return false;
   const int scaled = static_cast<int>(std::floor(resolution_factor * coordinate)) + kTreeMaxVal;
   if (scaled >= 0 && static_cast<unsigned>(scaled) < 2u * kTreeMaxVal) {
     *key = static_cast<octomap::key_type>(scaled);
