@@ -166,7 +166,7 @@ for name, fname, data, why in [
         ("obj_vertices_only", "m.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\n", "an OBJ without faces"),
         ("obj_garbage", "m.obj", b"\x00\x01\x02 binary junk\n", "an OBJ without faces"),
         ("ply_extension", "m.ply", b"ply\nformat ascii 1.0\nend_header\n", "must be an .stl, .obj or .msh file"),
-        ("obj_bad_index", "m.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "MuJoCo cannot load the world"),
+        ("obj_bad_index", "m.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "m.obj:4: face vertex '9' names a vertex"),
         ("stl_degenerate", "m.stl", stl([(0,) * 9] * 4), "MuJoCo cannot load the world")]:
     run_case("mesh_" + name, scen(world_extra=MESH % fname), "world.obstacles.1.file: " + why,
              files={fname: data})
@@ -199,13 +199,13 @@ generated("obstacles_1e5",
           " size_m: [0.1, 0.1, 0.1]}\\n')\n    f.write('    - *o\\n' * 99999)\n"
           "    f.write('mission: {goal_W: [2, 0, 1]}\\n')\n",
           "3: world.obstacles: 100000 elements, more than the limit of 10000")
-generated("boxes_10000",
+generated("geoms_over_limit",
           "    f.write('name: many\\nworld:\\n  arena: {type: box, min_W: [-21, -21, 0], max_W: [21, 21, 4]}\\n"
-          "  obstacles:\\n')\n    for i in range(10000):\n"
-          "        f.write('  - {name: b%d, type: box, pos_W: [%.1f, %.1f, 3.8], size_m: [.1, .1, .1]}\\n'"
-          " % (i, -19.8 + 0.4 * (i // 100), -19.8 + 0.4 * (i % 100)))\n"
+          "  obstacles:\\n')\n    for i in range(4000):\n"
+          "        f.write('  - {name: r%d, type: ring, pos_W: [%.1f, %.1f, 3.8], radius_m: 0.1, tube_radius_m: 0.02,"
+          " axis_W: [0, 0, 1], segments: 6}\\n' % (i, -19.8 + 0.4 * (i // 100), -19.8 + 0.4 * (i % 100)))\n"
           "    f.write('start: {pos_W: [0, 0, 1]}\\nmission: {goal_W: [2, 0, 1]}\\n')\n",
-          "4: world.obstacles: the world has 10005 geoms, more than the limit of 3000")
+          "4: world.obstacles: the world has 24005 geoms, more than the limit of 20000")
 generated("deep_nesting", "    f.write('name: deep\\nworld: ' + '[' * 100000 + '\\n')\n", "3: (yaml)")
 run_case("alias_bomb_unknown_key",
          "name: bomb\na: &a [x, x, x, x, x, x, x, x, x, x]\nb: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a, *a]\n"

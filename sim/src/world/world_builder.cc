@@ -22,8 +22,19 @@ constexpr int kContactsPerPair = 8;
 // gigabytes for a world of 10^4 geoms (docs/hardening.md, "Limits").
 constexpr int kMaxContacts = 100000;
 constexpr int kLargeWorldGeoms = 1000;
-constexpr int kMaxWorldGeoms = 3000;  // 5000 overflow MuJoCo's stack even at 2000 mjtNum a geom
-constexpr int kStackPerGeom = 2000;   // mjtNum per world geom: 48 MB at the limit
+constexpr int kMaxWorldGeoms = 20000;  // MuJoCo's stack (below): 0.7 GB reserved at the limit
+constexpr int kStackPerGeom = 2000;    // mjtNum per world geom
+constexpr int kVehicleBodies = 32;     // bodies of the vehicle model and the world, generously
+
+// mjData's stack (mjtNum) for a large world. MuJoCo 2.2's collision driver takes one slot per
+// body pair for its broadphase (every obstacle is a body), so the stack grows with the bodies
+// squared: 10^4 boxes overflow any stack linear in the geoms (docs/hardening.md, "Limits").
+long StackSize(const Scenario& scenario, int world_geoms) {
+  const long bodies =
+      static_cast<long>(scenario.world.obstacles.size() + scenario.world.moving_obstacles.size()) +
+      kVehicleBodies;
+  return static_cast<long>(kStackPerGeom) * world_geoms + bodies * bodies / 2;
+}
 
 std::string Num(double v) {
   char buf[64];
@@ -286,7 +297,8 @@ std::string BuildWorldMjcf(const Scenario& scenario, const fs::path& vehicle_mod
     throw ScenarioError(scenario.source_file.string() + ":" +
                         std::to_string(KeyLine(scenario.source_file, "world.obstacles")) +
                         ": world.obstacles: the world has " + std::to_string(body.geoms()) +
-                        " geoms, more than the limit of 3000 (MuJoCo's collision stack)");
+                        " geoms, more than the limit of " + std::to_string(kMaxWorldGeoms) +
+                        " (MuJoCo's collision stack)");
   }
 
   // Every drone geom may see every world geom (and the ground, and an include's geoms, counted
@@ -307,7 +319,7 @@ std::string BuildWorldMjcf(const Scenario& scenario, const fs::path& vehicle_mod
   s << "  <size nconmax=\"" << nconmax << "\" njmax=\"" << njmax << "\"";
   // MuJoCo's default stack overflows with thousands of geoms: one that grows with them, for large
   // worlds only (smaller ones keep MuJoCo's default).
-  if (world_geoms > kLargeWorldGeoms) s << " nstack=\"" << kStackPerGeom * world_geoms << "\"";
+  if (world_geoms > kLargeWorldGeoms) s << " nstack=\"" << StackSize(scenario, world_geoms) << "\"";
   s << "/>\n";
   // The offscreen buffer holds the largest frame the scenario asks for (at least 1280 x 720).
   const int offwidth = std::max({1280, scenario.snapshots.width, scenario.video.width});

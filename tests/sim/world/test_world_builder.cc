@@ -7,6 +7,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <string>
 
 #include "dwa3d/sim/mujoco_handle.h"
 #include "dwa3d/sim/world/world_builder.h"
@@ -185,6 +187,40 @@ TEST_F(WorldBuilder, ClearanceContactsFit) {
   EXPECT_GT(c.data->ncon, 100);
   EXPECT_TRUE(ActiveWarnings(*c.data).empty());
   EXPECT_TRUE(TakeMujocoWarnings().empty());
+}
+
+// Large worlds compile and step: MuJoCo's stack grows with the obstacle bodies squared (its
+// broadphase takes a slot per body pair), so 10^4 boxes, and the most geoms and bodies a world
+// may have, run instead of overflowing it. One geom past the limit is refused.
+std::string ManyObstacles(int rings, int boxes) {
+  std::ostringstream y;
+  y << "name: many\nworld:\n  arena: {type: box, min_W: [-21, -21, 0], max_W: [21, 21, 5]}\n"
+    << "  obstacles:\n";
+  for (int i = 0; i < rings + boxes; ++i) {
+    y << "  - {name: " << (i < rings ? "r" : "b") << i << ", pos_W: [" << -19.8 + 0.4 * (i / 100)
+      << ", " << -19.8 + 0.4 * (i % 100) << ", 4.5], "
+      << (i < rings ? "type: ring, radius_m: 0.1, tube_radius_m: 0.02, axis_W: [0, 0, 1], "
+                      "segments: 6}\n"
+                    : "type: box, size_m: [0.1, 0.1, 0.1]}\n");
+  }
+  y << "start: {pos_W: [0, 0, 1]}\nmission: {goal_W: [2, 0, 1]}\n";
+  return y.str();
+}
+
+TEST_F(WorldBuilder, LargeWorldsCompileAndStep) {
+  const Compiled boxes = Compile(ParseScenario(ManyObstacles(0, 10000), "boxes.yaml", dir_), dir_);
+  EXPECT_EQ(boxes.model->ngeom - mj_name2id(boxes.model.get(), mjOBJ_GEOM, "b0"), 10000);
+  // 1999 rings of 6 segments and 8001 boxes: 10^4 obstacles, 19995 + 5 geoms (the limit).
+  const Compiled most = Compile(ParseScenario(ManyObstacles(1999, 8001), "most.yaml", dir_), dir_);
+  EXPECT_GT(most.model->nbody, 10000);
+  try {
+    BuildWorldMjcf(ParseScenario(ManyObstacles(2000, 8000), "over.yaml", dir_), kVehicle);
+    FAIL() << "a world of 20005 geoms was accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("the world has 20005 geoms, more than the limit of 20000"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST_F(WorldBuilder, WallScenarioAndTunnelCompile) {
