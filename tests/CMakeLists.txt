@@ -26,6 +26,7 @@ function(dwa3d_add_gtest name)
     PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT} ${fixture})
 endfunction()
 
+add_subdirectory(support)
 add_subdirectory(planner)
 add_subdirectory(sim)
 add_subdirectory(scenarios)
@@ -34,6 +35,7 @@ add_subdirectory(figures)
 add_subdirectory(report)
 add_subdirectory(fuzz)
 add_subdirectory(bad_inputs)
+add_subdirectory(install)
 
 # Lint: every C++ source formatted by .clang-format (tools/check_format.sh --fix repairs it).
 add_test(NAME lint.format COMMAND bash ${DWA3D_SOURCE_DIR}/tools/check_format.sh)

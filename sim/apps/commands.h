@@ -67,9 +67,11 @@ void WriteReportAtEnd(const std::string& dir, const char* command);
 // Where a MuJoCo error compiling the scenario's world comes from, as one stderr line: the
 // vehicle (compiled alone), the MJCF include (the world compiles without it), a mesh (named in
 // the message), else the world (run_command.cc).
+// The default vehicle model, hexarotor_f550.xml: first where an installed dwa3d-sim has it,
+// <exe_dir>/../share/dwa3d/models/ (the program from /proc/self/exe), then in the source tree
+// it was built from (DWA3D_SOURCE_DIR/models/). Throws std::runtime_error naming the places tried.
+std::string DefaultVehicleModel();
 std::string LocateWorldError(const world::Scenario& scenario, const std::string& vehicle,
                              const std::string& what);
-// Test only (hidden): crashes or hangs on purpose, for the sweep tests.
-void AddTestFaultCommand(CLI::App& app, int& exit_code);
 
 }  // namespace dwa3d::sim::apps

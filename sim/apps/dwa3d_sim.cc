@@ -16,7 +16,6 @@ int main(int argc, char** argv) {
   dwa3d::sim::apps::AddSweepCommand(app, exit_code);
   dwa3d::sim::apps::AddMergeCommand(app, exit_code);
   dwa3d::sim::apps::AddReportCommand(app, exit_code);
-  dwa3d::sim::apps::AddTestFaultCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

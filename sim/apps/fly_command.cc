@@ -30,7 +30,7 @@ constexpr double kSamplePeriod_s = 0.01;  // 100 Hz output
 struct FlyOptions {
   std::string commands;
   std::string out;
-  std::string model = "models/hexarotor_f550.xml";
+  std::string model;                 // --model, else DefaultVehicleModel()
   std::vector<double> wind;          // x,y,z m/s world
   std::vector<std::string> gusts;    // start,rise,hold,vx,vy,vz
   std::vector<double> random_gusts;  // min,max m/s
@@ -180,7 +180,8 @@ void AddFlyCommand(CLI::App& app, int& exit_code) {
       "fly", "Fly piecewise-constant (vx, vz, wz) commands from hover at 1 m; state CSV at 100 Hz");
   fly->add_option("--commands", options->commands, "CSV with header t,vx,vz,wz")->required();
   fly->add_option("--out", options->out, "state CSV to write")->required();
-  fly->add_option("--model", options->model, "MJCF model")->capture_default_str();
+  fly->add_option("--model", options->model,
+                  "MJCF model (default: hexarotor_f550.xml from share/dwa3d/models)");
   fly->add_option("--wind", options->wind, "constant wind X,Y,Z (m/s, world)")
       ->delimiter(',')
       ->expected(3);
@@ -194,8 +195,9 @@ void AddFlyCommand(CLI::App& app, int& exit_code) {
   fly->add_option("--seed", options->seed, "seed of the random gusts")
       ->check(SeedText())
       ->capture_default_str();
-  fly->callback([options, &exit_code] {
+  fly->callback([fly, options, &exit_code] {
     try {
+      if (fly->count("--model") == 0) options->model = DefaultVehicleModel();
       exit_code = Fly(*options);
     } catch (const std::exception& e) {
       std::cerr << "dwa3d-sim fly: " << e.what() << "\n";

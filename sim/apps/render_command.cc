@@ -33,7 +33,7 @@ struct RenderOptions {
   int height = 720;
   bool no_overlays = false;
   std::vector<std::string> overrides;
-  std::string vehicle = (fs::path(DWA3D_SOURCE_DIR) / "models" / "hexarotor_f550.xml").string();
+  std::string vehicle;  // --vehicle, else DefaultVehicleModel()
 };
 
 // Renders the run's last look (kEventEnd) to a PNG.
@@ -150,8 +150,20 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--height", options->height, "pixels")->capture_default_str();
   cmd->add_flag("--no-overlays", options->no_overlays, "the world alone");
   cmd->add_option("--set", options->overrides, "override a scenario key: key.path=value");
-  cmd->add_option("--vehicle", options->vehicle, "vehicle MJCF model")->capture_default_str();
-  cmd->callback([options, &exit_code] { exit_code = Render(*options); });
+  cmd->add_option("--vehicle", options->vehicle,
+                  "vehicle MJCF model (default: hexarotor_f550.xml from share/dwa3d/models)");
+  cmd->callback([cmd, options, &exit_code] {
+    if (cmd->count("--vehicle") == 0) {
+      try {
+        options->vehicle = DefaultVehicleModel();
+      } catch (const std::runtime_error& e) {
+        std::cerr << "dwa3d-sim render: " << e.what() << "\n";
+        exit_code = 2;
+        return;
+      }
+    }
+    exit_code = Render(*options);
+  });
 }
 
 }  // namespace dwa3d::sim::apps

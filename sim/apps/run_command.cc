@@ -38,9 +38,8 @@ struct RunOptions {
   bool snapshots = false;
   bool video = false;
   std::optional<double> video_fps;
-  std::string record;  // "replay", or empty
-  std::string vehicle =
-      (std::filesystem::path(DWA3D_SOURCE_DIR) / "models" / "hexarotor_f550.xml").string();
+  std::string record;   // "replay", or empty
+  std::string vehicle;  // --vehicle, else DefaultVehicleModel()
 };
 
 std::string FormatFps(double fps) {
@@ -276,8 +275,20 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
                   "record more for dwa3d-sim report: replay (DWA-3D candidates, beam, LiDAR, map "
                   "voxels into replay.bin, the world into world.json)")
       ->check(CLI::IsMember({"replay"}));
-  cmd->add_option("--vehicle", options->vehicle, "vehicle MJCF model")->capture_default_str();
-  cmd->callback([options, &exit_code] { exit_code = Run(*options); });
+  cmd->add_option("--vehicle", options->vehicle,
+                  "vehicle MJCF model (default: hexarotor_f550.xml from share/dwa3d/models)");
+  cmd->callback([cmd, options, &exit_code] {
+    if (cmd->count("--vehicle") == 0) {
+      try {
+        options->vehicle = DefaultVehicleModel();
+      } catch (const std::runtime_error& e) {
+        std::cerr << "dwa3d-sim run: " << e.what() << "\n";
+        exit_code = 2;
+        return;
+      }
+    }
+    exit_code = Run(*options);
+  });
 }
 
 }  // namespace dwa3d::sim::apps

@@ -11,9 +11,8 @@
 // Exit 0: every run finished and is accounted for; 1: the same, but some crashed, timed out or
 // hit an error; 2: bad input (file:line: key.path: reason; nothing written); 3: the accounting
 // failed or an internal error.
-//
-// Test only: DWA3D_TEST_FAULTS="ID=crash,ID=hang" makes those runs execute the hidden
-// `dwa3d-sim test-fault crash|hang` in place of `dwa3d-sim run`.
+// --run-program PATH: each run executes `PATH run SCENARIO --out DIR` in place of this
+// dwa3d-sim (the sweep tests give it tests/batch/fault_runner.cc to force crashes and hangs).
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -21,13 +20,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -53,24 +50,8 @@ struct SweepOptions {
   bool plan_only = false;
   double progress_every_s = 30.0;  // plain progress lines when stdout is not a terminal
   bool no_report = false;
+  std::string run_program;  // empty: this program (/proc/self/exe)
 };
-
-// DWA3D_TEST_FAULTS: run id -> "crash" | "hang". Throws std::invalid_argument.
-std::map<std::string, std::string> TestFaults() {
-  std::map<std::string, std::string> faults;
-  const char* env = std::getenv("DWA3D_TEST_FAULTS");
-  if (!env) return faults;
-  std::stringstream ss(env);
-  for (std::string item; std::getline(ss, item, ',');) {
-    const auto eq = item.find('=');
-    const std::string action = eq == std::string::npos ? "" : item.substr(eq + 1);
-    if (action != "crash" && action != "hang") {
-      throw std::invalid_argument("DWA3D_TEST_FAULTS: '" + item + "': expected ID=crash|hang");
-    }
-    faults[item.substr(0, eq)] = action;
-  }
-  return faults;
-}
 
 std::string Duration(double s) {
   if (!std::isfinite(s) || s < 0) return "--";
@@ -184,11 +165,17 @@ int Sweep(const SweepOptions& o) {
   batch::SweepFile sweep;
   batch::Manifest manifest;
   batch::Shard shard;
-  std::map<std::string, std::string> faults;
+  fs::path program = "/proc/self/exe";
   try {
     if (o.jobs < 1) throw std::invalid_argument("-j " + std::to_string(o.jobs) + ": at least 1");
     shard = batch::ParseShard(o.shard);
-    faults = TestFaults();
+    if (!o.run_program.empty()) {
+      std::error_code ec;
+      program = fs::absolute(o.run_program, ec);
+      if (ec || !fs::is_regular_file(program, ec) || ::access(program.c_str(), X_OK) != 0) {
+        throw std::invalid_argument("--run-program " + o.run_program + ": not an executable file");
+      }
+    }
     sweep = batch::LoadSweepFile(o.file);
     manifest = batch::BuildManifest(sweep, batch::ProgramVersion());
   } catch (const std::exception& e) {  // SweepError, invalid_argument
@@ -296,11 +283,9 @@ int Sweep(const SweepOptions& o) {
           continue;
         }
         batch::ChildSpec spec;
-        const auto fault = faults.find(run.id);
-        spec.args = fault != faults.end()
-                        ? std::vector<std::string>{"dwa3d-sim", "test-fault", fault->second}
-                        : std::vector<std::string>{"dwa3d-sim", "run", scenario.string(), "--out",
-                                                   dir.string()};
+        spec.program = program;
+        spec.args = {o.run_program.empty() ? "dwa3d-sim" : program.string(), "run",
+                     scenario.string(), "--out", dir.string()};
         spec.stdout_file = dir / "run.log";
         spec.stderr_file = dir / "stderr.log";
         spec.timeout_s = manifest.timeout_s;
@@ -367,6 +352,9 @@ void AddSweepCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_flag("--no-report", o->no_report, "do not write OUT/report (dwa3d-sim report)");
+  cmd->add_option("--run-program", o->run_program,
+                  "program each run executes as PATH run SCENARIO --out DIR (default: this "
+                  "dwa3d-sim)");
   cmd->callback([o, &exit_code] { exit_code = Sweep(*o); });
 }
 

@@ -1,7 +1,8 @@
 // dwa3d-sim sweep and merge as a user runs them, on tests/data/batch/tiny.yaml (a few seconds a
-// run): a crash and a hang recorded as such while the others complete, SIGKILL of the driver
-// then --resume, shards through GNU parallel merged into the unsharded result, bad sweep files,
-// and tools/sweep_report.py on a sweep made here.
+// run): a crash and a hang (the test-only fault_runner.cc through --run-program) recorded as such
+// while the others complete, no fault hooks in the product, SIGKILL of the driver then --resume,
+// shards through GNU parallel merged into the unsharded result, bad sweep files, and
+// tools/sweep_report.py on a sweep made here.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -9,26 +10,33 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
-#include "../planner/support/run_command.h"
+#include "dwa3d/test/csv.h"
+#include "dwa3d/test/run_command.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using dwa3d::testing::ColumnById;
 using dwa3d::testing::CommandResult;
+using dwa3d::testing::DeterministicColumns;
 using dwa3d::testing::FreshTempPath;
 using dwa3d::testing::RunCommand;
 using dwa3d::testing::Slurp;
 
 const fs::path kExe = fs::path(DWA3D_BIN_DIR) / "dwa3d-sim";
+// Test only (tests/batch/fault_runner.cc): crashes or hangs the runs named in DWA3D_FAULT_RUNNER.
+const fs::path kFaultRunner = fs::path(DWA3D_BIN_DIR) / "dwa3d_fault_runner";
 const fs::path kData = fs::path(DWA3D_SOURCE_DIR) / "tests" / "data" / "batch";
 
 fs::path TempDir(const std::string& name) {
@@ -48,60 +56,6 @@ fs::path WriteSweep(const fs::path& dir, const std::string& grid, const std::str
 
 std::string Sweep(const fs::path& file, const fs::path& out, const std::string& extra = "") {
   return "sweep " + file.string() + " --out " + out.string() + " " + extra;
-}
-
-std::vector<std::vector<std::string>> ReadCsv(const fs::path& p) {
-  std::vector<std::vector<std::string>> rows;
-  std::ifstream in(p);
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> row;
-    std::string cell;
-    bool quoted = false;
-    for (const char c : line) {
-      if (c == '"') {
-        quoted = !quoted;
-      } else if (c == ',' && !quoted) {
-        row.push_back(cell);
-        cell.clear();
-      } else {
-        cell += c;
-      }
-    }
-    row.push_back(cell);
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-// The table without its wall-clock columns, which differ run to run.
-std::vector<std::vector<std::string>> Deterministic(const fs::path& csv) {
-  const std::set<std::string> clock = {"dwa3d_median_s", "dwa3d_max_s", "real_time_factor",
-                                       "wall_s", "median_dwa3d_cycle_s"};
-  auto rows = ReadCsv(csv);
-  if (rows.empty()) return rows;
-  std::vector<bool> keep;
-  for (const std::string& h : rows[0]) keep.push_back(!clock.count(h));
-  for (auto& row : rows) {
-    std::vector<std::string> kept;
-    for (std::size_t i = 0; i < row.size(); ++i) {
-      if (i < keep.size() && keep[i]) kept.push_back(row[i]);
-    }
-    row = kept;
-  }
-  return rows;
-}
-
-std::map<std::string, std::string> Column(const fs::path& csv, const std::string& name) {
-  const auto rows = ReadCsv(csv);
-  std::map<std::string, std::string> out;
-  if (rows.empty()) return out;
-  std::size_t id = 0, col = 0;
-  for (std::size_t i = 0; i < rows[0].size(); ++i) {
-    if (rows[0][i] == "id") id = i;
-    if (rows[0][i] == name) col = i;
-  }
-  for (std::size_t r = 1; r < rows.size(); ++r) out[rows[r].at(id)] = rows[r].at(col);
-  return out;
 }
 
 nlohmann::json Json(const fs::path& p) { return nlohmann::json::parse(Slurp(p)); }
@@ -125,11 +79,12 @@ int ProcessesMentioning(const std::string& text) {
 TEST(SweepCli, CrashAndHangAreRecordedWhileTheOthersComplete) {
   const fs::path dir = TempDir("faults");
   const fs::path file = WriteSweep(dir, "  - time_limit_s: [3, 10]\n", "[1, 2]", 20);
-  ::setenv("DWA3D_TEST_FAULTS", "0001-tiny-s2=crash,0002-tiny-s1=hang", 1);
-  const CommandResult r = RunCommand(kExe, Sweep(file, dir / "out", "-j 2"));
-  ::unsetenv("DWA3D_TEST_FAULTS");
+  ::setenv("DWA3D_FAULT_RUNNER", "0001-tiny-s2=crash,0002-tiny-s1=hang", 1);
+  const CommandResult r =
+      RunCommand(kExe, Sweep(file, dir / "out", "-j 2 --run-program " + kFaultRunner.string()));
+  ::unsetenv("DWA3D_FAULT_RUNNER");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;  // complete, with abnormal runs
-  const auto status = Column(dir / "out" / "results.csv", "status");
+  const auto status = ColumnById(dir / "out" / "results.csv", "status");
   EXPECT_EQ(status, (std::map<std::string, std::string>{{"0000-tiny-s1", "fail"},
                                                         {"0001-tiny-s2", "crash"},
                                                         {"0002-tiny-s1", "timeout"},
@@ -149,6 +104,32 @@ TEST(SweepCli, CrashAndHangAreRecordedWhileTheOthersComplete) {
   EXPECT_NE(r.out.find("4 planned = 1 pass + 1 fail + 1 crash + 1 timeout + 0 error"),
             std::string::npos)
       << r.out;
+  fs::remove_all(dir);
+}
+
+// The product has no fault hooks: no test-fault subcommand, and DWA3D_FAULT_RUNNER alone (or the
+// old DWA3D_TEST_FAULTS) changes nothing; a --run-program that cannot run is bad input.
+TEST(SweepCli, FaultsNeedTheTestRunnerAndABadRunProgramIsRefused) {
+  const fs::path dir = TempDir("no_hooks");
+  EXPECT_EQ(RunCommand(kExe, "test-fault crash").exit_code, 2);
+  const fs::path file = WriteSweep(dir, "  - time_limit_s: [3]\n", "[1]", 60);
+  ::setenv("DWA3D_FAULT_RUNNER", "0000-tiny-s1=crash", 1);
+  ::setenv("DWA3D_TEST_FAULTS", "0000-tiny-s1=crash", 1);
+  const CommandResult r = RunCommand(kExe, Sweep(file, dir / "out"));
+  ::unsetenv("DWA3D_FAULT_RUNNER");
+  ::unsetenv("DWA3D_TEST_FAULTS");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(ColumnById(dir / "out" / "results.csv", "status"),
+            (std::map<std::string, std::string>{{"0000-tiny-s1", "fail"}}));
+  for (const fs::path& bad : {dir / "none", dir / "sweep.yaml"}) {  // missing, not executable
+    const CommandResult refused =
+        RunCommand(kExe, Sweep(file, dir / "refused", "--run-program " + bad.string()));
+    EXPECT_EQ(refused.exit_code, 2) << bad;
+    EXPECT_NE(refused.err.find("--run-program " + bad.string() + ": not an executable file"),
+              std::string::npos)
+        << refused.err;
+    EXPECT_FALSE(fs::exists(dir / "refused")) << bad;
+  }
   fs::remove_all(dir);
 }
 
@@ -211,7 +192,7 @@ TEST(SweepCli, SigkillOfTheDriverThenResumeLosesNothingAndRepeatsNothing) {
   for (const auto& [id, text] : before) {
     EXPECT_EQ(Slurp(out / "runs" / id / "result.json"), text) << id;
   }
-  const auto status = Column(out / "results.csv", "status");
+  const auto status = ColumnById(out / "results.csv", "status");
   EXPECT_EQ(status.size(), 6u);
   for (const auto& [id, s] : status) EXPECT_EQ(s, "fail") << id;
   const auto summary = Json(out / "sweep.json");
@@ -240,18 +221,18 @@ TEST(SweepCli, ShardsThroughGnuParallelMergeIntoTheUnshardedResult) {
                                "{} --shard {}/2 ::: 1 2";
   ASSERT_EQ(RunCommand("", parallel).exit_code, 0);
   const fs::path s1 = dir / "shard1", s2 = dir / "shard2";
-  EXPECT_EQ(Column(s1 / "results.csv", "id").size(), 2u);
+  EXPECT_EQ(ColumnById(s1 / "results.csv", "id").size(), 2u);
 
   const CommandResult merged = RunCommand(
       kExe, "merge " + s1.string() + " " + s2.string() + " --out " + (dir / "merged").string());
   ASSERT_EQ(merged.exit_code, 0) << merged.out << merged.err;
-  EXPECT_EQ(Deterministic(dir / "merged" / "results.csv"),
-            Deterministic(dir / "whole" / "results.csv"));
-  EXPECT_EQ(Deterministic(dir / "merged" / "points.csv"),
-            Deterministic(dir / "whole" / "points.csv"));
+  EXPECT_EQ(DeterministicColumns(dir / "merged" / "results.csv"),
+            DeterministicColumns(dir / "whole" / "results.csv"));
+  EXPECT_EQ(DeterministicColumns(dir / "merged" / "points.csv"),
+            DeterministicColumns(dir / "whole" / "points.csv"));
   EXPECT_EQ(Json(dir / "merged" / "manifest.json")["runs"],
             Json(dir / "whole" / "manifest.json")["runs"]);
-  for (const auto& [id, status] : Column(dir / "whole" / "results.csv", "status")) {
+  for (const auto& [id, status] : ColumnById(dir / "whole" / "results.csv", "status")) {
     EXPECT_EQ(Slurp(dir / "merged" / "runs" / id / "trajectory.csv"),
               Slurp(dir / "whole" / "runs" / id / "trajectory.csv"))
         << id;

@@ -14,7 +14,7 @@
 #include "dwa3d/local/dwa3d.h"
 #include "dwa3d/map/blocked_grid.h"
 #include "dwa3d/navigator.h"
-#include "support/box_scene.h"
+#include "dwa3d/test/box_scene.h"
 
 namespace dwa3d {
 namespace {

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "support/run_command.h"
+#include "dwa3d/test/run_command.h"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "support/run_command.h"
+#include "dwa3d/test/run_command.h"
 
 namespace {
 

@@ -11,7 +11,7 @@
 #include <random>
 
 #include "dwa3d/map/occupancy_map.h"
-#include "support/map_compare.h"
+#include "dwa3d/test/map_compare.h"
 
 namespace dwa3d {
 namespace {

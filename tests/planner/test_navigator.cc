@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "dwa3d/navigator.h"
-#include "support/box_scene.h"
+#include "dwa3d/test/box_scene.h"
 
 namespace dwa3d {
 namespace {

@@ -2,7 +2,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 # browser (label browser; skipped, exit 77, only without chromium or tools/report/node_modules).
 dwa3d_add_gtest(test_report_cli LABEL integration SOURCES test_report_cli.cc
-  LIBS nlohmann_json::nlohmann_json)
+  LIBS dwa3d_test_support nlohmann_json::nlohmann_json)
 add_dependencies(test_report_cli dwa3d-sim)
 
 add_test(NAME report.browser

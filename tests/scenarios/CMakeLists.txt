@@ -25,7 +25,7 @@ dwa3d_add_gtest(test_scenario_results LABEL scenario FIXTURE scenario_runs
   SOURCES test_scenario_results.cc LIBS nlohmann_json::nlohmann_json)
 
 dwa3d_add_gtest(test_run_cli LABEL integration SOURCES test_run_cli.cc
-  LIBS nlohmann_json::nlohmann_json)
+  LIBS dwa3d_test_support nlohmann_json::nlohmann_json)
 add_dependencies(test_run_cli dwa3d-sim)
 
 # Exactness: the fast paths (dense DWA-3D ray casts, block-grid map insertion) and the reference
@@ -44,5 +44,5 @@ endforeach()
 # SIGKILL at 20 moments: run never leaves a partial or stale summary.json; a killed and resumed
 # sweep ends with the uninterrupted results (docs/hardening.md, "Crash consistency").
 dwa3d_add_gtest(test_crash_consistency LABEL integration SOURCES test_crash_consistency.cc
-  LIBS nlohmann_json::nlohmann_json TIMEOUT 600)
+  LIBS dwa3d_test_support nlohmann_json::nlohmann_json TIMEOUT 600)
 add_dependencies(test_crash_consistency dwa3d-sim)

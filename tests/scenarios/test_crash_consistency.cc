@@ -23,17 +23,18 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
-#include <set>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include "../planner/support/run_command.h"
+#include "dwa3d/test/csv.h"
+#include "dwa3d/test/run_command.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using dwa3d::testing::CommandResult;
+using dwa3d::testing::DeterministicColumns;
 using dwa3d::testing::FreshTempPath;
 using dwa3d::testing::RunCommand;
 using dwa3d::testing::Slurp;
@@ -198,43 +199,6 @@ TEST(CrashConsistency, RunKilledAtRandomMomentsNeverLeavesAPartialOrStaleSummary
   fs::remove_all(work);
 }
 
-std::vector<std::vector<std::string>> ReadCsv(const fs::path& p) {
-  std::vector<std::vector<std::string>> rows;
-  std::ifstream in(p);
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> row(1);
-    bool quoted = false;
-    for (const char c : line) {
-      if (c == '"') {
-        quoted = !quoted;
-      } else if (c == ',' && !quoted) {
-        row.emplace_back();
-      } else {
-        row.back() += c;
-      }
-    }
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-// The table without its wall-clock columns (docs/batch.md: everything else is deterministic).
-std::vector<std::vector<std::string>> Deterministic(const fs::path& csv) {
-  const std::set<std::string> clock = {"dwa3d_median_s", "dwa3d_max_s", "real_time_factor",
-                                       "wall_s", "median_dwa3d_cycle_s"};
-  auto rows = ReadCsv(csv);
-  if (rows.empty()) return rows;
-  const std::vector<std::string> header = rows[0];
-  for (auto& row : rows) {
-    std::vector<std::string> kept;
-    for (std::size_t i = 0; i < row.size() && i < header.size(); ++i) {
-      if (!clock.count(header[i])) kept.push_back(row[i]);
-    }
-    row = kept;
-  }
-  return rows;
-}
-
 TEST(CrashConsistency, SweepKilledAndResumedAtRandomMomentsEndsWithTheUninterruptedResults) {
   const fs::path work = FreshTempPath("crash_sweep");
   fs::create_directories(work);
@@ -270,7 +234,7 @@ TEST(CrashConsistency, SweepKilledAndResumedAtRandomMomentsEndsWithTheUninterrup
   std::printf("%d attempts, %d drivers killed (sweep: %.2f s)\n", attempts, kills, span_s);
   EXPECT_EQ(kills, kKills);
   for (const char* table : {"results.csv", "points.csv"}) {
-    EXPECT_EQ(Deterministic(out / table), Deterministic(whole / table)) << table;
+    EXPECT_EQ(DeterministicColumns(out / table), DeterministicColumns(whole / table)) << table;
   }
   const nlohmann::json a = nlohmann::json::parse(Slurp(out / "sweep.json"));
   EXPECT_TRUE(a["balanced"].get<bool>());

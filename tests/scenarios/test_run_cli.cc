@@ -7,7 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "../planner/support/run_command.h"
+#include "dwa3d/test/run_command.h"
 
 namespace {
 

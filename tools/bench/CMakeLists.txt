@@ -1,7 +1,6 @@
 # DWA-3D: one planning cycle in a 6 x 6 x 3 m room; scene shared with the planner tests.
 add_executable(bench_dwa3d bench_dwa3d.cc)
-target_link_libraries(bench_dwa3d PRIVATE dwa3d_planner benchmark::benchmark)
-target_include_directories(bench_dwa3d PRIVATE ${DWA3D_SOURCE_DIR}/tests/planner)
+target_link_libraries(bench_dwa3d PRIVATE dwa3d_test_support_planner benchmark::benchmark)
 dwa3d_target_options(bench_dwa3d)
 # OS0-32 emulator (Embree vs mj_ray); scenes shared with the sensor tests.
 add_executable(bench_lidar bench_lidar.cc)

@@ -15,7 +15,7 @@
 
 #include "dwa3d/local/dwa3d.h"
 #include "dwa3d/map/blocked_grid.h"
-#include "support/box_scene.h"
+#include "dwa3d/test/box_scene.h"
 
 namespace {
 

@@ -1,4 +1,3 @@
 # the planner's map against real OS0-32 frames from the simulator
 dwa3d_add_gtest(test_map_real_scans LABEL integration SOURCES test_map_real_scans.cc
-  LIBS dwa3d_sim_world)
-target_include_directories(test_map_real_scans PRIVATE ${DWA3D_SOURCE_DIR}/tests/planner)
+  LIBS dwa3d_sim_world dwa3d_test_support_planner)

@@ -3,8 +3,8 @@
 // log-odds compared bit for bit in the grid and in the synced tree, and the readers.
 #include <gtest/gtest.h>
 
+#include "dwa3d/test/map_compare.h"
 #include "real_scans.h"
-#include "support/map_compare.h"
 
 namespace dwa3d {
 namespace {

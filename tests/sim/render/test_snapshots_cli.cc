@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "../../planner/support/run_command.h"
 #include "dwa3d/sim/render/image.h"
+#include "dwa3d/test/run_command.h"
 
 namespace {
 

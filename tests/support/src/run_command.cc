@@ -1,29 +1,20 @@
-// Runs a program as a user would (stdin closed) and captures exit code, stdout and stderr.
-#pragma once
+#include "dwa3d/test/run_command.h"
 
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <string>
 
 namespace dwa3d::testing {
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-inline std::string Slurp(const std::filesystem::path& p) {
+std::string Slurp(const std::filesystem::path& p) {
   std::ifstream in(p);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-inline CommandResult RunCommand(const std::filesystem::path& exe, const std::string& args) {
+CommandResult RunCommand(const std::filesystem::path& exe, const std::string& args) {
   static int counter = 0;
   const auto err = std::filesystem::temp_directory_path() /
                    ("dwa3d_stderr_" + std::to_string(::getpid()) + "_" + std::to_string(++counter));
@@ -41,16 +32,14 @@ inline CommandResult RunCommand(const std::filesystem::path& exe, const std::str
   return r;
 }
 
-// Writes `text` to a temporary file named after `name` and returns its path.
-inline std::filesystem::path WriteTemp(const std::string& name, const std::string& text) {
+std::filesystem::path WriteTemp(const std::string& name, const std::string& text) {
   const auto p = std::filesystem::temp_directory_path() /
                  ("dwa3d_" + std::to_string(::getpid()) + "_" + name + ".json");
   std::ofstream(p) << text;
   return p;
 }
 
-// A path in the temporary folder unique to this process and `name`, emptied: nothing is there.
-inline std::filesystem::path FreshTempPath(const std::string& name) {
+std::filesystem::path FreshTempPath(const std::string& name) {
   const auto p =
       std::filesystem::temp_directory_path() / ("dwa3d_" + std::to_string(::getpid()) + "_" + name);
   std::filesystem::remove_all(p);
