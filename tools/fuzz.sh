@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # tools/fuzz.sh [SECONDS] [HARNESS...]: builds the libFuzzer harnesses (tests/fuzz, clang,
 # build-fuzz/) and runs each for SECONDS (default 60) on a copy of its corpus, with its
-# dictionary, a 10 s per-input timeout and a 2 GB memory limit. New crash inputs are left in
+# dictionary, a 10 s per-input timeout and a 2 GB memory limit. FUZZ_RUNS=N stops each harness
+# after N executions instead, if that comes first (FUZZ_RUNS=1000000 tools/fuzz.sh 3600). New crash inputs are left in
 # build-fuzz/findings/<harness>/ and named with the harness; exit 1 on any finding.
 # Interesting new inputs stay in build-fuzz/corpus/<harness>/ (merge them into tests/fuzz/corpus
 # with -merge=1 when they add coverage; keep the committed corpora small).
@@ -41,6 +42,7 @@ for h in "${harnesses[@]}"; do
   cp -n tests/fuzz/corpus/"$h"/* "$corpus"/ 2>/dev/null
   args=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536
         -artifact_prefix="$findings/$h-" -print_final_stats=1)
+  [ -n "${FUZZ_RUNS:-}" ] && args+=(-runs="$FUZZ_RUNS")
   d=$(dict_of "$h")
   [ -n "$d" ] && args+=(-dict="tests/fuzz/dict/$d")
   echo "== $h: ${seconds} s"

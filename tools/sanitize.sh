@@ -20,8 +20,8 @@ werror=${DWA3D_WERROR:-OFF}
 [ "${CI:-}" = "true" ] && werror=ON
 
 echo "== sanitized build ($build: address,undefined, -O1 -g)"
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
-  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DDWA3D_SANITIZE=address,undefined \
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" -DDWA3D_SANITIZE=address,undefined \
   -DDWA3D_WERROR="$werror" >/dev/null
 # The test programs the unit and integration labels need, the fuzz replays among them (the render
 # tests need EGL: see the docs).

@@ -1,7 +1,8 @@
 // The harnesses for files that MuJoCo reads inside our world (meshes, the MJCF include), as
 // `dwa3d-sim run` reads them: each input becomes a file of the scratch folder that a fixed
 // scenario names; then ParseScenario (its checks of the file), BuildWorldMjcf with the real
-// vehicle model, LoadModelFile, and the Embree scene (our reading of MuJoCo's meshes and geoms).
+// vehicle model (its buffers made small), LoadModelFile, and the Embree scene (our reading of
+// MuJoCo's meshes and geoms).
 // Bad input: world::ScenarioError, MujocoError (MuJoCo's refusal), sensors::SceneError.
 #pragma once
 
@@ -17,6 +18,17 @@
 
 namespace dwa3d::fuzz {
 
+// The world with small contact and constraint buffers: MuJoCo allocates and zeroes them (about
+// 10 MB, njmax^2 doubles among them) for every model it compiles, which took 70 % of each
+// input's time; the files under test are read the same way whatever the buffers' size.
+inline std::string SmallBuffers(std::string mjcf) {
+  const std::size_t at = mjcf.find("  <size ");
+  if (at == std::string::npos) Finding("fuzz", "the world has no <size> element");
+  const std::size_t end = mjcf.find("/>", at);
+  mjcf.replace(at, end + 2 - at, "  <size nconmax=\"100\" njmax=\"50\"/>");
+  return mjcf;
+}
+
 // `scenario_yaml` names `file_name` (relative to the scratch folder).
 inline int FuzzWorldFile(const char* harness, const char* file_name, const char* scenario_yaml,
                          const std::uint8_t* data, std::size_t size) {
@@ -30,7 +42,7 @@ inline int FuzzWorldFile(const char* harness, const char* file_name, const char*
   ExpectOnly<world::ScenarioError, sim::MujocoError, sim::sensors::SceneError>(harness, [&] {
     const world::Scenario s = world::ParseScenario(scenario_yaml, "fuzz.yaml", dir);
     const std::string mjcf =
-        world::BuildWorldMjcf(s, SourceDir() / "models" / "hexarotor_f550.xml");
+        SmallBuffers(world::BuildWorldMjcf(s, SourceDir() / "models" / "hexarotor_f550.xml"));
     WriteBytes(dir / "world.xml", mjcf.data(), mjcf.size());
     const sim::ModelPtr model = sim::LoadModelFile(dir / "world.xml");
     const sim::sensors::EmbreeScene scene(*model);

@@ -57,6 +57,8 @@ std::vector<std::pair<YAML::Node, YAML::Node>> Entries(const Context& ctx, const
 
 std::string Scalar(const Context& ctx, const YAML::Node& n, const std::string& key) {
   if (!n.IsScalar()) Fail(ctx, LineOf(n), key, "expected a scalar");
+  // Names and paths reach results.csv, JSON and the scenarios' own checks (one_line.h).
+  if (!ValidUtf8(n.Scalar())) Fail(ctx, LineOf(n), key, "must be valid UTF-8");
   return n.Scalar();
 }
 

@@ -237,6 +237,7 @@ class Reader {
           Throw(*ctx_, n.Mark(), Key(key), "must not contain control characters");
         }
       }
+      if (!ValidUtf8(*v)) Throw(*ctx_, n.Mark(), Key(key), "must be valid UTF-8");
       if (v->size() > kMaxNameBytes && key != "description") {
         Throw(*ctx_, n.Mark(), Key(key), "longer than 256 bytes");
       }

@@ -278,6 +278,24 @@ TEST(Scenario, BadFilesGiveFileLineKey) {
   EXPECT_GE(files, 20);
 }
 
+// Strings reach summary.json and MJCF, UTF-8 only: a malformed byte sequence is refused (yaml-cpp
+// would read it back as U+FFFD, so the effective YAML would not read back equal; found by
+// fuzz_scenario_yaml), well-formed UTF-8 of every length reads back unchanged.
+TEST(Scenario, StringsMustBeUtf8) {
+  const std::string good =
+      "name: caf\xc3\xa9-\xe4\xb8\xad-\xf0\x9f\x9a\x81\nmission: {goal_W: [2, 0, 1]}\n";
+  const Scenario s = ParseScenario(good, "good.yaml", ".");
+  EXPECT_EQ(s.name, "caf\xc3\xa9-\xe4\xb8\xad-\xf0\x9f\x9a\x81");
+  EXPECT_TRUE(ParseScenario(EffectiveScenarioYaml(s), "again.yaml", ".") == s);
+  for (const std::string bad : {"\xff", "\xc0\x80", "\xed\xa0\x80", "\xf4\x90\x80\x80", "\xe4\xb8",
+                                "\x80", "\xf8\x88\x80\x80\x80"}) {
+    const std::string m = Message([&] {
+      ParseScenario("name: a" + bad + "b\nmission: {goal_W: [2, 0, 1]}\n", "bad.yaml", ".");
+    });
+    EXPECT_EQ(m, "bad.yaml:1: name: must be valid UTF-8") << m;
+  }
+}
+
 TEST(Scenario, MissingFileIsAnError) {
   const std::string m = Message([] { LoadScenario("/nonexistent/x.yaml"); });
   EXPECT_EQ(m, "/nonexistent/x.yaml:1: (file): cannot open");
