@@ -1,8 +1,9 @@
 # libdwa3d_planner: what a real drone runs. Depends on Eigen, OctoMap and OMPL only.
 # Builds on its own (cmake -S planner -B build-planner) or as part of the whole project.
 cmake_minimum_required(VERSION 3.25)
+set(DWA3D_PLANNER_VERSION 0.1.0)  # the installed package's version (cmake/Dwa3dInstall.cmake)
 if(PROJECT_IS_TOP_LEVEL OR NOT DEFINED PROJECT_NAME)
-  project(dwa3d_planner VERSION 0.1.0 LANGUAGES CXX)
+  project(dwa3d_planner VERSION ${DWA3D_PLANNER_VERSION} LANGUAGES CXX)
   set(CMAKE_CXX_STANDARD 20)
   set(CMAKE_CXX_STANDARD_REQUIRED ON)
   set(CMAKE_CXX_EXTENSIONS OFF)
@@ -10,13 +11,12 @@ if(PROJECT_IS_TOP_LEVEL OR NOT DEFINED PROJECT_NAME)
   include(cmake/Dwa3dCompileOptions.cmake)
 endif()
 
+# The installed package's dwa3dConfig.cmake finds the same three (cmake/dwa3dConfig.cmake.in):
+# keep the two lists alike.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(octomap 1.9 REQUIRED)
+find_package(octomap 1.9 REQUIRED)  # imported targets octomap and octomath
+find_package(ompl 1.5 REQUIRED CONFIG)
 include(${CMAKE_CURRENT_LIST_DIR}/cmake/OmplTarget.cmake)
-
-add_library(octomap_imported INTERFACE)
-target_include_directories(octomap_imported SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(octomap_imported INTERFACE ${OCTOMAP_LIBRARIES})
 
 add_library(dwa3d_planner
   src/occupancy_map.cc
@@ -31,12 +31,19 @@ add_library(dwa3d_planner
   src/localization/height_fusion.cc
 )
 add_library(dwa3d::planner ALIAS dwa3d_planner)
-target_include_directories(dwa3d_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+set_target_properties(dwa3d_planner PROPERTIES EXPORT_NAME planner)
+target_include_directories(dwa3d_planner
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # The fast map insertion repeats OctoMap's float arithmetic exactly: no fused multiply-adds.
 set_source_files_properties(src/map/block_grid.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-target_link_libraries(dwa3d_planner PUBLIC Eigen3::Eigen octomap_imported dwa3d::ompl)
+target_link_libraries(dwa3d_planner PUBLIC Eigen3::Eigen octomap dwa3d::ompl)
 dwa3d_target_options(dwa3d_planner)
+if(DWA3D_SANITIZE)
+  # An installed sanitized (static) library needs the sanitizer runtimes in whatever links it.
+  target_link_options(dwa3d_planner INTERFACE $<INSTALL_INTERFACE:-fsanitize=${_dwa3d_sanitize}>)
+endif()
+include(${CMAKE_CURRENT_LIST_DIR}/cmake/Dwa3dInstall.cmake)
 
 # The command-line tools parse JSON; they are built when nlohmann-json and CLI11 are present
 # (tools/setup.sh installs both). The library itself never needs them.

@@ -35,6 +35,16 @@ add_subdirectory(report)
 add_subdirectory(fuzz)
 add_subdirectory(bad_inputs)
 
+# The installed planner package (planner/cmake/Dwa3dInstall.cmake) used by a project outside the
+# tree: tests/planner/consumer, built against `cmake --install build/planner` in a scratch prefix.
+get_target_property(_dwa3d_planner_bin dwa3d_planner BINARY_DIR)
+add_test(NAME planner.consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+  -DPLANNER_BUILD_DIR=${_dwa3d_planner_bin} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/planner_consumer
+  -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+  -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DGENERATOR=${CMAKE_GENERATOR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/planner/consumer/consumer_test.cmake)
+set_tests_properties(planner.consumer PROPERTIES LABELS integration TIMEOUT 300)
+
 # Lint: every C++ source formatted by .clang-format (tools/check_format.sh --fix repairs it).
 add_test(NAME lint.format COMMAND bash ${DWA3D_SOURCE_DIR}/tools/check_format.sh)
 set_tests_properties(lint.format PROPERTIES LABELS lint TIMEOUT 300)

@@ -87,7 +87,7 @@ std::vector<std::string> NavigatorParams::Validate() const {
   positive("goal_tolerance_m", goal_tolerance_m);
   positive("scan_timeout_s", scan_timeout_s);
   if (!(std::isfinite(rangefinder_margin_m) && rangefinder_margin_m >= 0.0)) {
-    e.push_back("rangefinder_margin_m: must be finite and >= 0");
+    e.emplace_back("rangefinder_margin_m: must be finite and >= 0");
   }
   return e;
 }

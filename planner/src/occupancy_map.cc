@@ -498,7 +498,7 @@ void OccupancyMap::load(const std::filesystem::path& path) {
     if (as_octree == nullptr) {
       throw std::runtime_error(path.string() + ": not a readable OctoMap OcTree .ot file");
     }
-    any.release();
+    static_cast<void>(any.release());  // the same tree as as_octree, owned by loaded now
     loaded.reset(as_octree);
   } else {
     throw std::runtime_error(path.string() + ": map files must end in .bt or .ot");

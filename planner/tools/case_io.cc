@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <fstream>
 #include <set>
@@ -56,7 +57,7 @@ double Bounded(const json& j, const std::string& key, double limit, const char* 
 
 // A point the map can hold: OctoMap's 16-bit keys reach +-32768 voxels from the origin.
 Eigen::Vector3d MapPoint(const json& j, const std::string& key, double resolution_m) {
-  const Eigen::Vector3d p = Vec3(j, key);
+  Eigen::Vector3d p = Vec3(j, key);
   const double reach = 32767.0 * resolution_m;
   for (int i = 0; i < 3; ++i) {
     if (std::abs(p[i]) >= reach) {
@@ -336,7 +337,8 @@ std::size_t KeyLine(const std::string& text, const std::string& key_path) {
     ++i;
   }
   if (found == std::string::npos) return 0;
-  return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + found, '\n'));
+  return 1 + static_cast<std::size_t>(
+                 std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(found), '\n'));
 }
 
 // Parses a file with `parse`, prefixing its key errors with the file name and the key's line.

@@ -7,6 +7,7 @@
 
 #include "case_io.h"
 
+// NOLINTNEXTLINE(bugprone-exception-escape): CLI11's set-up throws only on a programming error
 int main(int argc, char** argv) {
   CLI::App app{"dwa3d-plan: run one DWA-3D planning cycle on a JSON planning case"};
   std::string case_path;

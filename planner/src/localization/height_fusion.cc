@@ -8,9 +8,9 @@ namespace dwa3d {
 std::vector<std::string> HeightFusionParams::Validate() const {
   std::vector<std::string> errors;
   if (!(odometry_weight >= 0.0 && odometry_weight <= 1.0)) {
-    errors.push_back("odometry_weight: must be in [0, 1]");
+    errors.emplace_back("odometry_weight: must be in [0, 1]");
   }
-  if (!(max_step_m > 0.0)) errors.push_back("max_step_m: must be > 0 (+inf disables)");
+  if (!(max_step_m > 0.0)) errors.emplace_back("max_step_m: must be > 0 (+inf disables)");
   return errors;
 }
 

@@ -145,7 +145,7 @@ inline void SetBits(const TreeConstants& c, VoxelBlock* b, std::size_t row, std:
 inline bool UpdateVoxel(const TreeConstants& c, VoxelBlock* b, int row, int lx, float update) {
   const std::uint64_t bit = std::uint64_t{1} << lx;
   const auto r = static_cast<std::size_t>(row);
-  float& v = b->log_odds[static_cast<std::size_t>(lx + 64 * row)];
+  float& v = b->log_odds[VoxelIndex(row, lx)];
   float value;
   if (b->known[r] & bit) {
     if ((update >= 0 && (b->at_max[r] & bit)) || (update <= 0 && (b->at_min[r] & bit))) {
@@ -238,7 +238,7 @@ bool BlockGrid::LogOdds(const octomap::OcTreeKey& key, float* log_odds) const {
   if (b == nullptr) return false;
   const int row = RowOf(key), lx = LxOf(key);
   if (!((b->known[static_cast<std::size_t>(row)] >> lx) & 1u)) return false;
-  *log_odds = b->log_odds[static_cast<std::size_t>(lx + 64 * row)];
+  *log_odds = b->log_odds[VoxelIndex(row, lx)];
   return true;
 }
 
@@ -257,7 +257,7 @@ void BlockGrid::Set(const octomap::OcTreeKey& key, float log_odds, const TreeCon
   const auto row = static_cast<std::size_t>(RowOf(key));
   const int lx = LxOf(key);
   const std::uint64_t bit = std::uint64_t{1} << lx;
-  b->log_odds[static_cast<std::size_t>(lx) + 64 * row] = log_odds;
+  b->log_odds[VoxelIndex(RowOf(key), lx)] = log_odds;
   b->known[row] |= bit;
   SetBits(c, b, row, bit, log_odds);
   if (dirty) {

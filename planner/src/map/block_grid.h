@@ -66,6 +66,10 @@ inline std::uint64_t BlockOf(const octomap::OcTreeKey& k) {
 }
 inline int RowOf(const octomap::OcTreeKey& k) { return (k[1] & 7) | ((k[2] & 7) << 3); }
 inline int LxOf(const octomap::OcTreeKey& k) { return k[0] & 63; }
+// The index into VoxelBlock::log_odds of voxel lx of a row (both in [0, 64)).
+inline std::size_t VoxelIndex(int row, int lx) {
+  return static_cast<std::size_t>(lx) + 64 * static_cast<std::size_t>(row);
+}
 
 // The constants of the tree the grid mirrors (read from it: the same floats and doubles).
 struct TreeConstants {
@@ -108,7 +112,7 @@ class BlockGrid {
         while (w != 0) {
           const int lx = __builtin_ctzll(w);
           w &= w - 1;
-          f(b->Key(r, lx), b->log_odds[static_cast<std::size_t>(lx + 64 * r)]);
+          f(b->Key(r, lx), b->log_odds[VoxelIndex(r, lx)]);
         }
         b->dirty[static_cast<std::size_t>(r)] = 0;
       }
