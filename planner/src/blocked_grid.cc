@@ -187,8 +187,7 @@ BlockedGrid::Origin BlockedGrid::origin(const Eigen::Vector3d& p_W, double clear
 
 double BlockedGrid::clearance(const Eigen::Vector3d& p_W, double max_m) const {
   octomap::OcTreeKey key;
-  if (!map_internal::TreeKeyChecked(*tree_, p_W, &key) ||
-      !inBox(key)) {
+  if (!map_internal::TreeKeyChecked(*tree_, p_W, &key) || !inBox(key)) {
     return 0.0;
   }
   const int c[3] = {key[0] - lo_[0], key[1] - lo_[1], key[2] - lo_[2]};
