@@ -2,8 +2,9 @@
 # Builds everything and runs every test: the planner's standalone build (Eigen, OctoMap and OMPL
 # only), then the whole project's ctest suite (labels unit, integration, scenario, render,
 # browser: the report in headless chromium, skipped without chromium or tools/report/node_modules),
-# then, with DWA3D_SANITIZE_TESTS=1, the sanitized build and its tests (tools/sanitize.sh: ASan,
-# UBSan, LSan; build-asan/). Off by default until its cost fits CI's budget (docs/hardening.md).
+# then the sanitized build and its CI subset (tools/sanitize.sh --ci: ASan, UBSan, LSan;
+# build-asan/; docs/hardening.md). DWA3D_SANITIZE_TESTS=all runs the whole sanitized suite
+# instead, DWA3D_SANITIZE_TESTS=0 skips it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/build.sh
@@ -13,6 +14,8 @@ cmake -S planner -B build/planner-standalone -DCMAKE_BUILD_TYPE=Release -DDWA3D_
 cmake --build build/planner-standalone -j2
 echo "== ctest"
 ctest --test-dir build --output-on-failure -j2 "$@"
-if [ "${DWA3D_SANITIZE_TESTS:-0}" = "1" ]; then
-  bash tools/sanitize.sh
-fi
+case "${DWA3D_SANITIZE_TESTS:-ci}" in
+  0) echo "== sanitized tests skipped (DWA3D_SANITIZE_TESTS=0)" ;;
+  all) bash tools/sanitize.sh ;;
+  *) bash tools/sanitize.sh --ci ;;
+esac

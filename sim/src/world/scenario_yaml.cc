@@ -1503,6 +1503,13 @@ void EditDocument(YAML::Node& doc, const Context& ctx, const std::string& key_eq
   }
   const std::string key = key_eq_value.substr(0, eq);
   const std::string value = key_eq_value.substr(eq + 1);
+  // The edited document is written out and read back: text it cannot carry is refused here (a
+  // NUL would end the written document early; found by fuzz_scenario_yaml).
+  for (const std::string* text : {&key, &value}) {
+    if (!ValidUtf8(*text) || text->find('\0') != std::string::npos) {
+      Throw(ctx, YAML::Mark::null_mark(), key, "must be UTF-8 text without NUL bytes");
+    }
+  }
   YAML::Node value_node;
   try {
     value_node = YAML::Load(value);
@@ -1578,7 +1585,13 @@ void ApplyOverrides(Scenario* scenario, const std::vector<std::string>& key_eq_v
   for (const std::string& kv : key_eq_values) EditDocument(doc, ctx, kv);
   YAML::Emitter out;
   out << doc;
-  const YAML::Node reparsed = YAML::Load(out.c_str());
+  YAML::Node reparsed;
+  try {
+    reparsed = YAML::Load(std::string(out.c_str(), out.size()));
+  } catch (const YAML::Exception& e) {
+    Throw(ctx, YAML::Mark::null_mark(), "(document)",
+          "the overrides give a document that YAML cannot read back: " + e.msg);
+  }
   Scenario s = ParseDocument(reparsed, ctx);
   s.source_file = scenario->source_file;
   *scenario = std::move(s);

@@ -240,6 +240,19 @@ TEST(Scenario, Overrides) {
             "--set:1: world.obstacles.9: no such element");
   const std::string m = Message([&] { ApplyOverride(&s, "dwa.k_z=0.9"); });  // k_psi + k_z != 1
   EXPECT_EQ(m.rfind("--set:1: dwa.", 0), 0u) << m;
+  // The document is written and read back: a NUL or a malformed UTF-8 byte, in the key or the
+  // value, is refused as bad input (it was yaml-cpp's own exception; found by fuzz_scenario_yaml).
+  using namespace std::string_literals;
+  EXPECT_EQ(Message([&] { ApplyOverride(&s, "wa\0\0b=1"s); }),
+            "--set:1: wa\\x00\\x00b: must be UTF-8 text without NUL bytes");
+  EXPECT_EQ(Message([&] { ApplyOverride(&s, "name=a\0b"s); }),
+            "--set:1: name: must be UTF-8 text without NUL bytes");
+  EXPECT_EQ(Message([&] {
+              ApplyOverride(&s,
+                            "name=a\xd6"
+                            "b");
+            }),
+            "--set:1: name: must be UTF-8 text without NUL bytes");
   EXPECT_TRUE(s == before);  // unchanged after every failure
 }
 
