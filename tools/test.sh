@@ -2,20 +2,43 @@
 # Builds everything and runs every test: the planner's standalone build (Eigen, OctoMap and OMPL
 # only), then the whole project's ctest suite (labels unit, integration, scenario, render,
 # browser: the report in headless chromium, skipped without chromium or tools/report/node_modules),
-# then the sanitized build and its CI subset (tools/sanitize.sh --ci: ASan, UBSan, LSan;
-# build-asan/; docs/hardening.md). DWA3D_SANITIZE_TESTS=all runs the whole sanitized suite
-# instead, DWA3D_SANITIZE_TESTS=0 skips it.
+# and, beside them at a lower priority (nice 10: it takes the cycles they leave idle), the
+# sanitized build and its CI subset (tools/sanitize.sh --ci: ASan, UBSan, LSan; build-asan/, log
+# in build-asan/sanitize.log; docs/hardening.md). DWA3D_SANITIZE_TESTS=all runs the whole
+# sanitized suite instead, DWA3D_SANITIZE_TESTS=0 skips it. Fails if any part fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/build.sh
+
+sanitized_pid=""
+mode="${DWA3D_SANITIZE_TESTS:-ci}"
+if [ "$mode" != "0" ]; then
+  args=(--ci)
+  [ "$mode" = "all" ] && args=()
+  mkdir -p build-asan
+  echo "== sanitized build and tests started beside the rest (build-asan/sanitize.log)"
+  nice -n 10 bash tools/sanitize.sh "${args[@]}" >build-asan/sanitize.log 2>&1 &
+  sanitized_pid=$!
+fi
+
+status=0
 werror=ON
 echo "== standalone planner build (planner/ alone)"
 cmake -S planner -B build/planner-standalone -DCMAKE_BUILD_TYPE=Release -DDWA3D_WERROR="$werror" >/dev/null
-cmake --build build/planner-standalone -j2
+cmake --build build/planner-standalone -j2 || status=1
 echo "== ctest"
-ctest --test-dir build --output-on-failure -j2 "$@"
-case "${DWA3D_SANITIZE_TESTS:-ci}" in
-  0) echo "== sanitized tests skipped (DWA3D_SANITIZE_TESTS=0)" ;;
-  all) bash tools/sanitize.sh ;;
-  *) bash tools/sanitize.sh --ci ;;
-esac
+ctest --test-dir build --output-on-failure -j2 "$@" || status=1
+
+if [ -n "$sanitized_pid" ]; then
+  echo "== waiting for the sanitized build and tests"
+  if wait "$sanitized_pid"; then
+    grep -E '^(sanitize\.sh:|ok:|[0-9]+% tests passed)' build-asan/sanitize.log || true
+  else
+    echo "== sanitized build or tests FAILED (build-asan/sanitize.log):"
+    tail -n 200 build-asan/sanitize.log
+    status=1
+  fi
+else
+  echo "== sanitized tests skipped (DWA3D_SANITIZE_TESTS=0)"
+fi
+exit $status

@@ -256,8 +256,10 @@ TEST(GlobalPlanner, TinyTimeBudgetIsHonoured) {
     const GlobalPath path = planner->plan(map, c.start_W, c.goal_W);
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(elapsed, c.planner.time_limit_s + 0.1) << ToString(v);
-    EXPECT_LT(path.planning_time_s, c.planner.time_limit_s + 0.1) << ToString(v);
+    // Without the budget nothing would end this search (no iteration limit); the slack is for a
+    // loaded machine (a sanitized build, a busy CI runner), not for the planner.
+    EXPECT_LT(elapsed, c.planner.time_limit_s + 1.0) << ToString(v);
+    EXPECT_LT(path.planning_time_s, c.planner.time_limit_s + 1.0) << ToString(v);
     EXPECT_EQ(path.ended_by, Termination::kTimeLimit) << ToString(v);
   }
 }
