@@ -77,7 +77,7 @@ void BM_EmbreeRays(benchmark::State& state) {
       dirs_W.push_back(s.motion.X_WS.linear() * lidar.BeamDirection_S(r, c));
   }
   const Eigen::Vector3d o = s.motion.X_WS.translation();
-  std::vector<std::optional<RayHit>> hits(dirs_W.size());
+  std::vector<std::optional<SceneHit>> hits(dirs_W.size());
   for (auto _ : state) {
     if (packets) {
       for (std::size_t i = 0; i < dirs_W.size(); i += EmbreeScene::kPacketSize) {

@@ -536,9 +536,9 @@ void EmbreeScene::Update(const mjData& data) {
   ThrowOnDeviceError(device_.get(), "updating moving bodies");
 }
 
-std::optional<RayHit> EmbreeScene::Cast(const Eigen::Vector3d& origin_W,
-                                        const Eigen::Vector3d& dir_W, double tnear_m,
-                                        double tfar_m) const {
+std::optional<SceneHit> EmbreeScene::Cast(const Eigen::Vector3d& origin_W,
+                                          const Eigen::Vector3d& dir_W, double tnear_m,
+                                          double tfar_m) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh{};
@@ -560,14 +560,14 @@ std::optional<RayHit> EmbreeScene::Cast(const Eigen::Vector3d& origin_W,
                Eigen::Vector3d(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
 }
 
-std::optional<RayHit> EmbreeScene::ToHit(unsigned inst, unsigned geom, unsigned prim, float tfar,
-                                         const Eigen::Vector3d& Ng) const {
+std::optional<SceneHit> EmbreeScene::ToHit(unsigned inst, unsigned geom, unsigned prim, float tfar,
+                                           const Eigen::Vector3d& Ng) const {
   if (geom == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   // Every geometry sits in an instance; Embree reports the normal in the instance's frame.
   if (inst >= instances_.size() || instances_[inst].space == nullptr) return std::nullopt;
   const Space* space = instances_[inst].space;
   const Eigen::Vector3d n = instances_[inst].R_W * Ng;
-  RayHit hit;
+  SceneHit hit;
   hit.range_m = tfar;
   hit.normal_W = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitZ();
   hit.geom_id = space->GeomOf(geom, prim);
@@ -576,7 +576,7 @@ std::optional<RayHit> EmbreeScene::ToHit(unsigned inst, unsigned geom, unsigned 
 
 void EmbreeScene::CastPacket(const Eigen::Vector3d& origin_W, const Eigen::Vector3d* dirs_W,
                              int count, double tnear_m, double tfar_m,
-                             std::optional<RayHit>* hits) const {
+                             std::optional<SceneHit>* hits) const {
   static_assert(kPacketSize == 16);
   count = std::clamp(count, 0, kPacketSize);
   RTCIntersectContext context;

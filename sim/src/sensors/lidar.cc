@@ -213,7 +213,7 @@ std::optional<LidarFrame> LidarEmulator::Scan(const EmbreeScene& scene, const Se
   frame.range_image_m.assign(static_cast<size_t>(rings) * static_cast<size_t>(columns), 0.f);
   frame.points.reserve(frame.range_image_m.size());
   std::vector<Eigen::Vector3d> dirs_W(static_cast<size_t>(rings));
-  std::vector<std::optional<RayHit>> hits(static_cast<size_t>(rings));
+  std::vector<std::optional<SceneHit>> hits(static_cast<size_t>(rings));
   for (int c = 0; c < columns; ++c) {
     const double t_offset_s = c * column_dt_s;
     if (in_outage(stamp_s + t_offset_s)) continue;
@@ -230,7 +230,7 @@ std::optional<LidarFrame> LidarEmulator::Scan(const EmbreeScene& scene, const Se
     for (int r = 0; r < rings; ++r) {
       const Eigen::Vector3d& d_S = BeamDirection_S(r, c);
       const Eigen::Vector3d& d_W = dirs_W[static_cast<size_t>(r)];
-      const std::optional<RayHit>& hit = hits[static_cast<size_t>(r)];
+      const std::optional<SceneHit>& hit = hits[static_cast<size_t>(r)];
       double t = hit ? hit->range_m : std::numeric_limits<double>::infinity();
       bool from_dust = false;
       for (const DustVolume& dust : faults.dust) {

@@ -39,7 +39,7 @@ std::optional<double> Rangefinder::Measure(const EmbreeScene& scene, const Eigen
       config_.range_noise ? config_.range_sigma_m * StandardNormal(noise_rng) : 0.0;
   const bool lost =
       config_.dropout_probability > 0.0 && Uniform01(dropout_rng) < config_.dropout_probability;
-  const std::optional<RayHit> hit =
+  const std::optional<SceneHit> hit =
       scene.Cast(X_WR.translation(), X_WR.linear() * config_.direction_R, 0.0, config_.max_range_m);
   if (!hit || lost) return std::nullopt;
   const double range_m = hit->range_m + noise_m;

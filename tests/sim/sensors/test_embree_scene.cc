@@ -352,7 +352,7 @@ TEST(EmbreeScene, PacketsGiveExactlyTheSingleRayHits) {
     std::vector<Eigen::Vector3d> dirs;
     for (int i = 0; i < count; ++i) dirs.push_back(RandomUnit(rng));
     const double tnear = trial % 3 == 0 ? 0.3 : 0.0, tfar = trial % 5 == 0 ? 2.0 : 50.0;
-    std::vector<std::optional<RayHit>> packet(static_cast<size_t>(count));
+    std::vector<std::optional<SceneHit>> packet(static_cast<size_t>(count));
     scene.CastPacket(o, dirs.data(), count, tnear, tfar, packet.data());
     for (int i = 0; i < count; ++i) {
       const auto single = scene.Cast(o, dirs[static_cast<size_t>(i)], tnear, tfar);

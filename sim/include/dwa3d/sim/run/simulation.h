@@ -139,7 +139,7 @@ struct RunResult {
   double mean_speed_xy_mps = 0.0;
   double max_speed_xy_mps = 0.0;
   double min_clearance_m = 0.0;
-  int contacts = 0;          // physics steps with a collision
+  int contacts = 0;  // 1 if the drone touched an obstacle: the run ends at the first contact
   int emergency_brakes = 0;  // navigator cycles in emergency brake
   int replans = 0;
   // Simulated seconds with the true clearance below each threshold (kClearanceThresholds_m).

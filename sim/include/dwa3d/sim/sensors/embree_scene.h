@@ -42,8 +42,8 @@ struct SceneConfig {
   void Validate() const {}
 };
 
-// Result of one ray cast.
-struct RayHit {
+// Result of one ray cast into the scene (the planner's map has its own dwa3d::RayHit: voxels).
+struct SceneHit {
   double range_m = 0.0;        // distance from the ray origin along the unit direction
   Eigen::Vector3d normal_W{};  // unit surface normal in W (sign arbitrary)
   int geom_id = -1;            // MuJoCo geom id
@@ -77,14 +77,14 @@ class EmbreeScene {
 
   // Nearest hit with range in [tnear_m, tfar_m] along `dir_W` (unit) from `origin_W`, or nullopt.
   // Inputs must be finite: this is the per-ray hot path, so the sensors check their poses instead.
-  std::optional<RayHit> Cast(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
-                             double tnear_m, double tfar_m) const;
+  std::optional<SceneHit> Cast(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
+                               double tnear_m, double tfar_m) const;
 
   // Up to kPacketSize rays from one origin in one Embree packet: hits[i] for dirs_W[i], the same
   // as Cast() gives for that ray (tests/sim/sensors/test_embree_scene.cc compares them).
   static constexpr int kPacketSize = 16;
   void CastPacket(const Eigen::Vector3d& origin_W, const Eigen::Vector3d* dirs_W, int count,
-                  double tnear_m, double tfar_m, std::optional<RayHit>* hits) const;
+                  double tnear_m, double tfar_m, std::optional<SceneHit>* hits) const;
 
   const std::vector<std::string>& warnings() const { return warnings_; }
   bool excluded_body_found() const { return excluded_body_found_; }
@@ -98,8 +98,8 @@ class EmbreeScene {
   struct Space;
 
  private:
-  std::optional<RayHit> ToHit(unsigned inst, unsigned geom, unsigned prim, float tfar,
-                              const Eigen::Vector3d& Ng) const;
+  std::optional<SceneHit> ToHit(unsigned inst, unsigned geom, unsigned prim, float tfar,
+                                const Eigen::Vector3d& Ng) const;
 
   struct MovingBody {
     int body_id;
