@@ -2,8 +2,10 @@
 # tools/fuzz.sh [SECONDS] [HARNESS...]: builds the libFuzzer harnesses (tests/fuzz, clang,
 # build-fuzz/) and runs each for SECONDS (default 60) on a copy of its corpus, with its
 # dictionary, a 10 s per-input timeout and a 2 GB memory limit. FUZZ_RUNS=N stops each harness
-# after N executions instead, if that comes first (FUZZ_RUNS=1000000 tools/fuzz.sh 3600). New crash inputs are left in
-# build-fuzz/findings/<harness>/ and named with the harness; exit 1 on any finding.
+# after N executions instead, if that comes first (FUZZ_RUNS=1000000 tools/fuzz.sh 3600). Never
+# pause a campaign (SIGSTOP): the per-input timeout is wall-clock, so it would report hangs that
+# are not. New crash inputs are left in build-fuzz/findings/<harness>/ and named with the
+# harness; exit 1 on any finding.
 # Interesting new inputs stay in build-fuzz/corpus/<harness>/ (merge them into tests/fuzz/corpus
 # with -merge=1 when they add coverage; keep the committed corpora small).
 set -uo pipefail

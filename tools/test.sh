@@ -2,11 +2,12 @@
 # Builds everything and runs every test: the planner's standalone build (Eigen, OctoMap and OMPL
 # only), then the whole project's ctest suite (labels unit, integration, scenario, render,
 # browser: the report in headless chromium, skipped without chromium or tools/report/node_modules),
-# and, beside all of it from the start at a lower priority (nice 10: it takes the cycles the rest
-# leaves idle, the release build's links among them), the sanitized build and its CI subset
-# (tools/sanitize.sh --ci: ASan, UBSan, LSan; build-asan/, log in build-asan/sanitize.log;
-# docs/hardening.md). DWA3D_SANITIZE_TESTS=all runs the whole sanitized suite instead,
-# DWA3D_SANITIZE_TESTS=0 skips it. Fails if any part fails.
+# and, beside all of it from the start, the sanitized build and its CI subset (tools/sanitize.sh
+# --ci: ASan, UBSan, LSan; build-asan/, log in build-asan/sanitize.log; docs/hardening.md). It
+# runs in its own session: where the kernel shares CPU time by session (autogroup, Debian's
+# default) the two halves get one share each, elsewhere its nice 10 lets the rest go first.
+# DWA3D_SANITIZE_TESTS=all runs the whole sanitized suite instead, DWA3D_SANITIZE_TESTS=0 skips
+# it. Fails if any part fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
@@ -18,7 +19,7 @@ if [ "$mode" != "0" ]; then
   [ "$mode" = "all" ] && args=()
   mkdir -p build-asan
   echo "== sanitized build and tests started beside the rest (build-asan/sanitize.log)"
-  # Its own process group, so that a failure here stops all of it.
+  # Its own session and process group, so that a failure here stops all of it.
   setsid nice -n 10 bash tools/sanitize.sh "${args[@]}" >build-asan/sanitize.log 2>&1 &
   sanitized_pid=$!
   trap 'kill -- -"$sanitized_pid" 2>/dev/null || true' EXIT
