@@ -71,6 +71,10 @@ void WriteReportAtEnd(const std::string& dir, const char* command);
 // <exe_dir>/../share/dwa3d/models/ (the program from /proc/self/exe), then in the source tree
 // it was built from (DWA3D_SOURCE_DIR/models/). Throws std::runtime_error naming the places tried.
 std::string DefaultVehicleModel();
+// Sets *model to DefaultVehicleModel() unless `option` was given on `cmd`. False, after printing
+// "dwa3d-sim <command>: <reason>" on stderr, when there is none (the caller exits 2).
+bool DefaultModelUnlessGiven(const CLI::App& cmd, const char* option, const char* command,
+                             std::string* model);
 std::string LocateWorldError(const world::Scenario& scenario, const std::string& vehicle,
                              const std::string& what);
 

@@ -1,6 +1,7 @@
 // The default vehicle model: installed beside the program, else in the source tree it was built
 // from (commands.h).
 #include <filesystem>
+#include <iostream>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -31,6 +32,18 @@ std::string DefaultVehicleModel() {
   throw std::runtime_error("the default vehicle model " + std::string(kName) + " is in none of " +
                            places +
                            " (install dwa3d-sim with its share/dwa3d/models, or name a model)");
+}
+
+bool DefaultModelUnlessGiven(const CLI::App& cmd, const char* option, const char* command,
+                             std::string* model) {
+  if (cmd.count(option) != 0) return true;
+  try {
+    *model = DefaultVehicleModel();
+    return true;
+  } catch (const std::runtime_error& e) {
+    std::cerr << "dwa3d-sim " << command << ": " << e.what() << "\n";
+    return false;
+  }
 }
 
 }  // namespace dwa3d::sim::apps

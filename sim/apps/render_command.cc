@@ -153,14 +153,9 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--vehicle", options->vehicle,
                   "vehicle MJCF model (default: hexarotor_f550.xml from share/dwa3d/models)");
   cmd->callback([cmd, options, &exit_code] {
-    if (cmd->count("--vehicle") == 0) {
-      try {
-        options->vehicle = DefaultVehicleModel();
-      } catch (const std::runtime_error& e) {
-        std::cerr << "dwa3d-sim render: " << e.what() << "\n";
-        exit_code = 2;
-        return;
-      }
+    if (!DefaultModelUnlessGiven(*cmd, "--vehicle", "render", &options->vehicle)) {
+      exit_code = 2;
+      return;
     }
     exit_code = Render(*options);
   });

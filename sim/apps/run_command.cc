@@ -278,14 +278,9 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--vehicle", options->vehicle,
                   "vehicle MJCF model (default: hexarotor_f550.xml from share/dwa3d/models)");
   cmd->callback([cmd, options, &exit_code] {
-    if (cmd->count("--vehicle") == 0) {
-      try {
-        options->vehicle = DefaultVehicleModel();
-      } catch (const std::runtime_error& e) {
-        std::cerr << "dwa3d-sim run: " << e.what() << "\n";
-        exit_code = 2;
-        return;
-      }
+    if (!DefaultModelUnlessGiven(*cmd, "--vehicle", "run", &options->vehicle)) {
+      exit_code = 2;
+      return;
     }
     exit_code = Run(*options);
   });
