@@ -34,7 +34,7 @@ add_library(dwa3d::planner ALIAS dwa3d_planner)
 set_target_properties(dwa3d_planner PROPERTIES EXPORT_NAME planner)
 target_include_directories(dwa3d_planner
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/internal)
 # The fast map insertion repeats OctoMap's float arithmetic exactly: no fused multiply-adds.
 set_source_files_properties(src/map/block_grid.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(dwa3d_planner PUBLIC Eigen3::Eigen octomap dwa3d::ompl)
@@ -44,6 +44,10 @@ if(DWA3D_SANITIZE)
   target_link_options(dwa3d_planner INTERFACE $<INSTALL_INTERFACE:-fsanitize=${_dwa3d_sanitize}>)
 endif()
 include(${CMAKE_CURRENT_LIST_DIR}/cmake/Dwa3dInstall.cmake)
+# The OcTree behind the map, for the planner's tests and benchmarks only (never installed).
+add_library(dwa3d_planner_internal INTERFACE)
+target_include_directories(dwa3d_planner_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/internal)
+target_link_libraries(dwa3d_planner_internal INTERFACE dwa3d_planner)
 
 # The command-line tools parse JSON; they are built when nlohmann-json and CLI11 are present
 # (tools/setup.sh installs both). The library itself never needs them.

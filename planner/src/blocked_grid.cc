@@ -6,6 +6,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "dwa3d/map/octree_access.h"
 #include "map/tree_key.h"
 
 namespace dwa3d {
@@ -110,7 +111,8 @@ class Lane {
 void BlockedGrid::refresh(const OccupancyMap& map, const Eigen::Vector3d& lo_W,
                           const Eigen::Vector3d& hi_W, bool unknown_is_obstacle) {
   map_ = &map;
-  tree_ = &map.keySpace();  // key arithmetic only: voxels come from blockedBits / occupancyAt
+  tree_ =
+      &internal::KeySpace(map);  // key arithmetic only: voxels come from blockedBits / occupancyAt
   unknown_is_obstacle_ = unknown_is_obstacle;
   const double res = tree_->getResolution();
   cut_slack_m_ = 0.5 * std::sqrt(3.0) * res + 1e-6;

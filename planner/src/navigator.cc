@@ -111,6 +111,15 @@ Navigator::Navigator(const NavigatorParams& params, std::vector<Eigen::Vector3d>
 
 Navigator::~Navigator() = default;
 
+InsertStats Navigator::observe(const PointCloud& cloud) {
+  return map_.insertScan(cloud.points_S, cloud.X_WS);
+}
+
+std::size_t Navigator::markTakeoffArea(const Eigen::Vector3d& axis_W, double radius_m,
+                                       double z_min_m, double z_max_m) {
+  return map_.markFreeIfUnknown(axis_W, radius_m, z_min_m, z_max_m);
+}
+
 bool Navigator::planTo(double t_s, const Eigen::Vector3d& p_W, NavigatorOutput* out) {
   const auto t0 = Clock::now();
   last_plan_t_s_ = t_s;

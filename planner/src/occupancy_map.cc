@@ -239,7 +239,7 @@ void OccupancyMap::rebuildGrid() {
   }
 }
 
-bool OccupancyMap::keyFor(const Eigen::Vector3d& p_W, octomap::OcTreeKey* key) const {
+bool OccupancyMap::keyOf(const Eigen::Vector3d& p_W, octomap::OcTreeKey* key) const {
   return map_internal::TreeKeyChecked(*tree_, p_W, key);
 }
 
@@ -248,7 +248,7 @@ InsertStats OccupancyMap::insertScan(const std::vector<Eigen::Vector3f>& points_
   InsertStats stats;
   const Eigen::Vector3d origin_W = X_WS.translation();
   octomap::OcTreeKey origin_key;
-  if (!X_WS.matrix().allFinite() || !keyFor(origin_W, &origin_key)) {
+  if (!X_WS.matrix().allFinite() || !keyOf(origin_W, &origin_key)) {
     stats.dropped_nonfinite = points_S.size();
     return stats;
   }
@@ -268,7 +268,7 @@ InsertStats OccupancyMap::insertScan(const std::vector<Eigen::Vector3f>& points_
     }
     const Eigen::Vector3d p_W = X_WS * p_S.cast<double>();
     octomap::OcTreeKey key;
-    if (!keyFor(p_W, &key)) {
+    if (!keyOf(p_W, &key)) {
       ++stats.dropped_out_of_key_range;
       continue;
     }
@@ -296,7 +296,7 @@ InsertStats OccupancyMap::insertScan(const std::vector<Eigen::Vector3f>& points_
 
 Occupancy OccupancyMap::occupancy(const Eigen::Vector3d& p_W) const {
   octomap::OcTreeKey key;
-  if (!keyFor(p_W, &key)) return Occupancy::kUnknown;
+  if (!keyOf(p_W, &key)) return Occupancy::kUnknown;
   return occupancyAt(key);
 }
 
@@ -357,14 +357,14 @@ void OccupancyMap::blockedBits(const octomap::OcTreeKey& lo, const std::array<in
 
 bool OccupancyMap::setOccupied(const Eigen::Vector3d& p_W) {
   octomap::OcTreeKey key;
-  if (!keyFor(p_W, &key)) return false;
+  if (!keyOf(p_W, &key)) return false;
   setVoxel(key, tree_->getClampingThresMaxLog());
   return true;
 }
 
 bool OccupancyMap::setFree(const Eigen::Vector3d& p_W) {
   octomap::OcTreeKey key;
-  if (!keyFor(p_W, &key)) return false;
+  if (!keyOf(p_W, &key)) return false;
   setVoxel(key, tree_->getClampingThresMinLog());
   return true;
 }
@@ -376,8 +376,8 @@ std::size_t OccupancyMap::markFreeIfUnknown(const Eigen::Vector3d& axis_W, doubl
     return 0;
   }
   octomap::OcTreeKey lo, hi;
-  if (!keyFor({axis_W.x() - radius_m, axis_W.y() - radius_m, z_min_m}, &lo) ||
-      !keyFor({axis_W.x() + radius_m, axis_W.y() + radius_m, z_max_m}, &hi)) {
+  if (!keyOf({axis_W.x() - radius_m, axis_W.y() - radius_m, z_min_m}, &lo) ||
+      !keyOf({axis_W.x() + radius_m, axis_W.y() + radius_m, z_max_m}, &hi)) {
     return 0;
   }
   std::size_t n = 0;
@@ -414,7 +414,7 @@ RayHit OccupancyMap::castRay(const Eigen::Vector3d& origin_W, const Eigen::Vecto
   }
   const Eigen::Vector3d dir = dir_W / dir_norm;
   octomap::OcTreeKey key;
-  if (!keyFor(origin_W, &key)) {
+  if (!keyOf(origin_W, &key)) {
     if (unknown_is_obstacle) result = {RayHit::Kind::kUnknown, 0.0};
     return result;
   }
@@ -548,9 +548,20 @@ std::size_t OccupancyMap::knownVoxelCount() const {
   return n;
 }
 
-const octomap::OcTree& OccupancyMap::tree() const {
+void OccupancyMap::forEachOccupiedLeaf(
+    const std::function<void(const OccupiedLeaf&)>& visit) const {
   syncTree();
-  return *tree_;
+  const unsigned depth = tree_->getTreeDepth();
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+    if (!tree_->isNodeOccupied(*it)) continue;
+    const octomap::point3d c = it.getCoordinate();
+    visit({Eigen::Vector3d(c.x(), c.y(), c.z()), it.getSize(), it.getIndexKey(),
+           1 << (depth - it.getDepth())});
+  }
+}
+
+Eigen::Vector3d OccupancyMap::centerOf(const octomap::OcTreeKey& key) const {
+  return {tree_->keyToCoord(key[0]), tree_->keyToCoord(key[1]), tree_->keyToCoord(key[2])};
 }
 
 }  // namespace dwa3d

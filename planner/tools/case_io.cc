@@ -7,6 +7,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 namespace dwa3d::io {
 namespace {
@@ -375,12 +376,13 @@ OccupancyMap BuildCaseMap(const CaseMap& c) {
   mp.resolution_m = c.resolution_m;
   OccupancyMap map(mp);
   if (c.free_box_W) {
-    const octomap::OcTree& tree = map.tree();
     const Eigen::Vector3d lo = c.free_box_W->min(), hi = c.free_box_W->max();
     // Voxel centres inside the box: start from the centre of the voxel holding `lo`.
-    const octomap::OcTreeKey k0 = tree.coordToKey(lo.x(), lo.y(), lo.z());
-    const Eigen::Vector3d c0(tree.keyToCoord(k0[0]), tree.keyToCoord(k0[1]),
-                             tree.keyToCoord(k0[2]));
+    octomap::OcTreeKey k0;
+    if (!map.keyOf(lo, &k0)) {  // ParseMap keeps the box in range
+      throw std::invalid_argument("map.free_box: outside the map's key range");
+    }
+    const Eigen::Vector3d c0 = map.centerOf(k0);
     const double r = c.resolution_m;
     for (double x = c0.x(); x <= hi.x() + 1e-9; x += r) {
       if (x < lo.x() - 1e-9) continue;

@@ -14,7 +14,7 @@ dwa3d_add_gtest(test_height_fusion LABEL unit SOURCES test_height_fusion.cc LIBS
 if(TARGET dwa3d_planner_io)
   find_package(nlohmann_json 3 REQUIRED)
   dwa3d_add_gtest(test_global_planner LABEL unit SOURCES test_global_planner.cc
-    LIBS dwa3d_planner_io)
+    LIBS dwa3d_planner_io dwa3d_planner_internal)
   dwa3d_add_gtest(test_dwa3d_plan_cli LABEL integration SOURCES test_dwa3d_plan_cli.cc
     LIBS dwa3d_test_support nlohmann_json::nlohmann_json)
   add_dependencies(test_dwa3d_plan_cli dwa3d-plan)

@@ -13,6 +13,7 @@
 
 #include "dwa3d/local/dwa3d.h"
 #include "dwa3d/map/blocked_grid.h"
+#include "dwa3d/map/octree_access.h"
 #include "dwa3d/navigator.h"
 #include "dwa3d/test/box_scene.h"
 
@@ -43,7 +44,7 @@ RandomMap MakeRandomMap(std::mt19937_64& rng, double res, const Eigen::Vector3d&
   RandomMap out;
   out.map = std::make_unique<OccupancyMap>(mp);
   OccupancyMap& map = *out.map;
-  const octomap::OcTree& tree = map.tree();
+  const octomap::OcTree& tree = internal::SyncedTree(map);
   const octomap::OcTreeKey c = tree.coordToKey(centre_W.x(), centre_W.y(), centre_W.z());
   const auto centre_of = [&tree](int kx, int ky, int kz) {
     return Eigen::Vector3d(tree.keyToCoord(static_cast<octomap::key_type>(kx)),
@@ -225,7 +226,7 @@ TEST(DenseCast, ClearanceIsALowerBoundOnTheDistanceToEveryBlockedVoxel) {
     const bool unknown_blocks = m % 2;
     BlockedGrid grid;
     grid.refresh(*rm.map, centre.array() - 5 * res, centre.array() + 6 * res, unknown_blocks);
-    const octomap::OcTree& tree = rm.map->tree();
+    const octomap::OcTree& tree = internal::SyncedTree(*rm.map);
     for (int i = 0; i < 20; ++i) {
       const Eigen::Vector3d p =
           centre + 8 * res * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
@@ -279,7 +280,8 @@ TEST(DenseCast, RaysLeavingTheBoxFallBackToTheMap) {
           const double len = 10 * res * u01(rng);
           ASSERT_EQ(grid.castRay(o, d, len), RefCast(*rm.map, o, d, len, unknown_blocks))
               << "box " << b << " o " << o.transpose() << " d " << d.transpose();
-          const octomap::OcTreeKey key = rm.map->tree().coordToKey(o.x(), o.y(), o.z());
+          const octomap::OcTreeKey key =
+              internal::SyncedTree(*rm.map).coordToKey(o.x(), o.y(), o.z());
           const Occupancy occ = rm.map->occupancyAt(key);
           ASSERT_EQ(grid.blocked(key),
                     occ == Occupancy::kOccupied || (unknown_blocks && occ == Occupancy::kUnknown));

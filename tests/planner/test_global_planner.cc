@@ -2,12 +2,15 @@
 // height term, and OMPL-style conformance (solve, clear, solve again; time budget).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <thread>
 
 #include "case_io.h"
 #include "dwa3d/global/global_planner.h"
+#include "dwa3d/map/octree_access.h"
 #include "dwa3d/navigator.h"
 
 namespace dwa3d {
@@ -30,7 +33,7 @@ Loaded Load(const std::string& name, GlobalVariant v) {
 
 std::vector<Eigen::Vector3d> OccupiedCentres(const OccupancyMap& map) {
   std::vector<Eigen::Vector3d> out;
-  const auto& tree = map.tree();
+  const auto& tree = internal::SyncedTree(map);
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     if (tree.isNodeOccupied(*it)) out.emplace_back(it.getX(), it.getY(), it.getZ());
   }
@@ -283,6 +286,59 @@ TEST(GlobalPlanner, SaysWhichConditionEndedTheSearch) {
   EXPECT_EQ(MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W).ended_by,
             Termination::kNone);
   EXPECT_STREQ(ToString(Termination::kTimeLimit), "time_limit");
+}
+
+// PlanStop: the caller's deadline and cancel flag end the search and say so.
+TEST(GlobalPlanner, TheCallerCanEndASearch) {
+  for (GlobalVariant v : {GlobalVariant::kRrtStar, GlobalVariant::kRrtStarSizeAware}) {
+    SCOPED_TRACE(ToString(v));
+    auto [c, map] = Load("narrow_gaps.json", v);
+    c.planner.max_iterations = 0;  // nothing of its own ends the search before the safety net
+    c.planner.time_limit_s = 600;
+    const auto planner = MakeGlobalPlanner(c.planner);
+    std::atomic<bool> cancel{true};
+    PlanStop stop;
+    stop.cancel = &cancel;
+    GlobalPath path = planner->plan(map, c.start_W, c.goal_W, stop);
+    EXPECT_EQ(path.ended_by, Termination::kCancelled);
+    EXPECT_FALSE(path.ok());
+    EXPECT_EQ(path.iterations, 0u);
+
+    cancel = false;  // cancelled from another thread mid-search
+    auto t0 = std::chrono::steady_clock::now();
+    std::thread canceller([&cancel] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      cancel = true;
+    });
+    path = planner->plan(map, c.start_W, c.goal_W, stop);
+    canceller.join();
+    double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(path.ended_by, Termination::kCancelled);
+    EXPECT_GT(path.iterations, 0u);
+    EXPECT_LT(elapsed, 0.05 + 5.0);  // slack for a loaded machine, not for the planner
+
+    PlanStop by_deadline;
+    t0 = std::chrono::steady_clock::now();
+    by_deadline.deadline = t0 + std::chrono::milliseconds(50);
+    path = planner->plan(map, c.start_W, c.goal_W, by_deadline);
+    elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(path.ended_by, Termination::kDeadline);
+    EXPECT_GT(path.iterations, 0u);
+    EXPECT_LT(elapsed, 0.05 + 5.0);
+
+    // A stop that never fires leaves the iteration budget in charge. (Two searches in one process
+    // draw different OMPL random streams, so their paths cannot be compared here.)
+    c.planner.max_iterations = 300;
+    std::atomic<bool> never{false};
+    PlanStop idle;
+    idle.cancel = &never;
+    idle.deadline = std::chrono::steady_clock::now() + std::chrono::hours(1);
+    path = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W, idle);
+    EXPECT_EQ(path.ended_by, Termination::kIterations);
+    EXPECT_EQ(path.iterations, 300u);
+  }
+  EXPECT_STREQ(ToString(Termination::kDeadline), "deadline");
+  EXPECT_STREQ(ToString(Termination::kCancelled), "cancelled");
 }
 
 TEST(GlobalPlanner, RefusesPlanningVolumesItCannotHold) {

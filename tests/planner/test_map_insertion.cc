@@ -11,6 +11,7 @@
 #include <random>
 
 #include "dwa3d/map/occupancy_map.h"
+#include "dwa3d/map/octree_access.h"
 #include "dwa3d/test/map_compare.h"
 
 namespace dwa3d {
@@ -101,10 +102,11 @@ Eigen::Isometry3d RandomPose(std::mt19937_64& rng, double spread) {
 
 void ExpectSame(const Pair& m, const char* when) {
   SCOPED_TRACE(when);
-  const auto ref_voxels = Voxels(m.ref.tree());
+  const auto ref_voxels = Voxels(internal::SyncedTree(m.ref));
   ASSERT_TRUE(GridMatchesTree(m.fast, m.ref, ref_voxels));  // before any tree sync
-  ASSERT_TRUE(SameVoxelSets(Voxels(m.fast.tree()), ref_voxels, "synced tree"));
-  EXPECT_EQ(m.fast.tree().size(), m.ref.tree().size());  // the same pruning, node for node
+  ASSERT_TRUE(SameVoxelSets(Voxels(internal::SyncedTree(m.fast)), ref_voxels, "synced tree"));
+  EXPECT_EQ(internal::SyncedTree(m.fast).size(),
+            internal::SyncedTree(m.ref).size());  // the same pruning, node for node
 }
 
 TEST(MapInsertion, RandomScansGiveTheReferenceLogOddsBitForBit) {
@@ -147,7 +149,7 @@ TEST(MapInsertion, RandomScansGiveTheReferenceLogOddsBitForBit) {
     }
     ExpectSame(m, "end");
     // The readers against the reference tree, on boxes around the origins and at odd offsets.
-    const octomap::OcTree& ref_tree = m.ref.tree();
+    const octomap::OcTree& ref_tree = internal::SyncedTree(m.ref);
     for (int box = 0; box < 6; ++box) {
       const Eigen::Vector3d c = RandomPose(rng, spread).translation();
       const octomap::OcTreeKey k = ref_tree.coordToKey(c.x(), c.y(), c.z());
@@ -182,7 +184,7 @@ TEST(MapInsertion, BlockedBitsAtTheEdgesOfTheKeyRange) {
          {octomap::OcTreeKey(32760, 32770, 32760), octomap::OcTreeKey(top, top, top),
           octomap::OcTreeKey(0, 0, 0), octomap::OcTreeKey(32704, 32768, 32765)}) {
       for (bool unknown : {false, true}) {
-        ASSERT_TRUE(BlockedBitsMatchTree(m.fast, m.ref.tree(), lo, size, unknown));
+        ASSERT_TRUE(BlockedBitsMatchTree(m.fast, internal::SyncedTree(m.ref), lo, size, unknown));
       }
     }
   }
@@ -208,7 +210,8 @@ TEST(MapInsertion, SyncThroughPrunedNodesAndFilesRoundTrip) {
   }
   ExpectSame(m, "end");
   std::size_t coarse = 0;
-  for (auto it = m.ref.tree().begin_leafs(); it != m.ref.tree().end_leafs(); ++it)
+  for (auto it = internal::SyncedTree(m.ref).begin_leafs();
+       it != internal::SyncedTree(m.ref).end_leafs(); ++it)
     coarse += it.getDepth() < 16;
   EXPECT_GT(coarse, 0u) << "the scans should have made the tree prune";
 
@@ -222,9 +225,9 @@ TEST(MapInsertion, SyncThroughPrunedNodesAndFilesRoundTrip) {
     Pair loaded(p);
     loaded.fast.load(file);
     loaded.ref.load(file);
-    const auto saved = Voxels(m.fast.tree());
+    const auto saved = Voxels(internal::SyncedTree(m.fast));
     if (std::string(ext) == ".ot") {
-      EXPECT_TRUE(SameVoxelSets(Voxels(loaded.fast.tree()), saved, "loaded .ot"));
+      EXPECT_TRUE(SameVoxelSets(Voxels(internal::SyncedTree(loaded.fast)), saved, "loaded .ot"));
     }
     ExpectSame(loaded, "loaded");
     // Both go on inserting from the loaded tree (the grid filled from coarse leaves).

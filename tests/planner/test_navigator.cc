@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "dwa3d/map/octree_access.h"
 #include "dwa3d/navigator.h"
 #include "dwa3d/test/box_scene.h"
 
@@ -42,7 +43,7 @@ template <typename Hook>
 std::vector<Record> Fly(Navigator& nav, BoxScene& scene, Pose start, double max_s,
                         Hook before_cycle) {
   // Takeoff: the column below the start was flown through, so it is free (the sim does the same).
-  nav.mutableMap().markFreeIfUnknown(start.p_W, nav.params().dwa.r_drone_m, 0.0, start.p_W.z());
+  nav.markTakeoffArea(start.p_W, nav.params().dwa.r_drone_m, 0.0, start.p_W.z());
   Pose pose = start;
   Twist v;
   std::vector<Record> log;
@@ -126,7 +127,7 @@ TEST(Navigator, GoalHorizonKeepsTheVerticalPresetFromClimbingAwayFromTheGoal) {
     Navigator nav(p, {goal});
     // The space around it was flown through and seen on the way (the OS0-32's +-45 deg leaves the
     // cone above unobserved from here).
-    nav.mutableMap().markFreeIfUnknown(p_W, 1.2, 0.2, 2.5);
+    nav.markTakeoffArea(p_W, 1.2, 0.2, 2.5);
     NavigatorOutput out;
     for (int k = 0; k < 5; ++k) {  // hovering there, scanning
       PointCloud cloud =
@@ -294,7 +295,7 @@ TEST(Navigator, NoPathHoversAndSaysSo) {
   BoxScene scene;
   scene.obstacles.push_back({{1.0, -3.0, 0.0}, {1.3, 3.0, 3.0}});  // wall across the room
   Navigator nav(Params(GlobalVariant::kRrtStarSizeAware), {{2.2, 0.0, 1.0}});
-  nav.mutableMap().markFreeIfUnknown({-2, 0, 1}, 0.4, 0.0, 1.0);
+  nav.markTakeoffArea({-2, 0, 1}, 0.4, 0.0, 1.0);
   PointCloud cloud = scene.scan(PoseXYZYaw({-2, 0, 1.1}, 0), 32, 256, 8.0);
   NavigatorOutput out = nav.update(0.0, PoseXYZYaw({-2, 0, 1}, 0), {}, &cloud);
   // The wall's face is seen but what lies behind it is unknown, so RRT* plans through unknown
@@ -310,7 +311,7 @@ TEST(Navigator, NoPathHoversAndSaysSo) {
 class StaleInputs : public ::testing::Test {
  protected:
   StaleInputs() : nav_(Params(GlobalVariant::kNaive), {{2.0, 0.0, 1.0}}) {
-    nav_.mutableMap().markFreeIfUnknown(pose_.p_W, 0.4, 0.0, pose_.p_W.z());
+    nav_.markTakeoffArea(pose_.p_W, 0.4, 0.0, pose_.p_W.z());
   }
   PointCloud Scan(double t) const {
     PointCloud c = scene_.scan(PoseXYZYaw(pose_.p_W + Eigen::Vector3d(0, 0, 0.1), pose_.yaw_rad),
@@ -391,7 +392,7 @@ TEST_F(StaleInputs, NonFiniteInputsAreRefusedAtTheBoundaryAndNeverPoisonTheMap) 
   int k = 0;
   for (; k < 10; ++k) Cycle(k, nullptr, true);
   const std::vector<Eigen::Vector3d> path = nav_.path();
-  const std::size_t nodes = nav_.map().tree().size();
+  const std::size_t nodes = internal::SyncedTree(nav_.map()).size();
   const double nan = std::nan("");
   Eigen::Isometry3d bad_pose = PoseXYZYaw(pose_.p_W, pose_.yaw_rad);
   bad_pose.translation().x() = nan;
@@ -416,7 +417,7 @@ TEST_F(StaleInputs, NonFiniteInputsAreRefusedAtTheBoundaryAndNeverPoisonTheMap) 
     EXPECT_TRUE(out.pose_rejected);
     EXPECT_TRUE(IsHover(out.command));
   }
-  EXPECT_EQ(nav_.map().tree().size(), nodes) << "nothing of them reached the map";
+  EXPECT_EQ(internal::SyncedTree(nav_.map()).size(), nodes) << "nothing of them reached the map";
   EXPECT_EQ(nav_.path(), path);
   // A finite pose and a fresh frame: it flies on.
   EXPECT_EQ(Cycle(k++, nullptr, true).state, NavigatorState::kTracking);

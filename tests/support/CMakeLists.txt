@@ -10,4 +10,4 @@ dwa3d_target_options(dwa3d_test_support)
 add_library(dwa3d_test_support_planner INTERFACE)
 target_include_directories(dwa3d_test_support_planner INTERFACE
   ${CMAKE_CURRENT_SOURCE_DIR}/planner/include)
-target_link_libraries(dwa3d_test_support_planner INTERFACE dwa3d_planner GTest::gtest)
+target_link_libraries(dwa3d_test_support_planner INTERFACE dwa3d_planner_internal GTest::gtest)

@@ -32,7 +32,7 @@ target_compile_definitions(bench_loop PRIVATE DWA3D_SOURCE_DIR="${DWA3D_SOURCE_D
 dwa3d_target_options(bench_loop)
 # Map insertion: fast grid against OctoMap's insertPointCloud on real OS0-32 frames.
 add_executable(bench_map bench_map.cc)
-target_link_libraries(bench_map PRIVATE dwa3d_sim_world benchmark::benchmark)
+target_link_libraries(bench_map PRIVATE dwa3d_sim_world dwa3d_planner_internal benchmark::benchmark)
 target_include_directories(bench_map PRIVATE ${DWA3D_SOURCE_DIR}/tests/sim/map)
 target_compile_definitions(bench_map PRIVATE DWA3D_SOURCE_DIR="${DWA3D_SOURCE_DIR}")
 dwa3d_target_options(bench_map)

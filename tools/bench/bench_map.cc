@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "dwa3d/map/octree_access.h"
 #include "real_scans.h"
 
 namespace dwa3d {
@@ -207,7 +208,7 @@ void BM_FastInsertThenSync(benchmark::State& state) {
       const auto t0 = Clock::now();
       map.insertScan(scans.points_S[i], scans.X_WS[i]);
       const auto t1 = Clock::now();
-      benchmark::DoNotOptimize(&map.tree());
+      benchmark::DoNotOptimize(&internal::SyncedTree(map));
       const auto t2 = Clock::now();
       per_scan_s.push_back(std::chrono::duration<double>(t2 - t0).count());
       sync_s.push_back(std::chrono::duration<double>(t2 - t1).count());
@@ -235,7 +236,7 @@ void BM_BlockedBits(benchmark::State& state) {
   OccupancyMap map(scans.map);
   for (std::size_t i = 0; i < scans.X_WS.size(); ++i)
     map.insertScan(scans.points_S[i], scans.X_WS[i]);
-  const octomap::OcTree& tree = map.tree();
+  const octomap::OcTree& tree = internal::SyncedTree(map);
   const Eigen::Vector3d c = scans.X_WS.back().translation();
   const octomap::OcTreeKey k = tree.coordToKey(c.x(), c.y(), c.z());
   const octomap::OcTreeKey lo(static_cast<octomap::key_type>(k[0] - 42),

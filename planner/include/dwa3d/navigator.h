@@ -120,8 +120,19 @@ class Navigator {
   NavigatorOutput update(double t_s, const Eigen::Isometry3d& X_WB, const Twist& velocity,
                          const PointCloud* cloud, const RangeReading* range = nullptr);
 
+  // Before the mission flies (on the ground, taking off, hovering at the start) the drone maps
+  // without planning: inserts a LiDAR frame (points in S with X_WS) into the map. No freshness
+  // bookkeeping (that starts with update()); non-finite points or a non-finite X_WS insert
+  // nothing of them (OccupancyMap::insertScan).
+  InsertStats observe(const PointCloud& cloud);
+  // The takeoff area, free by definition: marks free the unknown voxels whose centres lie in the
+  // vertical cylinder of radius_m around axis_W between z_min_m and z_max_m (e.g. the column the
+  // drone came up through). Observed voxels keep their state; non-finite input marks nothing.
+  // Returns the count.
+  std::size_t markTakeoffArea(const Eigen::Vector3d& axis_W, double radius_m, double z_min_m,
+                              double z_max_m);
+
   const OccupancyMap& map() const { return map_; }
-  OccupancyMap& mutableMap() { return map_; }  // e.g. to clear the drone's own volume
   const std::vector<Eigen::Vector3d>& path() const { return path_.waypoints_W; }
   const std::vector<Eigen::Vector3d>& goals() const { return goals_; }
   bool missionComplete() const { return goal_index_ >= goals_.size(); }

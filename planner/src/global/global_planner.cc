@@ -59,6 +59,10 @@ const char* ToString(Termination t) {
       return "first_solution";
     case Termination::kTimeLimit:
       return "time_limit";
+    case Termination::kDeadline:
+      return "deadline";
+    case Termination::kCancelled:
+      return "cancelled";
   }
   return "?";
 }
@@ -278,8 +282,9 @@ void Finish(std::vector<Eigen::Vector3d> waypoints_W, const GlobalPlannerParams&
 class NaivePlanner final : public GlobalPlanner {
  public:
   explicit NaivePlanner(const GlobalPlannerParams& p) : GlobalPlanner(p) {}
+  using GlobalPlanner::plan;
   GlobalPath plan(const OccupancyMap& map, const Eigen::Vector3d& start_W,
-                  const Eigen::Vector3d& goal_W) override {
+                  const Eigen::Vector3d& goal_W, const PlanStop&) override {
     CheckEndpoint(params_, start_W, "start");
     CheckEndpoint(params_, goal_W, "goal");
     GlobalPath path;
@@ -300,8 +305,9 @@ class RrtStarPlanner final : public GlobalPlanner {
  public:
   explicit RrtStarPlanner(const GlobalPlannerParams& p) : GlobalPlanner(p) {}
 
+  using GlobalPlanner::plan;
   GlobalPath plan(const OccupancyMap& map, const Eigen::Vector3d& start_W,
-                  const Eigen::Vector3d& goal_W) override {
+                  const Eigen::Vector3d& goal_W, const PlanStop& stop) override {
     CheckEndpoint(params_, start_W, "start");
     CheckEndpoint(params_, goal_W, "goal");
     const auto t0 = std::chrono::steady_clock::now();
@@ -309,6 +315,20 @@ class RrtStarPlanner final : public GlobalPlanner {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
     GlobalPath path;
+    // The caller's stop, when it holds: kCancelled / kDeadline, else kNone.
+    auto stopped = [&stop] {
+      if (stop.cancel && stop.cancel->load(std::memory_order_relaxed))
+        return Termination::kCancelled;
+      if (stop.deadline && std::chrono::steady_clock::now() >= *stop.deadline) {
+        return Termination::kDeadline;
+      }
+      return Termination::kNone;
+    };
+    if (const Termination t = stopped(); t != Termination::kNone) {
+      path.ended_by = t;
+      path.reason = "stopped by the caller before the search";
+      return path;
+    }
     const internal::ClearanceGrid grid = makeGrid(map);
     const Validity validity(grid, sizeAware(), params_.safety_distance_m, start_W);
     if (!validity.state(goal_W)) {
@@ -372,6 +392,11 @@ class RrtStarPlanner final : public GlobalPlanner {
                                                 return std::isfinite(planner->bestCost().value());
                                               }));
     }
+    if (stop.cancel || stop.deadline) {
+      ptc = ob::plannerOrTerminationCondition(ptc, ob::PlannerTerminationCondition([&stopped] {
+                                                return stopped() != Termination::kNone;
+                                              }));
+    }
     const ob::PlannerStatus status = planner_->solve(ptc);
     path.iterations = planner_->numIterations();
     // solve() returns only once ptc holds; the reproducible conditions are named first.
@@ -379,6 +404,8 @@ class RrtStarPlanner final : public GlobalPlanner {
       path.ended_by = Termination::kIterations;
     } else if (params_.stop_at_first_solution && std::isfinite(planner_->bestCost().value())) {
       path.ended_by = Termination::kFirstSolution;
+    } else if (const Termination t = stopped(); t != Termination::kNone) {
+      path.ended_by = t;
     } else {
       path.ended_by = Termination::kTimeLimit;
     }

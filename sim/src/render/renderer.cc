@@ -37,12 +37,9 @@ constexpr const char* kForwardCamera = "fpv";
 
 std::vector<Voxel> OccupiedVoxels(const OccupancyMap& map, std::size_t max_voxels) {
   std::vector<Voxel> voxels;
-  const octomap::OcTree& tree = map.tree();
-  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-    if (!tree.isNodeOccupied(*it)) continue;
-    const octomap::point3d c = it.getCoordinate();
-    voxels.push_back({Eigen::Vector3d(c.x(), c.y(), c.z()), it.getSize()});
-  }
+  map.forEachOccupiedLeaf([&](const OccupiedLeaf& leaf) {
+    voxels.push_back({leaf.center_W, leaf.size_m});
+  });
   if (voxels.size() > max_voxels) {
     std::nth_element(
         voxels.begin(), voxels.begin() + static_cast<std::ptrdiff_t>(max_voxels), voxels.end(),

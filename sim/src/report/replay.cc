@@ -47,29 +47,20 @@ void AppendKey(std::uint64_t packed, std::vector<std::uint16_t>* out) {
 
 }  // namespace
 
-std::vector<std::uint64_t> OccupiedVoxelKeys(const octomap::OcTree& tree) {
+std::vector<std::uint64_t> OccupiedVoxelKeys(const OccupancyMap& map) {
   std::vector<std::uint64_t> keys;
-  const unsigned depth = tree.getTreeDepth();
-  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-    if (!tree.isNodeOccupied(*it)) continue;
-    const octomap::OcTreeKey k = it.getKey();
-    if (it.getDepth() == depth) {
-      keys.push_back(Pack(k));
-      continue;
-    }
-    // A pruned leaf: its key is its centre's voxel; the cube spans +-half its size in keys.
-    const int n = 1 << (depth - it.getDepth());
-    const int lo[3] = {k[0] - n / 2, k[1] - n / 2, k[2] - n / 2};
-    for (int x = 0; x < n; ++x) {
-      for (int y = 0; y < n; ++y) {
-        for (int z = 0; z < n; ++z) {
+  map.forEachOccupiedLeaf([&keys](const OccupiedLeaf& leaf) {
+    const octomap::OcTreeKey& lo = leaf.key_lo;
+    for (int x = 0; x < leaf.cells; ++x) {
+      for (int y = 0; y < leaf.cells; ++y) {
+        for (int z = 0; z < leaf.cells; ++z) {
           keys.push_back(Pack(octomap::OcTreeKey(static_cast<std::uint16_t>(lo[0] + x),
                                                  static_cast<std::uint16_t>(lo[1] + y),
                                                  static_cast<std::uint16_t>(lo[2] + z))));
         }
       }
     }
-  }
+  });
   std::sort(keys.begin(), keys.end());
   return keys;
 }
@@ -160,7 +151,9 @@ void ReplayRecorder::Observe(const run::RunView& view) noexcept {
       }
       if (view.navigator) {
         s.resolution_m = view.navigator->map().resolution();
-        s.key_origin = static_cast<int>(view.navigator->map().tree().coordToKey(0.0));
+        octomap::OcTreeKey origin;
+        view.navigator->map().keyOf(Eigen::Vector3d::Zero(), &origin);  // always in range
+        s.key_origin = origin[0];
       }
     }
     if (!view.trajectory || !view.navigator) return;
@@ -230,7 +223,7 @@ void ReplayRecorder::Impl::Record(const run::RunView& v, const run::TrajectorySa
   }
 
   if (latest && cycle % static_cast<std::uint32_t>(config.map_every_cycles) == 0) {
-    std::vector<std::uint64_t> keys = OccupiedVoxelKeys(v.navigator->map().tree());
+    std::vector<std::uint64_t> keys = OccupiedVoxelKeys(v.navigator->map());
     const bool key = row.t_s - last_keyframe_t >= config.map_keyframe_s - kEps;
     map_cycle.push_back(cycle);
     map_is_key.push_back(key ? 1 : 0);

@@ -221,8 +221,8 @@ RunResult Simulation::Run(RunObserver* observer) {
   }
 
   // Takeoff: the drone came up through the column below its start.
-  s.navigator->mutableMap().markFreeIfUnknown(c.start_p_W, c.navigator.dwa.r_drone_m, c.ground_z_m,
-                                              c.start_p_W.z());
+  s.navigator->markTakeoffArea(c.start_p_W, c.navigator.dwa.r_drone_m, c.ground_z_m,
+                               c.start_p_W.z());
 
   const mjModel& m = s.vehicle->model();
   Twist command;
@@ -312,7 +312,7 @@ RunResult Simulation::Run(RunObserver* observer) {
           if (navigating || s.drift) {  // drift: inserted at the cycle, from the estimate
             pending_cloud = std::move(cloud);
           } else {
-            s.navigator->mutableMap().insertScan(cloud.points_S, cloud.X_WS);  // hover scan
+            s.navigator->observe(cloud);  // hover scan
           }
         }
         lap.To(&loop_times.lidar_s);
@@ -366,7 +366,7 @@ RunResult Simulation::Run(RunObserver* observer) {
           C_W = X_WB_nav * X_WB.inverse();
           if (pending_cloud) pending_cloud->X_WS = C_W * pending_cloud->X_WS;
           if (!navigating && pending_cloud) {  // hover scan
-            s.navigator->mutableMap().insertScan(pending_cloud->points_S, pending_cloud->X_WS);
+            s.navigator->observe(*pending_cloud);
             pending_cloud.reset();
           }
         }

@@ -3,6 +3,7 @@
 // log-odds compared bit for bit in the grid and in the synced tree, and the readers.
 #include <gtest/gtest.h>
 
+#include "dwa3d/map/octree_access.h"
 #include "dwa3d/test/map_compare.h"
 #include "real_scans.h"
 
@@ -23,26 +24,29 @@ void ExpectSameMaps(const testing::RealScans& scans) {
     ASSERT_EQ(a.inserted, b.inserted);
     points += a.inserted;
     if (i == 24) {  // halfway: compare, and sync the fast tree once mid-run
-      const auto ref_voxels = testing::Voxels(ref.tree());
+      const auto ref_voxels = testing::Voxels(internal::SyncedTree(ref));
       ASSERT_TRUE(testing::GridMatchesTree(fast, ref, ref_voxels));
-      ASSERT_TRUE(testing::SameVoxelSets(testing::Voxels(fast.tree()), ref_voxels, "tree"));
+      ASSERT_TRUE(
+          testing::SameVoxelSets(testing::Voxels(internal::SyncedTree(fast)), ref_voxels, "tree"));
     }
   }
   EXPECT_GT(points, 50u * 10000u) << "real frames have tens of thousands of returns";
-  const auto ref_voxels = testing::Voxels(ref.tree());
+  const auto ref_voxels = testing::Voxels(internal::SyncedTree(ref));
   EXPECT_GT(ref_voxels.size(), 50000u);
   ASSERT_TRUE(testing::GridMatchesTree(fast, ref, ref_voxels));
-  ASSERT_TRUE(testing::SameVoxelSets(testing::Voxels(fast.tree()), ref_voxels, "tree"));
-  EXPECT_EQ(fast.tree().size(), ref.tree().size());
+  ASSERT_TRUE(
+      testing::SameVoxelSets(testing::Voxels(internal::SyncedTree(fast)), ref_voxels, "tree"));
+  EXPECT_EQ(internal::SyncedTree(fast).size(), internal::SyncedTree(ref).size());
   // DWA-3D's box (84^3 voxels) around a few poses.
   for (std::size_t i = 0; i < scans.X_WS.size(); i += 10) {
     const Eigen::Vector3d c = scans.X_WS[i].translation();
-    const octomap::OcTreeKey k = ref.tree().coordToKey(c.x(), c.y(), c.z());
+    const octomap::OcTreeKey k = internal::SyncedTree(ref).coordToKey(c.x(), c.y(), c.z());
     const octomap::OcTreeKey lo(static_cast<octomap::key_type>(k[0] - 42),
                                 static_cast<octomap::key_type>(k[1] - 42),
                                 static_cast<octomap::key_type>(k[2] - 42));
     for (bool unknown : {false, true}) {
-      ASSERT_TRUE(testing::BlockedBitsMatchTree(fast, ref.tree(), lo, {84, 84, 84}, unknown));
+      ASSERT_TRUE(testing::BlockedBitsMatchTree(fast, internal::SyncedTree(ref), lo, {84, 84, 84},
+                                                unknown));
     }
   }
 }

@@ -7,8 +7,11 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,14 +65,27 @@ double GridCells(const GlobalPlannerParams& p, double resolution_m);
 // cells; empty when it fits or for the naive planner (no grid).
 std::string CheckGridSize(const GlobalPlannerParams& p, double resolution_m);
 
-// Which condition ended a search. Only kTimeLimit depends on the wall clock.
+// Which condition ended a search. kTimeLimit and kDeadline depend on the wall clock, kCancelled
+// on the caller's timing: with those the path depends on the machine's speed.
 enum class Termination {
   kNone,           // no search ran (the naive planner, or an endpoint refused before it)
   kIterations,     // max_iterations reached
   kFirstSolution,  // stop_at_first_solution and a path was found
-  kTimeLimit,      // time_limit_s of wall-clock time: the path depends on the machine's speed
+  kTimeLimit,      // time_limit_s of wall-clock time
+  kDeadline,       // the caller's PlanStop::deadline
+  kCancelled,      // the caller's PlanStop::cancel
 };
-const char* ToString(Termination t);  // "none", "iterations", "first_solution", "time_limit"
+// "none", "iterations", "first_solution", "time_limit", "deadline", "cancelled"
+const char* ToString(Termination t);
+
+// A caller's own end to one search, on top of the parameters' (max_iterations, time_limit_s):
+// a deadline on the steady clock and a flag that another thread may set to cancel. The search
+// checks both before it starts and at every RRT* iteration; when one of them ends it, plan()
+// returns the best path found so far (kOk) or kNoPath, with ended_by saying which.
+struct PlanStop {
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  const std::atomic<bool>* cancel = nullptr;  // not owned; outlives the plan() call
+};
 
 struct GlobalPath {
   enum class Status { kOk, kNoPath } status = Status::kNoPath;
@@ -98,8 +114,13 @@ class GlobalPlanner {
   // connection found) is a kNoPath result, not an exception. Size-aware: a start closer than
   // safety_distance_m to an obstacle (a drone replanning mid-flight) is accepted, and the
   // segments leaving it need line of sight only; every other waypoint and segment keeps it.
+  // `stop`: the caller's deadline or cancel flag (none by default).
   virtual GlobalPath plan(const OccupancyMap& map, const Eigen::Vector3d& start_W,
-                          const Eigen::Vector3d& goal_W) = 0;
+                          const Eigen::Vector3d& goal_W, const PlanStop& stop) = 0;
+  GlobalPath plan(const OccupancyMap& map, const Eigen::Vector3d& start_W,
+                  const Eigen::Vector3d& goal_W) {
+    return plan(map, start_W, goal_W, PlanStop{});
+  }
 
   // Whether every segment of `waypoints_W` is still valid for this planner in `map` (used for
   // replanning when the map changes). The naive planner's path is always valid. As in plan(),

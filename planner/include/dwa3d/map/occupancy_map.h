@@ -9,16 +9,15 @@
 //   kFast     a sparse block grid beside the tree holds every voxel the tree knows (log-odds,
 //             occupied/known bits); insertScan updates the grid, bit for bit as OctoMap's
 //             insertPointCloud would the tree, and remembers the changed voxels; the tree is
-//             brought up to date (under a lock) the next time it is read: tree(), castRay(),
-//             save(). The fast readers (occupancy, occupancyAt, blockedBits, the counts) read
-//             the grid and never wait for the tree.
+//             brought up to date (under a lock) the next time it is read: castRay(), save(),
+//             forEachOccupiedLeaf(). The fast readers (occupancy, occupancyAt, blockedBits, the
+//             counts) read the grid and never wait for the tree.
 //   kOctomap  the reference, the code this replaced: insertScan calls OcTree::insertPointCloud
 //             and every reader searches the tree (no grid).
 // Both give the same tree and the same readings, voxel for voxel
-// (tests/planner/test_map_insertion.cc, tests/sim/map/test_map_real_scans.cc).
+// (tests/planner/test_map_insertion.cc, tests/sim/map/test_map_real_scans.cc). The tree itself
+// stays inside the planner (dwa3d/map/octree_access.h, not installed, is for its tests).
 #pragma once
-
-#include <octomap/OcTree.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -26,11 +25,23 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+// (after <cstdint> and <cstddef>: OcTreeKey.h uses their types without including them)
+#include <octomap/OcTreeKey.h>
+
+namespace octomap {
+class OcTree;
+}
+
 namespace dwa3d {
+
+namespace internal {
+struct OcTreeAccess;  // the tree itself, for the planner's code and tests (planner/internal)
+}
 
 enum class MapInsertion { kFast, kOctomap };  // text: "fast", "octomap"
 const char* ToString(MapInsertion m);
@@ -57,6 +68,16 @@ struct InsertStats {
   std::size_t dropped_nonfinite = 0;  // NaN/inf coordinates (OctoMap's coordToKey is UB on them)
   std::size_t dropped_out_of_key_range = 0;  // beyond the tree's addressable cube
   std::size_t beyond_max_range = 0;          // inserted as free space only, up to max_range_m
+};
+
+// One occupied leaf of the map of record: a cube of cells x cells x cells voxels (1 for a voxel,
+// a power of two where OctoMap pruned eight equal children into one), centred at center_W, edge
+// size_m; its voxels have the keys [key_lo, key_lo + cells) on each axis.
+struct OccupiedLeaf {
+  Eigen::Vector3d center_W;
+  double size_m = 0.0;
+  octomap::OcTreeKey key_lo;
+  int cells = 1;
 };
 
 // What a cast ray met first.
@@ -129,19 +150,22 @@ class OccupancyMap {
   double resolution() const;
   std::size_t occupiedVoxelCount() const;  // finest-level voxels (coarse leaves count all theirs)
   std::size_t knownVoxelCount() const;     // finest-level voxels the tree knows
-  // The tree, brought up to date first (kFast: applies the voxels changed since the last read,
-  // under a lock, so concurrent readers are safe while nobody inserts).
-  const octomap::OcTree& tree() const;
-  // The tree for its key arithmetic only (coordToKey, keyToCoord, resolution, depth), not brought
-  // up to date: its nodes may be stale. For readers that address the map by key (BlockedGrid) and
-  // read voxels through occupancyAt() / blockedBits().
-  const octomap::OcTree& keySpace() const { return *tree_; }
+  // Calls visit() for every occupied leaf of the tree, in the tree's order, after bringing the
+  // tree up to date (kFast: the voxels changed since the last read, under a lock, so concurrent
+  // readers are safe while nobody inserts). For drawing and recording the map; save() exports it.
+  void forEachOccupiedLeaf(const std::function<void(const OccupiedLeaf&)>& visit) const;
+
+  // The key of the voxel containing p_W; false for non-finite points and points outside the
+  // tree's key range. centerOf() is the centre of the voxel with that key.
+  bool keyOf(const Eigen::Vector3d& p_W, octomap::OcTreeKey* key) const;
+  Eigen::Vector3d centerOf(const octomap::OcTreeKey& key) const;
   const OccupancyMapParams& params() const { return params_; }
 
  private:
+  friend struct internal::OcTreeAccess;
+
   struct Mirror;  // the block grid, the scan scratch and the sync state (occupancy_map.cc)
 
-  bool keyFor(const Eigen::Vector3d& p_W, octomap::OcTreeKey* key) const;
   void applyParams();
   void syncTree() const;  // kFast: dirty grid voxels -> tree
   void setVoxel(const octomap::OcTreeKey& key, float log_odds);

@@ -22,8 +22,6 @@
 // (SimulationConfig::record_evaluations) for the candidates to be there. Not thread-safe.
 #pragma once
 
-#include <octomap/OcTree.h>
-
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -31,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "dwa3d/map/occupancy_map.h"
 #include "dwa3d/sim/run/simulation.h"
 
 namespace dwa3d::sim::report {
@@ -74,9 +73,9 @@ nlohmann::json WorldJson(const mjModel& model, const mjData& data,
                          const std::string& vehicle_body = "hexarotor",
                          const std::vector<std::string>& mover_bodies = {});
 
-// Every occupied voxel of `tree` at full depth (pruned leaves expanded into their voxels), each
+// Every occupied voxel of `map` at full depth (pruned leaves expanded into their voxels), each
 // key packed as k0 << 32 | k1 << 16 | k2, sorted: what replay.bin's map samples hold.
-std::vector<std::uint64_t> OccupiedVoxelKeys(const octomap::OcTree& tree);
+std::vector<std::uint64_t> OccupiedVoxelKeys(const OccupancyMap& map);
 
 // Calls each observer in turn (none owned); NextTime_s is the earliest of theirs.
 class ObserverList : public run::RunObserver {

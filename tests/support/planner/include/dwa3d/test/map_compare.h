@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "dwa3d/map/occupancy_map.h"
+#include "dwa3d/map/octree_access.h"
 
 namespace dwa3d::testing {
 
@@ -79,7 +80,7 @@ inline ::testing::AssertionResult GridMatchesTree(
     return ::testing::AssertionFailure() << "grid knows " << fast.knownVoxelCount()
                                          << " voxels, the reference tree " << ref_voxels.size();
   }
-  const float occ = ref.tree().getOccupancyThresLog();
+  const float occ = internal::SyncedTree(ref).getOccupancyThresLog();
   std::size_t occupied = 0;
   for (const auto& [k, v] : ref_voxels) {
     const auto key = UnpackKey(k);

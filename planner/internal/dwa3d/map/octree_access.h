@@ -1,0 +1,30 @@
+// The OctoMap tree behind an OccupancyMap, for the planner's own code (key arithmetic) and for
+// the tests and benchmarks that compare the map with OctoMap itself. Not installed, not part of
+// the API: other readers use OccupancyMap's keys, forEachOccupiedLeaf() and save().
+#pragma once
+
+#include <octomap/OcTree.h>
+
+#include "dwa3d/map/occupancy_map.h"
+
+namespace dwa3d::internal {
+
+struct OcTreeAccess {
+  // Brought up to date first (kFast: the voxels changed since the last read, under a lock, so
+  // concurrent readers are safe while nobody inserts).
+  static const octomap::OcTree& Synced(const OccupancyMap& map) {
+    map.syncTree();
+    return *map.tree_;
+  }
+  // For key arithmetic only (coordToKey, keyToCoord, resolution, depth): its nodes may be stale.
+  static const octomap::OcTree& KeySpace(const OccupancyMap& map) { return *map.tree_; }
+};
+
+inline const octomap::OcTree& SyncedTree(const OccupancyMap& map) {
+  return OcTreeAccess::Synced(map);
+}
+inline const octomap::OcTree& KeySpace(const OccupancyMap& map) {
+  return OcTreeAccess::KeySpace(map);
+}
+
+}  // namespace dwa3d::internal
