@@ -1,37 +1,25 @@
 // dwa3d-sim sweep FILE.yaml --out DIR [-j N] [--resume] [--shard K/N] [--plan-only]
-// Expands a sweep file (batch/sweep.h) into DIR/manifest.json before anything runs, then flies
-// each run of the shard that has no finished result in its own child process (batch::Child:
-// stdin from /dev/null, a wall-clock watchdog, killed with the driver), up to N at a time:
-//   DIR/runs/ID/scenario.yaml   the resolved scenario it flies (its sets and seed applied)
-//   DIR/runs/ID/...             what `dwa3d-sim run` writes, run.log (stdout), stderr.log
-//   DIR/runs/ID/result.json     its record, written atomically last: the run is finished
-// then DIR/results.csv, points.csv and sweep.json (batch/results.h). --resume reruns only the
-// runs without a result.json, so a driver killed even with SIGKILL loses nothing and repeats
-// nothing.
+// Reads the sweep file (batch/sweep.h), runs it with the sweep driver (batch/driver.h: the
+// manifest, the child processes, result.json per run, the result tables), draws its progress and
+// writes the report.
 // Exit 0: every run finished and is accounted for; 1: the same, but some crashed, timed out or
 // hit an error; 2: bad input (file:line: key.path: reason; nothing written); 3: the accounting
 // failed or an internal error.
 // --run-program PATH: each run executes `PATH run SCENARIO --out DIR` in place of this
 // dwa3d-sim (the sweep tests give it tests/batch/fault_runner.cc to force crashes and hangs).
-#include <fcntl.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <map>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.h"
-#include "dwa3d/sim/atomic_file.h"
-#include "dwa3d/sim/batch/child_process.h"
+#include "dwa3d/sim/batch/driver.h"
 #include "dwa3d/sim/batch/results.h"
 #include "dwa3d/sim/batch/sweep.h"
 
@@ -128,51 +116,72 @@ class Progress {
   bool drawn_ = false;
 };
 
-void Count(batch::Accounting* a, batch::RunStatus s) {
-  switch (s) {
-    case batch::RunStatus::kPass:
-      ++a->pass;
-      break;
-    case batch::RunStatus::kFail:
-      ++a->fail;
-      break;
-    case batch::RunStatus::kCrash:
-      ++a->crash;
-      break;
-    case batch::RunStatus::kTimeout:
-      ++a->timeout;
-      break;
-    case batch::RunStatus::kError:
-      ++a->error;
-      break;
+// The driver's progress, drawn (Progress) and reported line by line.
+class ProgressListener : public batch::DriverListener {
+ public:
+  explicit ProgressListener(const SweepOptions& o) : o_(o) {}
+
+  void Planned(const batch::Manifest& manifest, const batch::Accounting& before,
+               const std::vector<const batch::PlannedRun*>& to_run) override {
+    const std::size_t done =
+        before.pass + before.fail + before.crash + before.timeout + before.error;
+    std::printf(
+        "sweep %s: %zu runs planned (shard %s: %zu), %zu finished before, %zu to run, -j %d\n",
+        manifest.sweep_name.c_str(), manifest.runs.size(), o_.shard.c_str(), before.planned, done,
+        to_run.size(), o_.jobs);
+    if (o_.plan_only) {
+      for (const batch::PlannedRun* r : to_run) std::printf("%s\n", r->id.c_str());
+    }
+    std::fflush(stdout);
+    progress_ = std::make_unique<Progress>(before.planned, done, o_.progress_every_s);
   }
-}
+  void Ended(const batch::PlannedRun& run, const batch::RunRecord& rec,
+             const batch::Accounting&) override {
+    if (rec.status != batch::RunStatus::kPass && rec.status != batch::RunStatus::kFail) {
+      progress_->Say(
+          run.id + ": " + batch::ToString(rec.status) + " (" + rec.reason +
+          "); stderr: " + (fs::path(o_.out) / batch::RunFolder(run) / "stderr.log").string());
+    }
+  }
+  void Waiting(const batch::Accounting& now) override {
+    progress_->Update(now, false);
+    last_ = now;
+  }
+  void End() {
+    if (!progress_) return;
+    progress_->Update(last_, true);
+    progress_->End();
+  }
+  void Abort() {
+    if (progress_) progress_->End();
+  }
 
-nlohmann::json ReadSummary(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) return nullptr;
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  return j.is_discarded() ? nlohmann::json(nullptr) : j;
-}
-
-struct Active {
-  const batch::PlannedRun* run;
-  std::unique_ptr<batch::Child> child;
+ private:
+  const SweepOptions& o_;
+  std::unique_ptr<Progress> progress_;
+  batch::Accounting last_;
 };
 
 int Sweep(const SweepOptions& o) {
   const std::string me = "dwa3d-sim sweep: ";
   batch::SweepFile sweep;
   batch::Manifest manifest;
-  batch::Shard shard;
-  fs::path program = "/proc/self/exe";
+  batch::DriverOptions driver;
   try {
     if (o.jobs < 1) throw std::invalid_argument("-j " + std::to_string(o.jobs) + ": at least 1");
-    shard = batch::ParseShard(o.shard);
+    driver.out = o.out;
+    driver.jobs = o.jobs;
+    driver.resume = o.resume;
+    driver.plan_only = o.plan_only;
+    driver.shard = batch::ParseShard(o.shard);
     if (!o.run_program.empty()) {
       std::error_code ec;
-      program = fs::absolute(o.run_program, ec);
-      if (ec || !fs::is_regular_file(program, ec) || ::access(program.c_str(), X_OK) != 0) {
+      driver.program = fs::absolute(o.run_program, ec);
+      driver.argv0 = driver.program.string();
+      try {
+        if (ec) throw batch::DriverRefusal("not a path");
+        driver.Validate();  // here only the program can be wrong
+      } catch (const batch::DriverRefusal&) {
         throw std::invalid_argument("--run-program " + o.run_program + ": not an executable file");
       }
     }
@@ -183,143 +192,24 @@ int Sweep(const SweepOptions& o) {
     return 2;
   }
 
-  const fs::path out = o.out;
-  std::error_code ec;
-  fs::create_directories(out / "runs", ec);
-  if (ec) {
-    std::cerr << me << out.string() << ": cannot create the folder\n";
-    return 2;
-  }
-  // One driver per folder: a second one would run the same runs again.
-  const int lock = ::open((out / ".sweep.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock < 0 || ::flock(lock, LOCK_EX | LOCK_NB) != 0) {
-    std::cerr << me << out.string() << ": another sweep driver is using this folder\n";
-    return 2;
-  }
-  const fs::path manifest_file = out / "manifest.json";
-  try {
-    if (fs::exists(manifest_file)) {
-      batch::Shard old_shard;
-      const batch::Manifest old = batch::LoadManifest(manifest_file, &old_shard);
-      std::string why;
-      if (!o.resume) {
-        std::cerr << me << out.string()
-                  << " already holds a sweep: --resume finishes it, or choose another --out\n";
-        return 2;
-      }
-      if (!batch::SamePlan(old, manifest, &why)) {
-        std::cerr << me << "cannot resume " << manifest_file.string() << ": " << why
-                  << "; choose another --out\n";
-        return 2;
-      }
-      if (old_shard.index != shard.index || old_shard.count != shard.count) {
-        std::cerr << me << "cannot resume " << manifest_file.string() << ": it is shard "
-                  << old_shard.index << "/" << old_shard.count << ", not " << o.shard << "\n";
-        return 2;
-      }
-    } else {
-      WriteFileAtomically(manifest_file, batch::ToJson(manifest, shard).dump(2) + "\n");
-    }
-  } catch (const std::exception& e) {
-    std::cerr << me << e.what() << "\n";
-    return 2;
-  }
-
-  std::vector<const batch::PlannedRun*> pending;
-  std::map<std::string, batch::RunRecord> records;
-  batch::Accounting acc;
-  for (const batch::PlannedRun& r : manifest.runs) {
-    if (!shard.Contains(r)) continue;
-    ++acc.planned;
-    if (auto rec = batch::ReadRecord(out / batch::RunFolder(r) / "result.json", r)) {
-      Count(&acc, rec->status);
-      records.emplace(r.id, std::move(*rec));
-    } else {
-      pending.push_back(&r);
-    }
-  }
-  std::printf(
-      "sweep %s: %zu runs planned (shard %s: %zu), %zu finished before, %zu to run, -j %d\n",
-      manifest.sweep_name.c_str(), manifest.runs.size(), o.shard.c_str(), acc.planned,
-      records.size(), pending.size(), o.jobs);
-  std::fflush(stdout);
-  if (o.plan_only) {
-    for (const batch::PlannedRun* r : pending) std::printf("%s\n", r->id.c_str());
-    return 0;
-  }
-
-  Progress progress(acc.planned, records.size(), o.progress_every_s);
-  std::vector<Active> active;
-  std::size_t next = 0;
-  // Records a run that ended (or could not start) in its result.json.
-  auto finish = [&](const batch::PlannedRun& run, const batch::ChildOutcome& outcome) {
-    const fs::path dir = out / batch::RunFolder(run);
-    batch::RunRecord rec = batch::Classify(run, outcome, ReadSummary(dir / "summary.json"));
-    WriteFileAtomically(dir / "result.json", batch::ToJson(rec, run).dump(2) + "\n");
-    Count(&acc, rec.status);
-    if (rec.status != batch::RunStatus::kPass && rec.status != batch::RunStatus::kFail) {
-      progress.Say(run.id + ": " + batch::ToString(rec.status) + " (" + rec.reason +
-                   "); stderr: " + (dir / "stderr.log").string());
-    }
-    records.emplace(run.id, std::move(rec));
-  };
-  try {
-    while (next < pending.size() || !active.empty()) {
-      bool ended = false;
-      while (static_cast<int>(active.size()) < o.jobs && next < pending.size()) {
-        const batch::PlannedRun& run = *pending[next++];
-        const fs::path dir = out / batch::RunFolder(run);
-        fs::remove_all(dir);  // what a killed attempt left
-        fs::create_directories(dir);
-        const fs::path scenario = dir / "scenario.yaml";
-        try {
-          WriteFileAtomically(scenario,
-                              world::EffectiveScenarioYaml(batch::ResolveScenario(sweep, run)));
-        } catch (const world::ScenarioError& e) {  // e.g. the file changed since planning
-          batch::ChildOutcome none;
-          none.error = e.what();
-          finish(run, none);
-          ended = true;
-          continue;
-        }
-        batch::ChildSpec spec;
-        spec.program = program;
-        spec.args = {o.run_program.empty() ? "dwa3d-sim" : program.string(), "run",
-                     scenario.string(), "--out", dir.string()};
-        spec.stdout_file = dir / "run.log";
-        spec.stderr_file = dir / "stderr.log";
-        spec.timeout_s = manifest.timeout_s;
-        active.push_back({&run, std::make_unique<batch::Child>(spec)});
-      }
-      for (auto it = active.begin(); it != active.end();) {
-        if (!it->child->Poll()) {
-          ++it;
-          continue;
-        }
-        finish(*it->run, it->child->outcome());
-        it = active.erase(it);
-        ended = true;
-      }
-      progress.Update(acc, false);
-      if (!ended) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-  } catch (const std::exception& e) {
-    progress.End();
-    std::cerr << me << "internal error: " << e.what() << "\n";
-    return 3;
-  }
-  progress.Update(acc, true);
-  progress.End();
-
+  ProgressListener listener(o);
   batch::Accounting final_acc;
   try {
-    final_acc = batch::WriteSweepResults(out, manifest, shard, records);
+    final_acc = batch::RunSweep(sweep, manifest, driver, &listener).accounting;
+  } catch (const batch::DriverRefusal& e) {
+    listener.Abort();
+    std::cerr << me << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
+    listener.Abort();
     std::cerr << me << "internal error: " << e.what() << "\n";
     return 3;
   }
+  if (o.plan_only) return 0;
+  listener.End();
   std::printf("sweep %s: %s\n", manifest.sweep_name.c_str(),
               batch::AccountingLine(final_acc).c_str());
+  const fs::path out = o.out;
   std::printf("results: %s, %s\n", (out / "results.csv").string().c_str(),
               (out / "points.csv").string().c_str());
   // The report never changes the exit code: a failure to write it is one line on stderr.
