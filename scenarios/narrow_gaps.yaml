@@ -1,5 +1,5 @@
 # The paper's Narrow Gaps Scenario ("Laboratory Experiments"): sparse columns in the 6 x 6 x 6 m
-# arena leaving 1.3 m gaps (about 25 cm per side of the 0.8 m wide drone), v_max_x 0.75 m/s.
+# arena leaving 1.3 m gaps (about 25 cm per side of the 0.8 m wide drone), v_max_x_mps 0.75 m/s.
 # Size-aware RRT* (0.5 m safety distance) with k_height 5 (the global preference follows the
 # lateral preset's). The global path is planned once at the start (no replanning) while `hidden`
 # is occluded by the middle column of the first row, so DWA-3D must dodge it when it appears,
@@ -7,7 +7,7 @@
 # of the Table's 1-1.5 m ("lower r_search values allow passing through narrower gaps"): with
 # 1.5 m the beam sees the first row's columns from the start and hovering is DWA-3D's best choice.
 name: narrow_gaps
-description: Narrow gaps (1.3 m) between sparse columns, one hidden from the start; plan once, v_max_x 0.75 m/s
+description: Narrow gaps (1.3 m) between sparse columns, one hidden from the start; plan once, v_max_x_mps 0.75 m/s
 seed: 1
 time_limit_s: 60
 world:
@@ -28,7 +28,7 @@ mission: {goal_W: [2.4, 0, 1]}
 planner:
   global: {variant: rrt_star_size_aware, max_iterations: 3000, k_height: 5.0}
   replan: never
-dwa: {preset: lateral, v_max_x: 0.75, r_search_m: 1.0}
+dwa: {preset: lateral, v_max_x_mps: 0.75, r_search_m: 1.0}
 criteria:
   goal_radius_m: 0.3
   no_collision: true

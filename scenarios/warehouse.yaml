@@ -3,7 +3,7 @@
 # shelving leaves a 1.3 m gap off the centre line, with a crate hidden behind it. Most obstacles
 # are hidden at the start. Field set-up: LiDAR odometry (drifting, corrected by the height
 # fusion), size-aware RRT* replanned when the path ahead becomes invalid, lateral preset,
-# v_max_x 0.3 m/s.
+# v_max_x_mps 0.3 m/s.
 name: warehouse
 description: Warehouse, fly over a full-width stack, then through a 1.3 m gap in the shelving (drift + height fusion, replanning)
 seed: 1

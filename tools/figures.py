@@ -12,7 +12,7 @@ A run folder's files:
   timing.csv              wall-clock time of each stage per cycle (0 where it did not run)
   paths.json              the global paths, [{t, waypoints: [[x, y, z], ...]}, ...]
   world.xml               the MJCF world: obstacles (bodies "arena" and mocap bodies apart)
-  scenario.effective.yaml start pose, mission goals, v_max_x, navigator period, goal radius
+  scenario.effective.yaml start pose, mission goals, v_max_x_mps, navigator period, goal radius
 A missing optional file (the last four) leaves its layer out, with a warning on stderr.
 
 Writes into FIGDIR (created if needed), for each run NAME (its folder's name, prefixed with its
@@ -122,7 +122,7 @@ class Run:
     goals: list = field(default_factory=list)
     goal_radius_m: float = None
     ground_z_m: float = 0.0
-    v_max_x: float = None
+    v_max_x_mps: float = None
     period_s: float = 0.1
     mover_finals: dict = field(default_factory=dict)  # moving obstacle body -> final position
 
@@ -267,7 +267,7 @@ def read_scenario(path, run):
             raise InputError(path, "mission.goals_W: not a list")
         run.goals = [vector3(path, f"mission.goals_W[{i}]", g) for i, g in enumerate(goals)]
     for attr, keys in (("goal_radius_m", ("criteria", "goal_radius_m")),
-                       ("v_max_x", ("dwa", "v_max_x")),
+                       ("v_max_x_mps", ("dwa", "v_max_x_mps")),
                        ("period_s", ("dwa", "control_period_s"))):
         if dig(doc, *keys) is not None:
             setattr(run, attr, positive(path, ".".join(keys), dig(doc, *keys)))
@@ -699,7 +699,7 @@ def views_figure(runs, title, colours=None):
 
 def speed_norm(runs):
     vx = np.concatenate([r.traj["vx"] for r in runs])
-    vmax = max([vx.max()] + [r.v_max_x for r in runs if r.v_max_x])
+    vmax = max([vx.max()] + [r.v_max_x_mps for r in runs if r.v_max_x_mps])
     return Normalize(min(0.0, vx.min()), vmax if vmax > 0 else 1.0)
 
 

@@ -41,9 +41,10 @@ std::vector<Twist> CandidateVelocities(const Twist& c, const Dwa3dParams& p) {
     return GridValues(std::clamp(current - acc * h, lo, hi), std::clamp(current + acc * h, lo, hi),
                       step);
   };
-  const auto vx = window(c.vx_mps, p.a_max_x, 0.0, p.v_max_x, p.v_step_x);
-  const auto vz = window(c.vz_mps, p.a_max_z, -p.v_max_z, p.v_max_z, p.v_step_z);
-  const auto wz = window(c.wz_radps, p.w_acc_max_z, -p.w_max_z, p.w_max_z, p.w_step_z);
+  const auto vx = window(c.vx_mps, p.a_max_x_mps2, 0.0, p.v_max_x_mps, p.v_step_x_mps);
+  const auto vz = window(c.vz_mps, p.a_max_z_mps2, -p.v_max_z_mps, p.v_max_z_mps, p.v_step_z_mps);
+  const auto wz =
+      window(c.wz_radps, p.w_acc_max_z_radps2, -p.w_max_z_radps, p.w_max_z_radps, p.w_step_z_radps);
   std::vector<Twist> out;
   out.reserve(vx.size() * vz.size() * wz.size());
   for (double x : vx)
@@ -122,13 +123,13 @@ double DistanceTerm(double dist_min_m, const Dwa3dParams& p) {
 
 bool Admissible(const Twist& v, double dist_min_m, const Dwa3dParams& p) {
   const double d_col = std::max(0.0, dist_min_m - p.r_drone_m);
-  const double a_max = std::min(p.a_max_x, p.a_max_z);
+  const double a_max = std::min(p.a_max_x_mps2, p.a_max_z_mps2);
   return std::hypot(v.vx_mps, v.vz_mps) <= std::sqrt(2.0 * d_col * a_max);
 }
 
 double VelocityTerm(const Twist& v, double head_psi, const Dwa3dParams& p) {
   const bool reward = p.k_z > p.k_psi || (p.k_psi > p.k_z && head_psi > 0.5);
-  return reward ? v.vx_mps / p.v_max_x : 0.0;
+  return reward ? v.vx_mps / p.v_max_x_mps : 0.0;
 }
 
 double Objective(double head_psi, double head_z, double dist, double vel, const Dwa3dParams& p) {

@@ -72,74 +72,60 @@ Eigen::Vector3d MapPoint(const json& j, const std::string& key, double resolutio
   return p;
 }
 
-struct ParamField {
-  const char* name;
-  double Dwa3dParams::*member;
-};
+// Dwa3dParams::Serialize (param_info.h) reading the case's "params" object.
+class JsonParams {
+ public:
+  explicit JsonParams(const json& j) : j_(j) {}
+  void Visit(const ParamInfo& info, double* v) {
+    if (const json* n = Find(info)) *v = Number(*n, Key(info.name));
+  }
+  void Visit(const ParamInfo& info, bool* v) {
+    if (const json* n = Find(info)) {
+      if (!n->is_boolean()) Fail(Key(info.name), "must be true or false");
+      *v = n->get<bool>();
+    }
+  }
+  template <class E>
+  void Visit(const ParamInfo& info, E* v) {
+    const json* n = Find(info);
+    if (!n) return;
+    std::string choices;
+    for (E e : EnumValues<E>::kAll) {
+      if (n->is_string() && n->get<std::string>() == ToString(e)) {
+        *v = e;
+        return;
+      }
+      choices += (choices.empty() ? "\"" : " or \"") + std::string(ToString(e)) + "\"";
+    }
+    Fail(Key(info.name), "must be " + choices);
+  }
+  // Every key of "params" that Serialize did not name.
+  void Finish() const {
+    for (auto it = j_.begin(); it != j_.end(); ++it) {
+      if (!known_.count(it.key())) Fail(Key(it.key()), "unknown key");
+    }
+  }
 
-constexpr ParamField kParamFields[] = {
-    {"alpha", &Dwa3dParams::alpha},
-    {"beta", &Dwa3dParams::beta},
-    {"gamma", &Dwa3dParams::gamma},
-    {"control_period_s", &Dwa3dParams::control_period_s},
-    {"prediction_dt_s", &Dwa3dParams::prediction_dt_s},
-    {"window_horizon_s", &Dwa3dParams::window_horizon_s},
-    {"k_psi", &Dwa3dParams::k_psi},
-    {"k_z", &Dwa3dParams::k_z},
-    {"r_search_m", &Dwa3dParams::r_search_m},
-    {"lambda_psi", &Dwa3dParams::lambda_psi},
-    {"lambda_theta", &Dwa3dParams::lambda_theta},
-    {"psi_max_beam_rad", &Dwa3dParams::psi_max_beam_rad},
-    {"theta_max_beam_rad", &Dwa3dParams::theta_max_beam_rad},
-    {"delta_psi_rad", &Dwa3dParams::delta_psi_rad},
-    {"delta_theta_rad", &Dwa3dParams::delta_theta_rad},
-    {"v_step_x", &Dwa3dParams::v_step_x},
-    {"v_step_z", &Dwa3dParams::v_step_z},
-    {"w_step_z", &Dwa3dParams::w_step_z},
-    {"v_max_x", &Dwa3dParams::v_max_x},
-    {"v_max_z", &Dwa3dParams::v_max_z},
-    {"w_max_z", &Dwa3dParams::w_max_z},
-    {"a_max_x", &Dwa3dParams::a_max_x},
-    {"a_max_z", &Dwa3dParams::a_max_z},
-    {"w_acc_max_z", &Dwa3dParams::w_acc_max_z},
-    {"r_drone_m", &Dwa3dParams::r_drone_m},
-    {"h_drone_m", &Dwa3dParams::h_drone_m},
-    {"swept_spacing_m", &Dwa3dParams::swept_spacing_m},
-};
-
-struct BoolField {
-  const char* name;
-  bool Dwa3dParams::*member;
-};
-
-constexpr BoolField kBoolFields[] = {
-    {"unknown_is_obstacle", &Dwa3dParams::unknown_is_obstacle},
-    {"swept_check", &Dwa3dParams::swept_check},
+ private:
+  static std::string Key(const std::string& name) { return "params." + name; }
+  const json* Find(const ParamInfo& info) {
+    known_.insert(info.name);
+    if (info.old_name && j_.contains(info.old_name)) {
+      Fail(Key(info.old_name), std::string("renamed to ") + info.name + " (names carry units)");
+    }
+    const auto it = j_.find(info.name);
+    return it == j_.end() ? nullptr : &*it;
+  }
+  const json& j_;
+  std::set<std::string> known_;
 };
 
 Dwa3dParams ParseParams(const json& j) {
-  std::set<std::string> allowed;
-  for (const BoolField& f : kBoolFields) allowed.insert(f.name);
-  for (const ParamField& f : kParamFields) allowed.insert(f.name);
-  allowed.insert("cast_backend");
-  ExpectObject(j, "params", allowed);
+  if (!j.is_object()) Fail("params", "must be an object");
   Dwa3dParams p;
-  for (const ParamField& f : kParamFields) {
-    if (auto it = j.find(f.name); it != j.end()) {
-      p.*f.member = Number(*it, std::string("params.") + f.name);
-    }
-  }
-  for (const BoolField& f : kBoolFields) {
-    if (auto it = j.find(f.name); it != j.end()) {
-      if (!it->is_boolean()) Fail(std::string("params.") + f.name, "must be true or false");
-      p.*f.member = it->get<bool>();
-    }
-  }
-  if (auto it = j.find("cast_backend"); it != j.end()) {
-    if (!it->is_string() || !ParseCastBackend(it->get<std::string>(), &p.cast_backend)) {
-      Fail("params.cast_backend", "must be \"dense\" or \"octomap\"");
-    }
-  }
+  JsonParams archive(j);
+  p.Serialize(&archive);
+  archive.Finish();
   const ValidationReport report = Validate(p);
   if (!report.ok()) throw CaseError("params." + report.errors.front());
   return p;
@@ -369,6 +355,13 @@ PlanningCase LoadCase(const std::filesystem::path& path) { return LoadWith(path,
 
 GlobalCase LoadGlobalCase(const std::filesystem::path& path) {
   return LoadWith(path, &ParseGlobalCase);
+}
+
+std::string ParameterReference() {
+  Dwa3dParams defaults;  // the lateral preset; the vertical one swaps k_psi and k_z
+  MarkdownRows table;
+  defaults.Serialize(&table);
+  return "| key | unit | default | range | meaning |\n|---|---|---|---|---|\n" + table.rows;
 }
 
 OccupancyMap BuildCaseMap(const CaseMap& c) {

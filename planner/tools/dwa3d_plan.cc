@@ -12,7 +12,11 @@ int main(int argc, char** argv) {
   CLI::App app{"dwa3d-plan: run one DWA-3D planning cycle on a JSON planning case"};
   std::string case_path;
   bool candidates = false;
-  app.add_option("--case", case_path, "planning case (JSON)")->required();
+  bool parameters = false;
+  auto* case_option = app.add_option("--case", case_path, "planning case (JSON)");
+  app.add_flag("--parameters", parameters,
+               "print the reference of every DWA-3D parameter (Markdown, docs/parameters.md)")
+      ->excludes(case_option);
   app.add_flag("--candidates", candidates, "also print every evaluated candidate (\"evaluated\")");
   try {
     app.parse(argc, argv);
@@ -21,6 +25,14 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // One line, as every refusal (CLI11's own exit() adds a second).
     std::cerr << "dwa3d-plan: " << e.what() << " (--help lists the options)\n";
+    return 2;
+  }
+  if (parameters) {
+    std::cout << dwa3d::io::ParameterReference();
+    return 0;
+  }
+  if (case_path.empty()) {
+    std::cerr << "dwa3d-plan: --case is required (--help lists the options)\n";
     return 2;
   }
   try {

@@ -123,15 +123,16 @@ run_case("camera_far",
 for name, kv, key in [
         ("dwa_beam_step_1e-6", "delta_psi_rad: 1e-6", "dwa.delta_psi_rad: gives a beam of up to"),
         ("dwa_theta_step_1e-4", "delta_theta_rad: 1e-4", "dwa.delta_theta_rad: gives a beam of up to"),
-        ("dwa_velocity_step_1e-9", "v_step_x: 1e-9", "dwa.v_step_x: must be at least 1e-6"),
-        ("dwa_vz_step_1e-5", "v_step_z: 1e-5", "dwa.v_step_z: gives a dynamic window of up to"),
-        ("dwa_yaw_rate_step_1e-5", "w_step_z: 1e-5", "dwa.w_step_z: gives a dynamic window of up to"),
+        ("dwa_velocity_step_1e-9", "v_step_x_mps: 1e-9", "dwa.v_step_x_mps: must be at least 1e-6"),
+        ("dwa_vz_step_1e-5", "v_step_z_mps: 1e-5", "dwa.v_step_z_mps: gives a dynamic window of up to"),
+        ("dwa_yaw_rate_step_1e-5", "w_step_z_radps: 1e-5", "dwa.w_step_z_radps: gives a dynamic window of up to"),
         ("dwa_r_search_1e6", "r_search_m: 1e6", "dwa.r_search_m: must be at most 100 m"),
         ("dwa_prediction_1000s", "prediction_dt_s: 1000", "dwa.prediction_dt_s: must be at most 100 s"),
         ("dwa_swept_spacing_1e-4", "swept_spacing_m: 1e-4", "dwa.swept_spacing_m: gives"),
-        ("dwa_v_max_500", "v_max_x: 500", "dwa.v_max_x: must be at most 100 m/s"),
-        ("dwa_acceleration_1e5", "a_max_x: 1e5", "dwa.a_max_x: must be at most 1000"),
-        ("dwa_r_drone_50", "r_search_m: 60\n  r_drone_m: 50", "dwa.r_drone_m: must be at most 10 m")]:
+        ("dwa_v_max_500", "v_max_x_mps: 500", "dwa.v_max_x_mps: must be at most 100 m/s"),
+        ("dwa_acceleration_1e5", "a_max_x_mps2: 1e5", "dwa.a_max_x_mps2: must be at most 1000"),
+        ("dwa_r_drone_50", "r_search_m: 60\n  r_drone_m: 50", "dwa.r_drone_m: must be at most 10 m"),
+        ("dwa_old_name_v_max_x", "v_max_x: 0.5", "dwa.v_max_x: renamed to v_max_x_mps")]:
     run_case(name, scen(tail="dwa:\n  " + kv + " #<\n"), key)
 # ---- sensors -----------------------------------------------------------------------------------
 run_case("lidar_columns_1e6", scen(tail="sensors:\n  lidar: #<\n    columns: 1000000\n"), "sensors.lidar")
@@ -248,7 +249,7 @@ W = "run {src}/scenarios/wall_lateral.yaml --out {out} "
 for name, arg, expect in [
         ("set_time_limit_1e300", "--set time_limit_s=1e300", "--set:1: time_limit_s: out of range"),
         ("set_beam_step_1e-6", "--set dwa.delta_psi_rad=1e-6", "--set:1: dwa.delta_psi_rad: gives a beam"),
-        ("set_velocity_step_1e-9", "--set dwa.v_step_x=1e-9", "--set:1: dwa.v_step_x"),
+        ("set_velocity_step_1e-9", "--set dwa.v_step_x_mps=1e-9", "--set:1: dwa.v_step_x_mps"),
         ("set_no_equals", "--set time_limit_s", "--set:1: time_limit_s: expected key.path=value"),
         ("set_empty_key", "--set =3", "--set:1: =3: expected key.path=value"),
         ("set_empty_component", "--set dwa..k_z=1", "--set:1: dwa..k_z: empty key component"),

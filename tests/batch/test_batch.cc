@@ -167,7 +167,7 @@ TEST(BatchApplySets, EqualsOneByOneWhereThatWorks) {
                                          "sensors.lidar.faults.range_noise=true",
                                          "sensors.rangefinder.range_noise=true",
                                          "dwa.preset=vertical",
-                                         "dwa.v_max_x=0.5",
+                                         "dwa.v_max_x_mps=0.5",
                                          "mission.goal_W=[0.7, 0, 1]"};
   world::Scenario expected = base;
   for (const std::string& kv : sets) world::ApplyOverride(&expected, kv);

@@ -392,13 +392,13 @@ void RunRandomCycle(std::mt19937_64& rng, bool table_params, CycleStats* stats) 
     p.delta_theta_rad = (15.0 + 30.0 * u01(rng)) * kDeg;
     p.psi_max_beam_rad = (rng() % 3 ? 90.0 : 30.0 + 60.0 * u01(rng)) * kDeg;
     p.theta_max_beam_rad = (rng() % 3 ? 90.0 : 30.0 + 60.0 * u01(rng)) * kDeg;
-    p.v_step_x = 0.1;
-    p.v_step_z = 0.1;
-    p.w_step_z = (5.0 + 5.0 * u01(rng)) * kDeg;
-    p.v_max_x = 0.2 + 0.6 * u01(rng);
-    p.v_max_z = 0.2 + 0.4 * u01(rng);
-    p.a_max_x = 0.5 + 1.5 * u01(rng);
-    p.a_max_z = 0.5 + 1.5 * u01(rng);
+    p.v_step_x_mps = 0.1;
+    p.v_step_z_mps = 0.1;
+    p.w_step_z_radps = (5.0 + 5.0 * u01(rng)) * kDeg;
+    p.v_max_x_mps = 0.2 + 0.6 * u01(rng);
+    p.v_max_z_mps = 0.2 + 0.4 * u01(rng);
+    p.a_max_x_mps2 = 0.5 + 1.5 * u01(rng);
+    p.a_max_z_mps2 = 0.5 + 1.5 * u01(rng);
     p.r_drone_m = 0.15 + 0.25 * u01(rng);
     p.h_drone_m = 0.1 + 0.3 * u01(rng);
     p.r_search_m = p.r_drone_m + 0.2 + (res >= 0.15 ? 1.1 : 0.5) * u01(rng);
@@ -413,11 +413,12 @@ void RunRandomCycle(std::mt19937_64& rng, bool table_params, CycleStats* stats) 
   for (int k = 0; k < 3; ++k) pose.p_W[k] = Snap(rng, pose.p_W[k], res);
   if (rng() % 5 == 0) pose.yaw_rad = static_cast<double>(rng() % 8) * 0.25 * kPi;  // axis rays
   Twist current{-0.1 + 0.6 * u01(rng), 0.5 * (u01(rng) - 0.5), 1.2 * (u01(rng) - 0.5)};
-  if (rng() % 4 == 0) current = {0.5 * p.v_max_x, 0.0, 0.0};
+  if (rng() % 4 == 0) current = {0.5 * p.v_max_x_mps, 0.0, 0.0};
   const Eigen::Vector3d goal =
       pose.p_W + Eigen::Vector3d(3.0 * (u01(rng) - 0.5), 3.0 * (u01(rng) - 0.5), u01(rng) - 0.5);
 
-  const double reach = p.r_search_m + std::max(p.v_max_x, p.v_max_z) * p.prediction_dt_s + 0.3;
+  const double reach =
+      p.r_search_m + std::max(p.v_max_x_mps, p.v_max_z_mps) * p.prediction_dt_s + 0.3;
   const int half_side = static_cast<int>(std::ceil(reach / res)) - static_cast<int>(rng() % 3);
   const RandomMap rm = MakeRandomMap(rng, res, pose.p_W, half_side);
 

@@ -85,9 +85,9 @@ TEST(Dwa3dPlanner, SweptCheckRejectsPassingTooCloseBesideAnObstacle) {
   b.freeBox({-4, -4, 0}, {6, 4, 3});
   b.occupiedBox({0.4, 0.3, 0.0}, {0.6, 0.5, 2.5});
   Dwa3dParams p;
-  p.v_max_x = 0.75;
+  p.v_max_x_mps = 0.75;
   p.r_search_m = 1.0;
-  p.w_acc_max_z = 450 * kDeg;
+  p.w_acc_max_z_radps2 = 450 * kDeg;
   const Pose x{{0, -0.05, 1}, 0.0};
   const Twist current{0.7, 0, 0};
   const RayCastFn cast = [&b](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double len) {

@@ -1,9 +1,14 @@
-// Dwa3dParams::Validate: every hard error and every warning.
+// Dwa3dParams::Validate: every hard error and every warning; Serialize, the one list of fields.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
+#include <map>
 #include <numbers>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "dwa3d/local/dwa3d_params.h"
 
@@ -40,15 +45,15 @@ TEST(Dwa3dParams, TableDefaults) {
   EXPECT_NEAR(p.psi_max_beam_rad, std::numbers::pi / 2, 1e-15);
   EXPECT_NEAR(p.theta_max_beam_rad, std::numbers::pi / 2, 1e-15);
   EXPECT_NEAR(p.delta_psi_rad, std::numbers::pi / 18, 1e-15);
-  EXPECT_DOUBLE_EQ(p.v_step_x, 0.05);
-  EXPECT_DOUBLE_EQ(p.v_step_z, 0.05);
-  EXPECT_NEAR(p.w_step_z, 2.5 * std::numbers::pi / 180, 1e-15);
-  EXPECT_DOUBLE_EQ(p.v_max_x, 0.3);
-  EXPECT_DOUBLE_EQ(p.v_max_z, 0.3);
-  EXPECT_NEAR(p.w_max_z, std::numbers::pi / 4, 1e-15);
-  EXPECT_DOUBLE_EQ(p.a_max_x, 1.0);
-  EXPECT_DOUBLE_EQ(p.a_max_z, 1.0);
-  EXPECT_NEAR(p.w_acc_max_z, 100 * std::numbers::pi / 180, 1e-15);
+  EXPECT_DOUBLE_EQ(p.v_step_x_mps, 0.05);
+  EXPECT_DOUBLE_EQ(p.v_step_z_mps, 0.05);
+  EXPECT_NEAR(p.w_step_z_radps, 2.5 * std::numbers::pi / 180, 1e-15);
+  EXPECT_DOUBLE_EQ(p.v_max_x_mps, 0.3);
+  EXPECT_DOUBLE_EQ(p.v_max_z_mps, 0.3);
+  EXPECT_NEAR(p.w_max_z_radps, std::numbers::pi / 4, 1e-15);
+  EXPECT_DOUBLE_EQ(p.a_max_x_mps2, 1.0);
+  EXPECT_DOUBLE_EQ(p.a_max_z_mps2, 1.0);
+  EXPECT_NEAR(p.w_acc_max_z_radps2, 100 * std::numbers::pi / 180, 1e-15);
   EXPECT_DOUBLE_EQ(p.r_drone_m, 0.4);
   EXPECT_DOUBLE_EQ(p.h_drone_m, 0.3);
   EXPECT_TRUE(p.unknown_is_obstacle);
@@ -109,15 +114,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"theta_max_beam_rad", [](Dwa3dParams& p) { p.theta_max_beam_rad = -0.1; }},
         BadCase{"delta_psi_rad", [](Dwa3dParams& p) { p.delta_psi_rad = 0.0; }},
         BadCase{"delta_theta_rad", [](Dwa3dParams& p) { p.delta_theta_rad = -0.1; }},
-        BadCase{"v_step_x", [](Dwa3dParams& p) { p.v_step_x = 0.0; }},
-        BadCase{"v_step_z", [](Dwa3dParams& p) { p.v_step_z = 0.0; }},
-        BadCase{"w_step_z", [](Dwa3dParams& p) { p.w_step_z = 0.0; }},
-        BadCase{"v_max_x", [](Dwa3dParams& p) { p.v_max_x = 0.0; }},
-        BadCase{"v_max_z", [](Dwa3dParams& p) { p.v_max_z = -1.0; }},
-        BadCase{"w_max_z", [](Dwa3dParams& p) { p.w_max_z = 0.0; }},
-        BadCase{"a_max_x", [](Dwa3dParams& p) { p.a_max_x = 0.0; }},
-        BadCase{"a_max_z", [](Dwa3dParams& p) { p.a_max_z = 0.0; }},
-        BadCase{"w_acc_max_z", [](Dwa3dParams& p) { p.w_acc_max_z = 0.0; }}));
+        BadCase{"v_step_x_mps", [](Dwa3dParams& p) { p.v_step_x_mps = 0.0; }},
+        BadCase{"v_step_z_mps", [](Dwa3dParams& p) { p.v_step_z_mps = 0.0; }},
+        BadCase{"w_step_z_radps", [](Dwa3dParams& p) { p.w_step_z_radps = 0.0; }},
+        BadCase{"v_max_x_mps", [](Dwa3dParams& p) { p.v_max_x_mps = 0.0; }},
+        BadCase{"v_max_z_mps", [](Dwa3dParams& p) { p.v_max_z_mps = -1.0; }},
+        BadCase{"w_max_z_radps", [](Dwa3dParams& p) { p.w_max_z_radps = 0.0; }},
+        BadCase{"a_max_x_mps2", [](Dwa3dParams& p) { p.a_max_x_mps2 = 0.0; }},
+        BadCase{"a_max_z_mps2", [](Dwa3dParams& p) { p.a_max_z_mps2 = 0.0; }},
+        BadCase{"w_acc_max_z_radps2", [](Dwa3dParams& p) { p.w_acc_max_z_radps2 = 0.0; }}));
 
 TEST(Dwa3dParams, WeightSumToleranceIs1e6) {
   Dwa3dParams p;
@@ -140,7 +145,7 @@ TEST(Dwa3dParams, WarningBetaLambdaPsi) {
   p.lambda_psi = 0.05;  // 0.6 * 0.05 = 0.03 < 0.3 * (pi/4) * 1 / pi = 0.075
   const auto r = Validate(p);
   EXPECT_TRUE(r.ok());
-  EXPECT_TRUE(HasWarning(r, "beta*lambda_psi > alpha*w_max_z*prediction_dt/pi"));
+  EXPECT_TRUE(HasWarning(r, "beta*lambda_psi > alpha*w_max_z_radps*prediction_dt/pi"));
 }
 
 TEST(Dwa3dParams, WarningBetaGreaterThanGamma) {
@@ -178,4 +183,54 @@ TEST(Dwa3dParams, WarningVerticalReachAlone) {
 }
 
 }  // namespace
+
+// Records what Serialize visits.
+struct FieldNames {
+  std::vector<std::string> names;
+  std::set<const void*> fields;
+  std::vector<std::string> wrong_units;
+  template <class T>
+  void Visit(const ParamInfo& info, T* v) {
+    names.push_back(info.name);
+    fields.insert(v);
+    const std::string name = info.name, unit = info.unit;
+    const std::map<std::string, std::string> suffix = {
+        {"m", "_m"},         {"s", "_s"},        {"rad", "_rad"},       {"m/s", "_mps"},
+        {"rad/s", "_radps"}, {"m/s^2", "_mps2"}, {"rad/s^2", "_radps2"}};
+    if (!unit.empty() && (!suffix.count(unit) || !name.ends_with(suffix.at(unit)))) {
+      wrong_units.push_back(name + " [" + unit + "]");
+    }
+  }
+};
+
+// Serialize (param_info.h) is the one list of fields: each once, under one name, and each name
+// carries the unit its ParamInfo states.
+TEST(Dwa3dParams, SerializeVisitsEveryFieldOnceWithItsUnitInItsName) {
+  FieldNames visitor;
+  Dwa3dParams p;
+  p.Serialize(&visitor);
+  EXPECT_EQ(visitor.names.size(), 30u);
+  EXPECT_EQ(visitor.fields.size(), visitor.names.size()) << "a field visited twice";
+  EXPECT_EQ(std::set<std::string>(visitor.names.begin(), visitor.names.end()).size(),
+            visitor.names.size());
+  EXPECT_TRUE(visitor.wrong_units.empty()) << ::testing::PrintToString(visitor.wrong_units);
+  // The fields are the struct's own, laid out within it.
+  for (const void* f : visitor.fields) {
+    EXPECT_GE(static_cast<const char*>(f), reinterpret_cast<const char*>(&p));
+    EXPECT_LT(static_cast<const char*>(f), reinterpret_cast<const char*>(&p) + sizeof p);
+  }
+}
+
+// The generated reference lists every key with its default.
+TEST(Dwa3dParams, MarkdownReferenceHasARowPerField) {
+  Dwa3dParams p;
+  MarkdownRows rows;
+  p.Serialize(&rows);
+  EXPECT_EQ(std::count(rows.rows.begin(), rows.rows.end(), '\n'), 30);
+  EXPECT_NE(rows.rows.find("| `v_max_x_mps` | m/s | 0.3 | > 0; at most 100 (a planner limit) |"),
+            std::string::npos)
+      << rows.rows;
+  EXPECT_NE(rows.rows.find("| `cast_backend` |  | dense | dense, octomap |"), std::string::npos);
+}
+
 }  // namespace dwa3d

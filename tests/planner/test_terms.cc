@@ -59,7 +59,8 @@ TEST(CandidateVelocities, IntersectsMaxVelocitiesAndDynamicWindow) {
 }
 
 TEST(CandidateVelocities, PushedPastTheLimitsGivesTheNearestEdge) {
-  Dwa3dParams p;  // v_max_x 0.3: a gust at 0.45 m/s forward and 0.5 m/s down, yawing at 60 deg/s
+  Dwa3dParams
+      p;  // v_max_x_mps 0.3: a gust at 0.45 m/s forward and 0.5 m/s down, yawing at 60 deg/s
   const auto c = CandidateVelocities({0.45, -0.5, 60 * kDeg}, p);
   ASSERT_EQ(c.size(), 1u);
   EXPECT_NEAR(c[0].vx_mps, 0.3, 1e-12);
@@ -282,7 +283,7 @@ TEST(Admissible, BrakingDistance) {
   EXPECT_FALSE(Admissible({0.2, 0.25, 0}, 0.4449, p));  // |(0.2, 0.25)| = 0.32
   EXPECT_TRUE(Admissible({0.0, 0.0, 0.5}, 0.0, p));     // hovering is always admissible
   EXPECT_FALSE(Admissible({0.05, 0.0, 0}, 0.3, p));     // obstacle inside R_drone
-  p.a_max_z = 0.5;                                      // the smaller acceleration counts
+  p.a_max_z_mps2 = 0.5;                                 // the smaller acceleration counts
   EXPECT_FALSE(Admissible({0.3, 0.0, 0}, 0.4451, p));
 }
 

@@ -133,7 +133,7 @@ nlohmann::json GlJson(const GlInfo& g) {
 Overlays OverlaysOf(const run::RunView& view, const OverlayToggles& on) {
   Overlays o;
   const Navigator& nav = *view.navigator;
-  o.speed_max_mps = std::max(0.1, nav.params().dwa.v_max_x);
+  o.speed_max_mps = std::max(0.1, nav.params().dwa.v_max_x_mps);
   if (on.trajectory && view.trajectory != nullptr) {
     for (const run::TrajectorySample& s : *view.trajectory) {
       o.trajectory_W.push_back(s.truth.p_W);

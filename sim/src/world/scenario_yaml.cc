@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 #include "../one_line.h"
 #include "../yaml_cpp.h"
@@ -72,16 +74,26 @@ constexpr EnumName<GlobalVariant> kVariants[] = {
     {"naive", GlobalVariant::kNaive},
     {"rrt_star", GlobalVariant::kRrtStar},
     {"rrt_star_size_aware", GlobalVariant::kRrtStarSizeAware}};
-constexpr EnumName<CastBackend> kCastBackends[] = {{"dense", CastBackend::kDense},
-                                                   {"octomap", CastBackend::kOctomap}};
 constexpr EnumName<ReplanPolicy> kPolicies[] = {{"never", ReplanPolicy::kNever},
                                                 {"periodic", ReplanPolicy::kPeriodic},
                                                 {"when_invalid", ReplanPolicy::kWhenInvalid}};
 constexpr EnumName<MapInsertion> kMapInsertions[] = {{"fast", MapInsertion::kFast},
                                                      {"octomap", MapInsertion::kOctomap}};
 
-template <class E, std::size_t N>
-std::string EnumChoices(const EnumName<E> (&table)[N]) {
+// The table of an enum that a planner struct serializes (EnumValues and ToString, param_info.h).
+template <class E>
+const auto& PlannerEnumTable() {
+  static const auto table = [] {
+    constexpr auto& all = EnumValues<E>::kAll;
+    std::array<EnumName<E>, std::size(all)> t{};
+    for (std::size_t i = 0; i < t.size(); ++i) t[i] = {ToString(all[i]), all[i]};
+    return t;
+  }();
+  return table;
+}
+
+template <class Table>
+std::string EnumChoices(const Table& table) {
   std::string s;
   for (const auto& e : table) s += (s.empty() ? "" : ", ") + std::string(e.name);
   return s;
@@ -295,8 +307,8 @@ class Reader {
       *v = p;
     }
   }
-  template <class E, std::size_t N>
-  void Enum(const std::string& key, E* v, const EnumName<E> (&table)[N], bool required = false) {
+  template <class E, class Table>
+  void Enum(const std::string& key, E* v, const Table& table, bool required = false) {
     if (auto n = Get(key, required)) {
       const std::string s = Scalar(n, key);
       for (const auto& e : table) {
@@ -459,8 +471,8 @@ class Writer {
   void Path(const std::string& key, const fs::path* v, bool = false) {
     *out_ << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << v->string();
   }
-  template <class E, std::size_t N>
-  void Enum(const std::string& key, const E* v, const EnumName<E> (&table)[N], bool = false) {
+  template <class E, class Table>
+  void Enum(const std::string& key, const E* v, const Table& table, bool = false) {
     for (const auto& e : table) {
       if (e.value == *v) *out_ << YAML::Key << key << YAML::Value << e.name;
     }
@@ -779,38 +791,34 @@ void VisitArena(V& v, Arena& a) {
   CheckPositive(v, "wall_thickness_m", a.wall_thickness_m);
 }
 
+// A planner struct's Serialize (param_info.h) through a Reader or Writer: each ParamInfo's key,
+// its enum names from EnumValues, and a key renamed for its unit refused with the new name.
+template <class V>
+class ParamArchive {
+ public:
+  explicit ParamArchive(V& v) : v_(v) {}
+  template <class T>
+  void Visit(const ParamInfo& info, T* value) {
+    if constexpr (V::kReading) {
+      if (info.old_name && v_.Has(info.old_name)) {
+        v_.Fail(info.old_name, std::string("renamed to ") + info.name + " (names carry units)");
+      }
+    }
+    if constexpr (std::is_enum_v<T>) {
+      v_.Enum(info.name, value, PlannerEnumTable<T>());
+    } else {
+      v_.Field(info.name, value);
+    }
+  }
+
+ private:
+  V& v_;
+};
+
 template <class V>
 void VisitDwa(V& v, Dwa3dParams& p) {
-  v.Field("alpha", &p.alpha);
-  v.Field("beta", &p.beta);
-  v.Field("gamma", &p.gamma);
-  v.Field("k_psi", &p.k_psi);
-  v.Field("k_z", &p.k_z);
-  v.Field("control_period_s", &p.control_period_s);
-  v.Field("prediction_dt_s", &p.prediction_dt_s);
-  v.Field("window_horizon_s", &p.window_horizon_s);
-  v.Field("r_search_m", &p.r_search_m);
-  v.Field("lambda_psi", &p.lambda_psi);
-  v.Field("lambda_theta", &p.lambda_theta);
-  v.Field("psi_max_beam_rad", &p.psi_max_beam_rad);
-  v.Field("theta_max_beam_rad", &p.theta_max_beam_rad);
-  v.Field("delta_psi_rad", &p.delta_psi_rad);
-  v.Field("delta_theta_rad", &p.delta_theta_rad);
-  v.Field("v_step_x", &p.v_step_x);
-  v.Field("v_step_z", &p.v_step_z);
-  v.Field("w_step_z", &p.w_step_z);
-  v.Field("v_max_x", &p.v_max_x);
-  v.Field("v_max_z", &p.v_max_z);
-  v.Field("w_max_z", &p.w_max_z);
-  v.Field("a_max_x", &p.a_max_x);
-  v.Field("a_max_z", &p.a_max_z);
-  v.Field("w_acc_max_z", &p.w_acc_max_z);
-  v.Field("r_drone_m", &p.r_drone_m);
-  v.Field("h_drone_m", &p.h_drone_m);
-  v.Field("unknown_is_obstacle", &p.unknown_is_obstacle);
-  v.Field("swept_check", &p.swept_check);
-  v.Field("swept_spacing_m", &p.swept_spacing_m);
-  v.Enum("cast_backend", &p.cast_backend, kCastBackends);
+  ParamArchive<V> archive(v);
+  p.Serialize(&archive);
 }
 
 template <class V>

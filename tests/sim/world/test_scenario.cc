@@ -52,7 +52,7 @@ planner:
   replan: when_invalid
   replan_period_s: 3
   map: {resolution_m: 0.1, max_range_m: 8}
-dwa: {preset: vertical, r_search_m: 1.0, v_max_x: 0.75}
+dwa: {preset: vertical, r_search_m: 1.0, v_max_x_mps: 0.75}
 sensors:
   lidar:
     columns: 512
@@ -143,7 +143,7 @@ TEST(Scenario, FullFileReadsEveryFeature) {
   EXPECT_EQ(s.planner.navigator.global.variant, GlobalVariant::kRrtStarSizeAware);
   EXPECT_EQ(s.planner.navigator.global.max_iterations, 5000);
   EXPECT_EQ(s.planner.navigator.replan, ReplanPolicy::kWhenInvalid);
-  EXPECT_DOUBLE_EQ(s.planner.navigator.dwa.v_max_x, 0.75);
+  EXPECT_DOUBLE_EQ(s.planner.navigator.dwa.v_max_x_mps, 0.75);
   EXPECT_DOUBLE_EQ(s.planner.navigator.map.max_range_m, 8.0);
   EXPECT_EQ(s.sensors.lidar.columns, 512);
   ASSERT_EQ(s.sensors.lidar.faults.dust.size(), 1u);
@@ -231,8 +231,8 @@ TEST(Scenario, Overrides) {
 
   const Scenario before = s;
   EXPECT_EQ(Message([&] { ApplyOverride(&s, "dwa.k_zz=0.8"); }), "--set:1: dwa.k_zz: unknown key");
-  EXPECT_EQ(Message([&] { ApplyOverride(&s, "dwa.v_max_x=fast"); }),
-            "--set:1: dwa.v_max_x: expected a number, got 'fast'");
+  EXPECT_EQ(Message([&] { ApplyOverride(&s, "dwa.v_max_x_mps=fast"); }),
+            "--set:1: dwa.v_max_x_mps: expected a number, got 'fast'");
   EXPECT_EQ(Message([&] { ApplyOverride(&s, "nope.k_z=1"); }), "--set:1: nope: unknown key");
   EXPECT_EQ(Message([&] { ApplyOverride(&s, "dwa.k_z"); }),
             "--set:1: dwa.k_z: expected key.path=value");

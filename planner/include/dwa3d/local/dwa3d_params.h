@@ -1,9 +1,12 @@
 // Dwa3dParams: every DWA-3D parameter, with the defaults of the paper's Table "Main DWA
-// parameters summary" (lateral-avoidance preset). SI units: metres, seconds, radians.
+// parameters summary" (lateral-avoidance preset). SI units: metres, seconds, radians; each name
+// carries its unit (Serialize below: the one list of keys, units, ranges and meanings).
 #pragma once
 
 #include <string>
 #include <vector>
+
+#include "dwa3d/param_info.h"
 
 namespace dwa3d {
 
@@ -17,6 +20,11 @@ enum class CastBackend {
 };
 const char* ToString(CastBackend b);                               // "dense", "octomap"
 bool ParseCastBackend(const std::string& text, CastBackend* out);  // false for other text
+
+template <>
+struct EnumValues<CastBackend> {
+  static constexpr CastBackend kAll[] = {CastBackend::kDense, CastBackend::kOctomap};
+};
 
 struct Dwa3dParams {
   // Objective weights, alpha + beta + gamma = 1.
@@ -43,17 +51,17 @@ struct Dwa3dParams {
   double delta_theta_rad = 10.0 * kDegToRad;
 
   // Discretisation of the search space.
-  double v_step_x = 0.05;             // m/s
-  double v_step_z = 0.05;             // m/s
-  double w_step_z = 2.5 * kDegToRad;  // rad/s
+  double v_step_x_mps = 0.05;
+  double v_step_z_mps = 0.05;
+  double w_step_z_radps = 2.5 * kDegToRad;
 
   // Limits (V_s) and accelerations (V_d).
-  double v_max_x = 0.3;                    // m/s
-  double v_max_z = 0.3;                    // m/s
-  double w_max_z = 45.0 * kDegToRad;       // rad/s
-  double a_max_x = 1.0;                    // m/s^2
-  double a_max_z = 1.0;                    // m/s^2
-  double w_acc_max_z = 100.0 * kDegToRad;  // rad/s^2
+  double v_max_x_mps = 0.3;
+  double v_max_z_mps = 0.3;
+  double w_max_z_radps = 45.0 * kDegToRad;
+  double a_max_x_mps2 = 1.0;
+  double a_max_z_mps2 = 1.0;
+  double w_acc_max_z_radps2 = 100.0 * kDegToRad;
 
   double r_drone_m = 0.4;           // radius of the vehicle
   double h_drone_m = 0.3;           // height of the vehicle
@@ -72,6 +80,225 @@ struct Dwa3dParams {
   // The Table's two avoidance presets (all other values as the defaults).
   static Dwa3dParams Lateral();   // k_psi 0.2, k_z 0.8
   static Dwa3dParams Vertical();  // k_psi 0.8, k_z 0.2
+
+  // Every field once: its key, unit, range and meaning (param_info.h). Validate() checks the
+  // ranges and limits given here, then what involves several fields.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    constexpr double kPi = 3.141592653589793;
+    a->Visit({.name = "alpha",
+              .unit = "",
+              .doc = "objective weight of the heading terms "
+                     "(alpha + beta + gamma = 1)",
+              .min = 0,
+              .max = 1},
+             &alpha);
+    a->Visit({.name = "beta",
+              .unit = "",
+              .doc = "objective weight of the distance term",
+              .min = 0,
+              .max = 1},
+             &beta);
+    a->Visit({.name = "gamma",
+              .unit = "",
+              .doc = "objective weight of the velocity term",
+              .min = 0,
+              .max = 1},
+             &gamma);
+    a->Visit({.name = "k_psi",
+              .unit = "",
+              .doc = "weight of the yaw heading term Head_psi (k_psi + k_z = 1; k_psi > k_z: "
+                     "keep the heading, avoid vertically, the vertical preset)",
+              .min = 0,
+              .max = 1},
+             &k_psi);
+    a->Visit({.name = "k_z",
+              .unit = "",
+              .doc = "weight of the height heading term Head_z (k_z > k_psi: keep the height, "
+                     "avoid laterally, the lateral preset)",
+              .min = 0,
+              .max = 1},
+             &k_z);
+    a->Visit({.name = "control_period_s",
+              .unit = "s",
+              .doc = "T, the control period",
+              .min = 0,
+              .min_exclusive = true,
+              .limit = 10},
+             &control_period_s);
+    a->Visit({.name = "prediction_dt_s",
+              .unit = "s",
+              .doc = "Delta t of the pose prediction "
+                     "(> T)",
+              .min = 0,
+              .min_exclusive = true,
+              .limit = 100},
+             &prediction_dt_s);
+    a->Visit({.name = "window_horizon_s",
+              .unit = "s",
+              .doc = "horizon of the dynamic window "
+                     "V_d (T in the authors' code)",
+              .min = 0,
+              .min_exclusive = true,
+              .limit = 100},
+             &window_horizon_s);
+    a->Visit({.name = "r_search_m",
+              .unit = "m",
+              .doc = "length of the distance term's beam "
+                     "rays (> r_drone_m)",
+              .min = 0,
+              .min_exclusive = true,
+              .limit = 100},
+             &r_search_m);
+    a->Visit({.name = "lambda_psi",
+              .unit = "",
+              .doc = "beam ray length falloff with yaw",
+              .min = 0,
+              .max = 1},
+             &lambda_psi);
+    a->Visit({.name = "lambda_theta",
+              .unit = "",
+              .doc = "beam ray length falloff with pitch",
+              .min = 0,
+              .max = 1},
+             &lambda_theta);
+    a->Visit({.name = "psi_max_beam_rad",
+              .unit = "rad",
+              .doc = "half-width of the beam in yaw",
+              .min = 0,
+              .max = kPi + 1e-12},
+             &psi_max_beam_rad);
+    a->Visit({.name = "theta_max_beam_rad",
+              .unit = "rad",
+              .doc = "half-height of the beam in "
+                     "pitch",
+              .min = 0,
+              .max = kPi + 1e-12},
+             &theta_max_beam_rad);
+    a->Visit({.name = "delta_psi_rad",
+              .unit = "rad",
+              .doc = "yaw step between beam rays",
+              .min = 0,
+              .min_exclusive = true},
+             &delta_psi_rad);
+    a->Visit({.name = "delta_theta_rad",
+              .unit = "rad",
+              .doc = "pitch step between beam rays",
+              .min = 0,
+              .min_exclusive = true},
+             &delta_theta_rad);
+    a->Visit({.name = "v_step_x_mps",
+              .unit = "m/s",
+              .doc = "forward velocity step of the "
+                     "search",
+              .min = 0,
+              .min_exclusive = true,
+              .old_name = "v_step_x"},
+             &v_step_x_mps);
+    a->Visit({.name = "v_step_z_mps",
+              .unit = "m/s",
+              .doc = "vertical velocity step of the "
+                     "search",
+              .min = 0,
+              .min_exclusive = true,
+              .old_name = "v_step_z"},
+             &v_step_z_mps);
+    a->Visit({.name = "w_step_z_radps",
+              .unit = "rad/s",
+              .doc = "yaw rate step of the search",
+              .min = 0,
+              .min_exclusive = true,
+              .old_name = "w_step_z"},
+             &w_step_z_radps);
+    a->Visit({.name = "v_max_x_mps",
+              .unit = "m/s",
+              .doc = "V_s: the largest forward velocity",
+              .min = 0,
+              .min_exclusive = true,
+              .limit = 100,
+              .old_name = "v_max_x"},
+             &v_max_x_mps);
+    a->Visit({.name = "v_max_z_mps",
+              .unit = "m/s",
+              .doc = "V_s: the largest vertical speed",
+              .min = 0,
+              .min_exclusive = true,
+              .limit = 100,
+              .old_name = "v_max_z"},
+             &v_max_z_mps);
+    a->Visit({.name = "w_max_z_radps",
+              .unit = "rad/s",
+              .doc = "V_s: the largest yaw rate",
+              .min = 0,
+              .min_exclusive = true,
+              .limit = 100,
+              .old_name = "w_max_z"},
+             &w_max_z_radps);
+    a->Visit({.name = "a_max_x_mps2",
+              .unit = "m/s^2",
+              .doc = "V_d: the largest forward "
+                     "acceleration",
+              .min = 0,
+              .min_exclusive = true,
+              .limit = 1000,
+              .old_name = "a_max_x"},
+             &a_max_x_mps2);
+    a->Visit({.name = "a_max_z_mps2",
+              .unit = "m/s^2",
+              .doc = "V_d: the largest vertical "
+                     "acceleration",
+              .min = 0,
+              .min_exclusive = true,
+              .limit = 1000,
+              .old_name = "a_max_z"},
+             &a_max_z_mps2);
+    a->Visit({.name = "w_acc_max_z_radps2",
+              .unit = "rad/s^2",
+              .doc = "V_d: the largest yaw "
+                     "acceleration",
+              .min = 0,
+              .min_exclusive = true,
+              .limit = 1000,
+              .old_name = "w_acc_max_z"},
+             &w_acc_max_z_radps2);
+    a->Visit({.name = "r_drone_m",
+              .unit = "m",
+              .doc = "R_drone, the vehicle's radius",
+              .min = 0,
+              .min_exclusive = true,
+              .limit = 10},
+             &r_drone_m);
+    a->Visit({.name = "h_drone_m",
+              .unit = "m",
+              .doc = "H_drone, the vehicle's height",
+              .min = 0,
+              .min_exclusive = true,
+              .limit = 10},
+             &h_drone_m);
+    a->Visit({.name = "unknown_is_obstacle",
+              .unit = "",
+              .doc = "unknown voxels stop beam rays "
+                     "(the paper)"},
+             &unknown_is_obstacle);
+    a->Visit({.name = "swept_check",
+              .unit = "",
+              .doc = "not in the paper: a candidate's swept "
+                     "body must meet nothing"},
+             &swept_check);
+    a->Visit({.name = "swept_spacing_m",
+              .unit = "m",
+              .doc = "ray lattice spacing of the swept "
+                     "check (at most the voxel size)",
+              .min = 0,
+              .min_exclusive = true,
+              .limit = 10},
+             &swept_spacing_m);
+    a->Visit({.name = "cast_backend",
+              .unit = "",
+              .doc = "not in the paper: how rays are cast "
+                     "(dense: the fast path; octomap: the reference; the same results)"},
+             &cast_backend);
+  }
 };
 
 struct ValidationReport {

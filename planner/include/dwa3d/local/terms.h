@@ -88,10 +88,10 @@ SweepResult CastSweep(const Pose& from, const Twist& v, const Dwa3dParams& p,
 double DistanceTerm(double dist_min_m, const Dwa3dParams& p);
 
 // V_a: sqrt(v_x^2 + v_z^2) <= sqrt(2 * d_col * a_max), d_col = max(0, dist_min - R_drone),
-// a_max = min(a_max_x, a_max_z).
+// a_max = min(a_max_x_mps2, a_max_z_mps2).
 bool Admissible(const Twist& v, double dist_min_m, const Dwa3dParams& p);
 
-// Vel = v_x / v_max_x if k_z > k_psi, or if k_psi > k_z and Head_psi > 0.5; otherwise 0.
+// Vel = v_x / v_max_x_mps if k_z > k_psi, or if k_psi > k_z and Head_psi > 0.5; otherwise 0.
 double VelocityTerm(const Twist& v, double head_psi, const Dwa3dParams& p);
 
 // G = alpha * (k_psi * Head_psi + k_z * Head_z) + beta * Dist + gamma * Vel.

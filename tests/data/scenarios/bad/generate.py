@@ -15,7 +15,7 @@ cases = {
  'wrong_type_integer': (base(world_extra="    - {name: r, type: ring, pos_W: [1, 1, 1], radius_m: 0.5, tube_radius_m: 0.05, segments: 2.5} #<\n"), 'world.obstacles.1.segments'),
  'wrong_type_section': (base() + "planner: fast #<\n", 'planner'),
  'non_finite_nan': (base(world_extra="    - {name: c, type: cylinder, pos_W: [1, 1, 1], radius_m: .nan, height_m: 1} #<\n"), 'world.obstacles.1.radius_m'),
- 'non_finite_inf': (base() + "dwa:\n  v_max_x: .inf #<\n", 'dwa.v_max_x'),
+ 'non_finite_inf': (base() + "dwa:\n  v_max_x_mps: .inf #<\n", 'dwa.v_max_x_mps'),
  'negative_radius': (base(world_extra="    - {name: s, type: sphere, pos_W: [1, 1, 1], radius_m: -0.5} #<\n"), 'world.obstacles.1.radius_m'),
  'missing_name': ("world: #<\n" + ARENA + "start: {pos_W: [-2, 0, 1]}\nmission: {goal_W: [2, 0, 1]}\n", 'name'),
  'missing_mission': (base(mission="").replace("name: bad\n", "name: bad #<\n"), 'mission'),

@@ -1,4 +1,4 @@
-# expect: 10 dwa.v_max_x
+# expect: 10 dwa.v_max_x_mps
 name: bad
 world:
   arena: {type: box, min_W: [-3, -3, 0], max_W: [3, 3, 6]}
@@ -7,4 +7,4 @@ world:
 start: {pos_W: [-2, 0, 1]}
 mission: {goal_W: [2, 0, 1]}
 dwa:
-  v_max_x: .inf #<
+  v_max_x_mps: .inf #<

@@ -6,4 +6,4 @@ world:
 start: {pos_W: [-2, 0, 1]}
 mission: {goal_W: [2, 0, 1]}
 dwa:
-  a_max_x: 1e5
+  a_max_x_mps2: 1e5

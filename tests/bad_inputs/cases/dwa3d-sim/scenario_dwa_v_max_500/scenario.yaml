@@ -6,4 +6,4 @@ world:
 start: {pos_W: [-2, 0, 1]}
 mission: {goal_W: [2, 0, 1]}
 dwa:
-  v_max_x: 500
+  v_max_x_mps: 500

@@ -6,4 +6,4 @@ world:
 start: {pos_W: [-2, 0, 1]}
 mission: {goal_W: [2, 0, 1]}
 dwa:
-  v_step_x: 1e-9
+  v_step_x_mps: 1e-9

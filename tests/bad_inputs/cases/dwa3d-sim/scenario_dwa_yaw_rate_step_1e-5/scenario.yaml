@@ -6,4 +6,4 @@ world:
 start: {pos_W: [-2, 0, 1]}
 mission: {goal_W: [2, 0, 1]}
 dwa:
-  w_step_z: 1e-5
+  w_step_z_radps: 1e-5

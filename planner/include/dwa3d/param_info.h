@@ -1,0 +1,125 @@
+// ParamInfo: the one description of a configuration field (the Drake pattern). A parameter
+// struct lists each field once, in
+//   template <class Archive> void Serialize(Archive* a) { a->Visit(ParamInfo{...}, &field); }
+// and every reader and writer of the struct is an Archive: the scenario YAML, `--set` and
+// scenario.effective.yaml (sim/src/world), the case JSON of dwa3d-plan (planner/tools), the range
+// checks of Validate() (CheckRanges below) and the generated reference (docs/parameters.md,
+// dwa3d-plan --parameters). An Archive provides
+//   template <class T> void Visit(const ParamInfo& info, T* value);
+// for T = double, bool and the enums with EnumValues (below).
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace dwa3d {
+
+struct ParamInfo {
+  const char* name;  // the key in files, with its unit (v_max_x_mps)
+  const char* unit;  // as printed ("m/s", "rad"); "" for none
+  const char* doc;   // one line
+  double min = -std::numeric_limits<double>::infinity();  // numbers: the valid range
+  double max = std::numeric_limits<double>::infinity();
+  bool min_exclusive = false;  // min < value rather than min <= value
+  // A planner limit beyond the range (the work or memory of one plan; docs/hardening.md).
+  double limit = std::numeric_limits<double>::infinity();
+  const char* old_name = nullptr;  // the key before it carried its unit: refused, naming `name`
+};
+
+// Every value of an enum, for the archives (specialised beside each enum that a struct
+// serializes, with ToString(E) giving each value's text).
+template <class E>
+struct EnumValues;
+
+inline std::string ParamNumber(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// What is wrong with `v` for `info` ("" when nothing): non-finite, outside the range, past the
+// limit. The messages name the range as the Table gives it.
+inline std::string RangeProblem(const ParamInfo& info, double v) {
+  if (!std::isfinite(v)) return "must be a finite number";
+  const std::string got = ", got " + ParamNumber(v);
+  const bool low = info.min_exclusive ? !(v > info.min) : !(v >= info.min);
+  if (low || v > info.max) {
+    if (std::isinf(info.max)) {
+      return std::string("must be ") + (info.min_exclusive ? "> " : ">= ") + ParamNumber(info.min) +
+             got;
+    }
+    return std::string("must be in ") + (info.min_exclusive ? "(" : "[") + ParamNumber(info.min) +
+           ", " + ParamNumber(info.max) + "]" + got;
+  }
+  if (v > info.limit) {
+    return "must be at most " + ParamNumber(info.limit) + " " + info.unit +
+           " (a planner limit), got " + ParamNumber(v);
+  }
+  return "";
+}
+
+// The archive of Validate(): one "<name>: <reason>" per number outside its ParamInfo's range.
+// With `limits` false it checks finiteness and ranges only (the limits come after the
+// cross-field checks).
+class CheckRanges {
+ public:
+  explicit CheckRanges(bool limits) : limits_(limits) {}
+  void Visit(const ParamInfo& info, double* v) {
+    ParamInfo i = info;
+    if (!limits_) i.limit = std::numeric_limits<double>::infinity();
+    const std::string problem = RangeProblem(i, *v);
+    if (!problem.empty()) errors.push_back(std::string(info.name) + ": " + problem);
+  }
+  template <class T>
+  void Visit(const ParamInfo&, T*) {}  // bools and enums: any value is in range
+
+  std::vector<std::string> errors;
+
+ private:
+  bool limits_;
+};
+
+// The archive of the generated reference: one Markdown table row per field, "| key | unit |
+// default | range | meaning |", the default being the value visited (Serialize a
+// default-constructed struct).
+class MarkdownRows {
+ public:
+  void Visit(const ParamInfo& info, double* v) { Row(info, ParamNumber(*v), Range(info)); }
+  void Visit(const ParamInfo& info, bool* v) { Row(info, *v ? "true" : "false", "true, false"); }
+  template <class E>
+  void Visit(const ParamInfo& info, E* v) {
+    std::string choices;
+    for (E e : EnumValues<E>::kAll)
+      choices += (choices.empty() ? "" : ", ") + std::string(ToString(e));
+    Row(info, ToString(*v), choices);
+  }
+  std::string rows;
+
+ private:
+  static std::string Range(const ParamInfo& info) {
+    std::string r;  // appended, not "x" + string: GCC 12 warns falsely (-Wrestrict) on that
+    if (!std::isinf(info.max)) {
+      r.append(info.min_exclusive ? "(" : "[").append(ParamNumber(info.min)).append(", ");
+      r.append(ParamNumber(info.max)).append("]");
+    } else if (!std::isinf(info.min)) {
+      r.append(info.min_exclusive ? "> " : ">= ").append(ParamNumber(info.min));
+    } else {
+      r.append("any");
+    }
+    if (!std::isinf(info.limit)) {
+      r.append("; at most ").append(ParamNumber(info.limit)).append(" (a planner limit)");
+    }
+    return r;
+  }
+  void Row(const ParamInfo& info, const std::string& value, const std::string& range) {
+    rows += std::string("| `") + info.name + "` | " + (*info.unit ? info.unit : "") + " | " +
+            value + " | " + range + " | " + info.doc +
+            (info.old_name ? std::string(" (was `") + info.old_name + "`)" : std::string()) +
+            " |\n";
+  }
+};
+
+}  // namespace dwa3d
