@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cctype>
+#include <exception>
 #include <mutex>
 #include <string>
 
@@ -23,7 +24,16 @@ constexpr std::array<const char*, mjNWARNING> kWarningNames = {
 
 ModelPtr Compile(const char* filename, const mjVFS* vfs, const std::string& shown_name) {
   std::array<char, 1024> error{};
-  ModelPtr model(mj_loadXML(filename, vfs, error.data(), static_cast<int>(error.size())));
+  ModelPtr model;
+  try {
+    model.reset(mj_loadXML(filename, vfs, error.data(), static_cast<int>(error.size())));
+  } catch (const MujocoError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // MuJoCo 2.2's C++ parser lets its own exceptions out, e.g. std::out_of_range for a mesh
+    // file name shorter than an extension (file="2"): the input is refused like any other.
+    throw MujocoError(shown_name + ": MuJoCo could not read it (" + e.what() + ")");
+  }
   if (!model) {
     std::string message = error[0] ? error.data() : "MuJoCo could not load it";
     // Compiler errors end with "\nObject name = ..., line = ...": a refusal is one line.

@@ -19,6 +19,7 @@
 #include "../yaml_cpp.h"
 #include "dwa3d/sim/input_file.h"
 #include "dwa3d/sim/world/scenario.h"
+#include "dwa3d/sim/world/world_builder.h"
 
 namespace dwa3d::sim::world {
 namespace {
@@ -1110,6 +1111,10 @@ void VisitScenario(V& v, Scenario& s) {
       w.Check(s.world.mjcf_include.empty() ||
                   fs::file_size(s.world.mjcf_include, ec) <= kMaxModelFileBytes,
               "mjcf_include", "larger than 16 MiB (the input limit)");
+      if (!s.world.mjcf_include.empty()) {
+        const std::string problem = MjcfFileProblem(s.world.mjcf_include);
+        w.Check(problem.empty(), "mjcf_include", s.world.mjcf_include.string() + ": " + problem);
+      }
     }
     w.List("cameras", &s.world.cameras, [](V& c, NamedCamera& e) {
       c.Field("name", &e.name, true);

@@ -2,8 +2,10 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include "dwa3d/sim/input_file.h"
@@ -278,6 +280,34 @@ std::string XmlEscape(const std::string& s) {
   return out;
 }
 
+std::string MjcfFileProblem(const fs::path& mjcf_file) {
+  std::ifstream in(mjcf_file, std::ios::binary);
+  if (!in) return "";
+  std::string text(kMaxModelFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  // Attributes named file (the name starts after whitespace): file = "X" or 'X'.
+  for (std::size_t at = text.find("file"); at != std::string::npos;
+       at = text.find("file", at + 4)) {
+    if (at == 0 || !std::isspace(static_cast<unsigned char>(text[at - 1]))) continue;
+    std::size_t i = at + 4;
+    while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+    if (i >= text.size() || text[i] != '=') continue;
+    ++i;
+    while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+    if (i >= text.size() || (text[i] != '"' && text[i] != '\'')) continue;
+    const std::size_t end = text.find(text[i], i + 1);
+    if (end == std::string::npos) continue;
+    if (end - i - 1 < 3) {
+      const long line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
+      return "line " + std::to_string(line) + ": file=\"" + text.substr(i + 1, end - i - 1) +
+             "\": MuJoCo 2.2 cannot read a file name shorter than 3 characters (name it with "
+             "its extension)";
+    }
+  }
+  return "";
+}
+
 std::string BuildWorldMjcf(const Scenario& scenario, const fs::path& vehicle_model_file) {
   std::error_code ec;
   if (!fs::is_regular_file(vehicle_model_file, ec)) {
@@ -287,6 +317,10 @@ std::string BuildWorldMjcf(const Scenario& scenario, const fs::path& vehicle_mod
   if (fs::file_size(vehicle_model_file, ec) > kMaxModelFileBytes) {
     throw ScenarioError(scenario.source_file.string() + ":1: vehicle_model: " +
                         vehicle_model_file.string() + ": larger than 16 MiB (the input limit)");
+  }
+  if (const std::string problem = MjcfFileProblem(vehicle_model_file); !problem.empty()) {
+    throw ScenarioError(scenario.source_file.string() +
+                        ":1: vehicle_model: " + vehicle_model_file.string() + ": " + problem);
   }
   Doc body;
   std::ostringstream assets;

@@ -39,6 +39,13 @@ run::SimulationConfig ToSimulationConfig(const Scenario& scenario,
 // obstacle in the compiled world; drone half height = dwa.h_drone_m / 2).
 run::PassCriteria ToPassCriteria(const Scenario& scenario);
 
+// What MuJoCo 2.2 cannot read in an MJCF file that it would otherwise take (the vehicle model,
+// world.mjcf_include): "line N: file=\"X\": ..." for a file attribute shorter than 3
+// characters (its parser throws std::out_of_range out of mj_loadXML and leaks its model, found
+// by fuzz_mjcf_include; docs/hardening.md). "" when there is none or the file cannot be read
+// (MuJoCo then says why).
+std::string MjcfFileProblem(const std::filesystem::path& mjcf_file);
+
 // `text` with &, <, > and " escaped for an XML attribute value.
 std::string XmlEscape(const std::string& text);
 
