@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # tools/check_parameters_doc.sh DWA3D_PLAN [--fix]: checks that the generated table of
 # docs/parameters.md (between its "generated" markers) is what `DWA3D_PLAN --parameters` prints
-# now, i.e. what Dwa3dParams::Serialize says. Exit 1 with a diff if not; --fix rewrites it.
+# now, i.e. what the parameter structs' Serialize say. Exit 1 with a diff if not; --fix rewrites it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 plan="$1"
@@ -23,4 +23,4 @@ if ! diff -u "$now" "$want"; then
   echo "check_parameters_doc.sh: $doc is out of date: tools/check_parameters_doc.sh $plan --fix" >&2
   exit 1
 fi
-echo "check_parameters_doc.sh: $doc matches Dwa3dParams::Serialize"
+echo "check_parameters_doc.sh: $doc matches the parameter structs' Serialize"

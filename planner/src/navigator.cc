@@ -78,17 +78,10 @@ std::vector<std::string> NavigatorParams::Validate() const {
       e.push_back("global." + s);
     }
   }
-  auto positive = [&e](const char* name, double v) {
-    if (!(std::isfinite(v) && v > 0.0)) e.push_back(std::string(name) + ": must be finite and > 0");
-  };
-  positive("replan_period_s", replan_period_s);
-  positive("validity_check_period_s", validity_check_period_s);
-  positive("acceptance_radius_m", acceptance_radius_m);
-  positive("goal_tolerance_m", goal_tolerance_m);
-  positive("scan_timeout_s", scan_timeout_s);
-  if (!(std::isfinite(rangefinder_margin_m) && rangefinder_margin_m >= 0.0)) {
-    e.emplace_back("rangefinder_margin_m: must be finite and >= 0");
-  }
+  NavigatorParams copy = *this;
+  CheckRanges ranges(/*limits=*/true);
+  copy.Serialize(&ranges);
+  e.insert(e.end(), ranges.errors.begin(), ranges.errors.end());
   return e;
 }
 

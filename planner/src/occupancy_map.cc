@@ -124,26 +124,16 @@ bool ParseMapInsertion(const std::string& text, MapInsertion* out) {
 }
 
 std::vector<std::string> OccupancyMapParams::Validate() const {
-  std::vector<std::string> errors;
-  auto check = [&errors](bool ok, const char* field, const char* rule) {
-    if (!ok) errors.push_back(std::string(field) + ": " + rule);
-  };
-  check(std::isfinite(resolution_m) && resolution_m >= 0.01 && resolution_m <= 2.0, "resolution_m",
-        "must be finite, in [0.01, 2] m");
-  check(std::isfinite(max_range_m) && max_range_m > 0.0, "max_range_m", "must be finite and > 0");
-  check(std::isfinite(prob_hit) && prob_hit > 0.5 && prob_hit < 1.0, "prob_hit",
-        "must be in (0.5, 1)");
-  check(std::isfinite(prob_miss) && prob_miss > 0.0 && prob_miss < 0.5, "prob_miss",
-        "must be in (0, 0.5)");
-  check(std::isfinite(clamp_min) && clamp_min > 0.0 && clamp_min < 0.5, "clamp_min",
-        "must be in (0, 0.5)");
-  check(std::isfinite(clamp_max) && clamp_max > 0.5 && clamp_max < 1.0, "clamp_max",
-        "must be in (0.5, 1)");
-  check(std::isfinite(occupancy_threshold) && occupancy_threshold > clamp_min &&
-            occupancy_threshold < clamp_max,
-        "occupancy_threshold", "must lie between clamp_min and clamp_max");
-  check(insertion == MapInsertion::kFast || insertion == MapInsertion::kOctomap, "insertion",
-        "must be fast or octomap");
+  OccupancyMapParams copy = *this;
+  CheckRanges ranges(/*limits=*/true);
+  copy.Serialize(&ranges);
+  std::vector<std::string> errors = std::move(ranges.errors);
+  if (errors.empty() && !(occupancy_threshold > clamp_min && occupancy_threshold < clamp_max)) {
+    errors.emplace_back("occupancy_threshold: must lie between clamp_min and clamp_max");
+  }
+  if (insertion != MapInsertion::kFast && insertion != MapInsertion::kOctomap) {
+    errors.emplace_back("insertion: must be fast or octomap");
+  }
   return errors;
 }
 

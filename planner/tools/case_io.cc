@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dwa3d/navigator.h"
+
 namespace dwa3d::io {
 namespace {
 
@@ -358,10 +360,16 @@ GlobalCase LoadGlobalCase(const std::filesystem::path& path) {
 }
 
 std::string ParameterReference() {
-  Dwa3dParams defaults;  // the lateral preset; the vertical one swaps k_psi and k_z
-  MarkdownRows table;
-  defaults.Serialize(&table);
-  return "| key | unit | default | range | meaning |\n|---|---|---|---|---|\n" + table.rows;
+  auto table = [](const char* heading, auto params) {
+    MarkdownRows rows;
+    params.Serialize(&rows);
+    return std::string("### ") + heading +
+           "\n\n| key | unit | default | range | meaning |\n|---|---|---|---|---|\n" + rows.rows;
+  };
+  // Dwa3dParams: the lateral preset (the vertical one swaps k_psi and k_z).
+  return table("`dwa` (scenario), `\"params\"` (dwa3d-plan case)", Dwa3dParams{}) + "\n" +
+         table("`planner` (scenario)", NavigatorParams{}) + "\n" +
+         table("`planner.map` (scenario)", OccupancyMapParams{});
 }
 
 OccupancyMap BuildCaseMap(const CaseMap& c) {

@@ -62,8 +62,9 @@ GlobalCase LoadGlobalCase(const std::filesystem::path& path);
 // Voxels of occupied points are occupied; voxel centres inside free_box not occupied are free.
 OccupancyMap BuildCaseMap(const CaseMap& m);
 
-// docs/parameters.md's DWA-3D table (Dwa3dParams::Serialize with the Table's defaults): the keys
-// of a case's "params" and of a scenario's "dwa" section.
+// docs/parameters.md's tables (each struct's Serialize with its defaults): Dwa3dParams (a
+// case's "params", a scenario's `dwa`), NavigatorParams (`planner`), OccupancyMapParams
+// (`planner.map`).
 std::string ParameterReference();
 
 nlohmann::json GlobalPathToJson(const GlobalPath& path, bool with_timing);

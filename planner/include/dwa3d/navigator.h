@@ -67,6 +67,70 @@ struct NavigatorParams {
   double scan_timeout_s = 0.5;
 
   std::vector<std::string> Validate() const;  // all sub-parameters too, prefixed "dwa.", ...
+
+  // Its own fields once (param_info.h); dwa, map and global have their own.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit({.name = "replan", .unit = "", .doc = "when the global path is planned again"},
+             &replan);
+    a->Visit({.name = "replan_period_s",
+              .unit = "s",
+              .doc = "periodic: the period; also the "
+                     "retry period after no path",
+              .min = 0,
+              .min_exclusive = true},
+             &replan_period_s);
+    a->Visit({.name = "validity_check_period_s",
+              .unit = "s",
+              .doc = "when_invalid: how often "
+                     "the path ahead is checked",
+              .min = 0,
+              .min_exclusive = true},
+             &validity_check_period_s);
+    a->Visit({.name = "acceptance_radius_m",
+              .unit = "m",
+              .doc = "a waypoint counts as reached "
+                     "within this distance",
+              .min = 0,
+              .min_exclusive = true},
+             &acceptance_radius_m);
+    a->Visit({.name = "goal_tolerance_m",
+              .unit = "m",
+              .doc = "a mission goal counts as reached "
+                     "within this distance",
+              .min = 0,
+              .min_exclusive = true},
+             &goal_tolerance_m);
+    a->Visit({.name = "clear_own_volume",
+              .unit = "",
+              .doc = "not in the paper: the drone's own "
+                     "volume is marked free where unknown"},
+             &clear_own_volume);
+    a->Visit({.name = "rangefinder_margin_m",
+              .unit = "m",
+              .doc = "not in the paper: the "
+                     "rangefinder clears the footprint column down to its reading minus this",
+              .min = 0},
+             &rangefinder_margin_m);
+    a->Visit({.name = "goal_horizon",
+              .unit = "",
+              .doc = "not in the paper: beam rays end just "
+                     "past the goal on the final approach"},
+             &goal_horizon);
+    a->Visit({.name = "scan_timeout_s",
+              .unit = "s",
+              .doc = "hover when no fresh LiDAR frame "
+                     "came for this long",
+              .min = 0,
+              .min_exclusive = true},
+             &scan_timeout_s);
+  }
+};
+
+template <>
+struct EnumValues<ReplanPolicy> {
+  static constexpr ReplanPolicy kAll[] = {ReplanPolicy::kNever, ReplanPolicy::kPeriodic,
+                                          ReplanPolicy::kWhenInvalid};
 };
 
 enum class NavigatorState {

@@ -24,6 +24,7 @@ struct ParamInfo {
   double min = -std::numeric_limits<double>::infinity();  // numbers: the valid range
   double max = std::numeric_limits<double>::infinity();
   bool min_exclusive = false;  // min < value rather than min <= value
+  bool max_exclusive = false;  // value < max rather than value <= max
   // A planner limit beyond the range (the work or memory of one plan; docs/hardening.md).
   double limit = std::numeric_limits<double>::infinity();
   const char* old_name = nullptr;  // the key before it carried its unit: refused, naming `name`
@@ -46,13 +47,14 @@ inline std::string RangeProblem(const ParamInfo& info, double v) {
   if (!std::isfinite(v)) return "must be a finite number";
   const std::string got = ", got " + ParamNumber(v);
   const bool low = info.min_exclusive ? !(v > info.min) : !(v >= info.min);
-  if (low || v > info.max) {
+  const bool high = info.max_exclusive ? !(v < info.max) : !(v <= info.max);
+  if (low || high) {
     if (std::isinf(info.max)) {
       return std::string("must be ") + (info.min_exclusive ? "> " : ">= ") + ParamNumber(info.min) +
              got;
     }
     return std::string("must be in ") + (info.min_exclusive ? "(" : "[") + ParamNumber(info.min) +
-           ", " + ParamNumber(info.max) + "]" + got;
+           ", " + ParamNumber(info.max) + (info.max_exclusive ? ")" : "]") + got;
   }
   if (v > info.limit) {
     return "must be at most " + ParamNumber(info.limit) + " " + info.unit +
@@ -103,7 +105,7 @@ class MarkdownRows {
     std::string r;  // appended, not "x" + string: GCC 12 warns falsely (-Wrestrict) on that
     if (!std::isinf(info.max)) {
       r.append(info.min_exclusive ? "(" : "[").append(ParamNumber(info.min)).append(", ");
-      r.append(ParamNumber(info.max)).append("]");
+      r.append(ParamNumber(info.max)).append(info.max_exclusive ? ")" : "]");
     } else if (!std::isinf(info.min)) {
       r.append(info.min_exclusive ? "> " : ">= ").append(ParamNumber(info.min));
     } else {

@@ -75,11 +75,6 @@ constexpr EnumName<GlobalVariant> kVariants[] = {
     {"naive", GlobalVariant::kNaive},
     {"rrt_star", GlobalVariant::kRrtStar},
     {"rrt_star_size_aware", GlobalVariant::kRrtStarSizeAware}};
-constexpr EnumName<ReplanPolicy> kPolicies[] = {{"never", ReplanPolicy::kNever},
-                                                {"periodic", ReplanPolicy::kPeriodic},
-                                                {"when_invalid", ReplanPolicy::kWhenInvalid}};
-constexpr EnumName<MapInsertion> kMapInsertions[] = {{"fast", MapInsertion::kFast},
-                                                     {"octomap", MapInsertion::kOctomap}};
 
 // The table of an enum that a planner struct serializes (EnumValues and ToString, param_info.h).
 template <class E>
@@ -838,25 +833,11 @@ void VisitPlanner(V& v, NavigatorParams& n) {
     g.Field("goal_tolerance_m", &p.goal_tolerance_m);
     g.Field("simplify", &p.simplify);
   });
-  v.Enum("replan", &n.replan, kPolicies);
-  v.Field("replan_period_s", &n.replan_period_s);
-  v.Field("validity_check_period_s", &n.validity_check_period_s);
-  v.Field("acceptance_radius_m", &n.acceptance_radius_m);
-  v.Field("goal_tolerance_m", &n.goal_tolerance_m);
-  v.Field("clear_own_volume", &n.clear_own_volume);
-  v.Field("rangefinder_margin_m", &n.rangefinder_margin_m);
-  v.Field("goal_horizon", &n.goal_horizon);
-  v.Field("scan_timeout_s", &n.scan_timeout_s);
+  ParamArchive<V> own(v);
+  n.Serialize(&own);
   v.Section("map", [&](V& m) {
-    OccupancyMapParams& p = n.map;
-    m.Field("resolution_m", &p.resolution_m);
-    m.Field("max_range_m", &p.max_range_m);
-    m.Field("prob_hit", &p.prob_hit);
-    m.Field("prob_miss", &p.prob_miss);
-    m.Field("clamp_min", &p.clamp_min);
-    m.Field("clamp_max", &p.clamp_max);
-    m.Field("occupancy_threshold", &p.occupancy_threshold);
-    m.Enum("insertion", &p.insertion, kMapInsertions);
+    ParamArchive<V> map(m);
+    n.map.Serialize(&map);
   });
 }
 

@@ -30,6 +30,8 @@
 #include <string>
 #include <vector>
 
+#include "dwa3d/param_info.h"
+
 // (after <cstdint> and <cstddef>: OcTreeKey.h uses their types without including them)
 #include <octomap/OcTreeKey.h>
 
@@ -59,6 +61,77 @@ struct OccupancyMapParams {
 
   // Empty when valid; otherwise one message per bad field, naming it.
   std::vector<std::string> Validate() const;
+
+  // Every field once (param_info.h); Validate() checks these ranges, then that
+  // clamp_min < occupancy_threshold < clamp_max.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit({.name = "resolution_m",
+              .unit = "m",
+              .doc = "voxel edge (the paper's 10 cm)",
+              .min = 0.01,
+              .max = 2},
+             &resolution_m);
+    a->Visit({.name = "max_range_m",
+              .unit = "m",
+              .doc = "insertion range: longer rays clear "
+                     "free space up to here only",
+              .min = 0,
+              .min_exclusive = true},
+             &max_range_m);
+    a->Visit({.name = "prob_hit",
+              .unit = "",
+              .doc = "OctoMap's sensor model: an end point",
+              .min = 0.5,
+              .max = 1,
+              .min_exclusive = true,
+              .max_exclusive = true},
+             &prob_hit);
+    a->Visit({.name = "prob_miss",
+              .unit = "",
+              .doc = "OctoMap's sensor model: a voxel a ray "
+                     "passes",
+              .min = 0,
+              .max = 0.5,
+              .min_exclusive = true,
+              .max_exclusive = true},
+             &prob_miss);
+    a->Visit({.name = "clamp_min",
+              .unit = "",
+              .doc = "OctoMap's lower clamping threshold",
+              .min = 0,
+              .max = 0.5,
+              .min_exclusive = true,
+              .max_exclusive = true},
+             &clamp_min);
+    a->Visit({.name = "clamp_max",
+              .unit = "",
+              .doc = "OctoMap's upper clamping threshold",
+              .min = 0.5,
+              .max = 1,
+              .min_exclusive = true,
+              .max_exclusive = true},
+             &clamp_max);
+    a->Visit({.name = "occupancy_threshold",
+              .unit = "",
+              .doc = "occupied at or above this "
+                     "probability (between clamp_min and clamp_max)",
+              .min = 0,
+              .max = 1,
+              .min_exclusive = true,
+              .max_exclusive = true},
+             &occupancy_threshold);
+    a->Visit({.name = "insertion",
+              .unit = "",
+              .doc = "not in the paper: fast (the block grid) "
+                     "or octomap (insertPointCloud, the reference); the same map"},
+             &insertion);
+  }
+};
+
+template <>
+struct EnumValues<MapInsertion> {
+  static constexpr MapInsertion kAll[] = {MapInsertion::kFast, MapInsertion::kOctomap};
 };
 
 enum class Occupancy { kFree, kOccupied, kUnknown };
