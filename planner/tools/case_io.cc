@@ -74,12 +74,22 @@ Eigen::Vector3d MapPoint(const json& j, const std::string& key, double resolutio
   return p;
 }
 
-// Dwa3dParams::Serialize (param_info.h) reading the case's "params" object.
+// A struct's Serialize (param_info.h) reading a case's object at key path `at` ("params").
 class JsonParams {
  public:
-  explicit JsonParams(const json& j) : j_(j) {}
+  JsonParams(const json& j, std::string at) : j_(j), at_(std::move(at)) {}
   void Visit(const ParamInfo& info, double* v) {
     if (const json* n = Find(info)) *v = Number(*n, Key(info.name));
+  }
+  void Visit(const ParamInfo& info, int* v) {
+    if (const json* n = Find(info)) {
+      const double d = Number(*n, Key(info.name));
+      if (d != std::floor(d) || d < info.min || d > info.max) {
+        Fail(Key(info.name), "must be a whole number in [" + ParamNumber(info.min) + ", " +
+                                 ParamNumber(info.max) + "]");
+      }
+      *v = static_cast<int>(d);
+    }
   }
   void Visit(const ParamInfo& info, bool* v) {
     if (const json* n = Find(info)) {
@@ -101,15 +111,15 @@ class JsonParams {
     }
     Fail(Key(info.name), "must be " + choices);
   }
-  // Every key of "params" that Serialize did not name.
-  void Finish() const {
+  // Every key of the object that Serialize did not name, beside `also` (the caller's own).
+  void Finish(const std::set<std::string>& also = {}) const {
     for (auto it = j_.begin(); it != j_.end(); ++it) {
-      if (!known_.count(it.key())) Fail(Key(it.key()), "unknown key");
+      if (!known_.count(it.key()) && !also.count(it.key())) Fail(Key(it.key()), "unknown key");
     }
   }
 
  private:
-  static std::string Key(const std::string& name) { return "params." + name; }
+  std::string Key(const std::string& name) const { return at_ + "." + name; }
   const json* Find(const ParamInfo& info) {
     known_.insert(info.name);
     if (info.old_name && j_.contains(info.old_name)) {
@@ -119,13 +129,14 @@ class JsonParams {
     return it == j_.end() ? nullptr : &*it;
   }
   const json& j_;
+  std::string at_;
   std::set<std::string> known_;
 };
 
 Dwa3dParams ParseParams(const json& j) {
   if (!j.is_object()) Fail("params", "must be an object");
   Dwa3dParams p;
-  JsonParams archive(j);
+  JsonParams archive(j, "params");
   p.Serialize(&archive);
   archive.Finish();
   const ValidationReport report = Validate(p);
@@ -247,48 +258,20 @@ GlobalCase ParseGlobalCase(const json& j) {
   c.start_W = MapPoint(Member(j, "", "start"), "start", c.map.resolution_m);
   c.goal_W = MapPoint(Member(j, "", "goal"), "goal", c.map.resolution_m);
   const json& p = Member(j, "", "planner");
-  ExpectObject(p, "planner",
-               {"variant", "seed", "max_iterations", "time_limit_s", "safety_distance_m",
-                "k_length", "k_height", "bounds", "unknown_traversable", "range_m",
-                "goal_tolerance_m", "stop_at_first_solution", "simplify"});
+  if (!p.is_object()) Fail("planner", "must be an object");
   GlobalPlannerParams& g = c.planner;
-  const json& variant = Member(p, "planner.", "variant");
-  if (!variant.is_string() || !ParseGlobalVariant(variant.get<std::string>(), &g.variant)) {
-    Fail("planner.variant", "must be \"naive\", \"rrt_star\" or \"rrt_star_size_aware\"");
-  }
-  auto whole = [&p](const char* key, double lo, double hi, auto* out) {
-    if (auto it = p.find(key); it != p.end()) {
-      const std::string k = std::string("planner.") + key;
-      const double v = Number(*it, k);
-      if (v != std::floor(v) || v < lo || v > hi) {
-        Fail(k, "must be a whole number in [" + std::to_string(static_cast<long long>(lo)) + ", " +
-                    std::to_string(static_cast<long long>(hi)) + "]");
-      }
-      *out = static_cast<std::remove_pointer_t<decltype(out)>>(v);
+  Member(p, "planner.", "variant");  // required in a case
+  JsonParams archive(p, "planner");
+  g.Serialize(&archive);
+  archive.Finish({"seed", "bounds"});
+  if (auto it = p.find("seed"); it != p.end()) {
+    const double v = Number(*it, "planner.seed");
+    if (v != std::floor(v) || v < 0 || v > 4294967295.0) {
+      Fail("planner.seed", "must be a whole number in [0, 4294967295]");
     }
-  };
-  whole("seed", 0, 4294967295.0, &g.seed);
-  whole("max_iterations", 0, 1e6, &g.max_iterations);
+    g.seed = static_cast<std::uint32_t>(v);
+  }
   if (g.max_iterations > 0 && !p.contains("time_limit_s")) g.time_limit_s = kSafetyNetTimeLimit_s;
-  for (const auto& [key, member] :
-       {std::pair{"time_limit_s", &GlobalPlannerParams::time_limit_s},
-        std::pair{"safety_distance_m", &GlobalPlannerParams::safety_distance_m},
-        std::pair{"k_length", &GlobalPlannerParams::k_length},
-        std::pair{"k_height", &GlobalPlannerParams::k_height},
-        std::pair{"range_m", &GlobalPlannerParams::range_m},
-        std::pair{"goal_tolerance_m", &GlobalPlannerParams::goal_tolerance_m}}) {
-    if (auto it = p.find(key); it != p.end())
-      g.*member = Number(*it, std::string("planner.") + key);
-  }
-  for (const auto& [key, member] :
-       {std::pair{"unknown_traversable", &GlobalPlannerParams::unknown_traversable},
-        std::pair{"stop_at_first_solution", &GlobalPlannerParams::stop_at_first_solution},
-        std::pair{"simplify", &GlobalPlannerParams::simplify}}) {
-    if (auto it = p.find(key); it != p.end()) {
-      if (!it->is_boolean()) Fail(std::string("planner.") + key, "must be true or false");
-      g.*member = it->get<bool>();
-    }
-  }
   const json& bounds = Member(p, "planner.", "bounds");
   ExpectObject(bounds, "planner.bounds", {"min", "max"});
   g.bounds_W =
@@ -369,7 +352,12 @@ std::string ParameterReference() {
   // Dwa3dParams: the lateral preset (the vertical one swaps k_psi and k_z).
   return table("`dwa` (scenario), `\"params\"` (dwa3d-plan case)", Dwa3dParams{}) + "\n" +
          table("`planner` (scenario)", NavigatorParams{}) + "\n" +
-         table("`planner.map` (scenario)", OccupancyMapParams{});
+         table("`planner.map` (scenario)", OccupancyMapParams{}) + "\n" +
+         table(
+             "`planner.global` (scenario), `\"planner\"` (dwa3d-global case, with `seed` and "
+             "`bounds`); the library's defaults (a scenario's: max_iterations 3000, "
+             "time_limit_s 30)",
+             GlobalPlannerParams{});
 }
 
 OccupancyMap BuildCaseMap(const CaseMap& c) {

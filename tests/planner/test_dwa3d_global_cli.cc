@@ -126,7 +126,7 @@ TEST(Dwa3dGlobalCli, BadInput) {
   ExpectBadInput(c, "seed", "planner.seed: must be a whole number");
   c = Case("wall.json");
   c["planner"]["time_limit_s"] = -1;
-  ExpectBadInput(c, "time", "planner.time_limit_s: must be finite and > 0");
+  ExpectBadInput(c, "time", "planner.time_limit_s: must be in (0, 3600], got -1");
   c = Case("wall.json");
   c["start"] = {-5.0, 0.0, 1.0};
   ExpectBadInput(c, "bounds", "start: lies outside planner.bounds");

@@ -6,7 +6,7 @@
 // checks of Validate() (CheckRanges below) and the generated reference (docs/parameters.md,
 // dwa3d-plan --parameters). An Archive provides
 //   template <class T> void Visit(const ParamInfo& info, T* value);
-// for T = double, bool and the enums with EnumValues (below).
+// for T = double, int, bool and the enums with EnumValues (below).
 #pragma once
 
 #include <cmath>
@@ -36,6 +36,7 @@ template <class E>
 struct EnumValues;
 
 inline std::string ParamNumber(double v) {
+  if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));
   std::ostringstream s;
   s << v;
   return s.str();
@@ -75,6 +76,10 @@ class CheckRanges {
     const std::string problem = RangeProblem(i, *v);
     if (!problem.empty()) errors.push_back(std::string(info.name) + ": " + problem);
   }
+  void Visit(const ParamInfo& info, int* v) {
+    double d = *v;
+    Visit(info, &d);
+  }
   template <class T>
   void Visit(const ParamInfo&, T*) {}  // bools and enums: any value is in range
 
@@ -91,6 +96,9 @@ class MarkdownRows {
  public:
   void Visit(const ParamInfo& info, double* v) { Row(info, ParamNumber(*v), Range(info)); }
   void Visit(const ParamInfo& info, bool* v) { Row(info, *v ? "true" : "false", "true, false"); }
+  void Visit(const ParamInfo& info, int* v) {
+    Row(info, std::to_string(*v), "whole numbers, " + Range(info));
+  }
   template <class E>
   void Visit(const ParamInfo& info, E* v) {
     std::string choices;

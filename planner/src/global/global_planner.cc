@@ -72,33 +72,23 @@ std::vector<std::string> GlobalPlannerParams::Validate() const {
   auto check = [&e](bool ok, const char* field, const char* reason) {
     if (!ok) e.push_back(std::string(field) + ": " + reason);
   };
-  check(max_iterations >= 0, "max_iterations", "must be >= 0");
-  check(std::isfinite(time_limit_s) && time_limit_s > 0.0, "time_limit_s",
-        "must be finite and > 0");
-  check(std::isfinite(safety_distance_m) && safety_distance_m >= 0.0, "safety_distance_m",
-        "must be finite and >= 0");
-  check(std::isfinite(k_length) && k_length >= 0.0, "k_length", "must be finite and >= 0");
-  check(std::isfinite(k_height) && k_height >= 0.0, "k_height", "must be finite and >= 0");
+  // range_m first: its rule is not one range.
+  check(std::isfinite(range_m) && (range_m == 0.0 || (range_m >= 0.01 && range_m <= 1e4)),
+        "range_m", "must be 0 (OMPL's choice) or in [0.01, 1e4] m");
+  // The ranges (Serialize) are choices (docs/hardening.md, "Global plans"): far beyond any
+  // flight, short of what would hang the search or overflow its arithmetic.
+  GlobalPlannerParams copy = *this;
+  CheckRanges ranges(/*limits=*/true);
+  copy.Serialize(&ranges);
+  e.insert(e.end(), ranges.errors.begin(), ranges.errors.end());
   check(k_length > 0.0 || k_height > 0.0, "k_length", "k_length and k_height cannot both be 0");
   check(bounds_W.min().allFinite() && bounds_W.max().allFinite(), "bounds", "must be finite");
   check((bounds_W.max().array() > bounds_W.min().array()).all(), "bounds",
         "max must exceed min on every axis");
-  // Magnitude limits are choices (docs/hardening.md, "Global plans"): far beyond any flight,
-  // short of what would hang the search or overflow its arithmetic.
-  check(max_iterations <= 1000000, "max_iterations", "must be <= 1e6");
-  check(time_limit_s <= 3600.0, "time_limit_s", "must be <= 3600 s");
-  check(safety_distance_m <= 10.0, "safety_distance_m", "must be <= 10 m");
-  check(k_length <= 1e6 && k_height <= 1e6, k_length > 1e6 ? "k_length" : "k_height",
-        "must be <= 1e6");
   for (int i = 0; i < 3; ++i) {
     check(std::abs(bounds_W.min()[i]) <= 1e4 && std::abs(bounds_W.max()[i]) <= 1e4, "bounds",
           "must lie within +-1e4 m");
   }
-  check(std::isfinite(range_m) && (range_m == 0.0 || (range_m >= 0.01 && range_m <= 1e4)),
-        "range_m", "must be 0 (OMPL's choice) or in [0.01, 1e4] m");
-  check(goal_tolerance_m <= 100.0, "goal_tolerance_m", "must be <= 100 m");
-  check(std::isfinite(goal_tolerance_m) && goal_tolerance_m > 0.0, "goal_tolerance_m",
-        "must be finite and > 0");
   return e;
 }
 

@@ -71,10 +71,6 @@ constexpr EnumName<AvoidanceSide> kSides[] = {{"none", AvoidanceSide::kNone},
                                               {"under", AvoidanceSide::kUnder},
                                               {"beside", AvoidanceSide::kBeside},
                                               {"through", AvoidanceSide::kThrough}};
-constexpr EnumName<GlobalVariant> kVariants[] = {
-    {"naive", GlobalVariant::kNaive},
-    {"rrt_star", GlobalVariant::kRrtStar},
-    {"rrt_star_size_aware", GlobalVariant::kRrtStarSizeAware}};
 
 // The table of an enum that a planner struct serializes (EnumValues and ToString, param_info.h).
 template <class E>
@@ -820,18 +816,8 @@ void VisitDwa(V& v, Dwa3dParams& p) {
 template <class V>
 void VisitPlanner(V& v, NavigatorParams& n) {
   v.Section("global", [&](V& g) {
-    GlobalPlannerParams& p = n.global;
-    g.Enum("variant", &p.variant, kVariants);
-    g.Field("max_iterations", &p.max_iterations);
-    g.Field("time_limit_s", &p.time_limit_s);
-    g.Field("stop_at_first_solution", &p.stop_at_first_solution);
-    g.Field("safety_distance_m", &p.safety_distance_m);
-    g.Field("k_length", &p.k_length);
-    g.Field("k_height", &p.k_height);
-    g.Field("unknown_traversable", &p.unknown_traversable);
-    g.Field("range_m", &p.range_m);
-    g.Field("goal_tolerance_m", &p.goal_tolerance_m);
-    g.Field("simplify", &p.simplify);
+    ParamArchive<V> global(g);
+    n.global.Serialize(&global);
   });
   ParamArchive<V> own(v);
   n.Serialize(&own);

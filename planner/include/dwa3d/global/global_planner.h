@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "dwa3d/map/occupancy_map.h"
+#include "dwa3d/param_info.h"
 
 namespace dwa3d {
 
@@ -53,6 +54,88 @@ struct GlobalPlannerParams {
   bool simplify = true;
 
   std::vector<std::string> Validate() const;  // "<field>: <reason>" per problem
+
+  // The search's fields once (param_info.h); seed and bounds_W come from the caller's context
+  // (the scenario's seed and arena, a case's own keys). Validate() checks these ranges,
+  // that k_length and k_height are not both 0, and range_m's gap (0 or at least 0.01 m).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit({.name = "variant",
+              .unit = "",
+              .doc = "naive (a straight segment) or RRT*, not "
+                     "size-aware or size-aware"},
+             &variant);
+    a->Visit({.name = "max_iterations",
+              .unit = "",
+              .doc = "RRT* iterations (reproducible); 0: "
+                     "none, the time limit ends the search",
+              .min = 0,
+              .max = 1e6},
+             &max_iterations);
+    a->Visit({.name = "time_limit_s",
+              .unit = "s",
+              .doc = "wall-clock limit of a search (a "
+                     "safety net beside max_iterations)",
+              .min = 0,
+              .max = 3600,
+              .min_exclusive = true},
+             &time_limit_s);
+    a->Visit({.name = "stop_at_first_solution",
+              .unit = "",
+              .doc = "end the search at the first "
+                     "path found"},
+             &stop_at_first_solution);
+    a->Visit({.name = "safety_distance_m",
+              .unit = "m",
+              .doc = "size-aware: the free sphere "
+                     "every waypoint needs (the paper's 0.5 m)",
+              .min = 0,
+              .max = 10},
+             &safety_distance_m);
+    a->Visit({.name = "k_length",
+              .unit = "",
+              .doc = "objective weight of the path length",
+              .min = 0,
+              .max = 1e6},
+             &k_length);
+    a->Visit({.name = "k_height",
+              .unit = "",
+              .doc = "objective weight of the waypoints' height "
+                     "change from the goal's",
+              .min = 0,
+              .max = 1e6},
+             &k_height);
+    a->Visit({.name = "unknown_traversable",
+              .unit = "",
+              .doc = "unknown voxels may be planned "
+                     "through (the map is built online)"},
+             &unknown_traversable);
+    a->Visit({.name = "range_m",
+              .unit = "m",
+              .doc = "RRT*'s step; 0: OMPL's choice (a fifth "
+                     "of the volume's diagonal), else at least 0.01 m",
+              .min = 0,
+              .max = 1e4},
+             &range_m);
+    a->Visit({.name = "goal_tolerance_m",
+              .unit = "m",
+              .doc = "RRT* ends this close to the goal",
+              .min = 0,
+              .max = 100,
+              .min_exclusive = true},
+             &goal_tolerance_m);
+    a->Visit({.name = "simplify",
+              .unit = "",
+              .doc = "shortcut RRT*'s path (OMPL's "
+                     "PathSimplifier, never a worse cost)"},
+             &simplify);
+  }
+};
+
+template <>
+struct EnumValues<GlobalVariant> {
+  static constexpr GlobalVariant kAll[] = {GlobalVariant::kNaive, GlobalVariant::kRrtStar,
+                                           GlobalVariant::kRrtStarSizeAware};
 };
 
 // RRT* plans on a clearance grid over bounds_W (padded by the safety distance and two voxels) at
