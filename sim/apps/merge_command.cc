@@ -15,8 +15,8 @@
 
 #include "commands.h"
 #include "dwa3d/sim/atomic_file.h"
+#include "dwa3d/sim/batch/manifest.h"
 #include "dwa3d/sim/batch/results.h"
-#include "dwa3d/sim/batch/sweep.h"
 
 namespace dwa3d::sim::apps {
 namespace {

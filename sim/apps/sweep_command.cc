@@ -1,10 +1,9 @@
 // dwa3d-sim sweep FILE.yaml --out DIR [-j N] [--resume] [--shard K/N] [--plan-only]
-// Reads the sweep file (batch/sweep.h), runs it with the sweep driver (batch/driver.h: the
-// manifest, the child processes, result.json per run, the result tables), draws its progress and
-// writes the report.
-// Exit 0: every run finished and is accounted for; 1: the same, but some crashed, timed out or
-// hit an error; 2: bad input (file:line: key.path: reason; nothing written); 3: the accounting
-// failed or an internal error.
+// Reads the sweep file (batch/sweep_file.h, batch/manifest.h), runs it with the sweep driver
+// (batch/driver.h: the manifest, the child processes, result.json per run, the result tables),
+// draws its progress and writes the report. Exit 0: every run finished and is accounted for; 1: the
+// same, but some crashed, timed out or hit an error; 2: bad input (file:line: key.path: reason;
+// nothing written); 3: the accounting failed or an internal error.
 // --run-program PATH: each run executes `PATH run SCENARIO --out DIR` in place of this
 // dwa3d-sim (the sweep tests give it tests/batch/fault_runner.cc to force crashes and hangs).
 #include <unistd.h>
@@ -20,8 +19,8 @@
 
 #include "commands.h"
 #include "dwa3d/sim/batch/driver.h"
+#include "dwa3d/sim/batch/manifest.h"
 #include "dwa3d/sim/batch/results.h"
-#include "dwa3d/sim/batch/sweep.h"
 
 namespace dwa3d::sim::apps {
 namespace {

@@ -13,8 +13,8 @@
 #include <set>
 #include <sstream>
 
+#include "dwa3d/sim/batch/manifest.h"
 #include "dwa3d/sim/batch/results.h"
-#include "dwa3d/sim/batch/sweep.h"
 
 namespace dwa3d::sim::batch {
 namespace {

@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include "dwa3d/sim/batch/sweep.h"
+#include "dwa3d/sim/batch/manifest.h"
 #include "fuzz_support.h"
 
 namespace {

@@ -13,7 +13,7 @@ if(GIT_FOUND AND EXISTS "${DWA3D_SOURCE_DIR}/.git")
   endif()
 endif()
 
-add_library(dwa3d_sim_batch STATIC child_process.cc sweep.cc results.cc driver.cc)
+add_library(dwa3d_sim_batch STATIC child_process.cc sweep_file.cc manifest.cc results.cc driver.cc)
 target_link_libraries(dwa3d_sim_batch PUBLIC dwa3d_sim_core dwa3d_sim_world
   nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
 target_compile_definitions(dwa3d_sim_batch PRIVATE DWA3D_VERSION="${DWA3D_VERSION}")

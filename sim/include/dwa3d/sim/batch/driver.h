@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "dwa3d/sim/batch/manifest.h"
 #include "dwa3d/sim/batch/results.h"
-#include "dwa3d/sim/batch/sweep.h"
 
 namespace dwa3d::sim::batch {
 

@@ -23,7 +23,7 @@
 #include <string>
 
 #include "dwa3d/sim/batch/child_process.h"
-#include "dwa3d/sim/batch/sweep.h"
+#include "dwa3d/sim/batch/manifest.h"
 
 namespace dwa3d::sim::batch {
 
