@@ -11,7 +11,8 @@ A run folder's files:
                           velocities, navigator state (required)
   timing.csv              wall-clock time of each stage per cycle (0 where it did not run)
   paths.json              the global paths, [{t, waypoints: [[x, y, z], ...]}, ...]
-  world.xml               the MJCF world: obstacles (bodies "arena" and mocap bodies apart)
+  world.json              the world's geoms posed in W (WorldJson, sim/include/dwa3d/sim/report/
+                          replay.h): the arena, obstacles, moving obstacles at their start
   scenario.effective.yaml start pose, mission goals, v_max_x_mps, navigator period, goal radius
 A missing optional file (the last four) leaves its layer out, with a warning on stderr.
 
@@ -19,7 +20,7 @@ Writes into FIGDIR (created if needed), for each run NAME (its folder's name, pr
 parent folder's name where two runs would share one):
   NAME.trajectory.png     top (x-y) and side (x-z; y-z where the flight runs along y) views: the
                           true trajectory coloured by executed v_x, the global paths dashed, start
-                          and goals, obstacles from world.xml (arena walls as outlines; moving
+                          and goals, obstacles from world.json (arena walls as outlines; moving
                           obstacles dashed, at their start and at their final position)
   NAME.velocity.png       commanded vs executed v_x, v_z, w_z, and executed v_y over time
   NAME.cycle_times.png    box plots of the cycle time per stage (ms), navigator period marked
@@ -43,10 +44,8 @@ import json
 import math
 import os
 import re
-import struct
 import sys
 import tempfile
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 
 try:
@@ -284,18 +283,16 @@ CIRCLE = np.stack([np.cos(_a), np.sin(_a), np.zeros_like(_a)], -1)
 CORNERS = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], float)
 
 
-def numbers(path, what, text, count=None):
-    try:
-        v = [float(s) for s in text.split()]
-    except ValueError:
-        v = []
-    if not v or (count and len(v) < count) or not all(math.isfinite(x) for x in v):
-        raise InputError(path, f"{what}: needs {count or 'some'} finite numbers: {text!r}")
-    return np.array(v)
+def json_numbers(path, what, v, count):
+    if (not isinstance(v, list) or len(v) < count or
+            not all(isinstance(x, (int, float)) and math.isfinite(x) for x in v)):
+        raise InputError(path, f"{what}: needs {count} finite numbers: {v!r}")
+    return np.array(v[:count], dtype=float)
 
 
-def quat_matrix(path, what, text):
-    q = numbers(path, what, text, 4)[:4]
+def quat_rotation(path, what, q):
+    """The rotation matrix of a MuJoCo quaternion (w, x, y, z)."""
+    q = json_numbers(path, what, q, 4)
     n = np.linalg.norm(q)
     if n == 0:
         raise InputError(path, f"{what}: zero quaternion")
@@ -305,126 +302,67 @@ def quat_matrix(path, what, text):
                      [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
 
 
-def z_onto(d):
-    """A rotation taking the z axis onto the unit vector d."""
-    v, c = np.cross([0.0, 0.0, 1.0], d), d[2]
-    if np.linalg.norm(v) < 1e-12:
-        return np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
-    k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
-    return np.eye(3) + k + k @ k / (1 + c)
-
-
-def mesh_vertices(file):
-    """Vertices of an STL (binary or ASCII) or OBJ mesh file; None where it cannot be read."""
-    try:
-        with open(file, "rb") as f:
-            data = f.read()
-    except OSError:
-        return None
-    if file.lower().endswith(".obj"):
-        v = [line.split()[1:4] for line in data.decode("utf-8", "replace").splitlines()
-             if line.startswith("v ")]
-    elif file.lower().endswith(".stl"):
-        if len(data) >= 84 and len(data) == 84 + 50 * struct.unpack("<I", data[80:84])[0]:
-            tris = np.frombuffer(data, np.dtype([("n", "<3f4"), ("v", "<9f4"), ("a", "<u2")]),
-                                 offset=84)
-            return tris["v"].reshape(-1, 3).astype(float)
-        v = re.findall(rb"vertex\s+(\S+)\s+(\S+)\s+(\S+)", data)
-    else:
-        return None
-    try:
-        a = np.array(v, dtype=float)
-    except ValueError:
-        return None
-    return a if a.ndim == 2 and len(a) and np.isfinite(a).all() else None
-
-
-def geom_local_points(path, g, meshes, folder):
-    """A geom's points in its body's frame; None for geoms not drawn (planes, unreadable meshes)."""
+def geom_frame_points(path, g, meshes):
+    """A world.json geom's points in its frame; None for geoms not drawn (planes)."""
     name = g.get("name", "?")
-    kind = g.get("type", "sphere")
-    if kind in ("plane", "hfield"):
+    kind = g.get("type")
+    if kind == "plane":
         return None
-    size = (numbers(path, f"geom {name} size", g.get("size"))
-            if g.get("size") else np.zeros(0))
-    need = {"box": 3, "ellipsoid": 3, "cylinder": 2, "capsule": 2, "sphere": 1, "mesh": 0}
-    if kind not in need:
-        raise InputError(path, f"geom {name}: unknown type {kind!r}")
-    if g.get("fromto") and kind in ("box", "ellipsoid", "cylinder", "capsule"):
-        # The axis from..to is the geom's z; its half length replaces the last size.
-        a, b = np.split(numbers(path, f"geom {name} fromto", g.get("fromto"), 6)[:6], 2)
-        half = np.linalg.norm(b - a) / 2
-        pos, rot = (a + b) / 2, z_onto((b - a) / (2 * half)) if half > 0 else np.eye(3)
-        keep = 2 if kind in ("box", "ellipsoid") else 1
-        if len(size) < keep:
-            raise InputError(path, f"geom {name}: {kind} with fromto needs {keep} sizes")
-        size = np.concatenate([size[:keep], [half]])
-    else:
-        pos = numbers(path, f"geom {name} pos", g.get("pos", "0 0 0"), 3)[:3]
-        rot = quat_matrix(path, f"geom {name} quat", g.get("quat", "1 0 0 0"))
-    if len(size) < need[kind] or (size < 0).any():
-        raise InputError(path, f"geom {name}: {kind} needs {need[kind]} sizes: {size.tolist()}")
+    size = json_numbers(path, f"geom {name} size", g.get("size"), 3)
     if kind == "box":
-        local = CORNERS * size[:3]
+        local = CORNERS * size
     elif kind == "ellipsoid":
-        local = SPHERE * size[:3]
+        local = SPHERE * size
     elif kind == "sphere":
         local = SPHERE * size[0]
     elif kind == "cylinder":
         local = np.concatenate([CIRCLE * size[0] + [0, 0, s * size[1]] for s in (-1, 1)])
     elif kind == "capsule":
         local = np.concatenate([SPHERE * size[0] + [0, 0, s * size[1]] for s in (-1, 1)])
-    else:  # mesh
-        if g.get("mesh") not in meshes:
-            raise InputError(path, f"geom {name}: no <mesh name={g.get('mesh')!r}> asset")
-        file, scale = meshes[g.get("mesh")]
-        local = mesh_vertices(os.path.join(folder, file))
-        if local is None:
-            warn(f"{path}: geom {name}: mesh {file} not readable (STL or OBJ), not drawn")
-            return None
-        local = local * scale
-    return local @ rot.T + pos
+    elif kind == "mesh":
+        m = g.get("mesh")
+        if not isinstance(m, int) or not 0 <= m < len(meshes):
+            raise InputError(path, f"geom {name}: mesh {m!r} is not in meshes")
+        v = meshes[m].get("vertices") if isinstance(meshes[m], dict) else None
+        if not isinstance(v, list) or not v or len(v) % 3:
+            raise InputError(path, f"geom {name}: mesh {m}: vertices must be x, y, z triples")
+        local = json_numbers(path, f"geom {name} mesh {m}", v, len(v)).reshape(-1, 3)
+    else:
+        raise InputError(path, f"geom {name}: unknown type {kind!r}")
+    rot = quat_rotation(path, f"geom {name} quat", g.get("quat"))
+    return local @ rot.T + json_numbers(path, f"geom {name} pos", g.get("pos"), 3)
 
 
 def read_world(path):
-    try:
-        root = ET.parse(path).getroot()
-    except OSError as e:
-        raise InputError(path, e.strerror or str(e)) from None
-    except ET.ParseError as e:
-        raise InputError(path, f"not XML: {e}") from None
-    if root.tag != "mujoco" or root.find("worldbody") is None:
-        raise InputError(path, "not an MJCF model with a <worldbody>")
-    for inc in root.findall("include")[1:]:
-        warn(f"{path}: <include file={inc.get('file')!r}> not drawn")
-    folder = os.path.dirname(path)
-    meshes = {}
-    for m in root.iter("mesh"):
-        if m.get("name") and m.get("file"):
-            scale = numbers(path, f"mesh {m.get('name')} scale", m.get("scale", "1 1 1"), 3)
-            meshes[m.get("name")] = (m.get("file"), scale[:3])
+    """The obstacles of a run's world.json (report/replay.h's WorldJson): the arena's geoms, the
+    static obstacles and the moving ones at their start; the vehicle is left out."""
+    doc = read_json(path)
+    if not isinstance(doc, dict) or not isinstance(doc.get("geoms"), list):
+        raise InputError(path, "not a world.json: no \"geoms\" list")
+    meshes = doc.get("meshes") if isinstance(doc.get("meshes"), list) else []
+    frames = doc.get("frames") if isinstance(doc.get("frames"), dict) else {}
     geoms = []
-
-    def walk(elem, rot, pos, kind, body):
-        for child in elem:
-            for attr in ("euler", "axisangle", "xyaxes", "zaxis"):
-                if child.get(attr) is not None:
-                    warn(f"{path}: {child.tag} {child.get('name', '?')}: {attr} ignored "
-                         "(quat only)")
-            if child.tag == "geom":
-                local = geom_local_points(path, child, meshes, folder)
-                if local is not None:
-                    geoms.append(Geom(child.get("name", ""), kind, local @ rot.T + pos, body,
-                                      pos))
-            elif child.tag == "body":
-                name = child.get("name", "")
-                r = quat_matrix(path, f"body {name} quat", child.get("quat", "1 0 0 0"))
-                p = numbers(path, f"body {name} pos", child.get("pos", "0 0 0"), 3)[:3]
-                k = ("arena" if name == "arena" else
-                     "mover" if child.get("mocap") == "true" else kind)
-                walk(child, rot @ r, pos + rot @ p, k, name)
-
-    walk(root.find("worldbody"), np.eye(3), np.zeros(3), "obstacle", "")
+    for g in doc["geoms"]:
+        if not isinstance(g, dict):
+            raise InputError(path, f"geoms: not an object: {g!r}")
+        frame = g.get("frame", "world")
+        if frame == "vehicle":
+            continue
+        points = geom_frame_points(path, g, meshes)
+        if points is None:
+            continue
+        body = g.get("body", "")
+        if frame == "world":
+            geoms.append(Geom(g.get("name", ""), "arena" if body == "arena" else "obstacle",
+                              points, body))
+        elif frame.startswith("mover:") and frame in frames:
+            f = frames[frame]
+            pos = json_numbers(path, f"frames.{frame}.pos", f.get("pos"), 3)
+            rot = quat_rotation(path, f"frames.{frame}.quat", f.get("quat"))
+            geoms.append(Geom(g.get("name", ""), "mover", points @ rot.T + pos,
+                              frame[len("mover:"):], pos))
+        else:
+            raise InputError(path, f"geom {g.get('name', '?')}: frame {frame!r} has no pose")
     return geoms
 
 
@@ -462,7 +400,7 @@ def load_run(folder, name):
         run.timing = read_csv(path, TIMING_NUMBERS)[0]
     if path := optional("paths.json"):
         run.paths = read_paths(path)
-    if path := optional("world.xml"):
+    if path := optional("world.json"):
         run.geoms = read_world(path)
     if path := optional("scenario.effective.yaml"):
         read_scenario(path, run)

@@ -1,9 +1,9 @@
 // dwa3d-sim run SCENARIO.yaml --out DIR [--set key=value]... [--seed N] [--snapshots]
 //                [--video [--video-fps F]] [--record replay]
 // Flies one scenario closed loop and writes its results (summary.json, trajectory.csv,
-// timing.csv, paths.json, world.xml, scenario.effective.yaml, and with --snapshots or the
-// scenario's snapshots section snapshots/, with --video video.mp4, with --record replay
-// replay.bin and world.json for dwa3d-sim report) into DIR.
+// timing.csv, paths.json, world.xml, world.json (report/replay.h's WorldJson),
+// scenario.effective.yaml, and with --snapshots or the scenario's snapshots section snapshots/,
+// with --video video.mp4, with --record replay replay.bin for dwa3d-sim report) into DIR.
 // Exit 0: the run passed its criteria; 1: it failed them; 2: bad input; 3: internal error.
 #include <sys/resource.h>
 #include <unistd.h>
@@ -142,10 +142,10 @@ int Run(const RunOptions& o) {
     }
     std::optional<report::ReplayRecorder> recorder;
     std::vector<run::RunObserver*> observers;
+    std::vector<std::string> movers;
+    for (const auto& m : config.movers) movers.push_back(m.body);
     if (renderer) observers.push_back(&*renderer);
     if (replay) {
-      std::vector<std::string> movers;
-      for (const auto& m : config.movers) movers.push_back(m.body);
       recorder.emplace(report::ReplayConfig{}, config.navigator_period_s, movers);
       observers.push_back(&*recorder);
     }
@@ -154,12 +154,14 @@ int Run(const RunOptions& o) {
                                            : observers.size() == 1 ? observers[0]
                                                                    : &all);
 
+    // The world as it stood at the start (movers at their first waypoints).
+    const DataPtr start = MakeData(*model);
+    mj_forward(model.get(), start.get());
+    WriteFileAtomically(
+        out / "world.json",
+        report::WorldJson(*model, *start, config.vehicle_body, movers).dump() + "\n");
     run::PassCriteria criteria = world::ToPassCriteria(scenario);
-    if (!criteria.avoidance.empty()) {
-      const DataPtr data = MakeData(*model);
-      mj_forward(model.get(), data.get());
-      for (auto& a : criteria.avoidance) a.box_W = run::GeomBox_W(*model, *data, a.obstacle);
-    }
+    for (auto& a : criteria.avoidance) a.box_W = run::GeomBox_W(*model, *start, a.obstacle);
     const run::Verdict verdict = run::Judge(criteria, result);
 
     nlohmann::json extra;
@@ -273,7 +275,7 @@ void AddRunCommand(CLI::App& app, int& exit_code) {
       ->check(FiniteNumber());
   cmd->add_option("--record", options->record,
                   "record more for dwa3d-sim report: replay (DWA-3D candidates, beam, LiDAR, map "
-                  "voxels into replay.bin, the world into world.json)")
+                  "voxels into replay.bin)")
       ->check(CLI::IsMember({"replay"}));
   cmd->add_option("--vehicle", options->vehicle,
                   "vehicle MJCF model (default: hexarotor_f550.xml from share/dwa3d/models)");

@@ -147,6 +147,22 @@ class FiguresFromFreshRun(unittest.TestCase):
             f.write("\n".join(lines) + "\n")
         self.check_bad([work("bad_trajectory")], path, "line 4: vx is not a finite number")
 
+    def test_world_comes_from_world_json(self):
+        # The wall of short_wall.yaml (1.5 m along y, 0.3 m along x, 1 m high, at the origin)
+        # and the arena, read from the run's world.json (no MJCF parser in figures.py).
+        sys.path.insert(0, os.path.dirname(FIGURES))
+        import figures as fig
+        geoms = fig.read_world(work("run", "world.json"))
+        walls = [g for g in geoms if g.kind == "obstacle" and g.name.startswith("wall")]
+        self.assertTrue(walls, [g.name for g in geoms])
+        points = [p for g in walls for p in g.points]
+        lo, hi = [min(p[i] for p in points) for i in range(3)], [max(p[i] for p in points)
+                                                               for i in range(3)]
+        for got, want in zip(lo + hi, [-0.15, -0.75, 0.0, 0.15, 0.75, 1.0]):
+            self.assertAlmostEqual(got, want, places=6)
+        self.assertTrue(any(g.kind == "arena" for g in geoms))
+        self.assertFalse(any(g.kind == "mover" for g in geoms))
+
     def test_missing_trajectory(self):
         shutil.copytree(work("run"), work("no_trajectory"))
         os.remove(work("no_trajectory", "trajectory.csv"))

@@ -85,7 +85,8 @@ TEST_F(ReportCli, RecordingTheReplayChangesNothingTheRunDecides) {
             Slurp(*root_ / "replay" / "trajectory.csv"));
   EXPECT_EQ(Slurp(*root_ / "plain" / "paths.json"), Slurp(*root_ / "replay" / "paths.json"));
   EXPECT_FALSE(fs::exists(*root_ / "plain" / "replay.bin"));
-  EXPECT_FALSE(fs::exists(*root_ / "plain" / "world.json"));
+  // Every run writes its world (figures.py and the report read it); recording changes nothing.
+  EXPECT_EQ(Slurp(*root_ / "plain" / "world.json"), Slurp(*root_ / "replay" / "world.json"));
   EXPECT_FALSE(json::parse(Slurp(*root_ / "plain" / "summary.json")).contains("replay"));
 }
 

@@ -79,7 +79,7 @@ TEST(RunCli, FailedCriteriaExit1WithACompleteResultsFolder) {
                                                " --out " + out.string() + " --set time_limit_s=3");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   for (const char* f : {"summary.json", "trajectory.csv", "timing.csv", "paths.json", "world.xml",
-                        "scenario.effective.yaml"}) {
+                        "world.json", "scenario.effective.yaml"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   const auto summary = nlohmann::json::parse(Slurp(out / "summary.json"));

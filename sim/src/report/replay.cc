@@ -95,7 +95,6 @@ struct ReplayRecorder::Impl {
   std::vector<std::string> mover_names;
   std::vector<int> mover_mocap;  // resolved at the first look
   bool first = true;
-  nlohmann::json world;
   std::string error;  // the first failure (the run goes on; Write reports it)
   double resolution_m = 0.1;
   int key_origin = 32768;
@@ -144,7 +143,6 @@ void ReplayRecorder::Observe(const run::RunView& view) noexcept {
   try {
     if (s.first) {
       s.first = false;
-      s.world = WorldJson(*view.model, *view.data, "hexarotor", s.mover_names);
       for (const std::string& name : s.mover_names) {
         const int body = mj_name2id(view.model, mjOBJ_BODY, name.c_str());
         s.mover_mocap.push_back(body >= 0 ? view.model->body_mocapid[body] : -1);
@@ -303,7 +301,6 @@ nlohmann::json ReplayRecorder::Write(const std::filesystem::path& run_dir) const
   file.append(reinterpret_cast<const char*>(&n), 4);
   file += head;
   file += blob;
-  WriteFileAtomically(run_dir / "world.json", s.world.dump() + "\n");
   WriteFileAtomically(run_dir / "replay.bin", file);
   return {{"status", s.error.empty() ? "recorded" : "failed"},
           {"reason", s.error},
@@ -385,7 +382,15 @@ nlohmann::json WorldJson(const mjModel& m, const mjData& d, const std::string& v
     }
     geoms.push_back(std::move(j));
   }
-  return {{"geoms", geoms}, {"meshes", meshes}};
+  // Where each frame other than W is now (the replay and figures.py move "mover:" frames).
+  nlohmann::json frames = nlohmann::json::object();
+  auto add_frame = [&](const std::string& frame, int body) {
+    if (body <= 0) return;
+    frames[frame] = {{"pos", Vec(d.xpos + 3 * body, 3)}, {"quat", Vec(d.xquat + 4 * body, 4)}};
+  };
+  add_frame("vehicle", vehicle);
+  for (std::size_t k = 0; k < movers.size(); ++k) add_frame("mover:" + mover_bodies[k], movers[k]);
+  return {{"geoms", geoms}, {"meshes", meshes}, {"frames", frames}};
 }
 
 ObserverList::ObserverList(std::vector<run::RunObserver*> observers)

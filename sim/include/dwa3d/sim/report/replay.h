@@ -1,5 +1,6 @@
 // What the browser replay of a run needs, recorded while it flies (`dwa3d-sim run --record
-// replay`), and the run's world geometry as plain JSON (no MJCF parser in the browser).
+// replay`), and the run's world geometry as plain JSON (WorldJson: every run writes it as
+// world.json, for the browser and tools/figures.py, so neither parses MJCF).
 //
 //   <run>/replay.bin   per navigator cycle: DWA-3D's evaluation record (every candidate's command,
 //                      admissible or not, Head_psi, Head_z, Dist, Vel, G, the chosen one), the
@@ -7,7 +8,7 @@
 //                      every lidar_every_cycles (at most lidar_max_points, every k-th point);
 //                      the planner's occupied voxels every map_every_cycles as changes since the
 //                      last sample, with the whole set every map_keyframe_s (a keyframe).
-//   <run>/world.json   WorldJson below.
+//   <run>/world.json   WorldJson below (written by every run, not by the recorder).
 //
 // replay.bin (little-endian): "DWA3DRP1", a u32 n, n bytes of a JSON header (spaces pad it so
 // the blob starts 8-aligned), then the blob. The header names each array: {"arrays": {name:
@@ -54,7 +55,7 @@ class ReplayRecorder : public run::RunObserver {
   double NextTime_s() const override;
   void Observe(const run::RunView& view) noexcept override;
 
-  // After the run: writes replay.bin and world.json (captured at the first look) into `run_dir`,
+  // After the run: writes replay.bin into `run_dir`,
   // atomically. Returns {"cycles", "bytes", ...} for summary.json's "replay" entry.
   nlohmann::json Write(const std::filesystem::path& run_dir) const;
 
@@ -68,7 +69,8 @@ class ReplayRecorder : public run::RunObserver {
 // half sizes), "pos", "quat" (w, x, y, z), "rgba", "mesh" (index), "frame"}], "meshes":
 // [{"vertices": [x, y, z, ...], "faces": [i, j, k, ...]}]}. "frame" is "world" (pose in W),
 // "vehicle" (pose in the vehicle body's frame: the replay moves it along the trajectory) or
-// "mover:<body>" (in that mocap body's frame).
+// "mover:<body>" (in that mocap body's frame); "frames": {"vehicle": {"pos", "quat"},
+// "mover:<body>": {...}} gives where those frames are in W in `data`.
 nlohmann::json WorldJson(const mjModel& model, const mjData& data,
                          const std::string& vehicle_body = "hexarotor",
                          const std::vector<std::string>& mover_bodies = {});
