@@ -42,20 +42,30 @@ inline std::string ParamNumber(double v) {
   return s.str();
 }
 
+// The valid range as written in messages and the reference: "[0, 1]", "(0, 3600]", "> 0",
+// "any".
+inline std::string RangeText(const ParamInfo& info) {
+  std::string r;  // appended, not "x" + string: GCC 12 warns falsely (-Wrestrict) on that
+  if (!std::isinf(info.max)) {
+    r.append(info.min_exclusive ? "(" : "[").append(ParamNumber(info.min)).append(", ");
+    r.append(ParamNumber(info.max)).append(info.max_exclusive ? ")" : "]");
+  } else if (!std::isinf(info.min)) {
+    r.append(info.min_exclusive ? "> " : ">= ").append(ParamNumber(info.min));
+  } else {
+    r.append("any");
+  }
+  return r;
+}
+
 // What is wrong with `v` for `info` ("" when nothing): non-finite, outside the range, past the
 // limit. The messages name the range as the Table gives it.
 inline std::string RangeProblem(const ParamInfo& info, double v) {
   if (!std::isfinite(v)) return "must be a finite number";
-  const std::string got = ", got " + ParamNumber(v);
   const bool low = info.min_exclusive ? !(v > info.min) : !(v >= info.min);
   const bool high = info.max_exclusive ? !(v < info.max) : !(v <= info.max);
   if (low || high) {
-    if (std::isinf(info.max)) {
-      return std::string("must be ") + (info.min_exclusive ? "> " : ">= ") + ParamNumber(info.min) +
-             got;
-    }
-    return std::string("must be in ") + (info.min_exclusive ? "(" : "[") + ParamNumber(info.min) +
-           ", " + ParamNumber(info.max) + (info.max_exclusive ? ")" : "]") + got;
+    const std::string range = RangeText(info);
+    return (std::isinf(info.max) ? "must be " : "must be in ") + range + ", got " + ParamNumber(v);
   }
   if (v > info.limit) {
     return "must be at most " + ParamNumber(info.limit) + " " + info.unit +
@@ -110,15 +120,7 @@ class MarkdownRows {
 
  private:
   static std::string Range(const ParamInfo& info) {
-    std::string r;  // appended, not "x" + string: GCC 12 warns falsely (-Wrestrict) on that
-    if (!std::isinf(info.max)) {
-      r.append(info.min_exclusive ? "(" : "[").append(ParamNumber(info.min)).append(", ");
-      r.append(ParamNumber(info.max)).append(info.max_exclusive ? ")" : "]");
-    } else if (!std::isinf(info.min)) {
-      r.append(info.min_exclusive ? "> " : ">= ").append(ParamNumber(info.min));
-    } else {
-      r.append("any");
-    }
+    std::string r = RangeText(info);
     if (!std::isinf(info.limit)) {
       r.append("; at most ").append(ParamNumber(info.limit)).append(" (a planner limit)");
     }

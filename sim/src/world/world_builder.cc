@@ -5,7 +5,6 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "dwa3d/sim/input_file.h"
@@ -281,11 +280,12 @@ std::string XmlEscape(const std::string& s) {
 }
 
 std::string MjcfFileProblem(const fs::path& mjcf_file) {
-  std::ifstream in(mjcf_file, std::ios::binary);
-  if (!in) return "";
-  std::string text(kMaxModelFileBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(in.gcount()));
+  std::string text;
+  try {
+    text = ReadInputFile(mjcf_file, kMaxModelFileBytes);
+  } catch (const InputFileError&) {
+    return "";  // the callers' own checks (and MuJoCo) say what is wrong with the file
+  }
   // Attributes named file (the name starts after whitespace): file = "X" or 'X'.
   for (std::size_t at = text.find("file"); at != std::string::npos;
        at = text.find("file", at + 4)) {
