@@ -1,4 +1,4 @@
-// yaml-cpp for the simulator's file parsers (world/scenario_yaml.cc, batch/sweep_file.cc), and the
+// yaml-cpp for the simulator's file parsers (world/yaml_archive.h and its users), and the
 // key-path joining both use in their messages.
 #pragma once
 

@@ -1,6 +1,8 @@
 # world module: scenario files (YAML) and the MJCF world they describe.
 add_library(dwa3d_sim_world STATIC
-  scenario_yaml.cc
+  yaml_archive.cc
+  scenario_schema.cc
+  scenario_overrides.cc
   world_builder.cc
 )
 target_link_libraries(dwa3d_sim_world PUBLIC dwa3d_sim_run dwa3d_sim_vehicle dwa3d_sim_sensors dwa3d::planner

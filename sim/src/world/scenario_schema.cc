@@ -1,6 +1,8 @@
-// YAML <-> Scenario. One visitor per struct (Visit* below) lists every key once; the Reader (from
-// a YAML::Node, with line marks, unknown-key and type checks) and the Writer (the effective
-// scenario) both walk it, so parsing, writing and the round trip cannot drift apart.
+// The scenario schema: one visitor per struct lists its keys once (the archive's Reader and
+// Writer walk them, yaml_archive.h), the limits and cross-checks of a parsed scenario, and the
+// public entry points of scenario.h but the overrides (scenario_overrides.cc).
+
+#include "scenario_schema.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -15,8 +17,6 @@
 #include <sstream>
 #include <type_traits>
 
-#include "../one_line.h"
-#include "../yaml_cpp.h"
 #include "dwa3d/sim/input_file.h"
 #include "dwa3d/sim/world/scenario.h"
 #include "dwa3d/sim/world/world_builder.h"
@@ -25,26 +25,25 @@ namespace dwa3d::sim::world {
 namespace {
 
 namespace fs = std::filesystem;
+using archive::Context;
+using archive::EnumName;
+using archive::kMaxListLength;
+using archive::MarkAt;
+using archive::ParamArchive;
+using archive::Reader;
+using archive::RootReader;
+using archive::Throw;
+using archive::Writer;
 
 // ---- limits (docs/hardening.md, "Limits") -------------------------------------------------------
 
-constexpr std::size_t kMaxListLength = 10000;  // any list: obstacles, waypoints, gusts, times...
-constexpr double kMaxMagnitude = 1e6;          // any number
-constexpr double kMaxCoordinate_m = 1e4;       // any position, the arena's corners (10 km)
-constexpr double kMaxArenaVoxels = 2.5e7;      // arena volume / resolution^3 (clearance grid)
-constexpr double kMaxTimeLimit_s = 3600.0;     // simulated time of one run
-constexpr double kMaxAngle_rad = 100.0;        // yaw angles (about 16 turns)
-constexpr double kMaxWind_mps = 50.0;          // constant wind, gusts, random gusts (each)
-constexpr double kMaxDrift = 1.0;              // odometry drift, per sqrt(s)
-constexpr std::size_t kMaxNameBytes = 256;
-
+constexpr double kMaxCoordinate_m = 1e4;    // any position, the arena's corners (10 km)
+constexpr double kMaxArenaVoxels = 2.5e7;   // arena volume / resolution^3 (clearance grid)
+constexpr double kMaxTimeLimit_s = 3600.0;  // simulated time of one run
+constexpr double kMaxAngle_rad = 100.0;     // yaw angles (about 16 turns)
+constexpr double kMaxWind_mps = 50.0;       // constant wind, gusts, random gusts (each)
+constexpr double kMaxDrift = 1.0;           // odometry drift, per sqrt(s)
 // ---- enums -------------------------------------------------------------------------------------
-
-template <class E>
-struct EnumName {
-  const char* name;
-  E value;
-};
 
 constexpr EnumName<ObstacleType> kObstacleTypes[] = {
     {"box", ObstacleType::kBox},       {"cylinder", ObstacleType::kCylinder},
@@ -72,429 +71,10 @@ constexpr EnumName<AvoidanceSide> kSides[] = {{"none", AvoidanceSide::kNone},
                                               {"beside", AvoidanceSide::kBeside},
                                               {"through", AvoidanceSide::kThrough}};
 
-// The table of an enum that a planner struct serializes (EnumValues and ToString, param_info.h).
 template <class E>
 const auto& PlannerEnumTable() {
-  static const auto table = [] {
-    constexpr auto& all = EnumValues<E>::kAll;
-    std::array<EnumName<E>, std::size(all)> t{};
-    for (std::size_t i = 0; i < t.size(); ++i) t[i] = {ToString(all[i]), all[i]};
-    return t;
-  }();
-  return table;
+  return archive::PlannerEnumTable<E>();
 }
-
-template <class Table>
-std::string EnumChoices(const Table& table) {
-  std::string s;
-  for (const auto& e : table) s += (s.empty() ? "" : ", ") + std::string(e.name);
-  return s;
-}
-
-std::string FormatDouble(double v) {
-  if (std::isnan(v)) return ".nan";
-  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  std::string s(buf, r.ptr);
-  // Keep it a float for readers that type scalars (1 -> 1.0).
-  if (s.find_first_of(".eE") == std::string::npos) s += ".0";
-  return s;
-}
-
-// ---- errors ------------------------------------------------------------------------------------
-
-struct Context {
-  std::string source;  // file name in messages
-  fs::path base_dir;
-  bool override_mode = false;  // every message located at "--set:1"
-};
-
-[[noreturn]] void Throw(const Context& ctx, const YAML::Mark& mark, const std::string& key,
-                        const std::string& reason) {
-  const int line = ctx.override_mode || mark.is_null() ? 1 : mark.line + 1;
-  const std::string where = ctx.override_mode ? std::string("--set") : ctx.source;
-  throw ScenarioError(OneLine(where + ":" + std::to_string(line) + ": " + key + ": " + reason));
-}
-
-// The mark of `dotted` (keys and list indices) below `node`: a map entry's key, a list element,
-// or the deepest part that exists.
-YAML::Mark MarkAt(const YAML::Node& node, const std::string& dotted) {
-  YAML::Node cur = node;
-  YAML::Mark mark = node.Mark();
-  std::stringstream ss(dotted);
-  std::string part;
-  while (std::getline(ss, part, '.')) {
-    if (cur.IsMap()) {
-      bool found = false;
-      for (auto it = cur.begin(); it != cur.end(); ++it) {
-        if (it->first.IsScalar() && it->first.Scalar() == part) {
-          mark = it->first.Mark();
-          const YAML::Node next = it->second;
-          cur.reset(next);
-          found = true;
-          break;
-        }
-      }
-      if (!found) break;
-    } else if (cur.IsSequence()) {
-      std::size_t i = 0;
-      const auto r = std::from_chars(part.data(), part.data() + part.size(), i);
-      if (r.ec != std::errc() || i >= cur.size()) break;
-      const YAML::Node next = cur[i];
-      cur.reset(next);
-      mark = cur.Mark();
-    } else {
-      break;
-    }
-  }
-  return mark;
-}
-
-// ---- Reader ------------------------------------------------------------------------------------
-
-class Reader {
- public:
-  static constexpr bool kReading = true;
-
-  Reader(const YAML::Node& node, std::string path, const Context* ctx)
-      : node_(node), path_(std::move(path)), ctx_(ctx) {
-    if (!node_.IsMap()) Throw(*ctx_, node_.Mark(), PathOr("(document)"), "must be a mapping");
-    std::set<std::string> seen;
-    for (auto it = node_.begin(); it != node_.end(); ++it) {
-      const YAML::Node k = it->first;  // a copy: it-> is a temporary proxy
-      if (!k.IsScalar()) Throw(*ctx_, k.Mark(), PathOr("(document)"), "keys must be scalars");
-      if (!seen.insert(k.Scalar()).second) {
-        Throw(*ctx_, k.Mark(), JoinKey(path_, k.Scalar()), "duplicate key");
-      }
-      keys_.push_back({k.Scalar(), k.Mark()});
-    }
-  }
-
-  // Reports the first key that no visitor asked for.
-  void Finish() const {
-    for (const auto& [key, mark] : keys_) {
-      if (!used_.count(key)) Throw(*ctx_, mark, JoinKey(path_, key), "unknown key");
-    }
-  }
-
-  bool Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
-  std::string Key(const std::string& key) const { return JoinKey(path_, key); }
-  YAML::Mark MarkOf(const std::string& key) const { return MarkAt(node_, key); }
-  [[noreturn]] void Fail(const std::string& key, const std::string& reason) const {
-    Throw(*ctx_, MarkOf(key), key.empty() ? path_ : JoinKey(path_, key), reason);
-  }
-  void Check(bool ok, const std::string& key, const std::string& reason) const {
-    if (!ok) Fail(key, reason);
-  }
-  const Context& ctx() const { return *ctx_; }
-
-  void Field(const std::string& key, double* v, bool required = false) {
-    if (auto n = Get(key, required)) *v = ToDouble(n, key, false);
-  }
-  // A double that may be +-inf (never NaN).
-  void FieldInf(const std::string& key, double* v) {
-    if (auto n = Get(key, false)) *v = ToDouble(n, key, true);
-  }
-  void Field(const std::string& key, bool* v, bool required = false) {
-    if (auto n = Get(key, required)) {
-      const std::string s = Scalar(n, key);
-      if (s == "true") {
-        *v = true;
-      } else if (s == "false") {
-        *v = false;
-      } else {
-        Throw(*ctx_, n.Mark(), Key(key), "expected true or false, got '" + s + "'");
-      }
-    }
-  }
-  void Field(const std::string& key, int* v, bool required = false) {
-    if (auto n = Get(key, required)) {
-      *v = static_cast<int>(
-          ToInteger(n, key, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
-    }
-  }
-  void Field(const std::string& key, std::uint32_t* v, bool required = false) {
-    if (auto n = Get(key, required)) {
-      *v = static_cast<std::uint32_t>(
-          ToInteger(n, key, 0, std::numeric_limits<std::uint32_t>::max()));
-    }
-  }
-  void Field(const std::string& key, std::uint64_t* v, bool required = false) {
-    if (auto n = Get(key, required)) {
-      const std::string s = Scalar(n, key);
-      std::uint64_t out = 0;
-      const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
-      if (r.ec != std::errc() || r.ptr != s.data() + s.size()) {
-        Throw(*ctx_, n.Mark(), Key(key), "expected a non-negative integer, got '" + s + "'");
-      }
-      *v = out;
-    }
-  }
-  void Field(const std::string& key, std::string* v, bool required = false) {
-    if (auto n = Get(key, required)) {
-      *v = Scalar(n, key);
-      // Names become MJCF names and file names: no control characters (a NUL ends a C string).
-      for (const char c : *v) {
-        const bool text = key == "description" && (c == '\t' || c == '\n');
-        if (static_cast<unsigned char>(c) < 0x20 && !text) {
-          Throw(*ctx_, n.Mark(), Key(key), "must not contain control characters");
-        }
-      }
-      if (!ValidUtf8(*v)) Throw(*ctx_, n.Mark(), Key(key), "must be valid UTF-8");
-      if (v->size() > kMaxNameBytes && key != "description") {
-        Throw(*ctx_, n.Mark(), Key(key), "longer than 256 bytes");
-      }
-    }
-  }
-  void Field(const std::string& key, Eigen::Vector3d* v, bool required = false) {
-    if (auto n = Get(key, required)) *v = ToVector(n, key);
-  }
-  void Field(const std::string& key, std::vector<Eigen::Vector3d>* v, bool required = false) {
-    if (auto n = Get(key, required)) {
-      if (!n.IsSequence()) Throw(*ctx_, n.Mark(), Key(key), "expected a list of [x, y, z]");
-      CheckLength(n, key);
-      v->clear();
-      for (std::size_t i = 0; i < n.size(); ++i) {
-        v->push_back(ToVector(n[i], key + "." + std::to_string(i)));
-      }
-    }
-  }
-  void Field(const std::string& key, std::vector<double>* v, bool required = false) {
-    if (auto n = Get(key, required)) {
-      if (!n.IsSequence()) Throw(*ctx_, n.Mark(), Key(key), "expected a list of numbers");
-      CheckLength(n, key);
-      v->clear();
-      for (std::size_t i = 0; i < n.size(); ++i) {
-        v->push_back(ToDouble(n[i], key + "." + std::to_string(i), false));
-      }
-    }
-  }
-  void Field(const std::string& key, std::vector<std::string>* v, bool required = false) {
-    if (auto n = Get(key, required)) {
-      if (!n.IsSequence()) Throw(*ctx_, n.Mark(), Key(key), "expected a list of names");
-      CheckLength(n, key);
-      v->clear();
-      for (std::size_t i = 0; i < n.size(); ++i) {
-        v->push_back(Scalar(n[i], key + "." + std::to_string(i)));
-      }
-    }
-  }
-  // A file path, resolved against the scenario's folder; must exist. "" means none.
-  void Path(const std::string& key, fs::path* v, bool required = false) {
-    if (auto n = Get(key, required)) {
-      const std::string s = Scalar(n, key);
-      if (s.empty()) {
-        if (required) Throw(*ctx_, n.Mark(), Key(key), "must not be empty");
-        *v = fs::path();
-        return;
-      }
-      fs::path p(s);
-      if (p.is_relative()) p = ctx_->base_dir / p;
-      p = p.lexically_normal();
-      std::error_code ec;
-      if (!fs::is_regular_file(p, ec)) {
-        Throw(*ctx_, n.Mark(), Key(key), "file not found: " + p.string());
-      }
-      *v = p;
-    }
-  }
-  template <class E, class Table>
-  void Enum(const std::string& key, E* v, const Table& table, bool required = false) {
-    if (auto n = Get(key, required)) {
-      const std::string s = Scalar(n, key);
-      for (const auto& e : table) {
-        if (s == e.name) {
-          *v = e.value;
-          return;
-        }
-      }
-      Throw(*ctx_, n.Mark(), Key(key),
-            "unknown value '" + s + "' (expected " + EnumChoices(table) + ")");
-    }
-  }
-  template <class F>
-  void Section(const std::string& key, F&& fn, bool required = false) {
-    if (auto n = Get(key, required)) {
-      Reader child(n, Key(key), ctx_);
-      fn(child);
-      child.Finish();
-    }
-  }
-  template <class T, class F>
-  void List(const std::string& key, std::vector<T>* v, F&& fn) {
-    if (auto n = Get(key, false)) {
-      if (!n.IsSequence()) Throw(*ctx_, n.Mark(), Key(key), "expected a list");
-      CheckLength(n, key);
-      v->clear();
-      for (std::size_t i = 0; i < n.size(); ++i) {
-        Reader child(n[i], Key(key) + "." + std::to_string(i), ctx_);
-        v->emplace_back();
-        fn(child, v->back());
-        child.Finish();
-      }
-    }
-  }
-
- private:
-  std::string PathOr(const std::string& fallback) const { return path_.empty() ? fallback : path_; }
-  YAML::Node Get(const std::string& key, bool required) {
-    used_.insert(key);
-    YAML::Node n = node_[key];
-    if (!n) {
-      if (required) Throw(*ctx_, node_.Mark(), Key(key), "missing required key");
-      return YAML::Node(YAML::NodeType::Undefined);
-    }
-    return n;
-  }
-  std::string Scalar(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) Throw(*ctx_, n.Mark(), Key(key), "expected a scalar");
-    return n.Scalar();
-  }
-  // A list node of at most kMaxListLength elements.
-  void CheckLength(const YAML::Node& n, const std::string& key) const {
-    if (n.size() > kMaxListLength) {
-      Throw(*ctx_, MarkOf(key), Key(key),
-            std::to_string(n.size()) + " elements, more than the limit of " +
-                std::to_string(kMaxListLength));
-    }
-  }
-  double ToDouble(const YAML::Node& n, const std::string& key, bool allow_inf) const {
-    const std::string s = Scalar(n, key);
-    double out = 0.0;
-    if (s == ".inf" || s == "+.inf" || s == ".Inf") {
-      out = std::numeric_limits<double>::infinity();
-    } else if (s == "-.inf" || s == "-.Inf") {
-      out = -std::numeric_limits<double>::infinity();
-    } else if (s == ".nan" || s == ".NaN") {
-      out = std::numeric_limits<double>::quiet_NaN();
-    } else {
-      const char* b = s.data();
-      if (!s.empty() && s[0] == '+') ++b;
-      const auto r = std::from_chars(b, s.data() + s.size(), out);
-      if (s.empty() || r.ec == std::errc::invalid_argument || r.ptr != s.data() + s.size()) {
-        Throw(*ctx_, n.Mark(), Key(key), "expected a number, got '" + s + "'");
-      }
-      if (r.ec == std::errc::result_out_of_range) {
-        Throw(*ctx_, n.Mark(), Key(key), "out of range: " + s);
-      }
-    }
-    if (std::isnan(out) || (!allow_inf && !std::isfinite(out))) {
-      Throw(*ctx_, n.Mark(), Key(key), allow_inf ? "must not be NaN" : "must be finite");
-    }
-    if (std::isfinite(out) && std::abs(out) > kMaxMagnitude) {
-      Throw(*ctx_, n.Mark(), Key(key), "out of range: " + s + " (numbers are at most 1e6)");
-    }
-    return out;
-  }
-  long long ToInteger(const YAML::Node& n, const std::string& key, long long lo,
-                      long long hi) const {
-    const std::string s = Scalar(n, key);
-    long long out = 0;
-    const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
-    if (r.ec != std::errc() || r.ptr != s.data() + s.size()) {
-      Throw(*ctx_, n.Mark(), Key(key), "expected an integer, got '" + s + "'");
-    }
-    if (out < lo || out > hi) Throw(*ctx_, n.Mark(), Key(key), "out of range: " + s);
-    return out;
-  }
-  Eigen::Vector3d ToVector(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsSequence() || n.size() != 3) {
-      Throw(*ctx_, n.Mark(), Key(key), "expected [x, y, z]");
-    }
-    Eigen::Vector3d v;
-    for (int i = 0; i < 3; ++i) v[i] = ToDouble(n[i], key + "." + std::to_string(i), false);
-    return v;
-  }
-
-  YAML::Node node_;
-  std::string path_;
-  const Context* ctx_;
-  std::vector<std::pair<std::string, YAML::Mark>> keys_;
-  std::set<std::string> used_;
-};
-
-// ---- Writer ------------------------------------------------------------------------------------
-
-class Writer {
- public:
-  static constexpr bool kReading = false;
-  explicit Writer(YAML::Emitter* out) : out_(out) {}
-
-  void Check(bool, const std::string&, const std::string&) const {}
-  bool Has(const std::string&) const { return true; }
-
-  void Field(const std::string& key, const double* v, bool = false) {
-    *out_ << YAML::Key << key << YAML::Value << FormatDouble(*v);
-  }
-  void FieldInf(const std::string& key, const double* v) { Field(key, v); }
-  void Field(const std::string& key, const bool* v, bool = false) {
-    *out_ << YAML::Key << key << YAML::Value << (*v ? "true" : "false");
-  }
-  template <class I>
-  requires std::is_integral_v<I>
-  void Field(const std::string& key, const I* v, bool = false) {
-    *out_ << YAML::Key << key << YAML::Value << std::to_string(*v);
-  }
-  void Field(const std::string& key, const std::string* v, bool = false) {
-    *out_ << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << *v;
-  }
-  void Field(const std::string& key, const Eigen::Vector3d* v, bool = false) {
-    *out_ << YAML::Key << key << YAML::Value;
-    Vector(*v);
-  }
-  void Field(const std::string& key, const std::vector<Eigen::Vector3d>* v, bool = false) {
-    *out_ << YAML::Key << key << YAML::Value;
-    if (v->empty()) *out_ << YAML::Flow;
-    *out_ << YAML::BeginSeq;
-    for (const auto& p : *v) Vector(p);
-    *out_ << YAML::EndSeq;
-  }
-  void Field(const std::string& key, const std::vector<double>* v, bool = false) {
-    *out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (double x : *v) *out_ << FormatDouble(x);
-    *out_ << YAML::EndSeq;
-  }
-  void Field(const std::string& key, const std::vector<std::string>* v, bool = false) {
-    *out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (const auto& x : *v) *out_ << YAML::DoubleQuoted << x;
-    *out_ << YAML::EndSeq;
-  }
-  void Path(const std::string& key, const fs::path* v, bool = false) {
-    *out_ << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << v->string();
-  }
-  template <class E, class Table>
-  void Enum(const std::string& key, const E* v, const Table& table, bool = false) {
-    for (const auto& e : table) {
-      if (e.value == *v) *out_ << YAML::Key << key << YAML::Value << e.name;
-    }
-  }
-  template <class F>
-  void Section(const std::string& key, F&& fn, bool = false) {
-    *out_ << YAML::Key << key << YAML::Value << YAML::BeginMap;
-    fn(*this);
-    *out_ << YAML::EndMap;
-  }
-  template <class T, class F>
-  void List(const std::string& key, std::vector<T>* v, F&& fn) {
-    *out_ << YAML::Key << key << YAML::Value;
-    if (v->empty()) *out_ << YAML::Flow;
-    *out_ << YAML::BeginSeq;
-    for (auto& e : *v) {
-      *out_ << YAML::BeginMap;
-      fn(*this, e);
-      *out_ << YAML::EndMap;
-    }
-    *out_ << YAML::EndSeq;
-  }
-
- private:
-  void Vector(const Eigen::Vector3d& v) {
-    *out_ << YAML::Flow << YAML::BeginSeq << FormatDouble(v.x()) << FormatDouble(v.y())
-          << FormatDouble(v.z()) << YAML::EndSeq;
-  }
-  YAML::Emitter* out_;
-};
 
 // ---- visitors (one list of keys per struct) ----------------------------------------------------
 
@@ -782,30 +362,6 @@ void VisitArena(V& v, Arena& a) {
   v.Check((a.max_W.array() > a.min_W.array()).all(), "max_W", "must exceed min_W in x, y and z");
   CheckPositive(v, "wall_thickness_m", a.wall_thickness_m);
 }
-
-// A planner struct's Serialize (param_info.h) through a Reader or Writer: each ParamInfo's key,
-// its enum names from EnumValues, and a key renamed for its unit refused with the new name.
-template <class V>
-class ParamArchive {
- public:
-  explicit ParamArchive(V& v) : v_(v) {}
-  template <class T>
-  void Visit(const ParamInfo& info, T* value) {
-    if constexpr (V::kReading) {
-      if (info.old_name && v_.Has(info.old_name)) {
-        v_.Fail(info.old_name, std::string("renamed to ") + info.name + " (names carry units)");
-      }
-    }
-    if constexpr (std::is_enum_v<T>) {
-      v_.Enum(info.name, value, PlannerEnumTable<T>());
-    } else {
-      v_.Field(info.name, value);
-    }
-  }
-
- private:
-  V& v_;
-};
 
 template <class V>
 void VisitDwa(V& v, Dwa3dParams& p) {
@@ -1190,20 +746,6 @@ void VisitScenario(V& v, Scenario& s) {
   v.Section("video", [&](V& vi) { VisitVideo(vi, s.video, s.world); });
 }
 
-// Fails at the line of the deepest key of `dotted` that the document has (the existing
-// validators' messages name fields, not lines).
-class RootReader {
- public:
-  RootReader(const YAML::Node& doc, const Context* ctx) : doc_(doc), ctx_(ctx) {}
-  [[noreturn]] void Fail(const std::string& dotted, const std::string& reason) const {
-    Throw(*ctx_, MarkAt(doc_, dotted), dotted, reason);
-  }
-
- private:
-  YAML::Node doc_;
-  const Context* ctx_;
-};
-
 // ---- limits and cross-checks on the parsed scenario ---------------------------------------------
 
 std::string Dotted(const std::string& a, std::size_t i, const std::string& b) {
@@ -1332,6 +874,12 @@ void CheckLimits(const Scenario& s, const R& at) {
   }
 }
 
+}  // namespace
+
+namespace detail {
+
+void RaiseScenarioError(const std::string& message) { throw ScenarioError(message); }
+
 Scenario ParseDocument(const YAML::Node& doc, const Context& ctx) {
   Scenario s;
   {
@@ -1401,15 +949,7 @@ Scenario ParseDocument(const YAML::Node& doc, const Context& ctx) {
   return s;
 }
 
-YAML::Node LoadYaml(const std::string& text, const Context& ctx) {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    Throw(ctx, e.mark, "(yaml)", e.msg);
-  }
-}
-
-}  // namespace
+}  // namespace detail
 
 const char* ToString(ObstacleType t) {
   for (const auto& e : kObstacleTypes) {
@@ -1430,9 +970,9 @@ bool ParseObstacleType(const std::string& text, ObstacleType* out) {
 
 Scenario ParseScenario(const std::string& yaml_text, const std::string& source_name,
                        const std::filesystem::path& base_dir) {
-  Context ctx{source_name, base_dir, false};
-  const YAML::Node doc = LoadYaml(yaml_text, ctx);
-  Scenario s = ParseDocument(doc, ctx);
+  const Context ctx{source_name, base_dir, false, &detail::RaiseScenarioError};
+  const YAML::Node doc = archive::LoadYaml(yaml_text, ctx);
+  Scenario s = detail::ParseDocument(doc, ctx);
   s.source_file = source_name;
   return s;
 }
@@ -1470,115 +1010,6 @@ std::string EffectiveScenarioYaml(const Scenario& scenario) {
 
 bool operator==(const Scenario& a, const Scenario& b) {
   return EffectiveScenarioYaml(a) == EffectiveScenarioYaml(b);
-}
-
-namespace {
-
-// Applies one "key.path=value" to the effective scenario document `doc` (the walk and the two
-// whole-section rules of ApplyOverride).
-void EditDocument(YAML::Node& doc, const Context& ctx, const std::string& key_eq_value) {
-  const auto eq = key_eq_value.find('=');
-  if (eq == std::string::npos || eq == 0) {
-    Throw(ctx, YAML::Mark::null_mark(), key_eq_value, "expected key.path=value");
-  }
-  const std::string key = key_eq_value.substr(0, eq);
-  const std::string value = key_eq_value.substr(eq + 1);
-  // The edited document is written out and read back: text it cannot carry is refused here (a
-  // NUL would end the written document early; found by fuzz_scenario_yaml).
-  for (const std::string* text : {&key, &value}) {
-    if (!ValidUtf8(*text) || text->find('\0') != std::string::npos) {
-      Throw(ctx, YAML::Mark::null_mark(), key, "must be UTF-8 text without NUL bytes");
-    }
-  }
-  YAML::Node value_node;
-  try {
-    value_node = YAML::Load(value);
-  } catch (const YAML::ParserException& e) {
-    Throw(ctx, e.mark, key, "bad value: " + e.msg);
-  }
-  std::size_t budget = 10000;  // an alias bomb would expand when the document is written
-  if (!WithinNodes(value_node, &budget)) {
-    Throw(ctx, YAML::Mark::null_mark(), key, "too large a value (more than 10000 YAML nodes)");
-  }
-  // Walk to the parent; sequence elements by index or by their `name`.
-  std::vector<std::string> parts;
-  {
-    std::stringstream ss(key);
-    std::string part;
-    while (std::getline(ss, part, '.')) {
-      if (part.empty()) Throw(ctx, YAML::Mark::null_mark(), key, "empty key component");
-      parts.push_back(part);
-    }
-  }
-  YAML::Node cur = doc;
-  std::string walked;
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    const std::string& part = parts[i];
-    walked = JoinKey(walked, part);
-    const bool last = i + 1 == parts.size();
-    if (cur.IsSequence()) {
-      std::size_t index = cur.size();
-      const auto r = std::from_chars(part.data(), part.data() + part.size(), index);
-      if (r.ec != std::errc() || r.ptr != part.data() + part.size()) {
-        index = cur.size();
-        for (std::size_t k = 0; k < cur.size(); ++k) {
-          if (cur[k].IsMap() && cur[k]["name"] && cur[k]["name"].Scalar() == part) index = k;
-        }
-      }
-      if (index >= cur.size()) Throw(ctx, YAML::Mark::null_mark(), walked, "no such element");
-      if (last) {
-        cur[index] = value_node;
-      } else {
-        YAML::Node next = cur[index];
-        cur.reset(next);
-      }
-    } else if (cur.IsMap()) {
-      if (last) {
-        cur[part] = value_node;  // a new key is reported as unknown by the parser
-      } else {
-        if (!cur[part]) Throw(ctx, YAML::Mark::null_mark(), walked, "unknown key");
-        YAML::Node next = cur[part];
-        cur.reset(next);
-      }
-    } else {
-      Throw(ctx, YAML::Mark::null_mark(), walked, "not a mapping or list");
-    }
-  }
-  // A new preset replaces every DWA-3D value; a single goal replaces the list.
-  if (key == "dwa.preset") {
-    YAML::Node dwa(YAML::NodeType::Map);
-    dwa["preset"] = value_node;
-    doc["dwa"] = dwa;
-  } else if (key == "mission.goal_W") {
-    doc["mission"].remove("goals_W");
-  }
-}
-
-}  // namespace
-
-void ApplyOverrides(Scenario* scenario, const std::vector<std::string>& key_eq_values) {
-  Context ctx{"--set",
-              scenario->source_file.empty() ? fs::current_path()
-                                            : fs::absolute(scenario->source_file).parent_path(),
-              true};
-  YAML::Node doc = YAML::Load(EffectiveScenarioYaml(*scenario));
-  for (const std::string& kv : key_eq_values) EditDocument(doc, ctx, kv);
-  YAML::Emitter out;
-  out << doc;
-  YAML::Node reparsed;
-  try {
-    reparsed = YAML::Load(std::string(out.c_str(), out.size()));
-  } catch (const YAML::Exception& e) {
-    Throw(ctx, YAML::Mark::null_mark(), "(document)",
-          "the overrides give a document that YAML cannot read back: " + e.msg);
-  }
-  Scenario s = ParseDocument(reparsed, ctx);
-  s.source_file = scenario->source_file;
-  *scenario = std::move(s);
-}
-
-void ApplyOverride(Scenario* scenario, const std::string& key_eq_value) {
-  ApplyOverrides(scenario, {key_eq_value});
 }
 
 }  // namespace dwa3d::sim::world
