@@ -120,12 +120,7 @@ bool PreferOnTie(const Twist& a, const Twist& b) {
 
 Dwa3dPlanner::Dwa3dPlanner(const Dwa3dParams& params) : params_(params) {
   const ValidationReport report = Validate(params_);
-  if (!report.ok()) {
-    std::ostringstream msg;
-    msg << "invalid Dwa3dParams:";
-    for (const auto& e : report.errors) msg << " " << e << ";";
-    throw std::invalid_argument(msg.str());
-  }
+  if (!report.ok()) throw std::invalid_argument(report.Summary("invalid Dwa3dParams"));
 }
 
 Decision Dwa3dPlanner::plan(const Pose& pose, const Twist& current,

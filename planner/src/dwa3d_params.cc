@@ -114,14 +114,12 @@ void CheckSizeLimits(const Dwa3dParams& p, Err&& err) {
 
 ValidationReport Validate(const Dwa3dParams& p) {
   ValidationReport r;
-  auto err = [&r](const std::string& field, const std::string& reason) {
-    r.errors.push_back(field + ": " + reason);
-  };
+  auto err = [&r](const std::string& field, const std::string& reason) { r.Error(field, reason); };
   // Each field's own range (Serialize), then what involves several fields.
   Dwa3dParams copy = p;
   CheckRanges ranges(/*limits=*/false);
   copy.Serialize(&ranges);
-  r.errors = std::move(ranges.errors);
+  r.errors = std::move(ranges.report.errors);
   if (!r.ok()) return r;
   if (std::abs(p.alpha + p.beta + p.gamma - 1.0) > 1e-6) {
     err("alpha+beta+gamma", "must sum to 1, got " + Num(p.alpha + p.beta + p.gamma));
@@ -142,7 +140,7 @@ ValidationReport Validate(const Dwa3dParams& p) {
   if (!r.ok()) return r;
   CheckRanges limits(/*limits=*/true);
   copy.Serialize(&limits);
-  r.errors = std::move(limits.errors);
+  r.errors = std::move(limits.report.errors);
   if (!r.ok()) return r;
   CheckSizeLimits(p, err);
   if (!r.ok()) return r;

@@ -14,12 +14,8 @@ double Seconds(Clock::time_point since) {
 }
 
 OccupancyMapParams CheckedMapParams(const NavigatorParams& p) {
-  const auto errors = p.Validate();
-  if (!errors.empty()) {
-    std::string msg = "invalid NavigatorParams:";
-    for (const auto& e : errors) msg += " " + e + ";";
-    throw std::invalid_argument(msg);
-  }
+  const ValidationReport report = p.Validate();
+  if (!report.ok()) throw std::invalid_argument(report.Summary("invalid NavigatorParams"));
   return p.map;
 }
 
@@ -68,21 +64,19 @@ const char* ToString(NavigatorState s) {
   return "?";
 }
 
-std::vector<std::string> NavigatorParams::Validate() const {
-  std::vector<std::string> e;
-  for (const auto& s : dwa3d::Validate(dwa).errors) e.push_back("dwa." + s);
-  for (const auto& s : map.Validate()) e.push_back("map." + s);
-  for (const auto& s : global.Validate()) e.push_back("global." + s);
-  if (e.empty()) {
-    if (const std::string s = CheckGridSize(global, map.resolution_m); !s.empty()) {
-      e.push_back("global." + s);
-    }
-  }
+ValidationReport NavigatorParams::Validate() const {
+  ValidationReport r;
+  ValidationReport dwa_report = dwa3d::Validate(dwa);
+  dwa_report.warnings.clear();  // the planner's own report (Dwa3dPlanner) carries them
+  r.Merge("dwa", dwa_report);
+  r.Merge("map", map.Validate());
+  r.Merge("global", global.Validate());
+  if (r.ok()) r.Merge("global", CheckGridSize(global, map.resolution_m));
   NavigatorParams copy = *this;
   CheckRanges ranges(/*limits=*/true);
   copy.Serialize(&ranges);
-  e.insert(e.end(), ranges.errors.begin(), ranges.errors.end());
-  return e;
+  r.Merge("", ranges.report);
+  return r;
 }
 
 double YawOf(const Eigen::Isometry3d& X_WB) {

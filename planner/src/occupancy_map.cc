@@ -123,28 +123,23 @@ bool ParseMapInsertion(const std::string& text, MapInsertion* out) {
   return false;
 }
 
-std::vector<std::string> OccupancyMapParams::Validate() const {
+ValidationReport OccupancyMapParams::Validate() const {
   OccupancyMapParams copy = *this;
   CheckRanges ranges(/*limits=*/true);
   copy.Serialize(&ranges);
-  std::vector<std::string> errors = std::move(ranges.errors);
-  if (errors.empty() && !(occupancy_threshold > clamp_min && occupancy_threshold < clamp_max)) {
-    errors.emplace_back("occupancy_threshold: must lie between clamp_min and clamp_max");
+  ValidationReport r = std::move(ranges.report);
+  if (r.ok() && !(occupancy_threshold > clamp_min && occupancy_threshold < clamp_max)) {
+    r.Error("occupancy_threshold", "must lie between clamp_min and clamp_max");
   }
   if (insertion != MapInsertion::kFast && insertion != MapInsertion::kOctomap) {
-    errors.emplace_back("insertion: must be fast or octomap");
+    r.Error("insertion", "must be fast or octomap");
   }
-  return errors;
+  return r;
 }
 
 OccupancyMap::OccupancyMap(const OccupancyMapParams& params) : params_(params) {
-  const auto errors = params_.Validate();
-  if (!errors.empty()) {
-    std::ostringstream msg;
-    msg << "invalid OccupancyMapParams:";
-    for (const auto& e : errors) msg << " " << e << ";";
-    throw std::invalid_argument(msg.str());
-  }
+  const ValidationReport report = params_.Validate();
+  if (!report.ok()) throw std::invalid_argument(report.Summary("invalid OccupancyMapParams"));
   tree_ = std::make_unique<octomap::OcTree>(params_.resolution_m);
   mirror_ = std::make_unique<Mirror>();
   applyParams();

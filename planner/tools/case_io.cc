@@ -140,7 +140,7 @@ Dwa3dParams ParseParams(const json& j) {
   p.Serialize(&archive);
   archive.Finish();
   const ValidationReport report = Validate(p);
-  if (!report.ok()) throw CaseError("params." + report.errors.front());
+  if (!report.ok()) throw CaseError("params." + report.errors.front().ToString());
   return p;
 }
 
@@ -277,10 +277,8 @@ GlobalCase ParseGlobalCase(const json& j) {
   g.bounds_W =
       Eigen::AlignedBox3d(Vec3(Member(bounds, "planner.bounds.", "min"), "planner.bounds.min"),
                           Vec3(Member(bounds, "planner.bounds.", "max"), "planner.bounds.max"));
-  if (const auto errors = g.Validate(); !errors.empty())
-    throw CaseError("planner." + errors.front());
-  if (const std::string e = CheckGridSize(g, c.map.resolution_m); !e.empty()) {
-    throw CaseError("planner." + e);
+  for (const ValidationReport& r : {g.Validate(), CheckGridSize(g, c.map.resolution_m)}) {
+    if (!r.ok()) throw CaseError("planner." + r.errors.front().ToString());
   }
   for (const auto& [what, x] : {std::pair{"start", c.start_W}, std::pair{"goal", c.goal_W}}) {
     if (!g.bounds_W.contains(x)) Fail(what, "lies outside planner.bounds");

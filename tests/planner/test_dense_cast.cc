@@ -425,7 +425,7 @@ void RunRandomCycle(std::mt19937_64& rng, bool table_params, CycleStats* stats) 
   Dwa3dParams dense_p = p, octomap_p = p;
   dense_p.cast_backend = CastBackend::kDense;
   octomap_p.cast_backend = CastBackend::kOctomap;
-  ASSERT_TRUE(Validate(p).ok()) << Validate(p).errors.front();
+  ASSERT_TRUE(Validate(p).ok()) << Validate(p).Summary("Dwa3dParams");
   const Dwa3dPlanner dense(dense_p), reference(octomap_p);
   RayHorizon horizon{goal, p.r_drone_m};
   const RayHorizon* h = rng() % 3 == 0 ? &horizon : nullptr;

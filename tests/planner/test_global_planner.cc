@@ -344,32 +344,37 @@ TEST(GlobalPlanner, TheCallerCanEndASearch) {
 TEST(GlobalPlanner, RefusesPlanningVolumesItCannotHold) {
   GlobalPlannerParams p;
   p.bounds_W = Eigen::AlignedBox3d(Eigen::Vector3d(-3, -3, 0), Eigen::Vector3d(1e308, 3, 3));
-  EXPECT_FALSE(p.Validate().empty());
+  ASSERT_FALSE(p.Validate().ok());
+  EXPECT_EQ(p.Validate().errors[0].key, "bounds");
   EXPECT_THROW(MakeGlobalPlanner(p), std::invalid_argument);
   // Within +-1e4 m but 1000 x 1000 x 50 m at 0.1 m: 5e9 cells.
   p.bounds_W = Eigen::AlignedBox3d(Eigen::Vector3d(-500, -500, 0), Eigen::Vector3d(500, 500, 50));
-  EXPECT_TRUE(p.Validate().empty());
+  EXPECT_TRUE(p.Validate().ok());
   EXPECT_GT(GridCells(p, 0.1), 4e9);
-  EXPECT_NE(CheckGridSize(p, 0.1).find("bounds: the planning grid would have"), std::string::npos);
+  ASSERT_EQ(CheckGridSize(p, 0.1).errors.size(), 1u);
+  EXPECT_EQ(CheckGridSize(p, 0.1).errors[0].key, "bounds");
+  EXPECT_NE(CheckGridSize(p, 0.1).errors[0].reason.find("the planning grid would have"),
+            std::string::npos);
   // The grid itself refuses it too (it used to overflow a float-to-int cast into one cell).
   OccupancyMap map;
   EXPECT_THROW(MakeGlobalPlanner(p)->plan(map, {0, 0, 1}, {1, 0, 1}), std::invalid_argument);
   p.variant = GlobalVariant::kNaive;  // no grid
-  EXPECT_EQ(CheckGridSize(p, 0.1), "");
+  EXPECT_TRUE(CheckGridSize(p, 0.1).ok());
   // The navigator refuses it at construction.
   NavigatorParams n;
   n.global.bounds_W = p.bounds_W;
   n.global.variant = GlobalVariant::kRrtStar;
-  EXPECT_FALSE(n.Validate().empty());
+  ASSERT_FALSE(n.Validate().ok());
+  EXPECT_EQ(n.Validate().errors[0].key, "global.bounds");  // the member's key, nested
   for (const auto& [field, value] : {std::pair{"range_m", 1e-9}, std::pair{"time_limit_s", 1e300},
                                      std::pair{"safety_distance_m", 1e300}}) {
     GlobalPlannerParams q;
     if (std::string(field) == "range_m") q.range_m = value;
     if (std::string(field) == "time_limit_s") q.time_limit_s = value;
     if (std::string(field) == "safety_distance_m") q.safety_distance_m = value;
-    const auto e = q.Validate();
-    ASSERT_FALSE(e.empty()) << field;
-    EXPECT_EQ(e.front().rfind(field, 0), 0u) << e.front();
+    const ValidationReport e = q.Validate();
+    ASSERT_FALSE(e.ok()) << field;
+    EXPECT_EQ(e.errors.front().key, field) << e.errors.front().ToString();
   }
 }
 

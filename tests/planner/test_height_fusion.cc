@@ -96,15 +96,17 @@ TEST(HeightFusion, FloorStepIsRejectedAboveMaxStep) {
 
 TEST(HeightFusion, ParamsAreValidated) {
   HeightFusionParams p;
-  EXPECT_TRUE(p.Validate().empty());
+  EXPECT_TRUE(p.Validate().ok());
   p.odometry_weight = 1.5;
-  EXPECT_EQ(p.Validate().size(), 1u);
+  ASSERT_EQ(p.Validate().errors.size(), 1u);
+  EXPECT_EQ(p.Validate().errors[0].key, "odometry_weight");
   EXPECT_THROW(HeightFusion{p}, std::invalid_argument);
   p = {};
   p.max_step_m = 0.0;
-  EXPECT_EQ(p.Validate().size(), 1u);
+  ASSERT_EQ(p.Validate().errors.size(), 1u);
+  EXPECT_EQ(p.Validate().errors[0].key, "max_step_m");
   p.max_step_m = kInf;
-  EXPECT_TRUE(p.Validate().empty());
+  EXPECT_TRUE(p.Validate().ok());
   HeightFusion f;
   EXPECT_THROW(f.Update(std::numeric_limits<double>::quiet_NaN(), 1.0), std::invalid_argument);
 }

@@ -279,8 +279,8 @@ TEST(MapInsertion, BackendParameter) {
   EXPECT_EQ(OccupancyMapParams{}.insertion, MapInsertion::kFast);
   OccupancyMapParams bad;
   bad.insertion = static_cast<MapInsertion>(7);
-  ASSERT_EQ(bad.Validate().size(), 1u);
-  EXPECT_NE(bad.Validate()[0].find("insertion"), std::string::npos);
+  ASSERT_EQ(bad.Validate().errors.size(), 1u);
+  EXPECT_EQ(bad.Validate().errors[0].key, "insertion");
 }
 
 }  // namespace

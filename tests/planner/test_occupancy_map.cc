@@ -35,7 +35,8 @@ TEST(OccupancyMap, DefaultsAndValidation) {
   EXPECT_THROW(OccupancyMap{bad}, std::invalid_argument);
   bad = {};
   bad.max_range_m = -1;
-  EXPECT_FALSE(bad.Validate().empty());
+  ASSERT_FALSE(bad.Validate().ok());
+  EXPECT_EQ(bad.Validate().errors[0].key, "max_range_m");
 }
 
 TEST(OccupancyMap, InsertScanInSensorFrameWithSensorPose) {

@@ -18,8 +18,8 @@ namespace {
 using ::testing::HasSubstr;
 
 bool HasError(const ValidationReport& r, const std::string& field) {
-  for (const auto& e : r.errors)
-    if (e.rfind(field + ":", 0) == 0) return true;
+  for (const Problem& e : r.errors)
+    if (e.key == field) return true;
   return false;
 }
 
@@ -84,7 +84,7 @@ TEST_P(HardErrors, NamedInTheReport) {
   const ValidationReport r = Validate(p);
   EXPECT_FALSE(r.ok());
   EXPECT_TRUE(HasError(r, GetParam().field))
-      << GetParam().field << " not among: " << ::testing::PrintToString(r.errors);
+      << GetParam().field << " not among: " << r.Summary("errors");
 }
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();

@@ -19,6 +19,7 @@
 #include "dwa3d/local/dwa3d.h"
 #include "dwa3d/map/occupancy_map.h"
 #include "dwa3d/types.h"
+#include "dwa3d/validation.h"
 
 namespace dwa3d {
 
@@ -66,7 +67,7 @@ struct NavigatorParams {
   // 0.5 m flown blind at the presets' 1 m/s.
   double scan_timeout_s = 0.5;
 
-  std::vector<std::string> Validate() const;  // all sub-parameters too, prefixed "dwa.", ...
+  ValidationReport Validate() const;  // its members too, keys below "dwa.", "map.", "global."
 
   // Its own fields once (param_info.h); dwa, map and global have their own.
   template <class Archive>

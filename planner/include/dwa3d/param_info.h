@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "dwa3d/validation.h"
+
 namespace dwa3d {
 
 struct ParamInfo {
@@ -74,7 +76,8 @@ inline std::string RangeProblem(const ParamInfo& info, double v) {
   return "";
 }
 
-// The archive of Validate(): one "<name>: <reason>" per number outside its ParamInfo's range.
+// The archive of Validate(): one error (key: the field's name) per number outside its ParamInfo's
+// range.
 // With `limits` false it checks finiteness and ranges only (the limits come after the
 // cross-field checks).
 class CheckRanges {
@@ -84,7 +87,7 @@ class CheckRanges {
     ParamInfo i = info;
     if (!limits_) i.limit = std::numeric_limits<double>::infinity();
     const std::string problem = RangeProblem(i, *v);
-    if (!problem.empty()) errors.push_back(std::string(info.name) + ": " + problem);
+    if (!problem.empty()) report.Error(info.name, problem);
   }
   void Visit(const ParamInfo& info, int* v) {
     double d = *v;
@@ -93,7 +96,7 @@ class CheckRanges {
   template <class T>
   void Visit(const ParamInfo&, T*) {}  // bools and enums: any value is in range
 
-  std::vector<std::string> errors;
+  ValidationReport report;
 
  private:
   bool limits_;

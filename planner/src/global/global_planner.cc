@@ -67,10 +67,10 @@ const char* ToString(Termination t) {
   return "?";
 }
 
-std::vector<std::string> GlobalPlannerParams::Validate() const {
-  std::vector<std::string> e;
+ValidationReport GlobalPlannerParams::Validate() const {
+  ValidationReport e;
   auto check = [&e](bool ok, const char* field, const char* reason) {
-    if (!ok) e.push_back(std::string(field) + ": " + reason);
+    if (!ok) e.Error(field, reason);
   };
   // range_m first: its rule is not one range.
   check(std::isfinite(range_m) && (range_m == 0.0 || (range_m >= 0.01 && range_m <= 1e4)),
@@ -80,7 +80,7 @@ std::vector<std::string> GlobalPlannerParams::Validate() const {
   GlobalPlannerParams copy = *this;
   CheckRanges ranges(/*limits=*/true);
   copy.Serialize(&ranges);
-  e.insert(e.end(), ranges.errors.begin(), ranges.errors.end());
+  e.Merge("", ranges.report);
   check(k_length > 0.0 || k_height > 0.0, "k_length", "k_length and k_height cannot both be 0");
   check(bounds_W.min().allFinite() && bounds_W.max().allFinite(), "bounds", "must be finite");
   check((bounds_W.max().array() > bounds_W.min().array()).all(), "bounds",
@@ -103,16 +103,18 @@ double GridCells(const GlobalPlannerParams& p, double resolution_m) {
   return cells;  // NaN or inf for non-finite bounds
 }
 
-std::string CheckGridSize(const GlobalPlannerParams& p, double resolution_m) {
-  if (p.variant == GlobalVariant::kNaive) return "";
+ValidationReport CheckGridSize(const GlobalPlannerParams& p, double resolution_m) {
+  ValidationReport r;
+  if (p.variant == GlobalVariant::kNaive) return r;
   const double cells = GridCells(p, resolution_m);
-  if (cells <= kMaxGridCells) return "";
+  if (cells <= kMaxGridCells) return r;
   char buf[160];
   std::snprintf(buf, sizeof buf,
-                "bounds: the planning grid would have %.3g cells at resolution %g m, more than "
-                "2e7 (shrink the bounds or coarsen the map)",
+                "the planning grid would have %.3g cells at resolution %g m, more than 2e7 "
+                "(shrink the bounds or coarsen the map)",
                 cells, resolution_m);
-  return buf;
+  r.Error("bounds", buf);
+  return r;
 }
 
 double PathLength(const std::vector<Eigen::Vector3d>& w) {
@@ -450,12 +452,8 @@ class RrtStarPlanner final : public GlobalPlanner {
 }  // namespace
 
 std::unique_ptr<GlobalPlanner> MakeGlobalPlanner(const GlobalPlannerParams& params) {
-  const auto errors = params.Validate();
-  if (!errors.empty()) {
-    std::string msg = "invalid GlobalPlannerParams:";
-    for (const auto& e : errors) msg += " " + e + ";";
-    throw std::invalid_argument(msg);
-  }
+  const ValidationReport report = params.Validate();
+  if (!report.ok()) throw std::invalid_argument(report.Summary("invalid GlobalPlannerParams"));
   SeedOmpl(params.seed);
   if (params.variant == GlobalVariant::kNaive) return std::make_unique<NaivePlanner>(params);
   return std::make_unique<RrtStarPlanner>(params);

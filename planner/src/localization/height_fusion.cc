@@ -5,18 +5,20 @@
 
 namespace dwa3d {
 
-std::vector<std::string> HeightFusionParams::Validate() const {
-  std::vector<std::string> errors;
+ValidationReport HeightFusionParams::Validate() const {
+  ValidationReport r;
   if (!(odometry_weight >= 0.0 && odometry_weight <= 1.0)) {
-    errors.emplace_back("odometry_weight: must be in [0, 1]");
+    r.Error("odometry_weight", "must be in [0, 1]");
   }
-  if (!(max_step_m > 0.0)) errors.emplace_back("max_step_m: must be > 0 (+inf disables)");
-  return errors;
+  if (!(max_step_m > 0.0)) r.Error("max_step_m", "must be > 0 (+inf disables)");
+  return r;
 }
 
 HeightFusion::HeightFusion(const HeightFusionParams& params) : params_(params) {
-  const auto errors = params_.Validate();
-  if (!errors.empty()) throw std::invalid_argument("HeightFusionParams." + errors.front());
+  const ValidationReport report = params_.Validate();
+  if (!report.ok()) {
+    throw std::invalid_argument("HeightFusionParams." + report.errors.front().ToString());
+  }
 }
 
 void HeightFusion::Reset() {

@@ -84,8 +84,8 @@ void SimulationConfig::Validate() const {
               clearance_tolerance_m <= 0.05,
           "clearance_tolerance_m", "must be in [0, 0.05] m");
   Require(Positive(stuck_after_s), "stuck_after_s", "must be finite and > 0");
-  const auto nav_errors = navigator.Validate();
-  Require(nav_errors.empty(), "navigator", nav_errors.empty() ? "" : nav_errors.front());
+  const ValidationReport nav = navigator.Validate();
+  Require(nav.ok(), "navigator", nav.ok() ? "" : nav.errors.front().ToString());
   vehicle.Validate();
   lidar.Validate();
   rangefinder.Validate();

@@ -892,19 +892,9 @@ Scenario ParseDocument(const YAML::Node& doc, const Context& ctx) {
   NavigatorParams& nav = s.planner.navigator;
   nav.global.bounds_W = Eigen::AlignedBox3d(s.world.arena.min_W, s.world.arena.max_W);
   nav.global.seed = static_cast<std::uint32_t>(s.seed & 0xffffffffu);
-  for (const std::string& e : nav.Validate()) {
-    const auto colon = e.find(": ");
-    const std::string field = colon == std::string::npos ? std::string() : e.substr(0, colon);
-    const std::string reason = colon == std::string::npos ? e : e.substr(colon + 2);
-    std::string key;
-    if (field.rfind("dwa.", 0) == 0) {
-      key = field;
-    } else if (!field.empty()) {
-      key = "planner." + field;
-    } else {
-      key = "planner";
-    }
-    located.Fail(key, reason);
+  // The report's keys are the navigator's: dwa.* is the file's own section, the rest planner.*.
+  for (const Problem& p : nav.Validate().errors) {
+    located.Fail(p.key.rfind("dwa.", 0) == 0 ? p.key : "planner." + p.key, p.reason);
   }
   if (!s.sensors.beam_metadata.empty()) {
     try {

@@ -314,7 +314,7 @@ TEST_F(WorldBuilder, SimulationConfigFromScenario) {
   EXPECT_DOUBLE_EQ(c.initial_hover_s, s.initial_hover_s);
   EXPECT_DOUBLE_EQ(c.time_limit_s, 60.0);
   EXPECT_DOUBLE_EQ(c.navigator_period_s, 0.1);
-  EXPECT_TRUE(c.navigator.Validate().empty());
+  EXPECT_TRUE(c.navigator.Validate().ok());
   EXPECT_NO_THROW(c.vehicle.Validate());
   EXPECT_NO_THROW(c.lidar.Validate());
   EXPECT_EQ(c.localization.mode, sensors::LocalizationMode::kGroundTruth);

@@ -17,6 +17,7 @@
 
 #include "dwa3d/map/occupancy_map.h"
 #include "dwa3d/param_info.h"
+#include "dwa3d/validation.h"
 
 namespace dwa3d {
 
@@ -53,7 +54,7 @@ struct GlobalPlannerParams {
   // and better-placed waypoints, never a worse cost. Off gives RRT*'s own tree path.
   bool simplify = true;
 
-  std::vector<std::string> Validate() const;  // "<field>: <reason>" per problem
+  ValidationReport Validate() const;
 
   // The search's fields once (param_info.h); seed and bounds_W come from the caller's context
   // (the scenario's seed and arena, a case's own keys). Validate() checks these ranges,
@@ -144,9 +145,9 @@ struct EnumValues<GlobalVariant> {
 inline constexpr double kMaxGridCells = 2e7;
 // The number of cells of that grid (as a double: it may not fit an integer).
 double GridCells(const GlobalPlannerParams& p, double resolution_m);
-// "bounds: <reason>" when the RRT* variants' grid at resolution_m has more than kMaxGridCells
-// cells; empty when it fits or for the naive planner (no grid).
-std::string CheckGridSize(const GlobalPlannerParams& p, double resolution_m);
+// An error at "bounds" when the RRT* variants' grid at resolution_m has more than kMaxGridCells
+// cells; none when it fits or for the naive planner (no grid).
+ValidationReport CheckGridSize(const GlobalPlannerParams& p, double resolution_m);
 
 // Which condition ended a search. kTimeLimit and kDeadline depend on the wall clock, kCancelled
 // on the caller's timing: with those the path depends on the machine's speed.

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dwa3d/param_info.h"
+#include "dwa3d/validation.h"
 
 namespace dwa3d {
 
@@ -299,12 +300,6 @@ struct Dwa3dParams {
                      "(dense: the fast path; octomap: the reference; the same results)"},
              &cast_backend);
   }
-};
-
-struct ValidationReport {
-  std::vector<std::string> errors;    // hard errors: "<field>: <reason>"
-  std::vector<std::string> warnings;  // Appendix A and Table inequalities not met, each named
-  bool ok() const { return errors.empty(); }
 };
 
 // Hard errors: non-finite values, values outside the Table's ranges, weights not summing to 1

@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include "dwa3d/validation.h"
+
 namespace dwa3d {
 
 struct HeightFusionParams {
@@ -33,7 +35,7 @@ struct HeightFusionParams {
   double max_step_m = 0.1;
 
   // Empty when valid; otherwise one message per bad field, naming it.
-  std::vector<std::string> Validate() const;
+  ValidationReport Validate() const;
 };
 
 // How the last Update combined its inputs.

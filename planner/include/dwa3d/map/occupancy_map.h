@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "dwa3d/param_info.h"
+#include "dwa3d/validation.h"
 
 // (after <cstdint> and <cstddef>: OcTreeKey.h uses their types without including them)
 #include <octomap/OcTreeKey.h>
@@ -60,7 +61,7 @@ struct OccupancyMapParams {
   MapInsertion insertion = MapInsertion::kFast;  // see the class comment
 
   // Empty when valid; otherwise one message per bad field, naming it.
-  std::vector<std::string> Validate() const;
+  ValidationReport Validate() const;
 
   // Every field once (param_info.h); Validate() checks these ranges, then that
   // clamp_min < occupancy_threshold < clamp_max.
