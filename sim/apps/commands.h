@@ -75,7 +75,10 @@ std::string DefaultVehicleModel();
 // "dwa3d-sim <command>: <reason>" on stderr, when there is none (the caller exits 2).
 bool DefaultModelUnlessGiven(const CLI::App& cmd, const char* option, const char* command,
                              std::string* model);
+// "file:line: key: <problem>: <what>" for an error about the built world: the key is the MJCF
+// include, a mesh obstacle's file or the world; --vehicle when MuJoCo refuses that file alone.
 std::string LocateWorldError(const world::Scenario& scenario, const std::string& vehicle,
-                             const std::string& what);
+                             const std::string& what,
+                             const std::string& problem = "MuJoCo cannot load the world");
 
 }  // namespace dwa3d::sim::apps

@@ -113,7 +113,13 @@ int RunLidar(const LidarOptions& opt) {
   mj_forward(model.get(), data.get());
   sensors::SceneConfig scene_config;
   scene_config.excluded_root_body = opt.exclude_body;
-  sensors::EmbreeScene scene(*model, scene_config);
+  std::optional<sensors::EmbreeScene> built;
+  try {
+    built.emplace(*model, scene_config);
+  } catch (const sensors::SceneError& e) {
+    throw InputError(opt.model + ": the LiDAR cannot see the world: " + e.what());
+  }
+  sensors::EmbreeScene& scene = *built;
   scene.Update(*data);
   for (const std::string& w : scene.warnings()) std::cerr << opt.model << ": " << w << "\n";
 

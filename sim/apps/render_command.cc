@@ -17,6 +17,7 @@
 #include "dwa3d/sim/atomic_file.h"
 #include "dwa3d/sim/mujoco_handle.h"
 #include "dwa3d/sim/render/run_renderer.h"
+#include "dwa3d/sim/sensors/embree_scene.h"
 #include "dwa3d/sim/world/world_builder.h"
 
 namespace dwa3d::sim::apps {
@@ -127,6 +128,11 @@ int Render(const RenderOptions& o) {
     return 2;
   } catch (const MujocoError& e) {  // a mesh, the MJCF include or --vehicle MuJoCo refuses
     std::cerr << "dwa3d-sim render: " << LocateWorldError(scenario, o.vehicle, e.what()) << "\n";
+    return 2;
+  } catch (const sensors::SceneError& e) {  // geometry MuJoCo took but a ray caster cannot
+    std::cerr << "dwa3d-sim render: "
+              << LocateWorldError(scenario, o.vehicle, e.what(), "the LiDAR cannot see the world")
+              << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "dwa3d-sim render: internal error: " << e.what() << "\n";

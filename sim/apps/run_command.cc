@@ -23,6 +23,7 @@
 #include "dwa3d/sim/report/replay.h"
 #include "dwa3d/sim/run/criteria.h"
 #include "dwa3d/sim/run/recorder.h"
+#include "dwa3d/sim/sensors/embree_scene.h"
 #include "dwa3d/sim/world/world_builder.h"
 
 namespace dwa3d::sim::apps {
@@ -109,6 +110,11 @@ int Run(const RunOptions& o) {
     return 2;
   } catch (const MujocoError& e) {
     std::cerr << "dwa3d-sim run: " << LocateWorldError(scenario, o.vehicle, e.what()) << "\n";
+    return 2;
+  } catch (const sensors::SceneError& e) {  // geometry MuJoCo took but a ray caster cannot
+    std::cerr << "dwa3d-sim run: "
+              << LocateWorldError(scenario, o.vehicle, e.what(), "the LiDAR cannot see the world")
+              << "\n";
     return 2;
   } catch (const std::invalid_argument& e) {
     // The simulation's own checks against the vehicle model (e.g. the controller rate must
@@ -231,7 +237,7 @@ int Run(const RunOptions& o) {
 }  // namespace
 
 std::string LocateWorldError(const world::Scenario& s, const std::string& vehicle,
-                             const std::string& what) {
+                             const std::string& what, const std::string& problem) {
   const std::string vehicle_path =
       fs::absolute(vehicle).lexically_normal().relative_path().string();
   try {
@@ -258,7 +264,7 @@ std::string LocateWorldError(const world::Scenario& s, const std::string& vehicl
     }
   }
   return s.source_file.string() + ":" + std::to_string(world::KeyLine(s.source_file, key)) + ": " +
-         key + ": MuJoCo cannot load the world: " + OneLine(what);
+         key + ": " + problem + ": " + OneLine(what);
 }
 
 void AddRunCommand(CLI::App& app, int& exit_code) {

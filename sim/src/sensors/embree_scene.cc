@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "../one_line.h"
 #include "dwa3d/sim/mujoco_handle.h"
 
 namespace dwa3d::sim::sensors {
@@ -275,7 +276,8 @@ void OccludedFn(const RTCOccludedFunctionNArguments* args) {
 void AddGeom(const mjModel& model, int g, const Eigen::Matrix3d& R, const Eigen::Vector3d& p,
              EmbreeScene::Space& space, std::vector<std::string>& warnings) {
   const int type = model.geom_type[g];
-  const std::string who = "geom '" + GeomName(model, g) + "' (" + GeomTypeName(type) + ")";
+  // A name is the model's own text: one line in messages (found by fuzz_mjcf_include).
+  const std::string who = "geom '" + OneLine(GeomName(model, g)) + "' (" + GeomTypeName(type) + ")";
   if (!R.allFinite() || !p.allFinite()) throw SceneError(who + ": pose is not finite");
   const double* size = model.geom_size + 3 * g;
   if (!AllFinite(size, 3)) throw SceneError(who + ": size is not finite");
@@ -516,7 +518,7 @@ void EmbreeScene::Update(const mjData& data) {
   for (size_t i = 0; i < bodies_.size(); ++i) {
     const int b = bodies_[i].body_id;
     if (!AllFinite(data.xpos + 3 * b, 3) || !AllFinite(data.xquat + 4 * b, 4)) {
-      throw SceneError("body '" + body_names_[i] + "': pose is not finite");
+      throw SceneError("body '" + OneLine(body_names_[i]) + "': pose is not finite");
     }
   }
   for (const MovingBody& body : bodies_) {
