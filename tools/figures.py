@@ -35,7 +35,8 @@ and for all the runs together:
                           FASTER tables (the CSV keeps summary.json's numbers exactly)
 Every file is written atomically (a temporary file in FIGDIR, then os.replace). Exit 0 on success,
 listing the files written on stdout; exit 2 for bad input (`figures.py: FILE: reason` on stderr),
-with nothing written. Needs Debian's python3-matplotlib, python3-numpy and python3-yaml.
+with nothing written. Needs Debian's python3-matplotlib, python3-numpy, python3-scipy (the convex
+hulls and quaternions) and python3-yaml.
 """
 import argparse
 import csv
@@ -58,9 +59,11 @@ try:
     from matplotlib.colors import ListedColormap, Normalize
     from matplotlib.lines import Line2D
     from matplotlib.patches import Circle, Patch, Polygon
+    from scipy.spatial import ConvexHull, QhullError
+    from scipy.spatial.transform import Rotation
 except ImportError as e:
-    print(f"figures.py: {sys.executable}: needs python3-matplotlib, python3-numpy and "
-          f"python3-yaml (Debian; tools/setup.sh): {e}", file=sys.stderr)
+    print(f"figures.py: {sys.executable}: needs python3-matplotlib, python3-numpy, "
+          f"python3-scipy and python3-yaml (Debian; tools/setup.sh): {e}", file=sys.stderr)
     sys.exit(2)
 
 DPI = 100
@@ -293,13 +296,9 @@ def json_numbers(path, what, v, count):
 def quat_rotation(path, what, q):
     """The rotation matrix of a MuJoCo quaternion (w, x, y, z)."""
     q = json_numbers(path, what, q, 4)
-    n = np.linalg.norm(q)
-    if n == 0:
+    if np.linalg.norm(q) == 0:
         raise InputError(path, f"{what}: zero quaternion")
-    w, x, y, z = q / n
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    return Rotation.from_quat(np.roll(q, -1)).as_matrix()  # scipy's order is (x, y, z, w)
 
 
 def geom_frame_points(path, g, meshes):
@@ -458,21 +457,15 @@ def run_names(folders):
 
 
 def hull(points):
-    """Convex hull (Andrew's monotone chain) of 2-D points, counter-clockwise."""
+    """Convex hull of 2-D points, counter-clockwise; a flat set (a wall seen edge-on, a point)
+    gives its extreme points."""
     p = np.unique(np.round(points, 9), axis=0)
-    if len(p) < 3:
-        return p
-
-    def chain(pts):
-        h = []
-        for q in pts:
-            while len(h) >= 2 and ((h[-1][0] - h[-2][0]) * (q[1] - h[-2][1]) -
-                                   (h[-1][1] - h[-2][1]) * (q[0] - h[-2][0])) <= 0:
-                h.pop()
-            h.append(q)
-        return h[:-1]
-
-    return np.array(chain(p) + chain(p[::-1]))
+    if len(p) >= 3:
+        try:
+            return p[ConvexHull(p).vertices]  # counter-clockwise in 2-D
+        except QhullError:  # collinear
+            pass
+    return p[[0, -1]] if len(p) else p
 
 
 def side_view(runs):

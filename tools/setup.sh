@@ -15,7 +15,7 @@ packages=(
   libegl-dev libegl-mesa0 libgl1-mesa-dri libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev
-  python3 python3-matplotlib python3-numpy python3-yaml
+  python3 python3-matplotlib python3-numpy python3-scipy python3-yaml
   ffmpeg parallel
   chromium
 )

@@ -163,6 +163,26 @@ class FiguresFromFreshRun(unittest.TestCase):
         self.assertTrue(any(g.kind == "arena" for g in geoms))
         self.assertFalse(any(g.kind == "mover" for g in geoms))
 
+    def test_hull_and_rotation_are_scipy_s(self):
+        sys.path.insert(0, os.path.dirname(FIGURES))
+        import figures as fig
+        import numpy as np
+        square = np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0.5, 0.5], [0.2, 0.7]])
+        h = fig.hull(square)
+        self.assertEqual(sorted(map(tuple, h.tolist())), [(0, 0), (0, 1), (1, 0), (1, 1)])
+        area = 0.5 * sum(h[i - 1][0] * h[i][1] - h[i][0] * h[i - 1][1] for i in range(len(h)))
+        self.assertAlmostEqual(area, 1.0)  # counter-clockwise: positive
+        flat = fig.hull(np.array([[0, 0], [2, 0], [1, 0]]))  # a wall seen edge-on
+        self.assertEqual(flat.tolist(), [[0, 0], [2, 0]])
+        yaw = 0.7  # MuJoCo's (w, x, y, z) about z
+        r = fig.quat_rotation("t", "q", [math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)])
+        want = [[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]]
+        for got_row, want_row in zip(r.tolist(), want):
+            for got, w in zip(got_row, want_row):
+                self.assertAlmostEqual(got, w, places=12)
+        with self.assertRaises(fig.InputError):
+            fig.quat_rotation("t", "q", [0, 0, 0, 0])
+
     def test_missing_trajectory(self):
         shutil.copytree(work("run"), work("no_trajectory"))
         os.remove(work("no_trajectory", "trajectory.csv"))
