@@ -11,7 +11,7 @@ A run folder's files:
                           velocities, navigator state (required)
   timing.csv              wall-clock time of each stage per cycle (0 where it did not run)
   paths.json              the global paths, [{t, waypoints: [[x, y, z], ...]}, ...]
-  world.json              the world's geoms posed in W (WorldJson, sim/include/dwa3d/sim/report/
+  world.json              the world's geoms posed in W (WorldJson, sim/include/report/dwa3d/sim/report/
                           replay.h): the arena, obstacles, moving obstacles at their start
   scenario.effective.yaml start pose, mission goals, v_max_x_mps, navigator period, goal radius
 A missing optional file (the last four) leaves its layer out, with a warning on stderr.

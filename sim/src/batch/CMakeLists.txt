@@ -17,4 +17,5 @@ add_library(dwa3d_sim_batch STATIC child_process.cc sweep_file.cc manifest.cc re
 target_link_libraries(dwa3d_sim_batch PUBLIC dwa3d_sim_core dwa3d_sim_world
   nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
 target_compile_definitions(dwa3d_sim_batch PRIVATE DWA3D_VERSION="${DWA3D_VERSION}")
+target_include_directories(dwa3d_sim_batch PUBLIC ${DWA3D_SIM_INCLUDE}/batch)
 dwa3d_target_options(dwa3d_sim_batch)

@@ -3,4 +3,5 @@
 add_library(dwa3d_sim_report replay.cc report.cc)
 target_link_libraries(dwa3d_sim_report PUBLIC dwa3d_sim_core dwa3d_sim_run dwa3d_sim_world
   dwa3d::planner nlohmann_json::nlohmann_json)
+target_include_directories(dwa3d_sim_report PUBLIC ${DWA3D_SIM_INCLUDE}/report)
 dwa3d_target_options(dwa3d_sim_report)

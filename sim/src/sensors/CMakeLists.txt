@@ -8,4 +8,5 @@ add_library(dwa3d_sim_sensors
   rangefinder.cc
 )
 target_link_libraries(dwa3d_sim_sensors PUBLIC dwa3d_sim_core embree nlohmann_json::nlohmann_json)
+target_include_directories(dwa3d_sim_sensors PUBLIC ${DWA3D_SIM_INCLUDE}/sensors)
 dwa3d_target_options(dwa3d_sim_sensors)

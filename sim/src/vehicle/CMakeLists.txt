@@ -8,4 +8,5 @@ add_library(dwa3d_sim_vehicle STATIC
   command_file.cc
 )
 target_link_libraries(dwa3d_sim_vehicle PUBLIC dwa3d_sim_core)
+target_include_directories(dwa3d_sim_vehicle PUBLIC ${DWA3D_SIM_INCLUDE}/vehicle)
 dwa3d_target_options(dwa3d_sim_vehicle)

@@ -5,6 +5,8 @@ add_library(dwa3d_sim_world STATIC
   scenario_overrides.cc
   world_builder.cc
 )
-target_link_libraries(dwa3d_sim_world PUBLIC dwa3d_sim_run dwa3d_sim_vehicle dwa3d_sim_sensors dwa3d::planner
+target_link_libraries(dwa3d_sim_world PUBLIC dwa3d_sim_run dwa3d_sim_vehicle dwa3d_sim_sensors
+  dwa3d_sim_render_config dwa3d::planner
   PRIVATE yaml-cpp)
+target_include_directories(dwa3d_sim_world PUBLIC ${DWA3D_SIM_INCLUDE}/world)
 dwa3d_target_options(dwa3d_sim_world)
