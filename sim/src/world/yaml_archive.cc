@@ -22,8 +22,8 @@ std::string FormatDouble(double v) {
   const std::string where = ctx.override_mode ? std::string("--set") : ctx.source;
   const std::string message =
       OneLine(where + ":" + std::to_string(line) + ": " + key + ": " + reason);
-  ctx.raise(message);
-  throw std::logic_error(message);  // raise always throws
+  if (ctx.raise) ctx.raise(message);
+  throw std::runtime_error(message);  // raise throws the reader's own type; this only without one
 }
 
 YAML::Mark MarkAt(const YAML::Node& node, const std::string& dotted) {

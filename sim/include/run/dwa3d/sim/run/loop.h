@@ -5,11 +5,13 @@
 // Each part owns its state and is tested alone (tests/sim/run/test_loop.cc). Not thread-safe.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dwa3d/localization/height_fusion.h"
