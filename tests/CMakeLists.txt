@@ -50,9 +50,10 @@ set_tests_properties(planner.consumer PROPERTIES LABELS integration TIMEOUT 300)
 # Lint: every C++ source formatted by .clang-format (tools/check_format.sh --fix repairs it).
 add_test(NAME lint.format COMMAND bash ${DWA3D_SOURCE_DIR}/tools/check_format.sh)
 set_tests_properties(lint.format PROPERTIES LABELS lint TIMEOUT 300)
-# Lint: docs/parameters.md's tables are what the structs' Serialize say (dwa3d-plan --parameters).
+# Lint: docs/parameters.md's tables are what the structs' Serialize say (dwa3d-plan --parameters,
+# dwa3d-sim parameters).
 if(TARGET dwa3d-plan)
   add_test(NAME lint.parameters COMMAND bash ${DWA3D_SOURCE_DIR}/tools/check_parameters_doc.sh
-    $<TARGET_FILE:dwa3d-plan>)
+    $<TARGET_FILE:dwa3d-plan> $<TARGET_FILE:dwa3d-sim>)
   set_tests_properties(lint.parameters PROPERTIES LABELS lint TIMEOUT 60)
 endif()

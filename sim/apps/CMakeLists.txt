@@ -10,6 +10,7 @@ add_executable(dwa3d-sim
   sweep_command.cc
   merge_command.cc
   report_command.cc
+  parameters_command.cc
 )
 target_link_libraries(dwa3d-sim PRIVATE dwa3d_sim_vehicle dwa3d_sim_sensors dwa3d_sim_world
   dwa3d_sim_run dwa3d_sim_batch dwa3d_sim_render dwa3d_sim_report CLI11::CLI11 nlohmann_json::nlohmann_json)

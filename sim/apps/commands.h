@@ -61,6 +61,7 @@ void AddSuiteCommand(CLI::App& app, int& exit_code);
 void AddSweepCommand(CLI::App& app, int& exit_code);
 void AddMergeCommand(CLI::App& app, int& exit_code);
 void AddReportCommand(CLI::App& app, int& exit_code);
+void AddParametersCommand(CLI::App& app, int& exit_code);
 // The report step at the end of suite and sweep: writes DIR/report (report/report.h) and says
 // where on stdout; a failure is one line on stderr and never changes the caller's exit code.
 void WriteReportAtEnd(const std::string& dir, const char* command);

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   dwa3d::sim::apps::AddSweepCommand(app, exit_code);
   dwa3d::sim::apps::AddMergeCommand(app, exit_code);
   dwa3d::sim::apps::AddReportCommand(app, exit_code);
+  dwa3d::sim::apps::AddParametersCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

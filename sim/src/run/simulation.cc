@@ -89,7 +89,8 @@ void SimulationConfig::Validate() const {
   vehicle.Validate();
   lidar.Validate();
   rangefinder.Validate();
-  localization.Validate();
+  const ValidationReport loc = localization.Validate();
+  Require(loc.ok(), "localization", loc.ok() ? "" : loc.errors.front().ToString());
   faults.Validate();
   for (const auto& m : movers) m.script.Validate();
 }

@@ -7,6 +7,8 @@ add_library(dwa3d_sim_sensors
   odometry.cc
   rangefinder.cc
 )
-target_link_libraries(dwa3d_sim_sensors PUBLIC dwa3d_sim_core embree nlohmann_json::nlohmann_json)
+# The planner for its parameter descriptions only (param_info.h, validation.h: header-only).
+target_link_libraries(dwa3d_sim_sensors PUBLIC dwa3d_sim_core dwa3d::planner embree
+  nlohmann_json::nlohmann_json)
 target_include_directories(dwa3d_sim_sensors PUBLIC ${DWA3D_SIM_INCLUDE}/sensors)
 dwa3d_target_options(dwa3d_sim_sensors)

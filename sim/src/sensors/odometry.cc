@@ -6,28 +6,22 @@
 #include "dwa3d/sim/sensors/faults.h"
 
 namespace dwa3d::sim::sensors {
-namespace {
 
-void RequireIntensity(double v, const char* field) {
-  if (!std::isfinite(v) || v < 0.0) {
-    throw SensorConfigError(std::string("localization: ") + field + " must be finite and >= 0");
-  }
+const char* ToString(LocalizationMode mode) {
+  return mode == LocalizationMode::kDrift ? "drift" : "ground_truth";
 }
 
-}  // namespace
-
-void LocalizationConfig::Validate() const {
-  RequireIntensity(drift_xy_m_per_sqrt_s, "drift_xy_m_per_sqrt_s");
-  RequireIntensity(drift_z_m_per_sqrt_s, "drift_z_m_per_sqrt_s");
-  RequireIntensity(drift_yaw_rad_per_sqrt_s, "drift_yaw_rad_per_sqrt_s");
-  if (!(fusion_weight >= 0.0 && fusion_weight <= 1.0)) {
-    throw SensorConfigError("localization: fusion_weight must be in [0, 1]");
-  }
+ValidationReport LocalizationConfig::Validate() const {
+  LocalizationConfig copy = *this;
+  CheckRanges ranges(/*limits=*/true);
+  copy.Serialize(&ranges);
+  return std::move(ranges.report);
 }
 
 OdometryEmulator::OdometryEmulator(const LocalizationConfig& config, std::uint64_t seed)
     : config_(config), rng_(StreamSeed(seed, "odometry/drift", 0.0)) {
-  config_.Validate();
+  const ValidationReport report = config_.Validate();
+  if (!report.ok()) throw SensorConfigError("localization." + report.errors.front().ToString());
 }
 
 void OdometryEmulator::AdvanceTo(double t_s) {

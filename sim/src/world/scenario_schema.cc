@@ -42,7 +42,6 @@ constexpr double kMaxArenaVoxels = 2.5e7;   // arena volume / resolution^3 (clea
 constexpr double kMaxTimeLimit_s = 3600.0;  // simulated time of one run
 constexpr double kMaxAngle_rad = 100.0;     // yaw angles (about 16 turns)
 constexpr double kMaxWind_mps = 50.0;       // constant wind, gusts, random gusts (each)
-constexpr double kMaxDrift = 1.0;           // odometry drift, per sqrt(s)
 // ---- enums -------------------------------------------------------------------------------------
 
 constexpr EnumName<ObstacleType> kObstacleTypes[] = {
@@ -63,8 +62,6 @@ constexpr EnumName<ArenaType> kArenaTypes[] = {
     {"none", ArenaType::kNone}, {"box", ArenaType::kBox}, {"tunnel", ArenaType::kTunnel}};
 constexpr EnumName<DwaPreset> kPresets[] = {{"lateral", DwaPreset::kLateral},
                                             {"vertical", DwaPreset::kVertical}};
-constexpr EnumName<LocalizationMode> kLocModes[] = {
-    {"ground_truth", LocalizationMode::kGroundTruth}, {"drift", LocalizationMode::kDrift}};
 constexpr EnumName<AvoidanceSide> kSides[] = {{"none", AvoidanceSide::kNone},
                                               {"over", AvoidanceSide::kOver},
                                               {"under", AvoidanceSide::kUnder},
@@ -472,16 +469,8 @@ void VisitWind(V& v, vehicle::WindConfig& w) {
 
 template <class V>
 void VisitLocalization(V& v, LocalizationConfig& l) {
-  v.Enum("mode", &l.mode, kLocModes);
-  v.Field("drift_xy_m_per_sqrt_s", &l.drift_xy_m_per_sqrt_s);
-  v.Field("drift_z_m_per_sqrt_s", &l.drift_z_m_per_sqrt_s);
-  v.Field("drift_yaw_rad_per_sqrt_s", &l.drift_yaw_rad_per_sqrt_s);
-  v.Field("height_fusion", &l.height_fusion);
-  v.Field("fusion_weight", &l.fusion_weight);
-  v.Check(l.drift_xy_m_per_sqrt_s >= 0.0, "drift_xy_m_per_sqrt_s", "must be >= 0");
-  v.Check(l.drift_z_m_per_sqrt_s >= 0.0, "drift_z_m_per_sqrt_s", "must be >= 0");
-  v.Check(l.drift_yaw_rad_per_sqrt_s >= 0.0, "drift_yaw_rad_per_sqrt_s", "must be >= 0");
-  v.Check(l.fusion_weight >= 0.0 && l.fusion_weight <= 1.0, "fusion_weight", "must be in [0, 1]");
+  ParamArchive<V> archive(v);
+  l.Serialize(&archive);
 }
 
 // The closed loop's faults (sensors::LoopFaults; the LiDAR's own are sensors.lidar.faults).
@@ -866,12 +855,6 @@ void CheckLimits(const Scenario& s, const R& at) {
   if (w.random.enabled && w.random.speed_max_mps > kMaxWind_mps) {
     at.Fail("wind.random.speed_max_mps", "must be at most 50 m/s");
   }
-  const LocalizationConfig& l = s.localization;
-  for (const auto& [key, v] : {std::pair{"drift_xy_m_per_sqrt_s", l.drift_xy_m_per_sqrt_s},
-                               std::pair{"drift_z_m_per_sqrt_s", l.drift_z_m_per_sqrt_s},
-                               std::pair{"drift_yaw_rad_per_sqrt_s", l.drift_yaw_rad_per_sqrt_s}}) {
-    if (v > kMaxDrift) at.Fail(std::string("localization.") + key, "must be at most 1 per sqrt(s)");
-  }
 }
 
 }  // namespace
@@ -913,10 +896,8 @@ Scenario ParseDocument(const YAML::Node& doc, const Context& ctx) {
   } catch (const sensors::SensorConfigError& e) {
     located.Fail("sensors.rangefinder", e.what());
   }
-  try {
-    s.localization.Validate();  // the run module's own check (e.g. infinite intensities)
-  } catch (const sensors::SensorConfigError& e) {
-    located.Fail("localization", e.what());
+  for (const Problem& p : s.localization.Validate().errors) {
+    located.Fail("localization." + p.key, p.reason);
   }
   try {
     s.faults.Validate();

@@ -102,15 +102,24 @@ TEST(Odometry, TimeIsSimulatedAndMonotonic) {
 }
 
 TEST(Odometry, ConfigIsValidated) {
+  EXPECT_TRUE(Drift().Validate().ok());
   LocalizationConfig c = Drift();
   c.drift_z_m_per_sqrt_s = -1;
-  EXPECT_THROW(c.Validate(), SensorConfigError);
+  ASSERT_EQ(c.Validate().errors.size(), 1u);
+  EXPECT_EQ(c.Validate().errors[0].key, "drift_z_m_per_sqrt_s");
+  EXPECT_EQ(c.Validate().errors[0].reason, "must be in [0, 1], got -1");
   c = Drift();
   c.drift_xy_m_per_sqrt_s = std::numeric_limits<double>::infinity();
-  EXPECT_THROW(OdometryEmulator(c, 1), SensorConfigError);
+  EXPECT_EQ(c.Validate().errors.at(0).key, "drift_xy_m_per_sqrt_s");
+  try {
+    OdometryEmulator(c, 1);
+    FAIL() << "an infinite drift was accepted";
+  } catch (const SensorConfigError& e) {
+    EXPECT_STREQ(e.what(), "localization.drift_xy_m_per_sqrt_s: must be a finite number");
+  }
   c = Drift();
   c.fusion_weight = 1.1;
-  EXPECT_THROW(c.Validate(), SensorConfigError);
+  EXPECT_EQ(c.Validate().errors.at(0).key, "fusion_weight");
 }
 
 }  // namespace

@@ -17,9 +17,13 @@
 #include <cstdint>
 #include <random>
 
+#include "dwa3d/param_info.h"
+#include "dwa3d/validation.h"
+
 namespace dwa3d::sim::sensors {
 
-enum class LocalizationMode { kGroundTruth, kDrift };  // "ground_truth", "drift"
+enum class LocalizationMode { kGroundTruth, kDrift };
+const char* ToString(LocalizationMode mode);  // "ground_truth", "drift"
 
 // The closed loop's localization (the scenario's `localization:` section). kDrift: this emulator;
 // with height_fusion, the paper's fusion with the downward rangefinder
@@ -32,8 +36,34 @@ struct LocalizationConfig {
   bool height_fusion = true;
   double fusion_weight = 0.3;  // w in [0, 1]
 
-  // Throws SensorConfigError naming the field.
-  void Validate() const;
+  // Every field once (param_info.h): the scenario's `localization` keys, their ranges, and the
+  // generated reference (docs/parameters.md). The drift ranges are a choice: 1 m/sqrt(s) is 50x
+  // the default, far past any LiDAR odometry worth flying.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(ParamInfo{"mode", "",
+                       "ground_truth: the navigator gets the true pose; drift: this "
+                       "emulator's estimate"},
+             &mode);
+    a->Visit(ParamInfo{"drift_xy_m_per_sqrt_s", "m/sqrt(s)",
+                       "random-walk intensity of the x and the y drift, each", 0.0, 1.0},
+             &drift_xy_m_per_sqrt_s);
+    a->Visit(
+        ParamInfo{"drift_z_m_per_sqrt_s", "m/sqrt(s)",
+                  "random-walk intensity of the z drift (0.2 m at 1 sigma after 100 s)", 0.0, 1.0},
+        &drift_z_m_per_sqrt_s);
+    a->Visit(ParamInfo{"drift_yaw_rad_per_sqrt_s", "rad/sqrt(s)",
+                       "random-walk intensity of the yaw drift", 0.0, 1.0},
+             &drift_yaw_rad_per_sqrt_s);
+    a->Visit(ParamInfo{"height_fusion", "",
+                       "drift: fuse z with the downward rangefinder (the paper's height fusion)"},
+             &height_fusion);
+    a->Visit(
+        ParamInfo{"fusion_weight", "", "w: the odometry's share of each z increment", 0.0, 1.0},
+        &fusion_weight);
+  }
+  // The ranges of Serialize; keys as there.
+  ValidationReport Validate() const;
 };
 
 struct OdometryDrift {
@@ -43,7 +73,7 @@ struct OdometryDrift {
 
 class OdometryEmulator {
  public:
-  // Throws SensorConfigError when config.Validate() fails. The drift is zero at t = 0.
+  // Throws SensorConfigError when config.Validate() finds a problem. The drift is zero at t = 0.
   OdometryEmulator(const LocalizationConfig& config, std::uint64_t seed);
 
   // Advances the random walk to t_s (simulated time). t_s equal to the last time draws nothing;
@@ -64,3 +94,11 @@ class OdometryEmulator {
 };
 
 }  // namespace dwa3d::sim::sensors
+
+namespace dwa3d {
+template <>
+struct EnumValues<sim::sensors::LocalizationMode> {
+  static constexpr sim::sensors::LocalizationMode kAll[] = {
+      sim::sensors::LocalizationMode::kGroundTruth, sim::sensors::LocalizationMode::kDrift};
+};
+}  // namespace dwa3d
