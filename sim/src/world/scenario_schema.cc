@@ -68,11 +68,6 @@ constexpr EnumName<AvoidanceSide> kSides[] = {{"none", AvoidanceSide::kNone},
                                               {"beside", AvoidanceSide::kBeside},
                                               {"through", AvoidanceSide::kThrough}};
 
-template <class E>
-const auto& PlannerEnumTable() {
-  return archive::PlannerEnumTable<E>();
-}
-
 // ---- visitors (one list of keys per struct) ----------------------------------------------------
 
 // MuJoCo 2.2's OBJ reader reads outside its buffers for a face index past the file's vertices,
