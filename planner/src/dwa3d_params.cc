@@ -116,10 +116,7 @@ ValidationReport Validate(const Dwa3dParams& p) {
   ValidationReport r;
   auto err = [&r](const std::string& field, const std::string& reason) { r.Error(field, reason); };
   // Each field's own range (Serialize), then what involves several fields.
-  Dwa3dParams copy = p;
-  CheckRanges ranges(/*limits=*/false);
-  copy.Serialize(&ranges);
-  r.errors = std::move(ranges.report.errors);
+  r.errors = RangeReport(p, /*limits=*/false).errors;
   if (!r.ok()) return r;
   if (std::abs(p.alpha + p.beta + p.gamma - 1.0) > 1e-6) {
     err("alpha+beta+gamma", "must sum to 1, got " + Num(p.alpha + p.beta + p.gamma));
@@ -138,9 +135,7 @@ ValidationReport Validate(const Dwa3dParams& p) {
     err("cast_backend", "must be dense or octomap");
   }
   if (!r.ok()) return r;
-  CheckRanges limits(/*limits=*/true);
-  copy.Serialize(&limits);
-  r.errors = std::move(limits.report.errors);
+  r.errors = RangeReport(p).errors;
   if (!r.ok()) return r;
   CheckSizeLimits(p, err);
   if (!r.ok()) return r;

@@ -72,10 +72,7 @@ ValidationReport NavigatorParams::Validate() const {
   r.Merge("map", map.Validate());
   r.Merge("global", global.Validate());
   if (r.ok()) r.Merge("global", CheckGridSize(global, map.resolution_m));
-  NavigatorParams copy = *this;
-  CheckRanges ranges(/*limits=*/true);
-  copy.Serialize(&ranges);
-  r.Merge("", ranges.report);
+  r.Merge("", RangeReport(*this));
   return r;
 }
 

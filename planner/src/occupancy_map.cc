@@ -124,10 +124,7 @@ bool ParseMapInsertion(const std::string& text, MapInsertion* out) {
 }
 
 ValidationReport OccupancyMapParams::Validate() const {
-  OccupancyMapParams copy = *this;
-  CheckRanges ranges(/*limits=*/true);
-  copy.Serialize(&ranges);
-  ValidationReport r = std::move(ranges.report);
+  ValidationReport r = RangeReport(*this);
   if (r.ok() && !(occupancy_threshold > clamp_min && occupancy_threshold < clamp_max)) {
     r.Error("occupancy_threshold", "must lie between clamp_min and clamp_max");
   }

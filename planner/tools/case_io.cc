@@ -126,6 +126,7 @@ class JsonParams {
       Fail(Key(info.old_name), std::string("renamed to ") + info.name + " (names carry units)");
     }
     const auto it = j_.find(info.name);
+    if (it == j_.end() && info.required) Fail(Key(info.name), "missing");
     return it == j_.end() ? nullptr : &*it;
   }
   const json& j_;

@@ -84,15 +84,8 @@ vehicle::WindConfig MakeWind(const FlyOptions& o) {
     wind.random.speed_max_mps = o.random_gusts[1];
     wind.random.seed = o.seed;
   }
-  try {
-    wind.Validate();
-  } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("wind options: ") + e.what());
-  }
-  // The scenario's wind limit (docs/hardening.md, "Limits").
-  bool calm = wind.constant_W_mps.norm() <= 50.0 && wind.random.speed_max_mps <= 50.0;
-  for (const auto& g : wind.gusts) calm = calm && g.amplitude_W_mps.norm() <= 50.0;
-  if (!calm) throw InputError("wind options: every wind speed must be at most 50 m/s");
+  const ValidationReport report = wind.Validate();
+  if (!report.ok()) throw InputError("wind options: " + report.errors.front().ToString());
   return wind;
 }
 

@@ -6,7 +6,11 @@
 
 #include "commands.h"
 #include "dwa3d/param_info.h"
+#include "dwa3d/sim/sensors/faults.h"
+#include "dwa3d/sim/sensors/lidar.h"
 #include "dwa3d/sim/sensors/odometry.h"
+#include "dwa3d/sim/sensors/rangefinder.h"
+#include "dwa3d/sim/vehicle/disturbances.h"
 
 namespace dwa3d::sim::apps {
 namespace {
@@ -25,7 +29,25 @@ void AddParametersCommand(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "parameters", "print the reference of the simulator's scenario sections (Markdown)");
   cmd->callback([&exit_code] {
-    std::cout << Table("`localization` (scenario)", sensors::LocalizationConfig{});
+    // In the scenario's order. A list's table describes each of its elements.
+    std::cout << Table(
+                     "`sensors.lidar` (scenario; also the LiDAR config file of `dwa3d-sim lidar`)",
+                     sensors::Os0Config{})
+              << "\nBeside these: `beam_metadata`, an Ouster metadata file (its 32 beams).\n\n"
+              << Table("`sensors.lidar.faults`", sensors::LidarFaults{}) << "\n"
+              << Table("`sensors.lidar.faults.dust[]`", sensors::DustVolume{}) << "\n"
+              << Table("`sensors.lidar.faults.outages[]`", sensors::TimeInterval{}) << "\n"
+              << Table("`sensors.lidar.faults.reduced_rates[]`", sensors::ReducedRate{}) << "\n"
+              << Table("`sensors.rangefinder`", sensors::RangefinderConfig{}) << "\n"
+              << Table("`wind`", vehicle::WindConfig{}) << "\n"
+              << Table("`wind.gusts[]`", vehicle::DiscreteGust{}) << "\n"
+              << Table("`wind.random`", vehicle::RandomGustConfig{}) << "\n"
+              << Table("`wind.region`", vehicle::WindRegion{}) << "\n"
+              << Table("`localization`", sensors::LocalizationConfig{}) << "\n"
+              << Table("`faults.lidar_frozen[]`", sensors::LidarFrozen{}) << "\n"
+              << Table("`faults.pose[]`", sensors::PoseFault{}) << "\n"
+              << Table("`faults.rangefinder_stuck[]`", sensors::TimeInterval{}) << "\n"
+              << Table("`faults.planner_overruns[]`", sensors::PlannerOverrun{});
     exit_code = 0;
   });
 }

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <typeinfo>
 
 namespace dwa3d::fuzz {
@@ -48,10 +49,18 @@ bool ExpectOnly(const char* harness, F&& f) {
 }
 
 // What a loader returned passes its own Validate() (the loaders promise validated results).
+// Validate() either returns a ValidationReport or throws.
 template <typename T>
 void ExpectValid(const char* harness, const T& value) {
   try {
-    value.Validate();
+    if constexpr (std::is_void_v<decltype(value.Validate())>) {
+      value.Validate();
+    } else {
+      const auto report = value.Validate();
+      if (!report.ok()) {
+        Finding(harness, "an accepted input fails Validate(): " + report.Summary("Validate"));
+      }
+    }
   } catch (const std::exception& e) {
     Finding(harness, std::string("an accepted input fails Validate(): ") + e.what());
   }

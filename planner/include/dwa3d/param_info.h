@@ -6,13 +6,16 @@
 // checks of Validate() (CheckRanges below) and the generated reference (docs/parameters.md,
 // dwa3d-plan --parameters). An Archive provides
 //   template <class T> void Visit(const ParamInfo& info, T* value);
-// for T = double, int, bool and the enums with EnumValues (below).
+// for T = double, int, bool, Eigen::Vector3d (a range applies to each component) and the enums
+// with EnumValues (below).
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dwa3d/validation.h"
@@ -30,7 +33,15 @@ struct ParamInfo {
   // A planner limit beyond the range (the work or memory of one plan; docs/hardening.md).
   double limit = std::numeric_limits<double>::infinity();
   const char* old_name = nullptr;  // the key before it carried its unit: refused, naming `name`
+  bool required = false;           // readers of files refuse a document without the key
+  bool infinity_ok = false;        // +inf is a value (".inf": a gust that never ends)
 };
+
+// `info`, required (list elements whose fields have no sensible default: an interval's ends).
+inline ParamInfo Required(ParamInfo info) {
+  info.required = true;
+  return info;
+}
 
 // Every value of an enum, for the archives (specialised beside each enum that a struct
 // serializes, with ToString(E) giving each value's text).
@@ -62,7 +73,9 @@ inline std::string RangeText(const ParamInfo& info) {
 // What is wrong with `v` for `info` ("" when nothing): non-finite, outside the range, past the
 // limit. The messages name the range as the Table gives it.
 inline std::string RangeProblem(const ParamInfo& info, double v) {
-  if (!std::isfinite(v)) return "must be a finite number";
+  if (!std::isfinite(v) && !(info.infinity_ok && v > 0)) {
+    return info.infinity_ok ? "must be a number or +inf" : "must be a finite number";
+  }
   const bool low = info.min_exclusive ? !(v > info.min) : !(v >= info.min);
   const bool high = info.max_exclusive ? !(v < info.max) : !(v <= info.max);
   if (low || high) {
@@ -93,6 +106,17 @@ class CheckRanges {
     double d = *v;
     Visit(info, &d);
   }
+  void Visit(const ParamInfo& info, Eigen::Vector3d* v) {
+    for (int k = 0; k < 3; ++k) {
+      double c = (*v)[k];
+      const std::size_t before = report.errors.size();
+      Visit(info, &c);
+      if (report.errors.size() != before) {
+        report.errors.back().reason += " (component " + std::to_string(k) + ")";
+        return;
+      }
+    }
+  }
   template <class T>
   void Visit(const ParamInfo&, T*) {}  // bools and enums: any value is in range
 
@@ -101,6 +125,15 @@ class CheckRanges {
  private:
   bool limits_;
 };
+
+// CheckRanges over `value`'s Serialize (Serialize visits through a non-const this: hence the
+// copy).
+template <class T>
+ValidationReport RangeReport(T value, bool limits = true) {
+  CheckRanges ranges(limits);
+  value.Serialize(&ranges);
+  return std::move(ranges.report);
+}
 
 // The archive of the generated reference: one Markdown table row per field, "| key | unit |
 // default | range | meaning |", the default being the value visited (Serialize a
@@ -111,6 +144,11 @@ class MarkdownRows {
   void Visit(const ParamInfo& info, bool* v) { Row(info, *v ? "true" : "false", "true, false"); }
   void Visit(const ParamInfo& info, int* v) {
     Row(info, std::to_string(*v), "whole numbers, " + Range(info));
+  }
+  void Visit(const ParamInfo& info, Eigen::Vector3d* v) {
+    Row(info,
+        "[" + ParamNumber(v->x()) + ", " + ParamNumber(v->y()) + ", " + ParamNumber(v->z()) + "]",
+        RangeText(info) == "any" ? "3 numbers" : "3 numbers, each " + Range(info));
   }
   template <class E>
   void Visit(const ParamInfo& info, E* v) {
@@ -131,7 +169,7 @@ class MarkdownRows {
   }
   void Row(const ParamInfo& info, const std::string& value, const std::string& range) {
     rows += std::string("| `") + info.name + "` | " + (*info.unit ? info.unit : "") + " | " +
-            value + " | " + range + " | " + info.doc +
+            (info.required ? "required" : value) + " | " + range + " | " + info.doc +
             (info.old_name ? std::string(" (was `") + info.old_name + "`)" : std::string()) +
             " |\n";
   }

@@ -16,7 +16,8 @@ struct Problem {
   std::string ToString() const { return key + ": " + reason; }
 };
 
-struct ValidationReport {
+// [[nodiscard]]: a Validate() whose report is dropped checks nothing.
+struct [[nodiscard]] ValidationReport {
   std::vector<Problem> errors;        // the struct cannot be used
   std::vector<std::string> warnings;  // usable, but a rule of the paper does not hold (named)
 

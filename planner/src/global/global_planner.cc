@@ -77,10 +77,7 @@ ValidationReport GlobalPlannerParams::Validate() const {
         "range_m", "must be 0 (OMPL's choice) or in [0.01, 1e4] m");
   // The ranges (Serialize) are choices (docs/hardening.md, "Global plans"): far beyond any
   // flight, short of what would hang the search or overflow its arithmetic.
-  GlobalPlannerParams copy = *this;
-  CheckRanges ranges(/*limits=*/true);
-  copy.Serialize(&ranges);
-  e.Merge("", ranges.report);
+  e.Merge("", RangeReport(*this));
   check(k_length > 0.0 || k_height > 0.0, "k_length", "k_length and k_height cannot both be 0");
   check(bounds_W.min().allFinite() && bounds_W.max().allFinite(), "bounds", "must be finite");
   check((bounds_W.max().array() > bounds_W.min().array()).all(), "bounds",

@@ -84,14 +84,16 @@ void SimulationConfig::Validate() const {
               clearance_tolerance_m <= 0.05,
           "clearance_tolerance_m", "must be in [0, 0.05] m");
   Require(Positive(stuck_after_s), "stuck_after_s", "must be finite and > 0");
-  const ValidationReport nav = navigator.Validate();
-  Require(nav.ok(), "navigator", nav.ok() ? "" : nav.errors.front().ToString());
+  // The parts' reports: the first error of each, under the part's name.
+  const auto part = [](const char* name, const ValidationReport& r) {
+    Require(r.ok(), name, r.ok() ? "" : r.errors.front().ToString());
+  };
+  part("navigator", navigator.Validate());
   vehicle.Validate();
-  lidar.Validate();
-  rangefinder.Validate();
-  const ValidationReport loc = localization.Validate();
-  Require(loc.ok(), "localization", loc.ok() ? "" : loc.errors.front().ToString());
-  faults.Validate();
+  part("lidar", lidar.Validate());
+  part("rangefinder", rangefinder.Validate());
+  part("localization", localization.Validate());
+  part("faults", faults.Validate());
   for (const auto& m : movers) m.script.Validate();
 }
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <utility>
 
 namespace dwa3d::sim::sensors {
 namespace {
@@ -16,85 +17,54 @@ std::uint64_t SplitMix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-void RequireFinite(double v, const std::string& field) {
-  if (!std::isfinite(v)) throw SensorConfigError(field + " must be finite");
+// The ranges of `element`'s Serialize, below `key` ("dust.0"), and its interval rule.
+template <class T>
+void CheckElement(ValidationReport* report, const std::string& key, const T& element) {
+  const ValidationReport ranges = RangeReport(element);
+  report->Merge(key, ranges);
+  if constexpr (requires { element.end_s; }) {
+    if (ranges.ok() && element.end_s < element.start_s) {
+      report->Error(key + ".end_s", "must not be before start_s");
+    }
+  }
 }
 
-void RequireProbability(double p, const std::string& field) {
-  RequireFinite(p, field);
-  if (p < 0.0 || p > 1.0) throw SensorConfigError(field + " must be in [0, 1]");
-}
-
-void RequireInterval(double start_s, double end_s, const std::string& field) {
-  RequireFinite(start_s, field + ".start_s");
-  RequireFinite(end_s, field + ".end_s");
-  if (end_s < start_s) throw SensorConfigError(field + ": end_s must not be before start_s");
+template <class T>
+void CheckList(ValidationReport* report, const char* list, const std::vector<T>& elements) {
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    CheckElement(report, std::string(list).append(".").append(std::to_string(i)), elements[i]);
+  }
 }
 
 }  // namespace
 
-void LidarFaults::Validate() const {
-  RequireFinite(range_sigma_m, "range_sigma_m");
-  if (range_sigma_m < 0.0) throw SensorConfigError("range_sigma_m must not be negative");
-  RequireProbability(dropout_probability, "dropout_probability");
-  RequireFinite(grazing_angle_rad, "grazing_angle_rad");
-  if (grazing_angle_rad < 0.0 || grazing_angle_rad > std::numbers::pi / 2) {
-    throw SensorConfigError("grazing_angle_rad must be in [0, pi/2]");
-  }
-  RequireProbability(grazing_dropout_probability, "grazing_dropout_probability");
-  for (size_t i = 0; i < dust.size(); ++i) {
-    const std::string f = std::string("dust[").append(std::to_string(i)) + "]";
-    if (!dust[i].min_W.allFinite() || !dust[i].max_W.allFinite()) {
-      throw SensorConfigError(f + ": min and max must be finite");
-    }
-    if ((dust[i].max_W.array() < dust[i].min_W.array()).any()) {
-      throw SensorConfigError(f + ": max must not be below min");
-    }
-    RequireFinite(dust[i].extinction_per_m, f + ".extinction_per_m");
-    if (dust[i].extinction_per_m < 0.0) {
-      throw SensorConfigError(f + ".extinction_per_m must not be negative");
+ValidationReport LidarFaults::Validate() const {
+  ValidationReport report = RangeReport(*this);
+  CheckList(&report, "dust", dust);
+  for (std::size_t i = 0; i < dust.size(); ++i) {
+    if (dust[i].min_W.allFinite() && dust[i].max_W.allFinite() &&
+        !(dust[i].max_W.array() > dust[i].min_W.array()).all()) {
+      report.Error("dust." + std::to_string(i) + ".max_W", "must exceed min_W");
     }
   }
-  for (size_t i = 0; i < outages.size(); ++i) {
-    RequireInterval(outages[i].start_s, outages[i].end_s,
-                    std::string("outages[").append(std::to_string(i)) + "]");
-  }
-  for (size_t i = 0; i < reduced_rates.size(); ++i) {
-    const std::string f = std::string("reduced_rates[").append(std::to_string(i)) + "]";
-    RequireInterval(reduced_rates[i].start_s, reduced_rates[i].end_s, f);
-    if (reduced_rates[i].keep_every_n < 1) {
-      throw SensorConfigError(f + ".keep_every_n must be at least 1");
-    }
-  }
+  CheckList(&report, "outages", outages);
+  CheckList(&report, "reduced_rates", reduced_rates);
+  return report;
 }
 
-void LoopFaults::Validate() const {
-  auto name = [](const char* list, size_t i) {
-    return std::string(list).append("[").append(std::to_string(i)).append("]");
-  };
-  for (size_t i = 0; i < lidar_frozen.size(); ++i) {
-    RequireInterval(lidar_frozen[i].start_s, lidar_frozen[i].end_s, name("lidar_frozen", i));
-  }
-  for (size_t i = 0; i < pose.size(); ++i) {
-    RequireInterval(pose[i].start_s, pose[i].end_s, name("pose", i));
-    if (!pose[i].offset_W.allFinite()) {
-      throw SensorConfigError(name("pose", i) + ".offset_W must be finite");
-    }
-    if (pose[i].offset_W.norm() > 100.0) {  // a choice: a jump, not a teleport
-      throw SensorConfigError(name("pose", i) + ".offset_W must be at most 100 m long");
+ValidationReport LoopFaults::Validate() const {
+  ValidationReport report;
+  CheckList(&report, "lidar_frozen", lidar_frozen);
+  CheckList(&report, "pose", pose);
+  for (std::size_t i = 0; i < pose.size(); ++i) {
+    if (pose[i].offset_W.allFinite() &&
+        pose[i].offset_W.norm() > 100.0) {  // a jump, not a teleport
+      report.Error("pose." + std::to_string(i) + ".offset_W", "must be at most 100 m long");
     }
   }
-  for (size_t i = 0; i < rangefinder_stuck.size(); ++i) {
-    RequireInterval(rangefinder_stuck[i].start_s, rangefinder_stuck[i].end_s,
-                    name("rangefinder_stuck", i));
-  }
-  for (size_t i = 0; i < planner_overruns.size(); ++i) {
-    const std::string f = name("planner_overruns", i);
-    RequireInterval(planner_overruns[i].start_s, planner_overruns[i].end_s, f);
-    if (planner_overruns[i].late_cycles < 1 || planner_overruns[i].late_cycles > 100) {
-      throw SensorConfigError(f + ".late_cycles must be in [1, 100]");
-    }
-  }
+  CheckList(&report, "rangefinder_stuck", rangefinder_stuck);
+  CheckList(&report, "planner_overruns", planner_overruns);
+  return report;
 }
 
 std::uint64_t StreamSeed(std::uint64_t seed, std::string_view name, double stamp_s) {

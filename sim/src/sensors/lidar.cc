@@ -108,29 +108,34 @@ BeamIntrinsics LoadOusterBeamIntrinsics(const std::filesystem::path& json_path) 
   return b;
 }
 
-void Os0Config::Validate() const {
-  if (columns != 512 && columns != 1024 && columns != 2048) {
-    throw SensorConfigError(
-        std::string("columns must be 512, 1024 or 2048 (got ").append(std::to_string(columns)) +
-        ")");
+ValidationReport Os0Config::Validate() const {
+  ValidationReport report = RangeReport(*this);
+  if (report.ok()) {
+    if (columns != 512 && columns != 1024 && columns != 2048) {
+      report.Error("columns", "must be 512, 1024 or 2048, got " + std::to_string(columns));
+    }
+    if (rate_hz != 10.0 && rate_hz != 20.0) {
+      report.Error("rate_hz", "must be 10 or 20, got " + ParamNumber(rate_hz));
+    }
+    if (columns == 2048 && rate_hz != 10.0) {
+      report.Error("columns+rate_hz", "2048 columns run only at 10 Hz (as the OS0)");
+    }
+    if (max_range_m <= min_range_m) report.Error("max_range_m", "must exceed min_range_m");
   }
-  if (rate_hz != 10.0 && rate_hz != 20.0) throw SensorConfigError("rate_hz must be 10 or 20");
-  if (columns == 2048 && rate_hz != 10.0) {
-    throw SensorConfigError("2048 columns run only at 10 Hz (as the OS0)");
+  try {
+    beams.Validate();
+    if (rings() != kOs0Channels) {
+      report.Error("beams",
+                   "the OS0-32 has 32 beams; the beam metadata has " + std::to_string(rings()));
+    }
+    if (max_range_m <= beams.origin_to_beam_origin_m) {
+      report.Error("max_range_m", "must exceed lidar_origin_to_beam_origin");
+    }
+  } catch (const SensorConfigError& e) {
+    report.Error("beams", e.what());
   }
-  if (!std::isfinite(min_range_m) || !std::isfinite(max_range_m) || min_range_m < 0.0 ||
-      max_range_m <= min_range_m) {
-    throw SensorConfigError("range limits must be finite with 0 <= min_range_m < max_range_m");
-  }
-  beams.Validate();
-  if (rings() != kOs0Channels) {
-    throw SensorConfigError("the OS0-32 has 32 beams; the beam metadata has " +
-                            std::to_string(rings()));
-  }
-  if (max_range_m <= beams.origin_to_beam_origin_m) {
-    throw SensorConfigError("max_range_m must exceed lidar_origin_to_beam_origin");
-  }
-  faults.Validate();
+  report.Merge("faults", faults.Validate());
+  return report;
 }
 
 Eigen::Isometry3d SensorMotion::At(double dt_s) const {
@@ -145,7 +150,8 @@ Eigen::Isometry3d SensorMotion::At(double dt_s) const {
 
 LidarEmulator::LidarEmulator(const Os0Config& config, std::uint64_t seed)
     : config_(config), seed_(seed) {
-  config_.Validate();
+  const ValidationReport report = config_.Validate();
+  if (!report.ok()) throw SensorConfigError("lidar." + report.errors.front().ToString());
   const int rings = config_.rings(), columns = config_.columns;
   const double n = config_.beams.origin_to_beam_origin_m;
   for (int c = 0; c < columns; ++c) {

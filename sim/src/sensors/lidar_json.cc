@@ -1,12 +1,13 @@
 #include "dwa3d/sim/sensors/lidar_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <string>
+#include <vector>
 
 #include "../one_line.h"
 #include "dwa3d/sim/input_file.h"
@@ -30,11 +31,9 @@ class Reader {
         OneLine(file_ + ": " + (where.empty() ? "" : "key '" + where + "' ") + why));
   }
 
-  void OnlyKeys(std::initializer_list<const char*> keys) const {
+  void OnlyKeys(const std::vector<std::string>& keys) const {
     for (const auto& [k, v] : obj_.items()) {
-      bool known = false;
-      for (const char* allowed : keys) known |= k == allowed;
-      if (!known) Fail("is not a known key", k);
+      if (std::find(keys.begin(), keys.end(), k) == keys.end()) Fail("is not a known key", k);
     }
   }
 
@@ -86,39 +85,75 @@ class Reader {
   std::string path_;
 };
 
+// The archive that collects the keys a struct's Serialize (param_info.h) names, old names
+// included (they get their own message).
+struct KeyNames {
+  std::vector<std::string> keys;
+  template <class V>
+  void Visit(const ParamInfo& info, V*) {
+    keys.emplace_back(info.name);
+    if (info.old_name) keys.emplace_back(info.old_name);
+  }
+};
+
+template <class T>
+std::vector<std::string> KeysOf(T value, std::initializer_list<const char*> also = {}) {
+  KeyNames names;
+  value.Serialize(&names);
+  names.keys.insert(names.keys.end(), also.begin(), also.end());
+  return names.keys;
+}
+
+// A struct's Serialize through a Reader: each key it visits, typed as there (the caller has
+// refused the unknown keys, KeysOf).
+class ParamReader {
+ public:
+  explicit ParamReader(const Reader& r) : r_(r) {}
+  void Visit(const ParamInfo& info, double* v) {
+    if (Has(info)) r_.Number(info.name, *v);
+  }
+  void Visit(const ParamInfo& info, int* v) {
+    if (Has(info)) r_.Integer(info.name, *v);
+  }
+  void Visit(const ParamInfo& info, bool* v) {
+    if (Has(info)) r_.Bool(info.name, *v);
+  }
+  void Visit(const ParamInfo& info, Eigen::Vector3d* v) {
+    if (Has(info)) r_.Vector3(info.name, *v);
+  }
+
+ private:
+  bool Has(const ParamInfo& info) const {
+    if (info.old_name && r_.Get(info.old_name)) {
+      r_.Fail(std::string("is renamed to ") + info.name + " (names carry units)", info.old_name);
+    }
+    if (!r_.Get(info.name) && info.required) r_.Fail("is missing", info.name);
+    return r_.Get(info.name) != nullptr;
+  }
+  const Reader& r_;
+};
+
+template <class T>
+void ReadParams(const Reader& r, T* value) {
+  ParamReader archive(r);
+  value->Serialize(&archive);
+}
+
+template <class T>
+void ReadList(const Reader& r, const char* key, std::vector<T>* list) {
+  r.Each(key, [&](const Reader& e) {
+    e.OnlyKeys(KeysOf(T{}));
+    list->emplace_back();
+    ReadParams(e, &list->back());
+  });
+}
+
 void ReadFaults(const Reader& r, LidarFaults& f) {
-  r.OnlyKeys({"range_noise", "range_sigma_m", "dropout_probability", "grazing_angle_deg",
-              "grazing_dropout_probability", "dust", "outages", "reduced_rates"});
-  r.Bool("range_noise", f.range_noise);
-  r.Number("range_sigma_m", f.range_sigma_m);
-  r.Number("dropout_probability", f.dropout_probability);
-  double grazing_deg = f.grazing_angle_rad * 180.0 / std::numbers::pi;
-  r.Number("grazing_angle_deg", grazing_deg);
-  f.grazing_angle_rad = grazing_deg * std::numbers::pi / 180.0;
-  r.Number("grazing_dropout_probability", f.grazing_dropout_probability);
-  r.Each("dust", [&](const Reader& e) {
-    e.OnlyKeys({"min_W", "max_W", "extinction_per_m"});
-    DustVolume d;
-    e.Vector3("min_W", d.min_W);
-    e.Vector3("max_W", d.max_W);
-    e.Number("extinction_per_m", d.extinction_per_m);
-    f.dust.push_back(d);
-  });
-  r.Each("outages", [&](const Reader& e) {
-    e.OnlyKeys({"start_s", "end_s"});
-    TimeInterval t;
-    e.Number("start_s", t.start_s);
-    e.Number("end_s", t.end_s);
-    f.outages.push_back(t);
-  });
-  r.Each("reduced_rates", [&](const Reader& e) {
-    e.OnlyKeys({"start_s", "end_s", "keep_every_n"});
-    ReducedRate rr;
-    e.Number("start_s", rr.start_s);
-    e.Number("end_s", rr.end_s);
-    e.Integer("keep_every_n", rr.keep_every_n);
-    f.reduced_rates.push_back(rr);
-  });
+  r.OnlyKeys(KeysOf(LidarFaults{}, {"dust", "outages", "reduced_rates"}));
+  ReadParams(r, &f);
+  ReadList(r, "dust", &f.dust);
+  ReadList(r, "outages", &f.outages);
+  ReadList(r, "reduced_rates", &f.reduced_rates);
 }
 
 }  // namespace
@@ -139,13 +174,8 @@ Os0Config LoadOs0ConfigJson(const std::filesystem::path& json_path) {
   }
   Os0Config c;
   const Reader r(root, file, "");
-  r.OnlyKeys({"columns", "rate_hz", "min_range_m", "max_range_m", "motion_distortion",
-              "beam_metadata", "faults"});
-  r.Integer("columns", c.columns);
-  r.Number("rate_hz", c.rate_hz);
-  r.Number("min_range_m", c.min_range_m);
-  r.Number("max_range_m", c.max_range_m);
-  r.Bool("motion_distortion", c.motion_distortion);
+  r.OnlyKeys(KeysOf(Os0Config{}, {"beam_metadata", "faults"}));
+  ReadParams(r, &c);
   if (const json* beams = r.Get("beam_metadata")) {
     if (!beams->is_string()) r.Fail("must be a file name", "beam_metadata");
     std::filesystem::path p = beams->get<std::string>();
@@ -153,10 +183,10 @@ Os0Config LoadOs0ConfigJson(const std::filesystem::path& json_path) {
     c.beams = LoadOusterBeamIntrinsics(p);
   }
   if (const json* faults = r.Get("faults")) ReadFaults(Reader(*faults, file, "faults"), c.faults);
-  try {
-    c.Validate();
-  } catch (const SensorConfigError& e) {
-    throw SensorConfigError(file + ": " + e.what());
+  const ValidationReport report = c.Validate();
+  if (!report.ok()) {
+    const Problem& p = report.errors.front();
+    throw SensorConfigError(OneLine(file + ": key '" + p.key + "' " + p.reason));
   }
   return c;
 }

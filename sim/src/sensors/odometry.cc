@@ -11,12 +11,7 @@ const char* ToString(LocalizationMode mode) {
   return mode == LocalizationMode::kDrift ? "drift" : "ground_truth";
 }
 
-ValidationReport LocalizationConfig::Validate() const {
-  LocalizationConfig copy = *this;
-  CheckRanges ranges(/*limits=*/true);
-  copy.Serialize(&ranges);
-  return std::move(ranges.report);
-}
+ValidationReport LocalizationConfig::Validate() const { return RangeReport(*this); }
 
 OdometryEmulator::OdometryEmulator(const LocalizationConfig& config, std::uint64_t seed)
     : config_(config), rng_(StreamSeed(seed, "odometry/drift", 0.0)) {

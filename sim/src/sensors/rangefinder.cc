@@ -2,30 +2,26 @@
 
 #include <cmath>
 #include <random>
+#include <string>
+#include <utility>
 
 namespace dwa3d::sim::sensors {
 
-void RangefinderConfig::Validate() const {
-  if (!std::isfinite(min_range_m) || !std::isfinite(max_range_m) || min_range_m < 0.0 ||
-      max_range_m <= min_range_m) {
-    throw SensorConfigError(
-        "rangefinder: range limits must be finite with 0 <= min_range_m < max_range_m");
+ValidationReport RangefinderConfig::Validate() const {
+  ValidationReport report = RangeReport(*this);
+  if (report.ok() && max_range_m <= min_range_m)
+    report.Error("max_range_m", "must exceed min_range_m");
+  if (report.ok() && std::abs(direction_R.norm() - 1.0) > 1e-6) {
+    report.Error("direction_R",
+                 "must be a unit vector, got length " + ParamNumber(direction_R.norm()));
   }
-  if (!direction_R.allFinite() || std::abs(direction_R.norm() - 1.0) > 1e-6) {
-    throw SensorConfigError("rangefinder: direction_R must be a finite unit vector");
-  }
-  if (!std::isfinite(range_sigma_m) || range_sigma_m < 0.0) {
-    throw SensorConfigError("rangefinder: range_sigma_m must be finite and not negative");
-  }
-  if (!std::isfinite(dropout_probability) || dropout_probability < 0.0 ||
-      dropout_probability > 1.0) {
-    throw SensorConfigError("rangefinder: dropout_probability must be in [0, 1]");
-  }
+  return report;
 }
 
 Rangefinder::Rangefinder(const RangefinderConfig& config, std::uint64_t seed)
     : config_(config), seed_(seed) {
-  config_.Validate();
+  const ValidationReport report = config_.Validate();
+  if (!report.ok()) throw SensorConfigError("rangefinder." + report.errors.front().ToString());
 }
 
 std::optional<double> Rangefinder::Measure(const EmbreeScene& scene, const Eigen::Isometry3d& X_WR,

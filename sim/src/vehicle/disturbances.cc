@@ -8,20 +8,14 @@
 namespace dwa3d::sim::vehicle {
 namespace {
 
-void Require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument(what);
-}
-
 double Ramp(double x) { return 0.5 * (1.0 - std::cos(std::numbers::pi * x)); }  // x in [0, 1]
 
-}  // namespace
-
-void DiscreteGust::Validate() const {
-  Require(std::isfinite(start_s) && start_s >= 0.0, "gust start_s must be finite and >= 0");
-  Require(std::isfinite(rise_s) && rise_s > 0.0, "gust rise_s must be finite and > 0");
-  Require(!std::isnan(hold_s) && hold_s >= 0.0, "gust hold_s must be >= 0");
-  Require(amplitude_W_mps.allFinite(), "gust amplitude must be finite");
+// max_key: must be >= min_key.
+void MinMax(ValidationReport* r, double min, double max, const char* max_key, const char* min_key) {
+  if (max < min) r->Error(max_key, std::string("must be >= ") + min_key);
 }
+
+}  // namespace
 
 Eigen::Vector3d GustVelocity_W(const DiscreteGust& gust, double t_s) {
   const double t = t_s - gust.start_s;
@@ -33,32 +27,38 @@ Eigen::Vector3d GustVelocity_W(const DiscreteGust& gust, double t_s) {
   return Eigen::Vector3d::Zero();
 }
 
-void RandomGustConfig::Validate() const {
-  Require(std::isfinite(speed_min_mps) && speed_min_mps >= 0.0 && std::isfinite(speed_max_mps) &&
-              speed_max_mps >= speed_min_mps,
-          "random gusts: need 0 <= speed_min_mps <= speed_max_mps, finite");
-  Require(std::isfinite(rise_min_s) && rise_min_s > 0.0 && std::isfinite(rise_max_s) &&
-              rise_max_s >= rise_min_s,
-          "random gusts: need 0 < rise_min_s <= rise_max_s, finite");
-  Require(std::isfinite(hold_min_s) && hold_min_s >= 0.0 && std::isfinite(hold_max_s) &&
-              hold_max_s >= hold_min_s,
-          "random gusts: need 0 <= hold_min_s <= hold_max_s, finite");
-  Require(std::isfinite(gap_mean_s) && gap_mean_s > 0.0, "random gusts: gap_mean_s must be > 0");
-}
-
-void WindConfig::Validate() const {
-  Require(constant_W_mps.allFinite(), "wind: constant wind must be finite");
-  for (const DiscreteGust& g : gusts) g.Validate();
-  random.Validate();
-  if (region.enabled) {
-    Require(region.min_W.allFinite() && region.max_W.allFinite() &&
-                (region.min_W.array() < region.max_W.array()).all(),
-            "wind.region: min_W must be finite and below max_W");
+ValidationReport WindConfig::Validate() const {
+  ValidationReport report = RangeReport(*this);
+  if (report.ok() && constant_W_mps.norm() > kMaxWind_mps) {
+    report.Error("constant_W_mps", "must be at most 50 m/s (the wind limit)");
   }
+  for (std::size_t i = 0; i < gusts.size(); ++i) {
+    const std::string key = "gusts." + std::to_string(i);
+    const ValidationReport g = RangeReport(gusts[i]);
+    report.Merge(key, g);
+    if (g.ok() && gusts[i].amplitude_W_mps.norm() > kMaxWind_mps) {
+      report.Error(key + ".amplitude_W_mps", "must be at most 50 m/s (the wind limit)");
+    }
+  }
+  ValidationReport r = RangeReport(random);
+  if (r.ok()) {
+    MinMax(&r, random.speed_min_mps, random.speed_max_mps, "speed_max_mps", "speed_min_mps");
+    MinMax(&r, random.rise_min_s, random.rise_max_s, "rise_max_s", "rise_min_s");
+    MinMax(&r, random.hold_min_s, random.hold_max_s, "hold_max_s", "hold_min_s");
+  }
+  report.Merge("random", r);
+  ValidationReport region_report = RangeReport(region);
+  if (region_report.ok() && region.enabled &&
+      !(region.min_W.array() < region.max_W.array()).all()) {
+    region_report.Error("max_W", "must be above min_W in every component");
+  }
+  report.Merge("region", region_report);
+  return report;
 }
 
 WindModel::WindModel(const WindConfig& config) : config_(config), rng_(config.random.seed) {
-  config_.Validate();
+  const ValidationReport report = config_.Validate();
+  if (!report.ok()) throw std::invalid_argument("wind." + report.errors.front().ToString());
   if (config_.random.enabled) random_gust_ = DrawGust(0.0);
 }
 

@@ -40,7 +40,8 @@ void VehicleSimConfig::Validate() const {
   motor.Validate();
   drag.Validate();
   controller.Validate();
-  wind.Validate();
+  const ValidationReport w = wind.Validate();
+  if (!w.ok()) throw std::invalid_argument("wind." + w.errors.front().ToString());
 }
 
 RotorGeometry RotorGeometryFromModel(const mjModel& m, int body_id,

@@ -41,7 +41,6 @@ constexpr double kMaxCoordinate_m = 1e4;    // any position, the arena's corners
 constexpr double kMaxArenaVoxels = 2.5e7;   // arena volume / resolution^3 (clearance grid)
 constexpr double kMaxTimeLimit_s = 3600.0;  // simulated time of one run
 constexpr double kMaxAngle_rad = 100.0;     // yaw angles (about 16 turns)
-constexpr double kMaxWind_mps = 50.0;       // constant wind, gusts, random gusts (each)
 // ---- enums -------------------------------------------------------------------------------------
 
 constexpr EnumName<ObstacleType> kObstacleTypes[] = {
@@ -355,142 +354,54 @@ void VisitArena(V& v, Arena& a) {
   CheckPositive(v, "wall_thickness_m", a.wall_thickness_m);
 }
 
-template <class V>
-void VisitDwa(V& v, Dwa3dParams& p) {
+// A struct's Serialize (param_info.h) through a Reader or Writer.
+template <class V, class T>
+void Serialized(V& v, T* value) {
   ParamArchive<V> archive(v);
-  p.Serialize(&archive);
+  value->Serialize(&archive);
+}
+
+// A list whose elements are read and written by their Serialize.
+template <class V, class T>
+void SerializedList(V& v, const char* key, std::vector<T>* list) {
+  v.List(key, list, [](V& e, T& element) { Serialized(e, &element); });
 }
 
 template <class V>
 void VisitPlanner(V& v, NavigatorParams& n) {
-  v.Section("global", [&](V& g) {
-    ParamArchive<V> global(g);
-    n.global.Serialize(&global);
-  });
-  ParamArchive<V> own(v);
-  n.Serialize(&own);
-  v.Section("map", [&](V& m) {
-    ParamArchive<V> map(m);
-    n.map.Serialize(&map);
-  });
+  v.Section("global", [&](V& g) { Serialized(g, &n.global); });
+  Serialized(v, &n);
+  v.Section("map", [&](V& m) { Serialized(m, &n.map); });
 }
 
 template <class V>
 void VisitLidar(V& v, SensorConfig& s) {
-  sensors::Os0Config& c = s.lidar;
-  v.Field("columns", &c.columns);
-  v.Field("rate_hz", &c.rate_hz);
-  v.Field("min_range_m", &c.min_range_m);
-  v.Field("max_range_m", &c.max_range_m);
-  v.Field("motion_distortion", &c.motion_distortion);
+  Serialized(v, &s.lidar);
   v.Path("beam_metadata", &s.beam_metadata);
   v.Section("faults", [&](V& f) {
-    sensors::LidarFaults& p = c.faults;
-    f.Field("range_noise", &p.range_noise);
-    f.Field("range_sigma_m", &p.range_sigma_m);
-    f.Field("dropout_probability", &p.dropout_probability);
-    f.Field("grazing_angle_rad", &p.grazing_angle_rad);
-    f.Field("grazing_dropout_probability", &p.grazing_dropout_probability);
-    f.List("dust", &p.dust, [](V& d, sensors::DustVolume& e) {
-      d.Field("min_W", &e.min_W, true);
-      d.Field("max_W", &e.max_W, true);
-      d.Field("extinction_per_m", &e.extinction_per_m, true);
-      d.Check((e.max_W.array() > e.min_W.array()).all(), "max_W", "must exceed min_W");
-    });
-    f.List("outages", &p.outages, [](V& d, sensors::TimeInterval& e) {
-      d.Field("start_s", &e.start_s, true);
-      d.Field("end_s", &e.end_s, true);
-    });
-    f.List("reduced_rates", &p.reduced_rates, [](V& d, sensors::ReducedRate& e) {
-      d.Field("start_s", &e.start_s, true);
-      d.Field("end_s", &e.end_s, true);
-      d.Field("keep_every_n", &e.keep_every_n, true);
-    });
+    sensors::LidarFaults& p = s.lidar.faults;
+    Serialized(f, &p);
+    SerializedList(f, "dust", &p.dust);
+    SerializedList(f, "outages", &p.outages);
+    SerializedList(f, "reduced_rates", &p.reduced_rates);
   });
-}
-
-template <class V>
-void VisitRangefinder(V& v, sensors::RangefinderConfig& r) {
-  v.Field("min_range_m", &r.min_range_m);
-  v.Field("max_range_m", &r.max_range_m);
-  v.Field("direction_R", &r.direction_R);
-  v.Field("range_noise", &r.range_noise);
-  v.Field("range_sigma_m", &r.range_sigma_m);
-  v.Field("dropout_probability", &r.dropout_probability);
 }
 
 template <class V>
 void VisitWind(V& v, vehicle::WindConfig& w) {
-  v.Field("constant_W_mps", &w.constant_W_mps);
-  v.List("gusts", &w.gusts, [](V& g, vehicle::DiscreteGust& e) {
-    g.Field("start_s", &e.start_s, true);
-    g.Field("rise_s", &e.rise_s);
-    g.FieldInf("hold_s", &e.hold_s);
-    g.Field("amplitude_W_mps", &e.amplitude_W_mps, true);
-    if constexpr (V::kReading) {
-      try {
-        e.Validate();
-      } catch (const std::invalid_argument& ex) {
-        g.Fail("", ex.what());
-      }
-    }
-  });
-  v.Section("random", [&](V& r) {
-    vehicle::RandomGustConfig& p = w.random;
-    r.Field("enabled", &p.enabled);
-    r.Field("speed_min_mps", &p.speed_min_mps);
-    r.Field("speed_max_mps", &p.speed_max_mps);
-    r.Field("rise_min_s", &p.rise_min_s);
-    r.Field("rise_max_s", &p.rise_max_s);
-    r.Field("hold_min_s", &p.hold_min_s);
-    r.Field("hold_max_s", &p.hold_max_s);
-    r.Field("gap_mean_s", &p.gap_mean_s);
-    if constexpr (V::kReading) {
-      try {
-        p.Validate();
-      } catch (const std::invalid_argument& ex) {
-        r.Fail("", ex.what());
-      }
-    }
-  });
-  v.Section("region", [&](V& r) {
-    r.Field("enabled", &w.region.enabled);
-    r.Field("min_W", &w.region.min_W);
-    r.Field("max_W", &w.region.max_W);
-    r.Check(!w.region.enabled || (w.region.min_W.array() < w.region.max_W.array()).all(), "max_W",
-            "must be above min_W in every component");
-  });
-}
-
-template <class V>
-void VisitLocalization(V& v, LocalizationConfig& l) {
-  ParamArchive<V> archive(v);
-  l.Serialize(&archive);
+  Serialized(v, &w);
+  SerializedList(v, "gusts", &w.gusts);
+  v.Section("random", [&](V& r) { Serialized(r, &w.random); });
+  v.Section("region", [&](V& r) { Serialized(r, &w.region); });
 }
 
 // The closed loop's faults (sensors::LoopFaults; the LiDAR's own are sensors.lidar.faults).
 template <class V>
 void VisitLoopFaults(V& v, sensors::LoopFaults& f) {
-  v.List("lidar_frozen", &f.lidar_frozen, [](V& d, sensors::LidarFrozen& e) {
-    d.Field("start_s", &e.start_s, true);
-    d.Field("end_s", &e.end_s, true);
-    d.Field("restamp", &e.restamp);
-  });
-  v.List("pose", &f.pose, [](V& d, sensors::PoseFault& e) {
-    d.Field("start_s", &e.start_s, true);
-    d.Field("end_s", &e.end_s, true);
-    d.Field("nan", &e.nan);
-    d.Field("offset_W", &e.offset_W);
-  });
-  v.List("rangefinder_stuck", &f.rangefinder_stuck, [](V& d, sensors::TimeInterval& e) {
-    d.Field("start_s", &e.start_s, true);
-    d.Field("end_s", &e.end_s, true);
-  });
-  v.List("planner_overruns", &f.planner_overruns, [](V& d, sensors::PlannerOverrun& e) {
-    d.Field("start_s", &e.start_s, true);
-    d.Field("end_s", &e.end_s, true);
-    d.Field("late_cycles", &e.late_cycles);
-  });
+  SerializedList(v, "lidar_frozen", &f.lidar_frozen);
+  SerializedList(v, "pose", &f.pose);
+  SerializedList(v, "rangefinder_stuck", &f.rangefinder_stuck);
+  SerializedList(v, "planner_overruns", &f.planner_overruns);
 }
 
 template <class V>
@@ -701,16 +612,16 @@ void VisitScenario(V& v, Scenario& s) {
                                                            : Dwa3dParams::Lateral();
       }
     }
-    VisitDwa(d, nav.dwa);
+    Serialized(d, &nav.dwa);
   });
 
   v.Section("sensors", [&](V& se) {
     se.Section("lidar", [&](V& l) { VisitLidar(l, s.sensors); });
-    se.Section("rangefinder", [&](V& r) { VisitRangefinder(r, s.sensors.rangefinder); });
+    se.Section("rangefinder", [&](V& r) { Serialized(r, &s.sensors.rangefinder); });
   });
   v.Section("vehicle", [&](V& ve) { ve.Field("controller_rate_hz", &s.controller_rate_hz); });
   v.Section("wind", [&](V& w) { VisitWind(w, s.wind); });
-  v.Section("localization", [&](V& l) { VisitLocalization(l, s.localization); });
+  v.Section("localization", [&](V& l) { Serialized(l, &s.localization); });
   v.Section("faults", [&](V& f) { VisitLoopFaults(f, s.faults); });
   // The criteria's time limit defaults to the run's.
   if constexpr (V::kReading) s.criteria.time_limit_s = s.time_limit_s;
@@ -838,18 +749,6 @@ void CheckLimits(const Scenario& s, const R& at) {
     CheckPlace(at, Dotted("world.cameras", i, "pos_W"), s.world.cameras[i].pos_W);
     CheckPlace(at, Dotted("world.cameras", i, "lookat_W"), s.world.cameras[i].lookat_W);
   }
-  const vehicle::WindConfig& w = s.wind;
-  if (w.constant_W_mps.norm() > kMaxWind_mps) {
-    at.Fail("wind.constant_W_mps", "must be at most 50 m/s (the wind limit)");
-  }
-  for (std::size_t i = 0; i < w.gusts.size(); ++i) {
-    if (w.gusts[i].amplitude_W_mps.norm() > kMaxWind_mps) {
-      at.Fail(Dotted("wind.gusts", i, "amplitude_W_mps"), "must be at most 50 m/s");
-    }
-  }
-  if (w.random.enabled && w.random.speed_max_mps > kMaxWind_mps) {
-    at.Fail("wind.random.speed_max_mps", "must be at most 50 m/s");
-  }
 }
 
 }  // namespace
@@ -881,36 +780,22 @@ Scenario ParseDocument(const YAML::Node& doc, const Context& ctx) {
       located.Fail("sensors.lidar.beam_metadata", e.what());
     }
   }
-  try {
-    s.sensors.lidar.Validate();
-  } catch (const sensors::SensorConfigError& e) {
-    located.Fail("sensors.lidar", e.what());
-  }
-  try {
-    s.sensors.rangefinder.Validate();
-  } catch (const sensors::SensorConfigError& e) {
-    located.Fail("sensors.rangefinder", e.what());
-  }
-  for (const Problem& p : s.localization.Validate().errors) {
-    located.Fail("localization." + p.key, p.reason);
-  }
-  try {
-    s.faults.Validate();
-  } catch (const sensors::SensorConfigError& e) {
-    located.Fail("faults", e.what());
-  }
+  // Each struct's report, at the line of the key it names (the first error: one per message).
+  const auto fail_first = [&](const std::string& section, const ValidationReport& report) {
+    if (!report.ok())
+      located.Fail(section + "." + report.errors.front().key, report.errors.front().reason);
+  };
+  fail_first("sensors.lidar", s.sensors.lidar.Validate());
+  fail_first("sensors.rangefinder", s.sensors.rangefinder.Validate());
+  fail_first("localization", s.localization.Validate());
+  fail_first("faults", s.faults.Validate());
+  fail_first("wind", s.wind.Validate());
   vehicle::VehicleSimConfig vc;
   vc.controller.rate_hz = s.controller_rate_hz;
-  vc.wind = s.wind;
   try {
     vc.controller.Validate();
   } catch (const std::invalid_argument& e) {
     located.Fail("vehicle.controller_rate_hz", e.what());
-  }
-  try {
-    vc.Validate();
-  } catch (const std::invalid_argument& e) {
-    located.Fail("wind", e.what());
   }
   return s;
 }

@@ -125,8 +125,8 @@ class Reader {
     if (auto n = Get(key, required)) *v = ToDouble(n, key, false);
   }
   // A double that may be +-inf (never NaN).
-  void FieldInf(const std::string& key, double* v) {
-    if (auto n = Get(key, false)) *v = ToDouble(n, key, true);
+  void FieldInf(const std::string& key, double* v, bool required = false) {
+    if (auto n = Get(key, required)) *v = ToDouble(n, key, true);
   }
   void Field(const std::string& key, bool* v, bool required = false) {
     if (auto n = Get(key, required)) {
@@ -370,7 +370,7 @@ class Writer {
   void Field(const std::string& key, const double* v, bool = false) {
     *out_ << YAML::Key << key << YAML::Value << FormatDouble(*v);
   }
-  void FieldInf(const std::string& key, const double* v) { Field(key, v); }
+  void FieldInf(const std::string& key, const double* v, bool = false) { Field(key, v); }
   void Field(const std::string& key, const bool* v, bool = false) {
     *out_ << YAML::Key << key << YAML::Value << (*v ? "true" : "false");
   }
@@ -467,9 +467,15 @@ class ParamArchive {
       }
     }
     if constexpr (std::is_enum_v<T>) {
-      v_.Enum(info.name, value, PlannerEnumTable<T>());
+      v_.Enum(info.name, value, PlannerEnumTable<T>(), info.required);
+    } else if constexpr (std::is_same_v<T, double>) {
+      if (info.infinity_ok) {
+        v_.FieldInf(info.name, value, info.required);
+      } else {
+        v_.Field(info.name, value, info.required);
+      }
     } else {
-      v_.Field(info.name, value);
+      v_.Field(info.name, value, info.required);
     }
   }
 

@@ -116,27 +116,47 @@ TEST_F(RoomTest, ColumnTimestampsSpanTheSweep) {
   }
 }
 
+// The key of Validate()'s first error ("" when none).
+std::string FirstErrorKey(const Os0Config& c) {
+  const ValidationReport r = c.Validate();
+  return r.ok() ? "" : r.errors.front().key;
+}
+
 TEST(Os0Config, RejectsModesTheSensorDoesNotHave) {
   Os0Config c;
   c.columns = 2048;
   c.rate_hz = 20;
-  EXPECT_THROW(c.Validate(), SensorConfigError);
+  EXPECT_EQ(FirstErrorKey(c), "columns+rate_hz");
+  EXPECT_THROW(LidarEmulator(c, 1), SensorConfigError);
   c.rate_hz = 10;
-  EXPECT_NO_THROW(c.Validate());
+  EXPECT_EQ(FirstErrorKey(c), "");
   c.columns = 1000;
-  EXPECT_THROW(c.Validate(), SensorConfigError);
+  EXPECT_EQ(FirstErrorKey(c), "columns");
+  EXPECT_EQ(c.Validate().errors.front().reason, "must be 512, 1024 or 2048, got 1000");
   c = Os0Config{};
   c.rate_hz = 15;
-  EXPECT_THROW(c.Validate(), SensorConfigError);
+  EXPECT_EQ(FirstErrorKey(c), "rate_hz");
   c = Os0Config{};
   c.min_range_m = NAN;
-  EXPECT_THROW(c.Validate(), SensorConfigError);
+  EXPECT_EQ(FirstErrorKey(c), "min_range_m");
+  c = Os0Config{};
+  c.max_range_m = 0.2;
+  EXPECT_EQ(FirstErrorKey(c), "max_range_m");
   c = Os0Config{};
   c.beams = BeamIntrinsics::Uniform(16);
-  EXPECT_THROW(c.Validate(), SensorConfigError);
+  EXPECT_EQ(FirstErrorKey(c), "beams");
   c = Os0Config{};
   c.faults.dropout_probability = 1.5;
-  EXPECT_THROW(c.Validate(), SensorConfigError);
+  EXPECT_EQ(FirstErrorKey(c), "faults.dropout_probability");
+  c = Os0Config{};
+  c.faults.dust.push_back({Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 1), 0.5});
+  EXPECT_EQ(FirstErrorKey(c), "faults.dust.0.max_W");
+  c = Os0Config{};
+  c.faults.outages.push_back({2.0, 1.0});
+  EXPECT_EQ(FirstErrorKey(c), "faults.outages.0.end_s");
+  c = Os0Config{};
+  c.faults.reduced_rates.push_back({0.0, 1.0, 0});
+  EXPECT_EQ(FirstErrorKey(c), "faults.reduced_rates.0.keep_every_n");
   // Datasheet defaults.
   const Os0Config d;
   EXPECT_EQ(d.columns, 1024);
@@ -496,7 +516,7 @@ TEST(BeamIntrinsics, BadMetadataNamesFileAndKey) {
                              "\"lidar_origin_to_beam_origin_mm\": 0}");
   Os0Config c;
   c.beams = LoadOusterBeamIntrinsics(two);
-  ExpectConfigError([&] { c.Validate(); }, {"32 beams"});
+  ExpectConfigError([&] { LidarEmulator(c, 1); }, {"lidar.beams", "32 beams"});
 }
 
 TEST(Os0ConfigJson, ReadsEveryFieldAndRejectsUnknownKeys) {
@@ -506,7 +526,7 @@ TEST(Os0ConfigJson, ReadsEveryFieldAndRejectsUnknownKeys) {
     "beam_metadata": ")" + (kData / "os0-32_metadata.json").string() +
                                               R"(",
     "faults": {"range_noise": true, "range_sigma_m": 0.03, "dropout_probability": 0.01,
-               "grazing_angle_deg": 75, "grazing_dropout_probability": 0.5,
+               "grazing_angle_rad": 1.25, "grazing_dropout_probability": 0.5,
                "dust": [{"min_W": [0, 0, 0], "max_W": [1, 2, 3], "extinction_per_m": 0.2}],
                "outages": [{"start_s": 1, "end_s": 2}],
                "reduced_rates": [{"start_s": 0, "end_s": 5, "keep_every_n": 3}]}})");
@@ -517,7 +537,7 @@ TEST(Os0ConfigJson, ReadsEveryFieldAndRejectsUnknownKeys) {
   EXPECT_TRUE(c.motion_distortion);
   EXPECT_DOUBLE_EQ(c.beams.origin_to_beam_origin_m, 0.02767);
   EXPECT_TRUE(c.faults.range_noise);
-  EXPECT_NEAR(c.faults.grazing_angle_rad, 75 * kPi / 180, 1e-12);
+  EXPECT_EQ(c.faults.grazing_angle_rad, 1.25);
   ASSERT_EQ(c.faults.dust.size(), 1u);
   EXPECT_EQ(c.faults.dust[0].max_W.z(), 3.0);
   EXPECT_EQ(c.faults.reduced_rates[0].keep_every_n, 3);
@@ -526,6 +546,15 @@ TEST(Os0ConfigJson, ReadsEveryFieldAndRejectsUnknownKeys) {
   ExpectConfigError([&] { LoadOs0ConfigJson(unknown); }, {"unknown.json", "faults.dust[0].min"});
   const auto invalid = WriteTemp("invalid.json", R"({"columns": 2048, "rate_hz": 20})");
   ExpectConfigError([&] { LoadOs0ConfigJson(invalid); }, {"invalid.json", "10 Hz"});
+  const auto renamed = WriteTemp("renamed.json", R"({"faults": {"grazing_angle_deg": 75}})");
+  ExpectConfigError([&] { LoadOs0ConfigJson(renamed); },
+                    {"renamed.json", "faults.grazing_angle_deg", "renamed to grazing_angle_rad"});
+  const auto partial = WriteTemp("partial.json", R"({"faults": {"outages": [{"start_s": 1}]}})");
+  ExpectConfigError([&] { LoadOs0ConfigJson(partial); },
+                    {"partial.json", "faults.outages[0].end_s", "missing"});
+  const auto range = WriteTemp("range.json", R"({"faults": {"range_sigma_m": -1}})");
+  ExpectConfigError([&] { LoadOs0ConfigJson(range); },
+                    {"range.json", "faults.range_sigma_m", "must be >= 0, got -1"});
   const auto huge = WriteTemp("huge.json", R"({"max_range_m": 1e999})");
   ExpectConfigError([&] { LoadOs0ConfigJson(huge); }, {"huge.json", "1e999"});
 }

@@ -67,10 +67,19 @@ TEST_F(RangefinderTest, DropoutsAndValidation) {
 
   RangefinderConfig bad;
   bad.max_range_m = NAN;
-  EXPECT_THROW(bad.Validate(), SensorConfigError);
+  ASSERT_FALSE(bad.Validate().ok());
+  EXPECT_EQ(bad.Validate().errors.front().key, "max_range_m");
+  bad = RangefinderConfig{};
+  bad.max_range_m = bad.min_range_m;
+  EXPECT_EQ(bad.Validate().errors.front().ToString(), "max_range_m: must exceed min_range_m");
   bad = RangefinderConfig{};
   bad.direction_R = Eigen::Vector3d(0, 0, -2);
+  EXPECT_EQ(bad.Validate().errors.front().key, "direction_R");
+  bad.direction_R = Eigen::Vector3d(0, 0.6, -0.6);
+  EXPECT_EQ(bad.Validate().errors.front().key, "direction_R");
   EXPECT_THROW(Rangefinder(bad, 0), SensorConfigError);
+  bad.direction_R = Eigen::Vector3d(0, 0.6, -0.8);
+  EXPECT_TRUE(bad.Validate().ok());
 }
 
 }  // namespace

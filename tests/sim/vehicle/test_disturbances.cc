@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <string>
 
 #include "dwa3d/sim/vehicle/disturbances.h"
 
@@ -71,18 +73,38 @@ TEST(Wind, RandomGustsReproducibleFromSeedAtAnyQueryRate) {
   EXPECT_GT(gusty, 50);  // two minutes of gusts with ~6 s gaps
 }
 
+// "key: reason" of Validate()'s first error ("" when none).
+std::string FirstError(const WindConfig& c) {
+  const ValidationReport r = c.Validate();
+  return r.ok() ? "" : r.errors.front().ToString();
+}
+
 TEST(Wind, ValidateAndTimeOrder) {
   WindConfig c;
   c.constant_W_mps.x() = NAN;
-  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  EXPECT_EQ(FirstError(c), "constant_W_mps: must be a finite number (component 0)");
+  c.constant_W_mps = Eigen::Vector3d(40, 40, 0);  // 56.6 m/s
+  EXPECT_EQ(FirstError(c), "constant_W_mps: must be at most 50 m/s (the wind limit)");
   c = WindConfig{};
   c.random.speed_min_mps = 4.0;  // above the maximum
+  EXPECT_EQ(FirstError(c), "random.speed_max_mps: must be >= speed_min_mps");
   EXPECT_THROW(WindModel{c}, std::invalid_argument);
   c = WindConfig{};
   DiscreteGust g;
   g.rise_s = 0.0;
   c.gusts.push_back(g);
-  EXPECT_THROW(c.Validate(), std::invalid_argument);
+  EXPECT_EQ(FirstError(c), "gusts.0.rise_s: must be > 0, got 0");
+  c.gusts[0].rise_s = 1.0;
+  c.gusts[0].hold_s = std::numeric_limits<double>::infinity();  // a gust that never ends
+  EXPECT_EQ(FirstError(c), "");
+  c.gusts[0].hold_s = NAN;
+  EXPECT_EQ(FirstError(c), "gusts.0.hold_s: must be a number or +inf");
+  c.gusts[0].hold_s = 1.0;
+  c.gusts[0].amplitude_W_mps = Eigen::Vector3d(0, 0, 51);
+  EXPECT_EQ(FirstError(c), "gusts.0.amplitude_W_mps: must be at most 50 m/s (the wind limit)");
+  c = WindConfig{};
+  c.region.enabled = true;  // min_W = max_W = 0
+  EXPECT_EQ(FirstError(c), "region.max_W: must be above min_W in every component");
   WindModel ok{WindConfig{}};
   ok.Velocity_W(2.0);
   EXPECT_THROW(ok.Velocity_W(1.0), std::invalid_argument);

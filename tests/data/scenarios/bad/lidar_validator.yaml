@@ -1,4 +1,4 @@
-# expect: 10 sensors.lidar
+# expect: 11 sensors.lidar.columns
 name: bad
 world:
   arena: {type: box, min_W: [-3, -3, 0], max_W: [3, 3, 6]}

@@ -1,4 +1,4 @@
-# expect: 11 wind.gusts.0
+# expect: 11 wind.gusts.0.hold_s
 name: bad
 world:
   arena: {type: box, min_W: [-3, -3, 0], max_W: [3, 3, 6]}

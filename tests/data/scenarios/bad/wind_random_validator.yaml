@@ -1,4 +1,4 @@
-# expect: 10 wind.random
+# expect: 10 wind.random.speed_max_mps
 name: bad
 world:
   arena: {type: box, min_W: [-3, -3, 0], max_W: [3, 3, 6]}

@@ -8,10 +8,14 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string_view>
 #include <vector>
+
+#include "dwa3d/param_info.h"
+#include "dwa3d/validation.h"
 
 namespace dwa3d::sim::sensors {
 
@@ -32,12 +36,36 @@ struct DustVolume {
   Eigen::Vector3d min_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d max_W = Eigen::Vector3d::Zero();
   double extinction_per_m = 0.0;
+
+  // Each field once (param_info.h); Validate adds max_W > min_W in every component.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Required({"min_W", "m", "the volume's lowest corner, in W"}), &min_W);
+    a->Visit(Required({"max_W", "m", "the volume's highest corner, in W"}), &max_W);
+    a->Visit(Required({"extinction_per_m", "1/m",
+                       "Beer-Lambert extinction: a ray returns early with probability 1 - "
+                       "exp(-extinction_per_m * path length inside)",
+                       0.0}),
+             &extinction_per_m);
+  }
 };
 
-// [start_s, end_s) in simulated time.
+// The two fields of every interval below, [start_s, end_s) in simulated time (the validators
+// add end_s >= start_s).
+template <class Archive>
+void SerializeInterval(Archive* a, double* start_s, double* end_s) {
+  a->Visit(Required({"start_s", "s", "simulated time the interval starts (included)"}), start_s);
+  a->Visit(Required({"end_s", "s", "simulated time the interval ends (excluded)"}), end_s);
+}
+
 struct TimeInterval {
   double start_s = 0.0;
   double end_s = 0.0;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    SerializeInterval(a, &start_s, &end_s);
+  }
 };
 
 // During [start_s, end_s) only frames whose index (round(stamp * rate_hz)) is a multiple of
@@ -46,6 +74,12 @@ struct ReducedRate {
   double start_s = 0.0;
   double end_s = 0.0;
   int keep_every_n = 1;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    SerializeInterval(a, &start_s, &end_s);
+    a->Visit(Required({"keep_every_n", "", "deliver every n-th frame", 1.0}), &keep_every_n);
+  }
 };
 
 struct LidarFaults {
@@ -60,8 +94,30 @@ struct LidarFaults {
   std::vector<TimeInterval> outages;  // columns fired inside an outage give no returns
   std::vector<ReducedRate> reduced_rates;
 
-  // Throws SensorConfigError naming the field.
-  void Validate() const;
+  // The scalar fields once (param_info.h); the lists are read element by element with their
+  // elements' Serialize, under the keys dust, outages and reduced_rates.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(ParamInfo{"range_noise", "", "Gaussian range noise with range_sigma_m"}, &range_noise);
+    a->Visit(
+        ParamInfo{"range_sigma_m", "m", "range noise, 1 sigma (the OS0 datasheet's 1.5 cm)", 0.0},
+        &range_sigma_m);
+    a->Visit(ParamInfo{"dropout_probability", "", "each return lost independently", 0.0, 1.0},
+             &dropout_probability);
+    a->Visit(ParamInfo{"grazing_angle_rad", "rad",
+                       "returns hitting a surface farther than this from its normal may be lost",
+                       0.0, kHalfPi, false, false, std::numeric_limits<double>::infinity(),
+                       "grazing_angle_deg"},  // the LiDAR config file's key until it took radians
+             &grazing_angle_rad);
+    a->Visit(ParamInfo{"grazing_dropout_probability", "",
+                       "the chance such a grazing return is lost (0: off)", 0.0, 1.0},
+             &grazing_dropout_probability);
+  }
+  // Serialize's ranges, then each list element (keys "dust.0.max_W").
+  ValidationReport Validate() const;
+
+ private:
+  static constexpr double kHalfPi = 1.5707963267948966;
 };
 
 // Faults of the closed loop around the sensors and the navigator (the scenario's top-level
@@ -72,12 +128,27 @@ struct LidarFrozen {  // the last frame delivered before start_s is delivered ag
   double start_s = 0.0;
   double end_s = 0.0;
   bool restamp = false;  // false: republished as is (its stamp frozen); true: stamped anew
+  template <class Archive>
+  void Serialize(Archive* a) {
+    SerializeInterval(a, &start_s, &end_s);
+    a->Visit(
+        ParamInfo{"restamp", "", "false: republished as is (stamp frozen); true: stamped anew"},
+        &restamp);
+  }
 };
 struct PoseFault {  // the navigator's pose estimate (and the sensor poses it sees) corrupted
   double start_s = 0.0;
   double end_s = 0.0;
   bool nan = false;  // true: every component NaN; false: shifted by offset_W
   Eigen::Vector3d offset_W = Eigen::Vector3d::Zero();
+  template <class Archive>
+  void Serialize(Archive* a) {
+    SerializeInterval(a, &start_s, &end_s);
+    a->Visit(ParamInfo{"nan", "", "true: every component NaN; false: shifted by offset_W"}, &nan);
+    a->Visit(
+        ParamInfo{"offset_W", "m", "the shift, in W (at most 100 m long: a jump, not a teleport)"},
+        &offset_W);
+  }
 };
 // A navigator cycle started inside overruns: its command reaches the drone late_cycles periods
 // late (the previous command is held meanwhile), and the late_cycles - 1 cycles between are
@@ -86,15 +157,23 @@ struct PlannerOverrun {
   double start_s = 0.0;
   double end_s = 0.0;
   int late_cycles = 1;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    SerializeInterval(a, &start_s, &end_s);
+    a->Visit(ParamInfo{"late_cycles", "", "navigator periods the command arrives late", 1.0, 100.0},
+             &late_cycles);
+  }
 };
+// The lists are read element by element with their elements' Serialize, under the keys
+// lidar_frozen, pose, rangefinder_stuck and planner_overruns.
 struct LoopFaults {
   std::vector<LidarFrozen> lidar_frozen;
   std::vector<PoseFault> pose;
   std::vector<TimeInterval> rangefinder_stuck;  // each reading repeats the last one before
   std::vector<PlannerOverrun> planner_overruns;
 
-  // Throws SensorConfigError naming the field.
-  void Validate() const;
+  // Each element's ranges and rules (keys "pose.0.offset_W").
+  ValidationReport Validate() const;
 };
 
 // Whether t_s lies in [start_s, end_s) of one of `intervals` (anything with start_s, end_s);

@@ -27,6 +27,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -65,8 +66,27 @@ struct Os0Config {
 
   double period_s() const { return 1.0 / rate_hz; }
   int rings() const { return static_cast<int>(beams.altitude_deg.size()); }
-  // Throws SensorConfigError naming the field.
-  void Validate() const;
+
+  // The scalar fields once (param_info.h): the scenario's `sensors.lidar` keys and the LiDAR
+  // config file's; beams come from a metadata file, faults from their own Serialize.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(ParamInfo{"columns", "", "columns per frame: 512, 1024 or 2048", 512.0, 2048.0},
+             &columns);
+    a->Visit(ParamInfo{"rate_hz", "Hz", "frames per second: 10 or 20 (2048 columns: 10 only)", 10.0,
+                       20.0},
+             &rate_hz);
+    a->Visit(ParamInfo{"min_range_m", "m", "nearer surfaces block the beam: no return", 0.0},
+             &min_range_m);
+    a->Visit(ParamInfo{"max_range_m", "m", "farthest return (above min_range_m)", 0.0,
+                       std::numeric_limits<double>::infinity(), true},
+             &max_range_m);
+    a->Visit(
+        ParamInfo{"motion_distortion", "", "cast each column from the sensor pose at its own time"},
+        &motion_distortion);
+  }
+  // Serialize's ranges, the OS0's modes, 32 valid beams, and the faults (keys "faults.*").
+  ValidationReport Validate() const;
 };
 
 // Sensor pose at the frame stamp and its (constant over the sweep) velocity, both in W. The
@@ -105,7 +125,7 @@ struct LidarFrame {
 
 class LidarEmulator {
  public:
-  // Validates `config` (throws SensorConfigError). `seed` is the scenario seed.
+  // Throws SensorConfigError when config.Validate() finds a problem. `seed` is the scenario seed.
   LidarEmulator(const Os0Config& config, std::uint64_t seed);
 
   // One frame stamped `stamp_s` (simulated time), cast on `scene` as it is now (call
