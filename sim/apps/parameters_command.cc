@@ -11,6 +11,7 @@
 #include "dwa3d/sim/sensors/odometry.h"
 #include "dwa3d/sim/sensors/rangefinder.h"
 #include "dwa3d/sim/vehicle/disturbances.h"
+#include "dwa3d/sim/world/scenario.h"
 
 namespace dwa3d::sim::apps {
 namespace {
@@ -30,9 +31,12 @@ void AddParametersCommand(CLI::App& app, int& exit_code) {
       "parameters", "print the reference of the simulator's scenario sections (Markdown)");
   cmd->callback([&exit_code] {
     // In the scenario's order. A list's table describes each of its elements.
-    std::cout << Table(
-                     "`sensors.lidar` (scenario; also the LiDAR config file of `dwa3d-sim lidar`)",
-                     sensors::Os0Config{})
+    std::cout << Table("The top level", world::Scenario{})
+              << "\nBeside these: `name` (required), `description` and `seed` (every random stream "
+                 "derives from it).\n\n"
+              << Table("`start`", world::StartPose{}) << "\n"
+              << Table("`sensors.lidar` (also the LiDAR config file of `dwa3d-sim lidar`)",
+                       sensors::Os0Config{})
               << "\nBeside these: `beam_metadata`, an Ouster metadata file (its 32 beams).\n\n"
               << Table("`sensors.lidar.faults`", sensors::LidarFaults{}) << "\n"
               << Table("`sensors.lidar.faults.dust[]`", sensors::DustVolume{}) << "\n"
@@ -47,7 +51,10 @@ void AddParametersCommand(CLI::App& app, int& exit_code) {
               << Table("`faults.lidar_frozen[]`", sensors::LidarFrozen{}) << "\n"
               << Table("`faults.pose[]`", sensors::PoseFault{}) << "\n"
               << Table("`faults.rangefinder_stuck[]`", sensors::TimeInterval{}) << "\n"
-              << Table("`faults.planner_overruns[]`", sensors::PlannerOverrun{});
+              << Table("`faults.planner_overruns[]`", sensors::PlannerOverrun{}) << "\n"
+              << Table("`criteria`", world::Criteria{})
+              << "\nBeside these: `avoidance`, a list of `{obstacle: NAME, side: "
+                 "over|under|beside|through}`.\n";
     exit_code = 0;
   });
 }

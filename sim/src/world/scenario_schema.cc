@@ -37,10 +37,8 @@ using archive::Writer;
 
 // ---- limits (docs/hardening.md, "Limits") -------------------------------------------------------
 
-constexpr double kMaxCoordinate_m = 1e4;    // any position, the arena's corners (10 km)
-constexpr double kMaxArenaVoxels = 2.5e7;   // arena volume / resolution^3 (clearance grid)
-constexpr double kMaxTimeLimit_s = 3600.0;  // simulated time of one run
-constexpr double kMaxAngle_rad = 100.0;     // yaw angles (about 16 turns)
+// kMaxCoordinate_m, kMaxAngle_rad and kMaxTimeLimit_s: scenario.h.
+constexpr double kMaxArenaVoxels = 2.5e7;  // arena volume / resolution^3 (clearance grid)
 // ---- enums -------------------------------------------------------------------------------------
 
 constexpr EnumName<ObstacleType> kObstacleTypes[] = {
@@ -361,6 +359,15 @@ void Serialized(V& v, T* value) {
   value->Serialize(&archive);
 }
 
+// Reading: the first range error of `value`'s Serialize (param_info.h), at its key's line.
+template <class V, class T>
+void CheckSerialized(V& v, const T& value) {
+  if constexpr (V::kReading) {
+    const ValidationReport r = RangeReport(value);
+    if (!r.ok()) v.Fail(r.errors.front().key, r.errors.front().reason);
+  }
+}
+
 // A list whose elements are read and written by their Serialize.
 template <class V, class T>
 void SerializedList(V& v, const char* key, std::vector<T>* list) {
@@ -406,18 +413,13 @@ void VisitLoopFaults(V& v, sensors::LoopFaults& f) {
 
 template <class V>
 void VisitCriteria(V& v, Criteria& c) {
-  v.Field("goal_radius_m", &c.goal_radius_m);
-  v.Field("no_collision", &c.no_collision);
-  v.Field("min_clearance_m", &c.min_clearance_m);
-  v.Field("time_limit_s", &c.time_limit_s);
+  Serialized(v, &c);
+  CheckSerialized(v, c);
   v.List("avoidance", &c.avoidance, [](V& a, ExpectedAvoidance& e) {
     a.Field("obstacle", &e.obstacle, true);
     a.Enum("side", &e.side, kSides, true);
     a.Check(e.side != AvoidanceSide::kNone, "side", "must be over, under, beside or through");
   });
-  CheckPositive(v, "goal_radius_m", c.goal_radius_m);
-  v.Check(c.min_clearance_m >= 0.0, "min_clearance_m", "must be >= 0");
-  CheckPositive(v, "time_limit_s", c.time_limit_s);
 }
 
 template <class V>
@@ -508,15 +510,8 @@ void VisitScenario(V& v, Scenario& s) {
   v.Check(!s.name.empty(), "name", "must not be empty");
   v.Field("description", &s.description);
   v.Field("seed", &s.seed);
-  v.Field("time_limit_s", &s.time_limit_s);
-  CheckPositive(v, "time_limit_s", s.time_limit_s);
-  v.Field("initial_hover_s", &s.initial_hover_s);
-  v.Check(s.initial_hover_s >= 0.0, "initial_hover_s", "must be >= 0");
-  v.Field("stuck_after_s", &s.stuck_after_s);
-  CheckPositive(v, "stuck_after_s", s.stuck_after_s);
-  v.Field("clearance_tolerance_m", &s.clearance_tolerance_m);
-  v.Check(s.clearance_tolerance_m >= 0.0 && s.clearance_tolerance_m <= 0.05,
-          "clearance_tolerance_m", "must be in [0, 0.05] m");
+  Serialized(v, &s);
+  CheckSerialized(v, s);
 
   v.Section("world", [&](V& w) {
     w.Section("arena", [&](V& a) { VisitArena(a, s.world.arena); });
@@ -570,9 +565,8 @@ void VisitScenario(V& v, Scenario& s) {
   });
 
   v.Section("start", [&](V& st) {
-    st.Field("pos_W", &s.start.pos_W);
-    st.Field("yaw_rad", &s.start.yaw_rad);
-    st.Field("ground_z_m", &s.start.ground_z_m);
+    Serialized(st, &s.start);
+    CheckSerialized(st, s.start);
     st.Check(Inside(s.world.arena, s.start.pos_W), "pos_W", "outside the arena");
     st.Check(s.start.ground_z_m < s.start.pos_W.z(), "ground_z_m", "must be below pos_W");
   });
@@ -693,12 +687,6 @@ void CheckPlace(const R& at, const std::string& key, const Eigen::Vector3d& p) {
 
 template <class R>
 void CheckLimits(const Scenario& s, const R& at) {
-  if (s.time_limit_s > kMaxTimeLimit_s) {
-    at.Fail("time_limit_s", "must be at most 3600 s of simulated time (one run's limit)");
-  }
-  if (s.criteria.time_limit_s > kMaxTimeLimit_s) {
-    at.Fail("criteria.time_limit_s", "must be at most 3600 s");
-  }
   const Arena& a = s.world.arena;
   CheckPlace(at, "world.arena.min_W", a.min_W);
   CheckPlace(at, "world.arena.max_W", a.max_W);
@@ -718,7 +706,6 @@ void CheckLimits(const Scenario& s, const R& at) {
                                        " m at planner.map.resolution_m");
     }
   }
-  if (std::abs(s.start.yaw_rad) > kMaxAngle_rad) at.Fail("start.yaw_rad", "must be in [-100, 100]");
   for (std::size_t i = 0; i < s.world.obstacles.size(); ++i) {
     const Obstacle& o = s.world.obstacles[i];
     const std::string key = "world.obstacles." + std::to_string(i);

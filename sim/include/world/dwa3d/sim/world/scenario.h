@@ -13,11 +13,13 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "dwa3d/navigator.h"
+#include "dwa3d/param_info.h"
 #include "dwa3d/sim/render/render_config.h"
 #include "dwa3d/sim/run/criteria.h"
 #include "dwa3d/sim/run/mover.h"
@@ -114,10 +116,29 @@ struct World {
   std::vector<NamedCamera> cameras;
 };
 
+// The limits of a scenario's places, angles and times (docs/hardening.md, "Limits").
+inline constexpr double kMaxCoordinate_m = 1e4;    // any position, the arena's corners
+inline constexpr double kMaxAngle_rad = 100.0;     // yaw angles (about 16 turns)
+inline constexpr double kMaxTimeLimit_s = 3600.0;  // simulated time of one run
+
 struct StartPose {
   Eigen::Vector3d pos_W = Eigen::Vector3d(0, 0, 1);  // body origin
   double yaw_rad = 0.0;
   double ground_z_m = 0.0;  // floor under the start
+
+  // Every field once (param_info.h): `start`; the reader adds inside the arena and above the
+  // ground.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(ParamInfo{"pos_W", "m", "the body origin at take-off, in W", -kMaxCoordinate_m,
+                       kMaxCoordinate_m},
+             &pos_W);
+    a->Visit(ParamInfo{"yaw_rad", "rad", "the heading at take-off", -kMaxAngle_rad, kMaxAngle_rad},
+             &yaw_rad);
+    a->Visit(ParamInfo{"ground_z_m", "m", "the floor under the start (below pos_W)",
+                       -kMaxCoordinate_m, kMaxCoordinate_m},
+             &ground_z_m);
+  }
 };
 
 enum class DwaPreset { kLateral, kVertical };  // "lateral", "vertical" (Dwa3dParams presets)
@@ -167,6 +188,25 @@ struct Criteria {
   double min_clearance_m = 0.0;  // true clearance must stay >= this
   double time_limit_s = 120.0;   // the last goal by then (simulated); default: the run's
   std::vector<ExpectedAvoidance> avoidance;  // key `avoidance: [{obstacle: wall, side: over}]`
+
+  // The scalar fields once (param_info.h): `criteria`; the reader adds the avoidance list.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(ParamInfo{"goal_radius_m", "m", "the last goal counts as reached within this", 0.0,
+                       kInf, true},
+             &goal_radius_m);
+    a->Visit(ParamInfo{"no_collision", "", "a contact with an obstacle fails the run"},
+             &no_collision);
+    a->Visit(ParamInfo{"min_clearance_m", "m", "the true clearance must stay at least this", 0.0},
+             &min_clearance_m);
+    a->Visit(ParamInfo{"time_limit_s", "s",
+                       "the last goal by then, in simulated time (default: the run's time_limit_s)",
+                       0.0, kMaxTimeLimit_s, true},
+             &time_limit_s);
+  }
+
+ private:
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
 };
 
 struct Scenario {
@@ -192,6 +232,26 @@ struct Scenario {
   Criteria criteria;
   render::SnapshotConfig snapshots;  // section `snapshots:`
   render::VideoConfig video;         // section `video:`
+
+  // The run's own numbers once (param_info.h), at the top level of the file; name, description
+  // and seed, and each section, are read beside them.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(ParamInfo{"time_limit_s", "s", "the run stops (timeout) at this simulated time", 0.0,
+                       kMaxTimeLimit_s, true},
+             &time_limit_s);
+    a->Visit(ParamInfo{"initial_hover_s", "s", "hover and scan before the mission starts", 0.0,
+                       kMaxTimeLimit_s},
+             &initial_hover_s);
+    a->Visit(ParamInfo{"stuck_after_s", "s",
+                       "stuck: no 0.1 m of progress to the current goal for this long", 0.0,
+                       kMaxTimeLimit_s, true},
+             &stuck_after_s);
+    a->Visit(
+        ParamInfo{"clearance_tolerance_m", "m",
+                  "the clearance monitor's tolerance (0: exact at every physics step)", 0.0, 0.05},
+        &clearance_tolerance_m);
+  }
 };
 
 // Reads and validates a scenario file. Throws ScenarioError.

@@ -1,0 +1,90 @@
+// The simulator's parameter structs (their Serialize, param_info.h): each field visited once,
+// under a name that carries the unit its ParamInfo states.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "dwa3d/param_info.h"
+#include "dwa3d/sim/world/scenario.h"
+
+namespace dwa3d::sim::world {
+namespace {
+
+// Records the names, the fields and the names that do not carry their unit.
+struct FieldNames {
+  std::vector<std::string> names;
+  std::set<const void*> fields;
+  std::vector<std::string> wrong_units;
+  template <class T>
+  void Visit(const ParamInfo& info, T* v) {
+    names.push_back(info.name);
+    fields.insert(v);
+    const std::string name = info.name, unit = info.unit;
+    static const std::map<std::string, std::vector<std::string>> kSuffixes = {
+        {"m", {"_m", "_W", "_R"}},  // a point or vector in a frame is in metres (p_W)
+        {"s", {"_s"}},
+        {"rad", {"_rad"}},
+        {"m/s", {"_mps"}},
+        {"Hz", {"_hz"}},
+        {"1/m", {"_per_m"}},
+        {"m/sqrt(s)", {"_m_per_sqrt_s"}},
+        {"rad/sqrt(s)", {"_rad_per_sqrt_s"}}};
+    if (unit.empty()) return;
+    bool carries = false;
+    if (kSuffixes.count(unit)) {
+      for (const std::string& s : kSuffixes.at(unit)) carries |= name.ends_with(s);
+    }
+    if (!carries) wrong_units.push_back(name + " [" + unit + "]");
+  }
+};
+
+template <class T>
+void ExpectEachFieldOnceWithItsUnit(T value, std::size_t fields, const char* what) {
+  FieldNames visitor;
+  value.Serialize(&visitor);
+  EXPECT_EQ(visitor.names.size(), fields) << what;
+  EXPECT_EQ(visitor.fields.size(), visitor.names.size()) << what << ": a field visited twice";
+  EXPECT_EQ(std::set<std::string>(visitor.names.begin(), visitor.names.end()).size(),
+            visitor.names.size())
+      << what << ": a name used twice";
+  EXPECT_TRUE(visitor.wrong_units.empty())
+      << what << ": " << ::testing::PrintToString(visitor.wrong_units);
+}
+
+TEST(SimParameters, EachFieldOnceUnderANameThatCarriesItsUnit) {
+  ExpectEachFieldOnceWithItsUnit(Scenario{}, 4, "Scenario");
+  ExpectEachFieldOnceWithItsUnit(StartPose{}, 3, "StartPose");
+  ExpectEachFieldOnceWithItsUnit(Criteria{}, 4, "Criteria");
+  ExpectEachFieldOnceWithItsUnit(sensors::Os0Config{}, 5, "Os0Config");
+  ExpectEachFieldOnceWithItsUnit(sensors::LidarFaults{}, 5, "LidarFaults");
+  ExpectEachFieldOnceWithItsUnit(sensors::DustVolume{}, 3, "DustVolume");
+  ExpectEachFieldOnceWithItsUnit(sensors::TimeInterval{}, 2, "TimeInterval");
+  ExpectEachFieldOnceWithItsUnit(sensors::ReducedRate{}, 3, "ReducedRate");
+  ExpectEachFieldOnceWithItsUnit(sensors::RangefinderConfig{}, 6, "RangefinderConfig");
+  ExpectEachFieldOnceWithItsUnit(sensors::LocalizationConfig{}, 6, "LocalizationConfig");
+  ExpectEachFieldOnceWithItsUnit(sensors::LidarFrozen{}, 3, "LidarFrozen");
+  ExpectEachFieldOnceWithItsUnit(sensors::PoseFault{}, 4, "PoseFault");
+  ExpectEachFieldOnceWithItsUnit(sensors::PlannerOverrun{}, 3, "PlannerOverrun");
+  ExpectEachFieldOnceWithItsUnit(vehicle::WindConfig{}, 1, "WindConfig");
+  ExpectEachFieldOnceWithItsUnit(vehicle::DiscreteGust{}, 4, "DiscreteGust");
+  ExpectEachFieldOnceWithItsUnit(vehicle::RandomGustConfig{}, 8, "RandomGustConfig");
+  ExpectEachFieldOnceWithItsUnit(vehicle::WindRegion{}, 3, "WindRegion");
+}
+
+// A default-constructed struct is valid: the defaults lie in the ranges Serialize states.
+TEST(SimParameters, DefaultsPassTheirOwnValidate) {
+  EXPECT_TRUE(RangeReport(Scenario{}).ok());
+  EXPECT_TRUE(RangeReport(StartPose{}).ok());
+  EXPECT_TRUE(RangeReport(Criteria{}).ok());
+  EXPECT_TRUE(sensors::Os0Config{}.Validate().ok());
+  EXPECT_TRUE(sensors::RangefinderConfig{}.Validate().ok());
+  EXPECT_TRUE(sensors::LocalizationConfig{}.Validate().ok());
+  EXPECT_TRUE(sensors::LoopFaults{}.Validate().ok());
+  EXPECT_TRUE(vehicle::WindConfig{}.Validate().ok());
+}
+
+}  // namespace
+}  // namespace dwa3d::sim::world
