@@ -1,5 +1,6 @@
 dwa3d_add_gtest(test_dwa3d_terms LABEL unit SOURCES test_terms.cc LIBS dwa3d_planner)
-dwa3d_add_gtest(test_dwa3d_params LABEL unit SOURCES test_params.cc LIBS dwa3d_planner)
+dwa3d_add_gtest(test_dwa3d_params LABEL unit SOURCES test_params.cc LIBS dwa3d_planner
+  dwa3d_test_support)
 dwa3d_add_gtest(test_occupancy_map LABEL unit SOURCES test_occupancy_map.cc LIBS dwa3d_planner)
 dwa3d_add_gtest(test_map_insertion LABEL unit SOURCES test_map_insertion.cc
   LIBS dwa3d_test_support_planner)

@@ -4,13 +4,13 @@
 
 #include <algorithm>
 #include <limits>
-#include <map>
 #include <numbers>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "dwa3d/local/dwa3d_params.h"
+#include "dwa3d/test/field_names.h"
 
 namespace dwa3d {
 namespace {
@@ -184,29 +184,10 @@ TEST(Dwa3dParams, WarningVerticalReachAlone) {
 
 }  // namespace
 
-// Records what Serialize visits.
-struct FieldNames {
-  std::vector<std::string> names;
-  std::set<const void*> fields;
-  std::vector<std::string> wrong_units;
-  template <class T>
-  void Visit(const ParamInfo& info, T* v) {
-    names.push_back(info.name);
-    fields.insert(v);
-    const std::string name = info.name, unit = info.unit;
-    const std::map<std::string, std::string> suffix = {
-        {"m", "_m"},         {"s", "_s"},        {"rad", "_rad"},       {"m/s", "_mps"},
-        {"rad/s", "_radps"}, {"m/s^2", "_mps2"}, {"rad/s^2", "_radps2"}};
-    if (!unit.empty() && (!suffix.count(unit) || !name.ends_with(suffix.at(unit)))) {
-      wrong_units.push_back(name + " [" + unit + "]");
-    }
-  }
-};
-
 // Serialize (param_info.h) is the one list of fields: each once, under one name, and each name
 // carries the unit its ParamInfo states.
 TEST(Dwa3dParams, SerializeVisitsEveryFieldOnceWithItsUnitInItsName) {
-  FieldNames visitor;
+  test::FieldNames visitor;
   Dwa3dParams p;
   p.Serialize(&visitor);
   EXPECT_EQ(visitor.names.size(), 30u);

@@ -2,48 +2,20 @@
 // under a name that carries the unit its ParamInfo states.
 #include <gtest/gtest.h>
 
-#include <map>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "dwa3d/param_info.h"
 #include "dwa3d/sim/world/scenario.h"
+#include "dwa3d/test/field_names.h"
 
 namespace dwa3d::sim::world {
 namespace {
 
-// Records the names, the fields and the names that do not carry their unit.
-struct FieldNames {
-  std::vector<std::string> names;
-  std::set<const void*> fields;
-  std::vector<std::string> wrong_units;
-  template <class T>
-  void Visit(const ParamInfo& info, T* v) {
-    names.push_back(info.name);
-    fields.insert(v);
-    const std::string name = info.name, unit = info.unit;
-    static const std::map<std::string, std::vector<std::string>> kSuffixes = {
-        {"m", {"_m", "_W", "_R"}},  // a point or vector in a frame is in metres (p_W)
-        {"s", {"_s"}},
-        {"rad", {"_rad"}},
-        {"m/s", {"_mps"}},
-        {"Hz", {"_hz"}},
-        {"1/m", {"_per_m"}},
-        {"m/sqrt(s)", {"_m_per_sqrt_s"}},
-        {"rad/sqrt(s)", {"_rad_per_sqrt_s"}}};
-    if (unit.empty()) return;
-    bool carries = false;
-    if (kSuffixes.count(unit)) {
-      for (const std::string& s : kSuffixes.at(unit)) carries |= name.ends_with(s);
-    }
-    if (!carries) wrong_units.push_back(name + " [" + unit + "]");
-  }
-};
-
 template <class T>
 void ExpectEachFieldOnceWithItsUnit(T value, std::size_t fields, const char* what) {
-  FieldNames visitor;
+  test::FieldNames visitor;
   value.Serialize(&visitor);
   EXPECT_EQ(visitor.names.size(), fields) << what;
   EXPECT_EQ(visitor.fields.size(), visitor.names.size()) << what << ": a field visited twice";
