@@ -34,6 +34,7 @@ void AddParametersCommand(CLI::App& app, int& exit_code) {
     std::cout << Table("The top level", world::Scenario{})
               << "\nBeside these: `name` (required), `description` and `seed` (every random stream "
                  "derives from it).\n\n"
+              << Table("`world.arena`", world::Arena{}) << "\n"
               << Table("`start`", world::StartPose{}) << "\n"
               << Table("`sensors.lidar` (also the LiDAR config file of `dwa3d-sim lidar`)",
                        sensors::Os0Config{})

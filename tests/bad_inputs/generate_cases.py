@@ -85,19 +85,19 @@ run_case("obstacle_name_too_long", obstacle("{name: " + "n" * 300 + ", type: box
 run_case("time_limit_1e300", scen(top="time_limit_s: 1e300 #<\n"), "time_limit_s: out of range")
 run_case("time_limit_1e9", scen(top="time_limit_s: 1e9 #<\n"), "time_limit_s: out of range")
 run_case("time_limit_over_an_hour", scen(top="time_limit_s: 4000 #<\n"),
-         "time_limit_s: must be at most 3600 s")
+         "time_limit_s: must be in (0, 3600], got 4000")
 run_case("criteria_time_limit_over_an_hour", scen(tail="criteria:\n  time_limit_s: 5000 #<\n"),
-         "criteria.time_limit_s: must be at most 3600 s")
+         "criteria.time_limit_s: must be in (0, 3600], got 5000")
 run_case("wind_1e6", scen(tail="wind:\n  constant_W_mps: [1e6, 0, 0] #<\n"),
          "wind.constant_W_mps: must be at most 50 m/s")
 run_case("wind_gust_100", scen(tail="wind:\n  gusts:\n    - {start_s: 1, rise_s: 1, hold_s: 1, amplitude_W_mps: [0, 100, 0]} #<\n"),
          "wind.gusts.0.amplitude_W_mps: must be at most 50 m/s")
 run_case("wind_random_100", scen(tail="wind:\n  random: {enabled: true, speed_min_mps: 1, speed_max_mps: 100} #<\n"),
-         "wind.random.speed_max_mps: must be at most 50 m/s")
+         "wind.random.speed_max_mps: must be in [0, 50], got 100")
 run_case("drift_1e6", scen(tail="localization:\n  mode: drift\n  drift_xy_m_per_sqrt_s: 1e6 #<\n"),
-         "localization.drift_xy_m_per_sqrt_s: must be at most 1")
+         "localization.drift_xy_m_per_sqrt_s: must be in [0, 1], got 1000000")
 run_case("drift_yaw_5", scen(tail="localization:\n  mode: drift\n  drift_yaw_rad_per_sqrt_s: 5 #<\n"),
-         "localization.drift_yaw_rad_per_sqrt_s: must be at most 1")
+         "localization.drift_yaw_rad_per_sqrt_s: must be in [0, 1], got 5")
 run_case("start_yaw_1e300", scen(start="start: {pos_W: [-2, 0, 1], yaw_rad: 1e300} #<\n"),
          "start.yaw_rad: out of range")
 run_case("start_yaw_500", scen(start="start:\n  pos_W: [-2, 0, 1]\n  yaw_rad: 500 #<\n"),
@@ -107,6 +107,9 @@ run_case("arena_1e308", scen(arena="  arena: {type: box, min_W: [-1e308, -3, 0],
 run_case("arena_10km_at_10cm",
          scen(arena="  arena: {type: box, min_W: [-5000, -5000, 0], max_W: [5000, 5000, 6]} #<\n"),
          "world.arena.max_W: the arena holds more than 2.5e7 voxels")
+run_case("arena_beyond_coordinate_limit",
+         scen(arena="  arena: {type: box, min_W: [-3, -3, 0], max_W: [20000, 3, 6]} #<\n"),
+         "world.arena.max_W: must be in [-10000, 10000], got 20000 (component 0)")
 run_case("arena_beyond_map_reach",
          scen(arena="  arena: {type: box, min_W: [-400, -1, 0], max_W: [-398, 1, 2]} #<\n",
               start="start: {pos_W: [-399.5, 0, 1]}\n", mission="mission: {goal_W: [-398.5, 0, 1]}\n",
@@ -135,7 +138,8 @@ for name, kv, key in [
         ("dwa_old_name_v_max_x", "v_max_x: 0.5", "dwa.v_max_x: renamed to v_max_x_mps")]:
     run_case(name, scen(tail="dwa:\n  " + kv + " #<\n"), key)
 # ---- sensors -----------------------------------------------------------------------------------
-run_case("lidar_columns_1e6", scen(tail="sensors:\n  lidar: #<\n    columns: 1000000\n"), "sensors.lidar")
+run_case("lidar_columns_1e6", scen(tail="sensors:\n  lidar:\n    columns: 1000000 #<\n"),
+         "sensors.lidar.columns: must be in [512, 2048], got 1000000")
 run_case("lidar_columns_text", scen(tail="sensors:\n  lidar:\n    columns: many #<\n"), "sensors.lidar.columns: expected an integer")
 BEAMS_OK = '{"beam_altitude_angles": [%s], "beam_azimuth_angles": [%s]}' % (
     ", ".join(str(45 - 90 * i / 31) for i in range(32)), ", ".join("0" for _ in range(32)))

@@ -55,8 +55,6 @@ constexpr EnumName<MoverStart> kMoverStarts[] = {{"time", MoverStart::kAtTime},
                                                  {"drone_moves", MoverStart::kWhenDroneMoves}};
 constexpr EnumName<MoverStop> kMoverStops[] = {{"arrival", MoverStop::kOnArrival},
                                                {"blocking_path", MoverStop::kWhenBlockingPath}};
-constexpr EnumName<ArenaType> kArenaTypes[] = {
-    {"none", ArenaType::kNone}, {"box", ArenaType::kBox}, {"tunnel", ArenaType::kTunnel}};
 constexpr EnumName<DwaPreset> kPresets[] = {{"lateral", DwaPreset::kLateral},
                                             {"vertical", DwaPreset::kVertical}};
 constexpr EnumName<AvoidanceSide> kSides[] = {{"none", AvoidanceSide::kNone},
@@ -341,17 +339,6 @@ void VisitMover(V& v, MovingObstacle& m) {
   CheckPositive(v, "blocking_distance_m", m.script.blocking_distance_m);
 }
 
-template <class V>
-void VisitArena(V& v, Arena& a) {
-  v.Enum("type", &a.type, kArenaTypes);
-  v.Field("min_W", &a.min_W);
-  v.Field("max_W", &a.max_W);
-  v.Field("wall_thickness_m", &a.wall_thickness_m);
-  v.Field("ceiling", &a.ceiling);
-  v.Check((a.max_W.array() > a.min_W.array()).all(), "max_W", "must exceed min_W in x, y and z");
-  CheckPositive(v, "wall_thickness_m", a.wall_thickness_m);
-}
-
 // A struct's Serialize (param_info.h) through a Reader or Writer.
 template <class V, class T>
 void Serialized(V& v, T* value) {
@@ -514,7 +501,12 @@ void VisitScenario(V& v, Scenario& s) {
   CheckSerialized(v, s);
 
   v.Section("world", [&](V& w) {
-    w.Section("arena", [&](V& a) { VisitArena(a, s.world.arena); });
+    w.Section("arena", [&](V& a) {
+      Serialized(a, &s.world.arena);
+      CheckSerialized(a, s.world.arena);
+      a.Check((s.world.arena.max_W.array() > s.world.arena.min_W.array()).all(), "max_W",
+              "must exceed min_W in x, y and z");
+    });
     w.List("obstacles", &s.world.obstacles, [](V& o, Obstacle& e) { VisitObstacle(o, e); });
     w.List("moving_obstacles", &s.world.moving_obstacles,
            [](V& o, MovingObstacle& e) { VisitMover(o, e); });
@@ -688,8 +680,6 @@ void CheckPlace(const R& at, const std::string& key, const Eigen::Vector3d& p) {
 template <class R>
 void CheckLimits(const Scenario& s, const R& at) {
   const Arena& a = s.world.arena;
-  CheckPlace(at, "world.arena.min_W", a.min_W);
-  CheckPlace(at, "world.arena.max_W", a.max_W);
   const double res = s.planner.navigator.map.resolution_m;
   if (res > 0.0) {
     const Eigen::Vector3d cells = (a.max_W - a.min_W) / res;
@@ -788,6 +778,18 @@ Scenario ParseDocument(const YAML::Node& doc, const Context& ctx) {
 }
 
 }  // namespace detail
+
+const char* ToString(ArenaType t) {
+  switch (t) {
+    case ArenaType::kNone:
+      return "none";
+    case ArenaType::kBox:
+      return "box";
+    case ArenaType::kTunnel:
+      return "tunnel";
+  }
+  return "?";
+}
 
 const char* ToString(ObstacleType t) {
   for (const auto& e : kObstacleTypes) {

@@ -28,6 +28,7 @@ void ExpectEachFieldOnceWithItsUnit(T value, std::size_t fields, const char* wha
 
 TEST(SimParameters, EachFieldOnceUnderANameThatCarriesItsUnit) {
   ExpectEachFieldOnceWithItsUnit(Scenario{}, 4, "Scenario");
+  ExpectEachFieldOnceWithItsUnit(Arena{}, 5, "Arena");
   ExpectEachFieldOnceWithItsUnit(StartPose{}, 3, "StartPose");
   ExpectEachFieldOnceWithItsUnit(Criteria{}, 4, "Criteria");
   ExpectEachFieldOnceWithItsUnit(sensors::Os0Config{}, 5, "Os0Config");
@@ -49,6 +50,7 @@ TEST(SimParameters, EachFieldOnceUnderANameThatCarriesItsUnit) {
 // A default-constructed struct is valid: the defaults lie in the ranges Serialize states.
 TEST(SimParameters, DefaultsPassTheirOwnValidate) {
   EXPECT_TRUE(RangeReport(Scenario{}).ok());
+  EXPECT_TRUE(RangeReport(Arena{}).ok());
   EXPECT_TRUE(RangeReport(StartPose{}).ok());
   EXPECT_TRUE(RangeReport(Criteria{}).ok());
   EXPECT_TRUE(sensors::Os0Config{}.Validate().ok());

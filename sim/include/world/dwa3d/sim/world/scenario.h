@@ -88,7 +88,13 @@ struct MovingObstacle {
   run::MoverScript script;
 };
 
-enum class ArenaType { kNone, kBox, kTunnel };  // "none", "box", "tunnel"
+// The limits of a scenario's places, angles and times (docs/hardening.md, "Limits").
+inline constexpr double kMaxCoordinate_m = 1e4;    // any position, the arena's corners
+inline constexpr double kMaxAngle_rad = 100.0;     // yaw angles (about 16 turns)
+inline constexpr double kMaxTimeLimit_s = 3600.0;  // simulated time of one run
+
+enum class ArenaType { kNone, kBox, kTunnel };
+const char* ToString(ArenaType t);  // "none", "box", "tunnel"
 
 // The flight volume, also the global planner's bounds. box: four walls and a ceiling around it
 // (the ground plane is the model's); tunnel: walls at y = min/max and a ceiling, open at x ends.
@@ -98,6 +104,28 @@ struct Arena {
   Eigen::Vector3d max_W = Eigen::Vector3d(3, 3, 6);
   double wall_thickness_m = 0.1;
   bool ceiling = true;
+
+  // Every field once (param_info.h): `world.arena`; the reader adds max_W > min_W and the
+  // limits of the planners' grids.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(ParamInfo{"type", "",
+                       "box: four walls and a ceiling; tunnel: walls at y = min/max and a "
+                       "ceiling, open at the x ends; none: no shell"},
+             &type);
+    a->Visit(ParamInfo{"min_W", "m",
+                       "the flight volume's lowest corner, in W (also the global "
+                       "planner's bounds)",
+                       -kMaxCoordinate_m, kMaxCoordinate_m},
+             &min_W);
+    a->Visit(ParamInfo{"max_W", "m", "the flight volume's highest corner, in W", -kMaxCoordinate_m,
+                       kMaxCoordinate_m},
+             &max_W);
+    a->Visit(ParamInfo{"wall_thickness_m", "m", "the shell's walls", 0.0,
+                       std::numeric_limits<double>::infinity(), true},
+             &wall_thickness_m);
+    a->Visit(ParamInfo{"ceiling", "", "the shell has a ceiling at max_W.z"}, &ceiling);
+  }
 };
 
 // A camera placed in the world (an MJCF <camera>), for snapshots and `dwa3d-sim render`.
@@ -115,11 +143,6 @@ struct World {
   std::filesystem::path mjcf_include;  // optional extra MJCF (absolute after loading; empty: none)
   std::vector<NamedCamera> cameras;
 };
-
-// The limits of a scenario's places, angles and times (docs/hardening.md, "Limits").
-inline constexpr double kMaxCoordinate_m = 1e4;    // any position, the arena's corners
-inline constexpr double kMaxAngle_rad = 100.0;     // yaw angles (about 16 turns)
-inline constexpr double kMaxTimeLimit_s = 3600.0;  // simulated time of one run
 
 struct StartPose {
   Eigen::Vector3d pos_W = Eigen::Vector3d(0, 0, 1);  // body origin
@@ -282,3 +305,11 @@ void ApplyOverride(Scenario* scenario, const std::string& key_eq_value);
 void ApplyOverrides(Scenario* scenario, const std::vector<std::string>& key_eq_values);
 
 }  // namespace dwa3d::sim::world
+
+namespace dwa3d {
+template <>
+struct EnumValues<sim::world::ArenaType> {
+  static constexpr sim::world::ArenaType kAll[] = {
+      sim::world::ArenaType::kNone, sim::world::ArenaType::kBox, sim::world::ArenaType::kTunnel};
+};
+}  // namespace dwa3d
