@@ -65,6 +65,20 @@ constexpr EnumName<AvoidanceSide> kSides[] = {{"none", AvoidanceSide::kNone},
 
 // ---- visitors (one list of keys per struct) ----------------------------------------------------
 
+// The lines of one "\n" line as tinyobjloader (MuJoCo's OBJ reader) splits them: a lone "\r"
+// ends a line too, so "v\r 1 2 3" is a bare "v" and a line " 1 2 3", not a vertex (counting it
+// let a face name a vertex MuJoCo does not have: a heap overflow in MuJoCo, found by
+// fuzz_mesh_obj).
+std::vector<std::string> ObjLines(const std::string& raw) {
+  std::vector<std::string> lines;
+  std::size_t begin = 0;
+  for (std::size_t end; (end = raw.find('\r', begin)) != std::string::npos; begin = end + 1) {
+    lines.push_back(raw.substr(begin, end - begin));
+  }
+  lines.push_back(raw.substr(begin));
+  return lines;
+}
+
 // MuJoCo 2.2's OBJ reader reads outside its buffers for a face index past the file's vertices,
 // texture coordinates or normals, and when a file has normals (`vn`) and a face vertex names
 // none; it dereferences null for vertices without a face of 3 or more (found by fuzz_mesh_obj).
@@ -79,28 +93,30 @@ std::string ObjMeshProblem(const fs::path& file) {
   const std::string name = file.filename().string();
   long total[3] = {0, 0, 0};  // v, vt, vn
   std::size_t line_number = 0;
-  for (std::string line; std::getline(in, line);) {
+  for (std::string raw; std::getline(in, raw);) {
     ++line_number;
     const std::string where = name + ":" + std::to_string(line_number) + ": ";
-    for (const char c : line) {
+    for (const char c : raw) {
       if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\r') {
         return where + "a control character";
       }
     }
-    std::istringstream tokens(line);
-    std::string tag, number;
-    tokens >> tag;
-    if (tag != "v" && tag != "vt" && tag != "vn") continue;
-    // Numbers only (x y z [w | r g b], u [v [w]], x y z), so that the counts are MuJoCo's.
-    int n = 0;
-    for (double x = 0; tokens >> number; ++n) {
-      const auto [at, ec] = std::from_chars(number.data(), number.data() + number.size(), x);
-      if (ec != std::errc() || at != number.data() + number.size()) n = 99;
+    for (const std::string& line : ObjLines(raw)) {
+      std::istringstream tokens(line);
+      std::string tag, number;
+      tokens >> tag;
+      if (tag != "v" && tag != "vt" && tag != "vn") continue;
+      // Numbers only (x y z [w | r g b], u [v [w]], x y z), so that the counts are MuJoCo's.
+      int n = 0;
+      for (double x = 0; tokens >> number; ++n) {
+        const auto [at, ec] = std::from_chars(number.data(), number.data() + number.size(), x);
+        if (ec != std::errc() || at != number.data() + number.size()) n = 99;
+      }
+      const int k = tag == "v" ? 0 : tag == "vt" ? 1 : 2;
+      const int min_n[3] = {3, 1, 3}, max_n[3] = {7, 3, 3};
+      if (n < min_n[k] || n > max_n[k]) return where + "a malformed '" + tag + "' line";
+      ++total[k];
     }
-    const int k = tag == "v" ? 0 : tag == "vt" ? 1 : 2;
-    const int min_n[3] = {3, 1, 3}, max_n[3] = {7, 3, 3};
-    if (n < min_n[k] || n > max_n[k]) return where + "a malformed '" + tag + "' line";
-    ++total[k];
   }
   in.clear();
   in.seekg(0);
@@ -109,45 +125,47 @@ std::string ObjMeshProblem(const fs::path& file) {
   bool face = false;
   line_number = 0;
   const auto where = [&] { return name + ":" + std::to_string(line_number) + ": "; };
-  for (std::string line; std::getline(in, line);) {
+  for (std::string raw; std::getline(in, raw);) {
     ++line_number;
-    std::istringstream tokens(line);
-    std::string tag, vertex;
-    tokens >> tag;
-    if (tag == "v" || tag == "vt" || tag == "vn") ++so_far[tag == "v" ? 0 : tag == "vt" ? 1 : 2];
-    if (tag != "f") continue;
-    face = true;
-    int corners = 0;
-    while (tokens >> vertex) {
-      ++corners;
-      // "v", "v/vt", "v//vn", "v/vt/vn": the vertex index is required.
-      std::size_t begin = 0;
-      for (int k = 0; k < 3; ++k) {
-        const std::size_t end = std::min(vertex.find('/', begin), vertex.size());
-        const std::string part = vertex.substr(begin, end - begin);
-        if (part.empty()) {
-          bare_vertex |= k == 2;
-        } else {
-          long index = 0;
-          const auto [at, ec] = std::from_chars(part.data(), part.data() + part.size(), index);
-          const bool number = ec == std::errc() && at == part.data() + part.size();
-          if (number && index < 0) index += so_far[k] + 1;
-          if (!number || index < 1 || index > total[k]) {
-            return where() + "face vertex '" + vertex +
-                   "' names a vertex, texture coordinate or normal that the file does not have";
+    for (const std::string& line : ObjLines(raw)) {
+      std::istringstream tokens(line);
+      std::string tag, vertex;
+      tokens >> tag;
+      if (tag == "v" || tag == "vt" || tag == "vn") ++so_far[tag == "v" ? 0 : tag == "vt" ? 1 : 2];
+      if (tag != "f") continue;
+      face = true;
+      int corners = 0;
+      while (tokens >> vertex) {
+        ++corners;
+        // "v", "v/vt", "v//vn", "v/vt/vn": the vertex index is required.
+        std::size_t begin = 0;
+        for (int k = 0; k < 3; ++k) {
+          const std::size_t end = std::min(vertex.find('/', begin), vertex.size());
+          const std::string part = vertex.substr(begin, end - begin);
+          if (part.empty()) {
+            bare_vertex |= k == 2;
+          } else {
+            long index = 0;
+            const auto [at, ec] = std::from_chars(part.data(), part.data() + part.size(), index);
+            const bool number = ec == std::errc() && at == part.data() + part.size();
+            if (number && index < 0) index += so_far[k] + 1;
+            if (!number || index < 1 || index > total[k]) {
+              return where() + "face vertex '" + vertex +
+                     "' names a vertex, texture coordinate or normal that the file does not have";
+            }
           }
+          if (part.empty() && k == 0) {
+            return where() + "face vertex '" + vertex + "' has no vertex index";
+          }
+          if (end == vertex.size()) {
+            bare_vertex |= k < 2;
+            break;
+          }
+          begin = end + 1;
         }
-        if (part.empty() && k == 0) {
-          return where() + "face vertex '" + vertex + "' has no vertex index";
-        }
-        if (end == vertex.size()) {
-          bare_vertex |= k < 2;
-          break;
-        }
-        begin = end + 1;
       }
+      if (corners < 3) return where() + "a face of fewer than 3 vertices";
     }
-    if (corners < 3) return where() + "a face of fewer than 3 vertices";
   }
   if (total[0] > 0 && !face) return name + ": an OBJ file with vertices needs faces (f)";
   if (total[2] > 0 && bare_vertex) {

@@ -356,6 +356,19 @@ TEST(Scenario, ObjMeshIndicesAndNormalsAreChecked) {
   { std::ofstream(dir / "line.obj") << v << "f 1//1 2//1\n"; }
   EXPECT_EQ(Message([&] { ParseScenario(yaml("line.obj"), "s.yaml", dir); }),
             "s.yaml:4: world.obstacles.0.file: line.obj:6: a face of fewer than 3 vertices");
+  // A lone "\r" ends a line for MuJoCo's reader: "v\r 0 0 1" is no vertex there, so the face
+  // that names vertex 4 would read past MuJoCo's 3 (found by fuzz_mesh_obj).
+  {
+    std::ofstream(dir / "cr.obj", std::ios::binary)
+        << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv\r 0 0 1\nf 1 2 3\nf 1 2 4\n";
+  }
+  EXPECT_EQ(Message([&] { ParseScenario(yaml("cr.obj"), "s.yaml", dir); }),
+            "s.yaml:4: world.obstacles.0.file: cr.obj:4: a malformed 'v' line");
+  {
+    std::ofstream(dir / "crlf.obj", std::ios::binary)
+        << "v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 2 3\r\n";
+  }
+  EXPECT_NO_THROW(ParseScenario(yaml("crlf.obj"), "s.yaml", dir));
   EXPECT_NO_THROW(ParseScenario(yaml("good.obj"), "s.yaml", dir));
   EXPECT_NO_THROW(ParseScenario(yaml("plain.obj"), "s.yaml", dir));
   fs::remove_all(dir);
