@@ -141,8 +141,9 @@ void ReadParams(const Reader& r, T* value) {
 
 template <class T>
 void ReadList(const Reader& r, const char* key, std::vector<T>* list) {
+  const std::vector<std::string> keys = KeysOf(T{});
   r.Each(key, [&](const Reader& e) {
-    e.OnlyKeys(KeysOf(T{}));
+    e.OnlyKeys(keys);
     list->emplace_back();
     ReadParams(e, &list->back());
   });
