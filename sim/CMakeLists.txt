@@ -18,6 +18,7 @@ target_include_directories(dwa3d_sim_core PUBLIC ${DWA3D_SIM_INCLUDE}/core)
 # linking the renderer and its EGL.
 add_library(dwa3d_sim_render_config INTERFACE)
 target_include_directories(dwa3d_sim_render_config INTERFACE ${DWA3D_SIM_INCLUDE}/render_config)
+target_link_libraries(dwa3d_sim_render_config INTERFACE dwa3d::planner)
 target_link_libraries(dwa3d_sim_core PUBLIC mujoco::mujoco Eigen3::Eigen)
 dwa3d_target_options(dwa3d_sim_core)
 

@@ -21,7 +21,7 @@ long ClampedKey(double c, double res, long half) {
   return std::clamp(k, 0L, 2 * half - 1);
 }
 
-// The inner loop of castRay's walk for a walk that needs no fallback and no edge test: the same
+// The inner loop of CastRay's walk for a walk that needs no fallback and no edge test: the same
 // t_max updates and the same axis choice, `t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) :
 // (t_max[1] < t_max[2] ? 1 : 2)`, as masks instead of branches (the comparisons are as
 // unpredictable as the ray's direction). t_max[dim] += t_delta[dim] becomes adding t_delta or
@@ -108,11 +108,11 @@ class Lane {
 
 }  // namespace
 
-void BlockedGrid::refresh(const OccupancyMap& map, const Eigen::Vector3d& lo_W,
+void BlockedGrid::Refresh(const OccupancyMap& map, const Eigen::Vector3d& lo_W,
                           const Eigen::Vector3d& hi_W, bool unknown_is_obstacle) {
   map_ = &map;
   tree_ =
-      &internal::KeySpace(map);  // key arithmetic only: voxels come from blockedBits / occupancyAt
+      &internal::KeySpace(map);  // key arithmetic only: voxels come from BlockedBits / OccupancyAt
   unknown_is_obstacle_ = unknown_is_obstacle;
   const double res = tree_->getResolution();
   cut_slack_m_ = 0.5 * std::sqrt(3.0) * res + 1e-6;
@@ -128,15 +128,15 @@ void BlockedGrid::refresh(const OccupancyMap& map, const Eigen::Vector3d& lo_W,
       size_[i] = static_cast<int>(std::min<long>(b - a + 1, kMaxSide));
     }
   }
-  map.blockedBits(lo_, size_, unknown_is_obstacle, &bits_);
+  map.BlockedBits(lo_, size_, unknown_is_obstacle, &bits_);
 }
 
 bool BlockedGrid::fallback(const octomap::OcTreeKey& key) const {
-  const Occupancy o = map_->occupancyAt(key);
+  const Occupancy o = map_->OccupancyAt(key);
   return o == Occupancy::kOccupied || (o == Occupancy::kUnknown && unknown_is_obstacle_);
 }
 
-bool BlockedGrid::anyBit(const int lo[3], const int hi[3]) const {
+bool BlockedGrid::AnyBit(const int lo[3], const int hi[3]) const {
   // Row by row; each x run is a few masked words.
   for (int z = lo[2]; z <= hi[2]; ++z) {
     for (int y = lo[1]; y <= hi[1]; ++y) {
@@ -158,7 +158,7 @@ bool BlockedGrid::anyBit(const int lo[3], const int hi[3]) const {
   return false;
 }
 
-bool BlockedGrid::anyBlocked(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) const {
+bool BlockedGrid::AnyBlocked(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) const {
   if (!lo_W.allFinite() || !hi_W.allFinite()) return true;
   octomap::OcTreeKey klo, khi;
   if (!map_internal::TreeKeyChecked(*tree_, lo_W, &klo) ||
@@ -171,14 +171,14 @@ bool BlockedGrid::anyBlocked(const Eigen::Vector3d& lo_W, const Eigen::Vector3d&
     b[i] = std::max(klo[i], khi[i]) - lo_[i] + 1;
     if (a[i] < 0 || b[i] >= size_[i]) return true;  // not all mirrored
   }
-  return anyBit(a, b);
+  return AnyBit(a, b);
 }
 
 bool BlockedGrid::blocked(const octomap::OcTreeKey& key) const {
-  return inBox(key) ? bit(bitIndex(key)) : fallback(key);
+  return InBox(key) ? bit(BitIndex(key)) : fallback(key);
 }
 
-// OccupancyMap::castRay (planner/src/occupancy_map.cc) up to its loop, statement for statement.
+// OccupancyMap::CastRay (planner/src/occupancy_map.cc) up to its loop, statement for statement.
 BlockedGrid::Origin BlockedGrid::origin(const Eigen::Vector3d& p_W, double clear_m) const {
   Origin o;
   o.p_W = p_W;
@@ -189,7 +189,7 @@ BlockedGrid::Origin BlockedGrid::origin(const Eigen::Vector3d& p_W, double clear
 
 double BlockedGrid::clearance(const Eigen::Vector3d& p_W, double max_m) const {
   octomap::OcTreeKey key;
-  if (!map_internal::TreeKeyChecked(*tree_, p_W, &key) || !inBox(key)) {
+  if (!map_internal::TreeKeyChecked(*tree_, p_W, &key) || !InBox(key)) {
     return 0.0;
   }
   const int c[3] = {key[0] - lo_[0], key[1] - lo_[1], key[2] - lo_[2]};
@@ -200,7 +200,7 @@ double BlockedGrid::clearance(const Eigen::Vector3d& p_W, double max_m) const {
       if (c[i] - k < 0 || c[i] + k >= size_[i]) return false;  // not all in the box
     }
     const int a[3] = {c[0] - k, c[1] - k, c[2] - k}, b[3] = {c[0] + k, c[1] + k, c[2] + k};
-    return !anyBit(a, b);
+    return !AnyBit(a, b);
   };
   int k = 0;
   while (k < k_max && cube_clear(k)) ++k;
@@ -209,9 +209,9 @@ double BlockedGrid::clearance(const Eigen::Vector3d& p_W, double max_m) const {
   return std::max(0.0, k * tree_->getResolution() - 0.5 * std::sqrt(3.0) * tree_->getResolution());
 }
 
-// OccupancyMap::castRay (planner/src/occupancy_map.cc) up to its loop, statement for statement
+// OccupancyMap::CastRay (planner/src/occupancy_map.cc) up to its loop, statement for statement
 // (the origin's key looked up beforehand).
-bool BlockedGrid::setUp(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m,
+bool BlockedGrid::SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m,
                         double cut_m, Walk* w, double* result) const {
   const Eigen::Vector3d& origin_W = origin.p_W;
   const double dir_norm = dir_W.norm();
@@ -270,7 +270,7 @@ bool BlockedGrid::setUp(const Origin& origin, const Eigen::Vector3d& dir_W, doub
   return true;
 }
 
-double BlockedGrid::walkChecked(Walk& w) const {
+double BlockedGrid::WalkChecked(Walk& w) const {
   const octomap::OcTree& tree = *tree_;
   const unsigned key_max = (1u << tree.getTreeDepth()) - 1u;
   octomap::OcTreeKey& key = w.key;
@@ -292,7 +292,7 @@ double BlockedGrid::walkChecked(Walk& w) const {
   return -1.0;
 }
 
-double BlockedGrid::hitAt(const Walk& w, std::uint64_t at) const {
+double BlockedGrid::HitAt(const Walk& w, std::uint64_t at) const {
   const std::uint64_t sx = static_cast<std::uint64_t>(size_[0]);
   const std::uint64_t plane = sx * static_cast<std::uint64_t>(size_[1]);
   const std::uint64_t rem = at % plane;
@@ -305,48 +305,48 @@ double BlockedGrid::hitAt(const Walk& w, std::uint64_t at) const {
   return centre_dist <= w.max_length_m ? centre_dist : -1.0;
 }
 
-double BlockedGrid::castRayBelow(const Origin& origin, const Eigen::Vector3d& dir_W,
+double BlockedGrid::CastRayBelow(const Origin& origin, const Eigen::Vector3d& dir_W,
                                  double max_length_m, double cut_m) const {
   Walk w;
   double result = -1.0;
-  if (!setUp(origin, dir_W, max_length_m, cut_m, &w, &result)) return result;
-  if (!w.unchecked) return walkChecked(w);
-  Lane lane(w.t_max, w.t_delta, bitSteps(w).data(), bitIndex(w.key), w.t_limit);
+  if (!SetUp(origin, dir_W, max_length_m, cut_m, &w, &result)) return result;
+  if (!w.unchecked) return WalkChecked(w);
+  Lane lane(w.t_max, w.t_delta, BitSteps(w).data(), BitIndex(w.key), w.t_limit);
   do {
-    if (bit(lane.at()) && (result = hitAt(w, lane.at())) >= 0.0) return result;
+    if (bit(lane.at()) && (result = HitAt(w, lane.at())) >= 0.0) return result;
   } while (lane.advance());
   return -1.0;
 }
 
-void BlockedGrid::castRayPairBelow(const Origin& origin, const Eigen::Vector3d& dir_a,
+void BlockedGrid::CastRayPairBelow(const Origin& origin, const Eigen::Vector3d& dir_a,
                                    double length_a, const Eigen::Vector3d& dir_b, double length_b,
                                    double cut_m, double* result_a, double* result_b) const {
   Walk wa, wb;
   *result_a = *result_b = -1.0;
-  const bool walk_a = setUp(origin, dir_a, length_a, cut_m, &wa, result_a);
-  const bool walk_b = setUp(origin, dir_b, length_b, cut_m, &wb, result_b);
+  const bool walk_a = SetUp(origin, dir_a, length_a, cut_m, &wa, result_a);
+  const bool walk_b = SetUp(origin, dir_b, length_b, cut_m, &wb, result_b);
   if (!walk_a || !wa.unchecked || !walk_b || !wb.unchecked) {
-    if (walk_a) *result_a = castRayBelow(origin, dir_a, length_a, cut_m);
-    if (walk_b) *result_b = castRayBelow(origin, dir_b, length_b, cut_m);
+    if (walk_a) *result_a = CastRayBelow(origin, dir_a, length_a, cut_m);
+    if (walk_b) *result_b = CastRayBelow(origin, dir_b, length_b, cut_m);
     return;
   }
-  Lane a(wa.t_max, wa.t_delta, bitSteps(wa).data(), bitIndex(wa.key), wa.t_limit);
-  Lane b(wb.t_max, wb.t_delta, bitSteps(wb).data(), bitIndex(wb.key), wb.t_limit);
-  double ra = bit(a.at()) ? hitAt(wa, a.at()) : -1.0;
-  double rb = bit(b.at()) ? hitAt(wb, b.at()) : -1.0;
+  Lane a(wa.t_max, wa.t_delta, BitSteps(wa).data(), BitIndex(wa.key), wa.t_limit);
+  Lane b(wb.t_max, wb.t_delta, BitSteps(wb).data(), BitIndex(wb.key), wb.t_limit);
+  double ra = bit(a.at()) ? HitAt(wa, a.at()) : -1.0;
+  double rb = bit(b.at()) ? HitAt(wb, b.at()) : -1.0;
   bool live_a = ra < 0.0, live_b = rb < 0.0;
   // Both walks interleaved while both go on, then whichever is left alone.
   while (live_a && live_b) {
     const bool more_a = a.advance();
     const bool more_b = b.advance();
-    live_a = more_a && !(bit(a.at()) && (ra = hitAt(wa, a.at())) >= 0.0);
-    live_b = more_b && !(bit(b.at()) && (rb = hitAt(wb, b.at())) >= 0.0);
+    live_a = more_a && !(bit(a.at()) && (ra = HitAt(wa, a.at())) >= 0.0);
+    live_b = more_b && !(bit(b.at()) && (rb = HitAt(wb, b.at())) >= 0.0);
   }
   while (live_a && a.advance()) {
-    if (bit(a.at()) && (ra = hitAt(wa, a.at())) >= 0.0) break;
+    if (bit(a.at()) && (ra = HitAt(wa, a.at())) >= 0.0) break;
   }
   while (live_b && b.advance()) {
-    if (bit(b.at()) && (rb = hitAt(wb, b.at())) >= 0.0) break;
+    if (bit(b.at()) && (rb = HitAt(wb, b.at())) >= 0.0) break;
   }
   *result_a = ra;
   *result_b = rb;

@@ -32,7 +32,7 @@ double Limited(const RayHorizon* h, const Eigen::Vector3d& o, double len) {
 RayCastFn OctomapCast(const OccupancyMap& map, bool unknown_blocks, const RayHorizon* horizon) {
   const std::optional<RayHorizon> h = horizon ? std::optional<RayHorizon>(*horizon) : std::nullopt;
   return [&map, unknown_blocks, h](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double len) {
-    const RayHit hit = map.castRay(o, d, Limited(h ? &*h : nullptr, o, len), unknown_blocks);
+    const RayHit hit = map.CastRay(o, d, Limited(h ? &*h : nullptr, o, len), unknown_blocks);
     return hit.hit() ? hit.distance_m : -1.0;
   };
 }
@@ -123,34 +123,35 @@ Dwa3dPlanner::Dwa3dPlanner(const Dwa3dParams& params) : params_(params) {
   if (!report.ok()) throw std::invalid_argument(report.Summary("invalid Dwa3dParams"));
 }
 
-Decision Dwa3dPlanner::plan(const Pose& pose, const Twist& current,
+Decision Dwa3dPlanner::Plan(const Pose& pose, const Twist& current,
                             const Eigen::Vector3d& subgoal_W, const OccupancyMap& map,
                             Evaluation* evaluation, const RayHorizon* horizon) const {
   if (params_.cast_backend == CastBackend::kDense) {
-    return planDense(pose, current, subgoal_W, map, evaluation, horizon);
+    return PlanDense(pose, current, subgoal_W, map, evaluation, horizon);
   }
-  return plan(pose, current, subgoal_W, OctomapCast(map, params_.unknown_is_obstacle, horizon),
+  return Plan(pose, current, subgoal_W, OctomapCast(map, params_.unknown_is_obstacle, horizon),
               evaluation);
 }
 
-std::vector<BeamRay> Dwa3dPlanner::beamRays(const Pose& predicted, const Twist& v,
+std::vector<BeamRay> Dwa3dPlanner::BeamRays(const Pose& predicted, const Twist& v,
                                             const OccupancyMap& map,
                                             const RayHorizon* horizon) const {
   const Dwa3dParams& p = params_;
   if (p.cast_backend == CastBackend::kOctomap) {
-    return BeamRays(predicted, v, p, OctomapCast(map, p.unknown_is_obstacle, horizon));
+    return dwa3d::BeamRays(predicted, v, p, OctomapCast(map, p.unknown_is_obstacle, horizon));
   }
   BlockedGrid grid;
   const double reach = p.r_search_m + 2.0 * map.resolution();
-  grid.refresh(map, predicted.p_W.array() - reach, predicted.p_W.array() + reach,
+  grid.Refresh(map, predicted.p_W.array() - reach, predicted.p_W.array() + reach,
                p.unknown_is_obstacle);
-  return BeamRays(predicted, v, p,
-                  [&grid, horizon](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double len) {
-                    return grid.castRay(o, d, Limited(horizon, o, len));
-                  });
+  return dwa3d::BeamRays(
+      predicted, v, p,
+      [&grid, horizon](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double len) {
+        return grid.CastRay(o, d, Limited(horizon, o, len));
+      });
 }
 
-Decision Dwa3dPlanner::planDense(const Pose& pose, const Twist& current,
+Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
                                  const Eigen::Vector3d& subgoal_W, const OccupancyMap& map,
                                  Evaluation* evaluation, const RayHorizon* horizon) const {
   const Dwa3dParams& p = params_;
@@ -170,11 +171,11 @@ Decision Dwa3dPlanner::planDense(const Pose& pose, const Twist& current,
   Eigen::Vector3d lo, hi;
   DenseCastBox(pose, current, p, map.resolution(), &lo, &hi);
   BlockedGrid grid;
-  grid.refresh(map, lo, hi, p.unknown_is_obstacle);
+  grid.Refresh(map, lo, hi, p.unknown_is_obstacle);
 
   // Pass 1. The beam's dist_min is a minimum over its rays, so their order does not change it:
   // the ray that met the nearest obstacle in the previous candidate goes first, and every ray
-  // stops where it can no longer lower the running minimum (BlockedGrid::castRayBelow).
+  // stops where it can no longer lower the running minimum (BlockedGrid::CastRayBelow).
   const internal::BeamLayout layout = internal::MakeBeamLayout(p);
   const std::size_t n_rays = layout.rays();
   std::vector<Eigen::Vector3d> dirs(n_rays);
@@ -201,7 +202,7 @@ Decision Dwa3dPlanner::planDense(const Pose& pose, const Twist& current,
       }
     };
     const BlockedGrid::Origin origin = grid.origin(o, clear_m - (o - pose.p_W).norm());
-    take(first, grid.castRayBelow(origin, dirs[first], length_of(first), dist_min));
+    take(first, grid.CastRayBelow(origin, dirs[first], length_of(first), dist_min));
     // The rest two at a time, each pair cut at the minimum so far.
     std::size_t pending = n_rays;  // a ray waiting for a partner
     for (std::size_t k = 0; k < n_rays; ++k) {
@@ -211,14 +212,14 @@ Decision Dwa3dPlanner::planDense(const Pose& pose, const Twist& current,
         continue;
       }
       double da = -1.0, db = -1.0;
-      grid.castRayPairBelow(origin, dirs[pending], length_of(pending), dirs[k], length_of(k),
+      grid.CastRayPairBelow(origin, dirs[pending], length_of(pending), dirs[k], length_of(k),
                             dist_min, &da, &db);
       take(pending, da);
       take(k, db);
       pending = n_rays;
     }
     if (pending != n_rays) {
-      take(pending, grid.castRayBelow(origin, dirs[pending], length_of(pending), dist_min));
+      take(pending, grid.CastRayBelow(origin, dirs[pending], length_of(pending), dist_min));
     }
     first = nearest;
     decision.rays_cast += n_rays;
@@ -229,11 +230,11 @@ Decision Dwa3dPlanner::planDense(const Pose& pose, const Twist& current,
           pose, s.v, p,
           [&](const Eigen::Vector3d& ro, const Eigen::Vector3d& d, double len) {
             const BlockedGrid::Origin from = grid.origin(ro, clear_m - (ro - pose.p_W).norm());
-            return grid.castRayBelow(from, d, Limited(horizon, ro, len),
+            return grid.CastRayBelow(from, d, Limited(horizon, ro, len),
                                      std::numeric_limits<double>::infinity()) >= 0.0;
           },
           [&grid](const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) {
-            return grid.anyBlocked(lo_W, hi_W);
+            return grid.AnyBlocked(lo_W, hi_W);
           },
           map.resolution());
       decision.rays_cast += sweep.rays_cast;
@@ -246,7 +247,7 @@ Decision Dwa3dPlanner::planDense(const Pose& pose, const Twist& current,
   return Select(scored, max_dz, subgoal_W, p, evaluation, decision);
 }
 
-Decision Dwa3dPlanner::plan(const Pose& pose, const Twist& current,
+Decision Dwa3dPlanner::Plan(const Pose& pose, const Twist& current,
                             const Eigen::Vector3d& subgoal_W, const RayCastFn& cast,
                             Evaluation* evaluation) const {
   const Dwa3dParams& p = params_;

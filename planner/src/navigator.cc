@@ -95,16 +95,16 @@ Navigator::Navigator(const NavigatorParams& params, std::vector<Eigen::Vector3d>
 
 Navigator::~Navigator() = default;
 
-InsertStats Navigator::observe(const PointCloud& cloud) {
-  return map_.insertScan(cloud.points_S, cloud.X_WS);
+InsertStats Navigator::Observe(const PointCloud& cloud) {
+  return map_.InsertScan(cloud.points_S, cloud.X_WS);
 }
 
-std::size_t Navigator::markTakeoffArea(const Eigen::Vector3d& axis_W, double radius_m,
+std::size_t Navigator::MarkTakeoffArea(const Eigen::Vector3d& axis_W, double radius_m,
                                        double z_min_m, double z_max_m) {
-  return map_.markFreeIfUnknown(axis_W, radius_m, z_min_m, z_max_m);
+  return map_.MarkFreeIfUnknown(axis_W, radius_m, z_min_m, z_max_m);
 }
 
-bool Navigator::planTo(double t_s, const Eigen::Vector3d& p_W, NavigatorOutput* out) {
+bool Navigator::PlanTo(double t_s, const Eigen::Vector3d& p_W, NavigatorOutput* out) {
   const auto t0 = Clock::now();
   last_plan_t_s_ = t_s;
   last_check_t_s_ = t_s;
@@ -114,7 +114,7 @@ bool Navigator::planTo(double t_s, const Eigen::Vector3d& p_W, NavigatorOutput* 
     path.reason = "the drone or the goal is outside the planning bounds";
   } else {
     try {
-      path = global_->plan(map_, p_W, goal);
+      path = global_->Plan(map_, p_W, goal);
     } catch (const std::invalid_argument& e) {  // an endpoint it refuses: no path, retried
       path = GlobalPath{};
       path.reason = e.what();
@@ -135,7 +135,7 @@ bool Navigator::planTo(double t_s, const Eigen::Vector3d& p_W, NavigatorOutput* 
   return true;
 }
 
-void Navigator::advanceWaypoint(const Eigen::Vector3d& p_W) {
+void Navigator::AdvanceWaypoint(const Eigen::Vector3d& p_W) {
   const auto& w = path_.waypoints_W;
   while (waypoint_index_ + 1 < w.size()) {
     const Eigen::Vector3d& current = w[waypoint_index_];
@@ -157,7 +157,7 @@ void Navigator::advanceWaypoint(const Eigen::Vector3d& p_W) {
   }
 }
 
-bool Navigator::acceptCloud(double t_s, const PointCloud& cloud) {
+bool Navigator::AcceptCloud(double t_s, const PointCloud& cloud) {
   if (!std::isfinite(t_s) || !std::isfinite(cloud.stamp_s) || !cloud.X_WS.matrix().allFinite()) {
     return false;
   }
@@ -174,16 +174,16 @@ bool Navigator::acceptCloud(double t_s, const PointCloud& cloud) {
   return true;
 }
 
-NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, const Twist& velocity,
+NavigatorOutput Navigator::Update(double t_s, const Eigen::Isometry3d& X_WB, const Twist& velocity,
                                   const PointCloud* cloud, const RangeReading* range) {
   NavigatorOutput out;
-  if (cloud && !acceptCloud(t_s, *cloud)) {
+  if (cloud && !AcceptCloud(t_s, *cloud)) {
     out.cloud_rejected = true;
     cloud = nullptr;
   }
   if (cloud) {
     const auto t0 = Clock::now();
-    out.insert = map_.insertScan(cloud->points_S, cloud->X_WS);
+    out.insert = map_.InsertScan(cloud->points_S, cloud->X_WS);
     out.times.map_insert_s = Seconds(t0);
     map_ready_ = map_ready_ || out.insert.inserted > 0;
     map_changed_ = true;
@@ -197,19 +197,19 @@ NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, con
                       !std::isfinite(velocity.wz_radps);
   if (params_.clear_own_volume && !out.pose_rejected) {
     const double half_h = 0.5 * params_.dwa.h_drone_m;
-    map_.markFreeIfUnknown(p_W, params_.dwa.r_drone_m, p_W.z() - half_h, p_W.z() + half_h);
+    map_.MarkFreeIfUnknown(p_W, params_.dwa.r_drone_m, p_W.z() - half_h, p_W.z() + half_h);
   }
   if (range && range->origin_W.allFinite() && std::isfinite(range->range_m)) {
     const double bottom = range->origin_W.z() - range->range_m + params_.rangefinder_margin_m;
     if (bottom < range->origin_W.z()) {
-      map_.markFreeIfUnknown(range->origin_W, params_.dwa.r_drone_m, bottom, range->origin_W.z());
+      map_.MarkFreeIfUnknown(range->origin_W, params_.dwa.r_drone_m, bottom, range->origin_W.z());
     }
   }
   if (!map_ready_) {
     out.state = NavigatorState::kWaitingForMap;
     return out;
   }
-  if (missionComplete()) {
+  if (MissionComplete()) {
     out.state = NavigatorState::kGoalReached;
     return out;
   }
@@ -246,10 +246,10 @@ NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, con
     const std::size_t from = waypoint_index_ > 0 ? waypoint_index_ - 1 : 0;
     const std::vector<Eigen::Vector3d> ahead(w.begin() + static_cast<std::ptrdiff_t>(from),
                                              w.end());
-    plan_now = !global_->pathValid(map_, ahead);
+    plan_now = !global_->PathValid(map_, ahead);
     out.times.global_plan_s += Seconds(t0);
   }
-  if (plan_now && !planTo(t_s, p_W, &out) && !have_path_) {
+  if (plan_now && !PlanTo(t_s, p_W, &out) && !have_path_) {
     out.state = NavigatorState::kNoPath;
     return out;
   }
@@ -258,15 +258,15 @@ NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, con
     return out;
   }
 
-  advanceWaypoint(p_W);
+  AdvanceWaypoint(p_W);
   out.waypoint_index = waypoint_index_;
   out.subgoal_W = path_.waypoints_W[waypoint_index_];
 
   const auto t0 = Clock::now();
   final_approach_ = params_.goal_horizon && waypoint_index_ + 1 == path_.waypoints_W.size();
   approach_goal_W_ = out.subgoal_W;
-  const RayHorizon horizon = approachHorizon();
-  out.dwa = dwa_.plan({p_W, YawOf(X_WB)}, velocity, out.subgoal_W, map_,
+  const RayHorizon horizon = ApproachHorizon();
+  out.dwa = dwa_.Plan({p_W, YawOf(X_WB)}, velocity, out.subgoal_W, map_,
                       keep_evaluation_ ? &last_evaluation_.emplace() : nullptr,
                       final_approach_ ? &horizon : nullptr);
   out.times.dwa_s = Seconds(t0);
@@ -280,16 +280,16 @@ NavigatorOutput Navigator::update(double t_s, const Eigen::Isometry3d& X_WB, con
   return out;
 }
 
-RayHorizon Navigator::approachHorizon() const {
+RayHorizon Navigator::ApproachHorizon() const {
   // While the tracked waypoint is the mission goal, rays end just past it: what lies beyond the
   // goal must not make hovering at it score worse than flying past.
   return {approach_goal_W_, params_.dwa.r_drone_m};
 }
 
-std::vector<BeamRay> Navigator::chosenBeam() const {
+std::vector<BeamRay> Navigator::ChosenBeam() const {
   if (!last_decision_ || last_decision_->emergency_brake) return {};
-  const RayHorizon horizon = approachHorizon();
-  return dwa_.beamRays(last_decision_->predicted, last_decision_->command, map_,
+  const RayHorizon horizon = ApproachHorizon();
+  return dwa_.BeamRays(last_decision_->predicted, last_decision_->command, map_,
                        final_approach_ ? &horizon : nullptr);
 }
 

@@ -139,14 +139,14 @@ OccupancyMap::OccupancyMap(const OccupancyMapParams& params) : params_(params) {
   if (!report.ok()) throw std::invalid_argument(report.Summary("invalid OccupancyMapParams"));
   tree_ = std::make_unique<octomap::OcTree>(params_.resolution_m);
   mirror_ = std::make_unique<Mirror>();
-  applyParams();
+  ApplyParams();
 }
 
 OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
 OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
 OccupancyMap::~OccupancyMap() = default;
 
-void OccupancyMap::applyParams() {
+void OccupancyMap::ApplyParams() {
   tree_->setProbHit(params_.prob_hit);
   tree_->setProbMiss(params_.prob_miss);
   tree_->setClampingThresMin(params_.clamp_min);
@@ -162,7 +162,7 @@ void OccupancyMap::applyParams() {
   c.occupancy_log = tree_->getOccupancyThresLog();
 }
 
-void OccupancyMap::syncTree() const {
+void OccupancyMap::SyncTree() const {
   if (!mirror_->tree_stale.load(std::memory_order_acquire)) return;
   std::lock_guard<std::mutex> lock(mirror_->sync_mutex);
   if (!mirror_->tree_stale.load(std::memory_order_relaxed)) return;
@@ -188,7 +188,7 @@ void OccupancyMap::syncTree() const {
   mirror_->tree_stale.store(false, std::memory_order_release);
 }
 
-void OccupancyMap::setVoxel(const octomap::OcTreeKey& key, float log_odds) {
+void OccupancyMap::SetVoxel(const octomap::OcTreeKey& key, float log_odds) {
   if (params_.insertion == MapInsertion::kOctomap) {
     tree_->setNodeValue(key, log_odds);
     return;
@@ -199,7 +199,7 @@ void OccupancyMap::setVoxel(const octomap::OcTreeKey& key, float log_odds) {
   mirror_->tree_stale.store(true, std::memory_order_release);
 }
 
-void OccupancyMap::rebuildGrid() {
+void OccupancyMap::RebuildGrid() {
   map_internal::BlockGrid& grid = mirror_->grid;
   grid.Clear();
   const map_internal::TreeConstants& c = mirror_->consts;
@@ -221,16 +221,16 @@ void OccupancyMap::rebuildGrid() {
   }
 }
 
-bool OccupancyMap::keyOf(const Eigen::Vector3d& p_W, octomap::OcTreeKey* key) const {
+bool OccupancyMap::KeyOf(const Eigen::Vector3d& p_W, octomap::OcTreeKey* key) const {
   return map_internal::TreeKeyChecked(*tree_, p_W, key);
 }
 
-InsertStats OccupancyMap::insertScan(const std::vector<Eigen::Vector3f>& points_S,
+InsertStats OccupancyMap::InsertScan(const std::vector<Eigen::Vector3f>& points_S,
                                      const Eigen::Isometry3d& X_WS) {
   InsertStats stats;
   const Eigen::Vector3d origin_W = X_WS.translation();
   octomap::OcTreeKey origin_key;
-  if (!X_WS.matrix().allFinite() || !keyOf(origin_W, &origin_key)) {
+  if (!X_WS.matrix().allFinite() || !KeyOf(origin_W, &origin_key)) {
     stats.dropped_nonfinite = points_S.size();
     return stats;
   }
@@ -250,7 +250,7 @@ InsertStats OccupancyMap::insertScan(const std::vector<Eigen::Vector3f>& points_
     }
     const Eigen::Vector3d p_W = X_WS * p_S.cast<double>();
     octomap::OcTreeKey key;
-    if (!keyOf(p_W, &key)) {
+    if (!KeyOf(p_W, &key)) {
       ++stats.dropped_out_of_key_range;
       continue;
     }
@@ -278,11 +278,11 @@ InsertStats OccupancyMap::insertScan(const std::vector<Eigen::Vector3f>& points_
 
 Occupancy OccupancyMap::occupancy(const Eigen::Vector3d& p_W) const {
   octomap::OcTreeKey key;
-  if (!keyOf(p_W, &key)) return Occupancy::kUnknown;
-  return occupancyAt(key);
+  if (!KeyOf(p_W, &key)) return Occupancy::kUnknown;
+  return OccupancyAt(key);
 }
 
-Occupancy OccupancyMap::occupancyAt(const octomap::OcTreeKey& key) const {
+Occupancy OccupancyMap::OccupancyAt(const octomap::OcTreeKey& key) const {
   if (params_.insertion == MapInsertion::kOctomap) {  // the reference reading
     const octomap::OcTreeNode* node = tree_->search(key);
     if (!node) return Occupancy::kUnknown;
@@ -298,7 +298,7 @@ Occupancy OccupancyMap::occupancyAt(const octomap::OcTreeKey& key) const {
   }
 }
 
-bool OccupancyMap::logOddsAt(const octomap::OcTreeKey& key, float* log_odds) const {
+bool OccupancyMap::LogOddsAt(const octomap::OcTreeKey& key, float* log_odds) const {
   if (params_.insertion == MapInsertion::kFast) return mirror_->grid.LogOdds(key, log_odds);
   const octomap::OcTreeNode* node = tree_->search(key);
   if (node == nullptr) return false;
@@ -306,7 +306,7 @@ bool OccupancyMap::logOddsAt(const octomap::OcTreeKey& key, float* log_odds) con
   return true;
 }
 
-void OccupancyMap::blockedBits(const octomap::OcTreeKey& lo, const std::array<int, 3>& size,
+void OccupancyMap::BlockedBits(const octomap::OcTreeKey& lo, const std::array<int, 3>& size,
                                bool unknown_is_obstacle, std::vector<std::uint64_t>* bits) const {
   if (params_.insertion == MapInsertion::kFast) {
     mirror_->grid.BlockedBits(lo, size, unknown_is_obstacle, bits);
@@ -325,7 +325,7 @@ void OccupancyMap::blockedBits(const octomap::OcTreeKey& lo, const std::array<in
         const long kx = lo[0] + x, ky = lo[1] + y, kz = lo[2] + z;
         Occupancy o = Occupancy::kUnknown;
         if (kx < key_end && ky < key_end && kz < key_end) {
-          o = occupancyAt(octomap::OcTreeKey(static_cast<octomap::key_type>(kx),
+          o = OccupancyAt(octomap::OcTreeKey(static_cast<octomap::key_type>(kx),
                                              static_cast<octomap::key_type>(ky),
                                              static_cast<octomap::key_type>(kz)));
         }
@@ -337,29 +337,29 @@ void OccupancyMap::blockedBits(const octomap::OcTreeKey& lo, const std::array<in
   }
 }
 
-bool OccupancyMap::setOccupied(const Eigen::Vector3d& p_W) {
+bool OccupancyMap::SetOccupied(const Eigen::Vector3d& p_W) {
   octomap::OcTreeKey key;
-  if (!keyOf(p_W, &key)) return false;
-  setVoxel(key, tree_->getClampingThresMaxLog());
+  if (!KeyOf(p_W, &key)) return false;
+  SetVoxel(key, tree_->getClampingThresMaxLog());
   return true;
 }
 
-bool OccupancyMap::setFree(const Eigen::Vector3d& p_W) {
+bool OccupancyMap::SetFree(const Eigen::Vector3d& p_W) {
   octomap::OcTreeKey key;
-  if (!keyOf(p_W, &key)) return false;
-  setVoxel(key, tree_->getClampingThresMinLog());
+  if (!KeyOf(p_W, &key)) return false;
+  SetVoxel(key, tree_->getClampingThresMinLog());
   return true;
 }
 
-std::size_t OccupancyMap::markFreeIfUnknown(const Eigen::Vector3d& axis_W, double radius_m,
+std::size_t OccupancyMap::MarkFreeIfUnknown(const Eigen::Vector3d& axis_W, double radius_m,
                                             double z_min_m, double z_max_m) {
   if (!axis_W.allFinite() || !std::isfinite(radius_m) || !std::isfinite(z_min_m) ||
       !std::isfinite(z_max_m) || radius_m < 0.0 || z_max_m < z_min_m) {
     return 0;
   }
   octomap::OcTreeKey lo, hi;
-  if (!keyOf({axis_W.x() - radius_m, axis_W.y() - radius_m, z_min_m}, &lo) ||
-      !keyOf({axis_W.x() + radius_m, axis_W.y() + radius_m, z_max_m}, &hi)) {
+  if (!KeyOf({axis_W.x() - radius_m, axis_W.y() - radius_m, z_min_m}, &lo) ||
+      !KeyOf({axis_W.x() + radius_m, axis_W.y() + radius_m, z_max_m}, &hi)) {
     return 0;
   }
   std::size_t n = 0;
@@ -374,10 +374,10 @@ std::size_t OccupancyMap::markFreeIfUnknown(const Eigen::Vector3d& axis_W, doubl
                                      static_cast<octomap::key_type>(ky),
                                      static_cast<octomap::key_type>(kz));
         const double z = tree_->keyToCoord(key[2]);
-        if (z < z_min_m - 1e-9 || z > z_max_m + 1e-9 || occupancyAt(key) != Occupancy::kUnknown) {
+        if (z < z_min_m - 1e-9 || z > z_max_m + 1e-9 || OccupancyAt(key) != Occupancy::kUnknown) {
           continue;
         }
-        setVoxel(key, tree_->getClampingThresMinLog());
+        SetVoxel(key, tree_->getClampingThresMinLog());
         ++n;
       }
     }
@@ -385,9 +385,9 @@ std::size_t OccupancyMap::markFreeIfUnknown(const Eigen::Vector3d& axis_W, doubl
   return n;
 }
 
-RayHit OccupancyMap::castRay(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
+RayHit OccupancyMap::CastRay(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
                              double max_length_m, bool unknown_is_obstacle) const {
-  syncTree();  // the reference cast reads the tree
+  SyncTree();  // the reference cast reads the tree
   RayHit result;
   const double dir_norm = dir_W.norm();
   if (!Finite(origin_W) || !Finite(dir_W) || !std::isfinite(max_length_m) || max_length_m < 0.0 ||
@@ -396,7 +396,7 @@ RayHit OccupancyMap::castRay(const Eigen::Vector3d& origin_W, const Eigen::Vecto
   }
   const Eigen::Vector3d dir = dir_W / dir_norm;
   octomap::OcTreeKey key;
-  if (!keyOf(origin_W, &key)) {
+  if (!KeyOf(origin_W, &key)) {
     if (unknown_is_obstacle) result = {RayHit::Kind::kUnknown, 0.0};
     return result;
   }
@@ -447,8 +447,8 @@ RayHit OccupancyMap::castRay(const Eigen::Vector3d& origin_W, const Eigen::Vecto
   return result;
 }
 
-void OccupancyMap::save(const std::filesystem::path& path) const {
-  syncTree();
+void OccupancyMap::Save(const std::filesystem::path& path) const {
+  SyncTree();
   const std::string ext = Lower(path.extension().string());
   bool ok = false;
   if (ext == ".bt") {
@@ -461,7 +461,7 @@ void OccupancyMap::save(const std::filesystem::path& path) const {
   if (!ok) throw std::runtime_error(path.string() + ": could not write the map");
 }
 
-void OccupancyMap::load(const std::filesystem::path& path) {
+void OccupancyMap::Load(const std::filesystem::path& path) {
   const std::string ext = Lower(path.extension().string());
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
@@ -493,16 +493,16 @@ void OccupancyMap::load(const std::filesystem::path& path) {
     if (voxels > kMaxLoadedVoxels) {
       throw std::runtime_error(path.string() + ": the map holds more than " +
                                std::to_string(kMaxLoadedVoxels) +
-                               " finest-level voxels (coarse leaves expanded), the most load() "
+                               " finest-level voxels (coarse leaves expanded), the most Load() "
                                "takes");
     }
   }
   std::lock_guard<std::mutex> lock(mirror_->sync_mutex);
   tree_ = std::move(loaded);
   params_.resolution_m = tree_->getResolution();
-  applyParams();
+  ApplyParams();
   if (fast) {
-    rebuildGrid();
+    RebuildGrid();
   } else {
     mirror_->grid.Clear();
   }
@@ -511,7 +511,7 @@ void OccupancyMap::load(const std::filesystem::path& path) {
 
 double OccupancyMap::resolution() const { return tree_->getResolution(); }
 
-std::size_t OccupancyMap::occupiedVoxelCount() const {
+std::size_t OccupancyMap::OccupiedVoxelCount() const {
   if (params_.insertion == MapInsertion::kFast) return mirror_->grid.OccupiedCount();
   std::size_t n = 0;
   for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
@@ -521,7 +521,7 @@ std::size_t OccupancyMap::occupiedVoxelCount() const {
   return n;
 }
 
-std::size_t OccupancyMap::knownVoxelCount() const {
+std::size_t OccupancyMap::KnownVoxelCount() const {
   if (params_.insertion == MapInsertion::kFast) return mirror_->grid.KnownCount();
   std::size_t n = 0;
   for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
@@ -530,9 +530,9 @@ std::size_t OccupancyMap::knownVoxelCount() const {
   return n;
 }
 
-void OccupancyMap::forEachOccupiedLeaf(
+void OccupancyMap::ForEachOccupiedLeaf(
     const std::function<void(const OccupiedLeaf&)>& visit) const {
-  syncTree();
+  SyncTree();
   const unsigned depth = tree_->getTreeDepth();
   for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
     if (!tree_->isNodeOccupied(*it)) continue;
@@ -542,7 +542,7 @@ void OccupancyMap::forEachOccupiedLeaf(
   }
 }
 
-Eigen::Vector3d OccupancyMap::centerOf(const octomap::OcTreeKey& key) const {
+Eigen::Vector3d OccupancyMap::CenterOf(const octomap::OcTreeKey& key) const {
   return {tree_->keyToCoord(key[0]), tree_->keyToCoord(key[1]), tree_->keyToCoord(key[2])};
 }
 

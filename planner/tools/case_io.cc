@@ -367,10 +367,10 @@ OccupancyMap BuildCaseMap(const CaseMap& c) {
     const Eigen::Vector3d lo = c.free_box_W->min(), hi = c.free_box_W->max();
     // Voxel centres inside the box: start from the centre of the voxel holding `lo`.
     octomap::OcTreeKey k0;
-    if (!map.keyOf(lo, &k0)) {  // ParseMap keeps the box in range
+    if (!map.KeyOf(lo, &k0)) {  // ParseMap keeps the box in range
       throw std::invalid_argument("map.free_box: outside the map's key range");
     }
-    const Eigen::Vector3d c0 = map.centerOf(k0);
+    const Eigen::Vector3d c0 = map.CenterOf(k0);
     const double r = c.resolution_m;
     for (double x = c0.x(); x <= hi.x() + 1e-9; x += r) {
       if (x < lo.x() - 1e-9) continue;
@@ -378,13 +378,13 @@ OccupancyMap BuildCaseMap(const CaseMap& c) {
         if (y < lo.y() - 1e-9) continue;
         for (double z = c0.z(); z <= hi.z() + 1e-9; z += r) {
           if (z < lo.z() - 1e-9) continue;
-          map.setFree({x, y, z});
+          map.SetFree({x, y, z});
         }
       }
     }
   }
   for (const Eigen::Vector3d& p : c.occupied_W) {
-    if (!map.setOccupied(p)) throw CaseError("map.occupied: point outside the map's key range");
+    if (!map.SetOccupied(p)) throw CaseError("map.occupied: point outside the map's key range");
   }
   return map;
 }

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
     dwa3d::SeedOmpl(c.planner.seed);  // before any OMPL object exists
     const dwa3d::OccupancyMap map = dwa3d::io::BuildCaseMap(c.map);
     const auto planner = dwa3d::MakeGlobalPlanner(c.planner);
-    const dwa3d::GlobalPath path = planner->plan(map, c.start_W, c.goal_W);
+    const dwa3d::GlobalPath path = planner->Plan(map, c.start_W, c.goal_W);
     if (path.ended_by == dwa3d::Termination::kTimeLimit) {
       // The wall clock chose this path: say so (the output's "ended_by" says it too).
       std::cerr << "dwa3d-global: warning: " << case_path << ": planner.time_limit_s ("

@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
     const dwa3d::Dwa3dPlanner planner(c.params);
     dwa3d::Evaluation evaluation;
     const dwa3d::Decision d =
-        planner.plan(c.pose, c.velocity, c.subgoal_W, map, candidates ? &evaluation : nullptr);
+        planner.Plan(c.pose, c.velocity, c.subgoal_W, map, candidates ? &evaluation : nullptr);
     const auto out =
         dwa3d::io::DecisionToJson(d, dwa3d::Validate(c.params), candidates ? &evaluation : nullptr);
     std::cout << out.dump(2) << "\n";

@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "dwa3d/param_info.h"
+#include "dwa3d/sim/render/render_config.h"
 #include "dwa3d/sim/sensors/faults.h"
 #include "dwa3d/sim/sensors/lidar.h"
 #include "dwa3d/sim/sensors/odometry.h"
@@ -24,6 +25,17 @@ std::string Table(const std::string& heading, Params params) {
          "\n\n| key | unit | default | range | meaning |\n|---|---|---|---|---|\n" + rows.rows;
 }
 
+// One table per obstacle type: each reads only its own keys.
+std::string ObstacleTables() {
+  std::string out;
+  for (world::ObstacleType type : EnumValues<world::ObstacleType>::kAll) {
+    world::Obstacle o;
+    o.type = type;
+    out += Table(std::string("`world.obstacles[]`, `type: ") + ToString(type) + "`", o) + "\n";
+  }
+  return out;
+}
+
 }  // namespace
 
 void AddParametersCommand(CLI::App& app, int& exit_code) {
@@ -35,7 +47,16 @@ void AddParametersCommand(CLI::App& app, int& exit_code) {
               << "\nBeside these: `name` (required), `description` and `seed` (every random stream "
                  "derives from it).\n\n"
               << Table("`world.arena`", world::Arena{}) << "\n"
-              << Table("`start`", world::StartPose{}) << "\n"
+              << ObstacleTables()
+              << Table(
+                     "`world.moving_obstacles[]` (a cylinder; a box has `size_m` instead of "
+                     "`radius_m` and `height_m`, a sphere no `height_m`)",
+                     world::MovingObstacle{})
+              << "\nBeside these: `world.mjcf_include`, an MJCF file of more bodies and geoms.\n\n"
+              << Table("`world.cameras[]`", world::NamedCamera{}) << "\n"
+              << Table("`start`", world::StartPose{})
+              << "\n### `mission`\n\n`goals_W`: the goals in W, in order (required; `goal_W`: "
+                 "one goal).\n\n"
               << Table("`sensors.lidar` (also the LiDAR config file of `dwa3d-sim lidar`)",
                        sensors::Os0Config{})
               << "\nBeside these: `beam_metadata`, an Ouster metadata file (its 32 beams).\n\n"
@@ -53,9 +74,13 @@ void AddParametersCommand(CLI::App& app, int& exit_code) {
               << Table("`faults.pose[]`", sensors::PoseFault{}) << "\n"
               << Table("`faults.rangefinder_stuck[]`", sensors::TimeInterval{}) << "\n"
               << Table("`faults.planner_overruns[]`", sensors::PlannerOverrun{}) << "\n"
-              << Table("`criteria`", world::Criteria{})
-              << "\nBeside these: `avoidance`, a list of `{obstacle: NAME, side: "
-                 "over|under|beside|through}`.\n";
+              << Table("`vehicle`", world::VehicleOptions{}) << "\n"
+              << Table("`criteria`", world::Criteria{}) << "\n"
+              << Table("`criteria.avoidance[]`", world::ExpectedAvoidance{}) << "\n"
+              << Table("`snapshots`", render::SnapshotConfig{}) << "\n"
+              << Table("`snapshots.overlays`", render::OverlayToggles{}) << "\n"
+              << Table("`video`", render::VideoConfig{}) << "\n"
+              << Table("`video.overlays`", render::VideoConfig{}.overlays);
     exit_code = 0;
   });
 }

@@ -71,7 +71,7 @@ run_case("start_inside_slope",
 run_case("obstacle_x_1e308", obstacle("{name: far, type: box, pos_W: [1e308, 0, 1], size_m: [1, 1, 1]}"),
          "world.obstacles.1.pos_W.0: out of range")
 run_case("obstacle_x_beyond_10km", obstacle("{name: far, type: box, pos_W: [20000, 0, 1], size_m: [1, 1, 1]}"),
-         "world.obstacles.1.pos_W: must lie within")
+         "world.obstacles.1.pos_W: must be in [-10000, 10000], got 20000 (component 0)")
 run_case("obstacle_size_huge", obstacle("{name: big, type: box, pos_W: [1, 1, 1], size_m: [1e7, 1, 1]}"),
          "world.obstacles.1.size_m.0: out of range")
 run_case("obstacle_yaw_huge", obstacle("{name: b, type: box, pos_W: [1, 1, 1], size_m: [1, 1, 1], yaw_rad: 1000}"),
@@ -118,10 +118,36 @@ run_case("arena_beyond_map_reach",
 run_case("mover_waypoint_far",
          scen(world_extra="  moving_obstacles:\n    - name: m\n      shape: sphere\n      radius_m: 0.2\n"
               "      waypoints_W:\n        - [0, 1, 1]\n        - [50000, 1, 1] #<\n"),
-         "world.moving_obstacles.0.waypoints_W.1: must lie within")
+         "world.moving_obstacles.0.waypoints_W.1: must be in [-10000, 10000], got 50000 (component 0)")
 run_case("camera_far",
          scen(world_extra="  cameras:\n    - {name: eye, pos_W: [0, 90000, 1], lookat_W: [0, 0, 1]} #<\n"),
-         "world.cameras.0.pos_W: must lie within")
+         "world.cameras.0.pos_W: must be in [-10000, 10000], got 90000 (component 1)")
+# ---- the ranges of each struct's Serialize (scenario.h, render_config.h) ------------------------
+run_case("camera_fovy_180",
+         scen(world_extra="  cameras:\n    - {name: eye, pos_W: [0, -4, 3], lookat_W: [0, 0, 1], fovy_deg: 180} #<\n"),
+         "world.cameras.0.fovy_deg: must be in (0, 180), got 180")
+run_case("ring_segments_3",
+         obstacle("{name: r, type: ring, pos_W: [0, 2, 2], radius_m: 0.5, tube_radius_m: 0.05, segments: 3}"),
+         "world.obstacles.1.segments: must be in [6, 360], got 3")
+run_case("slope_pitch_2",
+         obstacle("{name: s, type: slope, pos_W: [0, 2, 1], size_m: [2, 1, 0.2], pitch_rad: 2}"),
+         "world.obstacles.1.pitch_rad: must be in (-1.5708, 1.5708), got 2")
+run_case("room_wall_thickness_0",
+         obstacle("{name: r, type: room, pos_W: [0, 2, 0], size_m: [1, 1, 2], thickness_m: 0}"),
+         "world.obstacles.1.thickness_m: must be > 0, got 0")
+run_case("mover_speed_0",
+         scen(world_extra="  moving_obstacles:\n    - name: m\n      shape: sphere\n      radius_m: 0.2\n"
+              "      waypoints_W: [[0, 1, 1], [1, 1, 1]]\n      speed_mps: 0 #<\n"),
+         "world.moving_obstacles.0.speed_mps: must be > 0, got 0")
+run_case("mover_shape_wall",
+         scen(world_extra="  moving_obstacles:\n    - name: m\n      shape: wall #<\n"
+              "      waypoints_W: [[0, 1, 1], [1, 1, 1]]\n"),
+         "world.moving_obstacles.0.shape: must be box, cylinder or sphere")
+run_case("snapshot_width_8", scen(tail="snapshots:\n  width: 8 #<\n"),
+         "snapshots.width: must be in [16, 8192], got 8")
+run_case("video_fps_0", scen(tail="video:\n  fps: 0 #<\n"), "video.fps: must be in (0, 240], got 0")
+run_case("controller_rate_0", scen(tail="vehicle: {controller_rate_hz: 0} #<\n"),
+         "vehicle.controller_rate_hz: must be in (0, 1000], got 0")
 # ---- the planner's parameter limits (Dwa3dParams) ---------------------------------------------
 for name, kv, key in [
         ("dwa_beam_step_1e-6", "delta_psi_rad: 1e-6", "dwa.delta_psi_rad: gives a beam of up to"),

@@ -1,5 +1,5 @@
 // The dense cast backend (BlockedGrid, CastBackend::kDense) against its reference
-// (OccupancyMap::castRay, CastBackend::kOctomap): single rays bit for bit, with cuts and with
+// (OccupancyMap::CastRay, CastBackend::kOctomap): single rays bit for bit, with cuts and with
 // boxes that do not hold the ray, and whole planning cycles over random maps, poses, velocities
 // and parameters, whose Decision and every Evaluation record must be identical.
 #include <gtest/gtest.h>
@@ -25,7 +25,7 @@ constexpr double kDeg = kPi / 180.0;
 
 double RefCast(const OccupancyMap& map, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                double len, bool unknown_blocks) {
-  const RayHit hit = map.castRay(o, d, len, unknown_blocks);
+  const RayHit hit = map.CastRay(o, d, len, unknown_blocks);
   return hit.hit() ? hit.distance_m : -1.0;
 }
 
@@ -83,34 +83,34 @@ RandomMap MakeRandomMap(std::mt19937_64& rng, double res, const Eigen::Vector3d&
         switch (kind) {
           case 0:  // dense clutter
             if (r < p_occ * 3.0) {
-              map.setOccupied(p);
+              map.SetOccupied(p);
             } else if (r > p_unknown) {
-              map.setFree(p);
+              map.SetFree(p);
             }
             break;
           case 1: {  // walls
             bool wall = false;
             for (const Plane& pl : planes) wall = wall || std::abs(pl.n.dot(p - pl.p)) < 0.5 * res;
             if (wall && r > 0.05) {
-              map.setOccupied(p);
+              map.SetOccupied(p);
             } else if (r > p_unknown) {
-              map.setFree(p);
+              map.SetFree(p);
             }
             break;
           }
           case 2:  // sparse points
             if (r < p_occ * 0.2) {
-              map.setOccupied(p);
+              map.SetOccupied(p);
             } else if (r > p_unknown) {
-              map.setFree(p);
+              map.SetFree(p);
             }
             break;
           case 3:  // unknown world, a free bubble with a few obstacles
             if (std::abs(dx) <= bubble && std::abs(dy) <= bubble && std::abs(dz) <= bubble) {
               if (r < p_occ) {
-                map.setOccupied(p);
+                map.SetOccupied(p);
               } else {
-                map.setFree(p);
+                map.SetFree(p);
               }
             }
             break;
@@ -171,7 +171,7 @@ TEST(DenseCast, SingleRaysMatchCastRayBitForBit) {
     for (bool unknown_blocks : {true, false}) {
       BlockedGrid grid;
       const double half = 10 * res;
-      grid.refresh(*rm.map, centre.array() - half, centre.array() + half, unknown_blocks);
+      grid.Refresh(*rm.map, centre.array() - half, centre.array() + half, unknown_blocks);
       for (int i = 0; i < 300; ++i) {
         Eigen::Vector3d o =
             centre + 1.2 * half * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
@@ -179,31 +179,31 @@ TEST(DenseCast, SingleRaysMatchCastRayBitForBit) {
         const Eigen::Vector3d d = RandomDir(rng);
         const double len = rng() % 10 == 0 ? 0.0 : 2.0 * half * u01(rng);
         const double ref = RefCast(*rm.map, o, d, len, unknown_blocks);
-        ASSERT_EQ(grid.castRay(o, d, len), ref)
+        ASSERT_EQ(grid.CastRay(o, d, len), ref)
             << rm.kind << " res " << res << " o " << o.transpose() << " d " << d.transpose()
             << " len " << len;
         const double cut = (len + res) * u01(rng);
-        const double below = grid.castRayBelow(o, d, len, cut);
+        const double below = grid.CastRayBelow(o, d, len, cut);
         if (ref >= 0.0 && ref < cut) {
           ASSERT_EQ(below, ref) << "cut " << cut;
         } else {
           ASSERT_TRUE(below == -1.0 || below == ref) << "cut " << cut << " " << below;
         }
-        // With the free space around a nearby point (as plan() gives each beam origin).
+        // With the free space around a nearby point (as Plan() gives each beam origin).
         const Eigen::Vector3d near = o + 0.3 * res * Eigen::Vector3d(u01(rng), u01(rng), u01(rng));
         const BlockedGrid::Origin with_clearance =
             grid.origin(o, grid.clearance(near, 2.0 * half) - (o - near).norm());
-        ASSERT_EQ(grid.castRayBelow(with_clearance, d, len, 1e9), ref);
-        const double below_clear = grid.castRayBelow(with_clearance, d, len, cut);
+        ASSERT_EQ(grid.CastRayBelow(with_clearance, d, len, 1e9), ref);
+        const double below_clear = grid.CastRayBelow(with_clearance, d, len, cut);
         ASSERT_TRUE(below_clear == (ref >= 0.0 && ref < cut ? ref : below_clear) &&
                     (below_clear == -1.0 || below_clear == ref));
         if (ref >= 0.0) {
           // The tightest cuts: just above the hit (a grazed voxel is entered up to ~0.7 voxel
           // past its centre's distance), and exactly at it (nothing to find below).
-          ASSERT_EQ(grid.castRayBelow(o, d, len, std::nextafter(ref, 1e9)), ref)
+          ASSERT_EQ(grid.CastRayBelow(o, d, len, std::nextafter(ref, 1e9)), ref)
               << rm.kind << " res " << res << " o " << o.transpose() << " d " << d.transpose()
               << " len " << len;
-          const double at = grid.castRayBelow(o, d, len, ref);
+          const double at = grid.CastRayBelow(o, d, len, ref);
           ASSERT_TRUE(at == -1.0 || at == ref);
         }
         ++rays;
@@ -225,7 +225,7 @@ TEST(DenseCast, ClearanceIsALowerBoundOnTheDistanceToEveryBlockedVoxel) {
     const RandomMap rm = MakeRandomMap(rng, res, centre, 7);
     const bool unknown_blocks = m % 2;
     BlockedGrid grid;
-    grid.refresh(*rm.map, centre.array() - 5 * res, centre.array() + 6 * res, unknown_blocks);
+    grid.Refresh(*rm.map, centre.array() - 5 * res, centre.array() + 6 * res, unknown_blocks);
     const octomap::OcTree& tree = internal::SyncedTree(*rm.map);
     for (int i = 0; i < 20; ++i) {
       const Eigen::Vector3d p =
@@ -239,7 +239,7 @@ TEST(DenseCast, ClearanceIsALowerBoundOnTheDistanceToEveryBlockedVoxel) {
             const octomap::OcTreeKey b(static_cast<octomap::key_type>(k[0] + dx),
                                        static_cast<octomap::key_type>(k[1] + dy),
                                        static_cast<octomap::key_type>(k[2] + dz));
-            const Occupancy o = rm.map->occupancyAt(b);
+            const Occupancy o = rm.map->OccupancyAt(b);
             if (o == Occupancy::kFree || (o == Occupancy::kUnknown && !unknown_blocks)) continue;
             const Eigen::Vector3d c(tree.keyToCoord(b[0]), tree.keyToCoord(b[1]),
                                     tree.keyToCoord(b[2]));
@@ -265,12 +265,12 @@ TEST(DenseCast, RaysLeavingTheBoxFallBackToTheMap) {
         BlockedGrid grid;
         const Eigen::Vector3d off = 8 * res * Eigen::Vector3d(u01(rng), u01(rng), u01(rng));
         if (b == 0)
-          grid.refresh(*rm.map, centre.array() - 2 * res, centre.array() + 2 * res, unknown_blocks);
-        if (b == 1) grid.refresh(*rm.map, centre + off, centre + 2 * off, unknown_blocks);
-        if (b == 2) grid.refresh(*rm.map, centre, centre, unknown_blocks);
+          grid.Refresh(*rm.map, centre.array() - 2 * res, centre.array() + 2 * res, unknown_blocks);
+        if (b == 1) grid.Refresh(*rm.map, centre + off, centre + 2 * off, unknown_blocks);
+        if (b == 2) grid.Refresh(*rm.map, centre, centre, unknown_blocks);
         if (b == 3) {
           const double nan = std::numeric_limits<double>::quiet_NaN();
-          grid.refresh(*rm.map, Eigen::Vector3d::Constant(nan), centre, unknown_blocks);
+          grid.Refresh(*rm.map, Eigen::Vector3d::Constant(nan), centre, unknown_blocks);
           EXPECT_EQ(grid.size()[0], 0);
         }
         for (int i = 0; i < 200; ++i) {
@@ -278,11 +278,11 @@ TEST(DenseCast, RaysLeavingTheBoxFallBackToTheMap) {
               centre + 6 * res * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
           const Eigen::Vector3d d = RandomDir(rng);
           const double len = 10 * res * u01(rng);
-          ASSERT_EQ(grid.castRay(o, d, len), RefCast(*rm.map, o, d, len, unknown_blocks))
+          ASSERT_EQ(grid.CastRay(o, d, len), RefCast(*rm.map, o, d, len, unknown_blocks))
               << "box " << b << " o " << o.transpose() << " d " << d.transpose();
           const octomap::OcTreeKey key =
               internal::SyncedTree(*rm.map).coordToKey(o.x(), o.y(), o.z());
-          const Occupancy occ = rm.map->occupancyAt(key);
+          const Occupancy occ = rm.map->OccupancyAt(key);
           ASSERT_EQ(grid.blocked(key),
                     occ == Occupancy::kOccupied || (unknown_blocks && occ == Occupancy::kUnknown));
         }
@@ -295,15 +295,15 @@ TEST(DenseCast, TheTreeEdgeAndBadInputAsCastRay) {
   OccupancyMap map;  // 0.1 m: keys cover [-3276.8, 3276.8) m
   const double edge = 3276.8;
   for (double x = edge - 1.0; x < edge; x += 0.1) {
-    map.setFree({x + 0.05, 0.05, 0.05});
-    map.setFree({-x - 0.05, 0.05, 0.05});
+    map.SetFree({x + 0.05, 0.05, 0.05});
+    map.SetFree({-x - 0.05, 0.05, 0.05});
   }
-  map.setOccupied({-edge + 0.05, 0.05, 0.05});
+  map.SetOccupied({-edge + 0.05, 0.05, 0.05});
   for (bool unknown_blocks : {true, false}) {
     BlockedGrid grid;
-    grid.refresh(map, {-edge - 5, -1, -1}, {-edge + 2, 1, 1}, unknown_blocks);
+    grid.Refresh(map, {-edge - 5, -1, -1}, {-edge + 2, 1, 1}, unknown_blocks);
     BlockedGrid far;
-    far.refresh(map, {edge - 2, -1, -1}, {edge + 5, 1, 1}, unknown_blocks);
+    far.Refresh(map, {edge - 2, -1, -1}, {edge + 5, 1, 1}, unknown_blocks);
     const double inf = std::numeric_limits<double>::infinity();
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const struct {
@@ -323,8 +323,8 @@ TEST(DenseCast, TheTreeEdgeAndBadInputAsCastRay) {
     };
     for (const auto& r : rays) {
       const double ref = RefCast(map, r.o, r.d, r.len, unknown_blocks);
-      EXPECT_EQ(grid.castRay(r.o, r.d, r.len), ref) << r.o.transpose() << " " << r.len;
-      EXPECT_EQ(far.castRay(r.o, r.d, r.len), ref) << r.o.transpose() << " " << r.len;
+      EXPECT_EQ(grid.CastRay(r.o, r.d, r.len), ref) << r.o.transpose() << " " << r.len;
+      EXPECT_EQ(far.CastRay(r.o, r.d, r.len), ref) << r.o.transpose() << " " << r.len;
     }
   }
 }
@@ -431,8 +431,8 @@ void RunRandomCycle(std::mt19937_64& rng, bool table_params, CycleStats* stats) 
   const RayHorizon* h = rng() % 3 == 0 ? &horizon : nullptr;
 
   Evaluation ed, er;
-  const Decision dd = dense.plan(pose, current, goal, *rm.map, &ed, h);
-  const Decision dr = reference.plan(pose, current, goal, *rm.map, &er, h);
+  const Decision dd = dense.Plan(pose, current, goal, *rm.map, &ed, h);
+  const Decision dr = reference.Plan(pose, current, goal, *rm.map, &er, h);
   const std::string what = std::string(rm.kind) + " res " + std::to_string(res) + " pose " +
                            std::to_string(pose.p_W.x()) + "," + std::to_string(pose.p_W.y()) + "," +
                            std::to_string(pose.p_W.z()) + " yaw " + std::to_string(pose.yaw_rad) +
@@ -490,8 +490,8 @@ TEST(DenseCast, BeamRaysMatchTheReference) {
     const Twist v{0.2, 0.1 * (u01(rng) - 0.5), 0.3};
     RayHorizon horizon{predicted.p_W + Eigen::Vector3d(0.5, 0.2, 0.0), p.r_drone_m};
     const RayHorizon* h = i % 3 == 0 ? &horizon : nullptr;
-    const auto a = dense.beamRays(predicted, v, *rm.map, h);
-    const auto b = reference.beamRays(predicted, v, *rm.map, h);
+    const auto a = dense.BeamRays(predicted, v, *rm.map, h);
+    const auto b = reference.BeamRays(predicted, v, *rm.map, h);
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t k = 0; k < a.size(); ++k) {
       ASSERT_EQ(a[k].origin_W, b[k].origin_W);
@@ -502,7 +502,7 @@ TEST(DenseCast, BeamRaysMatchTheReference) {
   }
 }
 
-// The navigator with either backend: the same outputs cycle by cycle (update() and chosenBeam()),
+// The navigator with either backend: the same outputs cycle by cycle (Update() and ChosenBeam()),
 // on the final approach (the goal horizon limits the rays) and with the sweep.
 TEST(DenseCast, NavigatorBackendsFlyTheSameMission) {
   testing::BoxScene scene;
@@ -527,11 +527,11 @@ TEST(DenseCast, NavigatorBackendsFlyTheSameMission) {
                          32, 512, 6.0);
       cloud.stamp_s = 0.1 * k;  // a repeated stamp is a frozen sensor to the navigator
     }
-    const NavigatorOutput a = dense.update(0.1 * k, X_WB, v, k % 2 == 0 ? &cloud : nullptr);
-    const NavigatorOutput b = reference.update(0.1 * k, X_WB, v, k % 2 == 0 ? &cloud : nullptr);
+    const NavigatorOutput a = dense.Update(0.1 * k, X_WB, v, k % 2 == 0 ? &cloud : nullptr);
+    const NavigatorOutput b = reference.Update(0.1 * k, X_WB, v, k % 2 == 0 ? &cloud : nullptr);
     ASSERT_EQ(a.state, b.state) << "cycle " << k;
     ExpectSameDecision(a.dwa, b.dwa, "cycle " + std::to_string(k));
-    const auto beam_a = dense.chosenBeam(), beam_b = reference.chosenBeam();
+    const auto beam_a = dense.ChosenBeam(), beam_b = reference.ChosenBeam();
     ASSERT_EQ(beam_a.size(), beam_b.size()) << "cycle " << k;
     for (std::size_t i = 0; i < beam_a.size(); ++i) {
       ASSERT_EQ(beam_a[i].hit_m, beam_b[i].hit_m) << "cycle " << k << " ray " << i;

@@ -16,16 +16,16 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // A map with a known-free box and optional occupied boxes (voxel centres at 0.05 + 0.1 k).
 struct MapBuilder {
   OccupancyMap map;
-  MapBuilder& freeBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-    forEach(lo, hi, [this](const Eigen::Vector3d& p) { map.setFree(p); });
+  MapBuilder& FreeBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    ForEach(lo, hi, [this](const Eigen::Vector3d& p) { map.SetFree(p); });
     return *this;
   }
-  MapBuilder& occupiedBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-    forEach(lo, hi, [this](const Eigen::Vector3d& p) { map.setOccupied(p); });
+  MapBuilder& OccupiedBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    ForEach(lo, hi, [this](const Eigen::Vector3d& p) { map.SetOccupied(p); });
     return *this;
   }
   template <typename F>
-  static void forEach(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, F f) {
+  static void ForEach(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, F f) {
     for (double x = lo.x() + 0.05; x < hi.x(); x += 0.1)
       for (double y = lo.y() + 0.05; y < hi.y(); y += 0.1)
         for (double z = lo.z() + 0.05; z < hi.z(); z += 0.1) f({x, y, z});
@@ -34,7 +34,7 @@ struct MapBuilder {
 
 OccupancyMap OpenRoom() {
   MapBuilder b;
-  b.freeBox({-4, -4, 0}, {6, 4, 3});
+  b.FreeBox({-4, -4, 0}, {6, 4, 3});
   return std::move(b.map);
 }
 
@@ -48,7 +48,7 @@ TEST(Dwa3dPlanner, OpenSpaceGoalAheadFliesStraightAtTheHighestReachableSpeed) {
   const OccupancyMap map = OpenRoom();
   const Dwa3dPlanner planner(Dwa3dParams{});
   Evaluation eval;
-  const Decision d = planner.plan({{0, 0, 1}, 0.0}, {0.15, 0, 0}, {4, 0, 1}, map, &eval);
+  const Decision d = planner.Plan({{0, 0, 1}, 0.0}, {0.15, 0, 0}, {4, 0, 1}, map, &eval);
   EXPECT_FALSE(d.emergency_brake);
   EXPECT_NEAR(d.command.vx_mps, 0.25, 1e-9);
   EXPECT_DOUBLE_EQ(d.command.vz_mps, 0.0);
@@ -71,7 +71,7 @@ TEST(Dwa3dPlanner, WithoutTheSweepOnlyThePapersBeamsAreCast) {
   Dwa3dParams p;
   p.swept_check = false;
   const Dwa3dPlanner planner(p);
-  const Decision d = planner.plan({{0, 0, 1}, 0.0}, {0.15, 0, 0}, {4, 0, 1}, OpenRoom());
+  const Decision d = planner.Plan({{0, 0, 1}, 0.0}, {0.15, 0, 0}, {4, 0, 1}, OpenRoom());
   EXPECT_EQ(d.rays_cast, 225u * 361u);
   EXPECT_NEAR(d.command.vx_mps, 0.25, 1e-9);
 }
@@ -82,8 +82,8 @@ TEST(Dwa3dPlanner, SweptCheckRejectsPassingTooCloseBesideAnObstacle) {
   // never see it, yet the body (0.4 m) sweeps it. A yaw-rate window of +-45 deg/s leaves room to
   // turn away.
   MapBuilder b;
-  b.freeBox({-4, -4, 0}, {6, 4, 3});
-  b.occupiedBox({0.4, 0.3, 0.0}, {0.6, 0.5, 2.5});
+  b.FreeBox({-4, -4, 0}, {6, 4, 3});
+  b.OccupiedBox({0.4, 0.3, 0.0}, {0.6, 0.5, 2.5});
   Dwa3dParams p;
   p.v_max_x_mps = 0.75;
   p.r_search_m = 1.0;
@@ -91,15 +91,15 @@ TEST(Dwa3dPlanner, SweptCheckRejectsPassingTooCloseBesideAnObstacle) {
   const Pose x{{0, -0.05, 1}, 0.0};
   const Twist current{0.7, 0, 0};
   const RayCastFn cast = [&b](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double len) {
-    const RayHit hit = b.map.castRay(o, d, len, true);
+    const RayHit hit = b.map.CastRay(o, d, len, true);
     return hit.hit() ? hit.distance_m : -1.0;
   };
   p.swept_check = false;
-  const Decision paper = Dwa3dPlanner(p).plan(x, current, {4, -0.05, 1}, b.map);
+  const Decision paper = Dwa3dPlanner(p).Plan(x, current, {4, -0.05, 1}, b.map);
   ASSERT_FALSE(paper.emergency_brake);
   EXPECT_FALSE(CastSweep(x, paper.command, p, cast).clear);
   p.swept_check = true;
-  const Decision swept = Dwa3dPlanner(p).plan(x, current, {4, -0.05, 1}, b.map);
+  const Decision swept = Dwa3dPlanner(p).Plan(x, current, {4, -0.05, 1}, b.map);
   ASSERT_FALSE(swept.emergency_brake);
   EXPECT_TRUE(CastSweep(x, swept.command, p, cast).clear);
   EXPECT_LT(swept.command.wz_radps, 0.0);  // turns away, to the right
@@ -109,8 +109,8 @@ TEST(Dwa3dPlanner, EvaluationRecordIsOptionalAndIdentical) {
   const OccupancyMap map = OpenRoom();
   const Dwa3dPlanner planner(Dwa3dParams{});
   Evaluation eval;
-  const Decision a = planner.plan({{0, 0, 1}, 0.3}, {0.1, 0.05, 0.1}, {3, 2, 2}, map, &eval);
-  const Decision b = planner.plan({{0, 0, 1}, 0.3}, {0.1, 0.05, 0.1}, {3, 2, 2}, map);
+  const Decision a = planner.Plan({{0, 0, 1}, 0.3}, {0.1, 0.05, 0.1}, {3, 2, 2}, map, &eval);
+  const Decision b = planner.Plan({{0, 0, 1}, 0.3}, {0.1, 0.05, 0.1}, {3, 2, 2}, map);
   EXPECT_EQ(a.command.vx_mps, b.command.vx_mps);
   EXPECT_EQ(a.command.vz_mps, b.command.vz_mps);
   EXPECT_EQ(a.command.wz_radps, b.command.wz_radps);
@@ -123,7 +123,7 @@ TEST(Dwa3dPlanner, HeadZNormalisedOverAdmissibleCandidates) {
   const Dwa3dPlanner planner(Dwa3dParams{});
   Evaluation eval;
   // Goal 1 m above: v_z in [-0.1, 0.1] predicts z' in [0.9, 1.1]; max dz = 1.1.
-  planner.plan({{0, 0, 1}, 0.0}, {0.15, 0, 0}, {4, 0, 2}, map, &eval);
+  planner.Plan({{0, 0, 1}, 0.0}, {0.15, 0, 0}, {4, 0, 2}, map, &eval);
   for (const CandidateEvaluation& c : eval.candidates) {
     const double dz = std::abs(2.0 - (1.0 + c.v.vz_mps));
     EXPECT_NEAR(c.terms.head_z, 1.0 - dz / 1.1, 1e-9);
@@ -147,7 +147,7 @@ TEST(Dwa3dPlanner, TiesAreBrokenTowardNoTurn) {
   p.k_psi = 0.5;
   p.k_z = 0.5;
   const Dwa3dPlanner planner(p);
-  const Decision d = planner.plan({{0, 0, 1}, 0.0}, {0.15, 0, 0}, {40, 0, 1}, OpenRoom());
+  const Decision d = planner.Plan({{0, 0, 1}, 0.0}, {0.15, 0, 0}, {40, 0, 1}, OpenRoom());
   EXPECT_DOUBLE_EQ(d.command.wz_radps, 0.0);
   EXPECT_DOUBLE_EQ(d.command.vz_mps, 0.0);
 }
@@ -159,7 +159,7 @@ TEST(Dwa3dPlanner, EmergencyBrakeWhenNothingIsAdmissible) {
   // would follow at a fraction of a_max.
   OccupancyMap unknown;
   const Dwa3dPlanner planner(Dwa3dParams{});
-  const Decision d = planner.plan({{0, 0, 1}, 0.0}, {0.3, 0.2, 0.5}, {4, 0, 1}, unknown);
+  const Decision d = planner.Plan({{0, 0, 1}, 0.0}, {0.3, 0.2, 0.5}, {4, 0, 1}, unknown);
   EXPECT_TRUE(d.emergency_brake);
   EXPECT_EQ(d.admissible, 0u);
   EXPECT_EQ(d.command.vx_mps, 0.0);
@@ -171,10 +171,10 @@ TEST(Dwa3dPlanner, NonFiniteInputNeverGivesANonFiniteCommand) {
   const OccupancyMap map = OpenRoom();
   const Dwa3dPlanner planner(Dwa3dParams{});
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (const Decision& d : {planner.plan({{nan, 0, 1}, 0.0}, {0.1, 0, 0}, {4, 0, 1}, map),
-                            planner.plan({{0, 0, 1}, nan}, {0.1, 0, 0}, {4, 0, 1}, map),
-                            planner.plan({{0, 0, 1}, 0.0}, {nan, 0, 0}, {4, 0, 1}, map),
-                            planner.plan({{0, 0, 1}, 0.0}, {0.1, 0, 0}, {4, nan, 1}, map)}) {
+  for (const Decision& d : {planner.Plan({{nan, 0, 1}, 0.0}, {0.1, 0, 0}, {4, 0, 1}, map),
+                            planner.Plan({{0, 0, 1}, nan}, {0.1, 0, 0}, {4, 0, 1}, map),
+                            planner.Plan({{0, 0, 1}, 0.0}, {nan, 0, 0}, {4, 0, 1}, map),
+                            planner.Plan({{0, 0, 1}, 0.0}, {0.1, 0, 0}, {4, nan, 1}, map)}) {
     EXPECT_TRUE(d.emergency_brake);
     EXPECT_TRUE(std::isfinite(d.command.vx_mps) && std::isfinite(d.command.vz_mps) &&
                 std::isfinite(d.command.wz_radps));
@@ -184,15 +184,15 @@ TEST(Dwa3dPlanner, NonFiniteInputNeverGivesANonFiniteCommand) {
 // A wall 3 m wide across the path, 1.2 m ahead, floor to 1.6 m, in a room free elsewhere.
 OccupancyMap WallAhead() {
   MapBuilder b;
-  b.freeBox({-4, -4, 0}, {6, 4, 3});
-  b.occupiedBox({1.2, -1.5, 0.0}, {1.4, 1.5, 1.6});
+  b.FreeBox({-4, -4, 0}, {6, 4, 3});
+  b.OccupiedBox({1.2, -1.5, 0.0}, {1.4, 1.5, 1.6});
   return std::move(b.map);
 }
 
 TEST(Dwa3dPlanner, WallAheadVerticalPresetClimbsRatherThanTurns) {
   const OccupancyMap map = WallAhead();
   const Dwa3dPlanner planner(Dwa3dParams::Vertical());
-  const Decision d = planner.plan({{0, 0, 1}, 0.0}, {0.2, 0, 0}, {4, 0, 1}, map);
+  const Decision d = planner.Plan({{0, 0, 1}, 0.0}, {0.2, 0, 0}, {4, 0, 1}, map);
   EXPECT_FALSE(d.emergency_brake);
   EXPECT_GT(d.command.vz_mps, 0.0);
   EXPECT_DOUBLE_EQ(d.command.wz_radps, 0.0);
@@ -209,15 +209,15 @@ struct Flight {
 
 Flight FlyPastWall(const Dwa3dParams& params) {
   MapBuilder b;
-  b.freeBox({-1, -3, 0}, {6, 3, 3});
-  b.occupiedBox({2.0, -0.75, 0.0}, {2.3, 0.75, 1.0});
+  b.FreeBox({-1, -3, 0}, {6, 3, 3});
+  b.OccupiedBox({2.0, -0.75, 0.0}, {2.3, 0.75, 1.0});
   const Dwa3dPlanner planner(params);
   Pose x{{0, 0, 0.7}, 0.0};
   Twist v;
   const Eigen::Vector3d goal(4.5, 0, 0.7);
   Flight f;
   for (int k = 0; k < 400 && !f.reached; ++k) {
-    const Decision d = planner.plan(x, v, goal, b.map);
+    const Decision d = planner.Plan(x, v, goal, b.map);
     f.braked |= d.emergency_brake;
     v = d.command;
     x = PredictPose(x, v, params.control_period_s);
@@ -246,12 +246,12 @@ TEST(Dwa3dPlanner, WallScenarioLateralPresetGoesBeside) {
 
 TEST(Dwa3dPlanner, ObstacleInsideRadiusAheadNeverYieldsForwardMotion) {
   MapBuilder b;
-  b.freeBox({-4, -4, 0}, {6, 4, 3});
-  b.occupiedBox({0.3, -1.0, 0.0}, {0.5, 1.0, 2.5});  // 0.3 m ahead: inside R_drone = 0.4
+  b.FreeBox({-4, -4, 0}, {6, 4, 3});
+  b.OccupiedBox({0.3, -1.0, 0.0}, {0.5, 1.0, 2.5});  // 0.3 m ahead: inside R_drone = 0.4
   const Dwa3dPlanner planner(Dwa3dParams{});
   for (double yaw_rate : {-0.2, 0.0, 0.2}) {
     for (double vx : {0.0, 0.1, 0.3}) {
-      const Decision d = planner.plan({{0, 0, 1}, 0.0}, {vx, 0, yaw_rate}, {4, 0, 1}, b.map);
+      const Decision d = planner.Plan({{0, 0, 1}, 0.0}, {vx, 0, yaw_rate}, {4, 0, 1}, b.map);
       if (!d.emergency_brake) {
         EXPECT_DOUBLE_EQ(d.command.vx_mps, 0.0) << "vx " << vx << " wz " << yaw_rate;
       } else {
@@ -265,15 +265,15 @@ TEST(Dwa3dPlanner, GoalBehindTurnsTheShortWayRound) {
   const OccupancyMap map = OpenRoom();
   const Dwa3dPlanner planner(Dwa3dParams{});
   // Goal behind and to the left (150 deg): turn left (w_z > 0) at the fastest reachable rate.
-  Decision d = planner.plan({{0, 0, 1}, 0.0}, {0, 0, 0},
+  Decision d = planner.Plan({{0, 0, 1}, 0.0}, {0, 0, 0},
                             {-3 * std::cos(30 * kDeg), 3 * std::sin(30 * kDeg), 1}, map);
   EXPECT_NEAR(d.command.wz_radps, 10 * kDeg, 1e-9);
   // Behind and to the right (-150 deg): turn right.
-  d = planner.plan({{0, 0, 1}, 0.0}, {0, 0, 0},
+  d = planner.Plan({{0, 0, 1}, 0.0}, {0, 0, 0},
                    {-3 * std::cos(30 * kDeg), -3 * std::sin(30 * kDeg), 1}, map);
   EXPECT_NEAR(d.command.wz_radps, -10 * kDeg, 1e-9);
   // Across the +-pi seam: yaw 170 deg, goal at -170 deg is 20 deg to the left.
-  d = planner.plan({{0, 0, 1}, 170 * kDeg}, {0, 0, 0},
+  d = planner.Plan({{0, 0, 1}, 170 * kDeg}, {0, 0, 0},
                    {3 * std::cos(-170 * kDeg), 3 * std::sin(-170 * kDeg), 1}, map);
   EXPECT_GT(d.command.wz_radps, 0.0);
 }
@@ -281,11 +281,11 @@ TEST(Dwa3dPlanner, GoalBehindTurnsTheShortWayRound) {
 TEST(Dwa3dPlanner, UnknownSpaceSwitch) {
   // Only a narrow free corridor is known; with unknown as free the planner flies on.
   MapBuilder b;
-  b.freeBox({-0.5, -0.3, 0.7}, {0.5, 0.3, 1.3});
+  b.FreeBox({-0.5, -0.3, 0.7}, {0.5, 0.3, 1.3});
   Dwa3dParams p;
-  const Decision blocked = Dwa3dPlanner(p).plan({{0, 0, 1}, 0.0}, {0.1, 0, 0}, {4, 0, 1}, b.map);
+  const Decision blocked = Dwa3dPlanner(p).Plan({{0, 0, 1}, 0.0}, {0.1, 0, 0}, {4, 0, 1}, b.map);
   p.unknown_is_obstacle = false;
-  const Decision open = Dwa3dPlanner(p).plan({{0, 0, 1}, 0.0}, {0.1, 0, 0}, {4, 0, 1}, b.map);
+  const Decision open = Dwa3dPlanner(p).Plan({{0, 0, 1}, 0.0}, {0.1, 0, 0}, {4, 0, 1}, b.map);
   EXPECT_LT(blocked.dist_min_m, 0.5);
   EXPECT_DOUBLE_EQ(open.dist_min_m, 1.5);
   EXPECT_GT(open.command.vx_mps, 0.1);

@@ -91,23 +91,23 @@ TEST(GlobalPlanner, PathCostFormula) {
 TEST(GlobalPlanner, NaiveIsTheStraightSegment) {
   auto [c, map] = Load("wall.json", GlobalVariant::kNaive);
   const auto planner = MakeGlobalPlanner(c.planner);
-  const GlobalPath path = planner->plan(map, c.start_W, c.goal_W);
+  const GlobalPath path = planner->Plan(map, c.start_W, c.goal_W);
   ASSERT_TRUE(path.ok());
   ASSERT_EQ(path.waypoints_W.size(), 2u);
   ExpectEndpoints(path, c);
   EXPECT_TRUE(CrossesOccupied(path.waypoints_W, map));  // straight through the wall: DWA's job
-  EXPECT_TRUE(planner->pathValid(map, path.waypoints_W));
+  EXPECT_TRUE(planner->PathValid(map, path.waypoints_W));
 }
 
 TEST(GlobalPlanner, RrtStarAvoidsTheWall) {
   for (GlobalVariant v : {GlobalVariant::kRrtStar, GlobalVariant::kRrtStarSizeAware}) {
     auto [c, map] = Load("wall.json", v);
     const auto planner = MakeGlobalPlanner(c.planner);
-    const GlobalPath path = planner->plan(map, c.start_W, c.goal_W);
+    const GlobalPath path = planner->Plan(map, c.start_W, c.goal_W);
     ASSERT_TRUE(path.ok()) << ToString(v) << ": " << path.reason;
     ExpectEndpoints(path, c);
     EXPECT_FALSE(CrossesOccupied(path.waypoints_W, map)) << ToString(v);
-    EXPECT_TRUE(planner->pathValid(map, path.waypoints_W)) << ToString(v);
+    EXPECT_TRUE(planner->PathValid(map, path.waypoints_W)) << ToString(v);
     EXPECT_EQ(path.iterations, 3000u);
   }
 }
@@ -117,7 +117,7 @@ TEST(GlobalPlanner, SizeAwareKeepsSafetyDistanceAlongEverySegment) {
     for (std::uint32_t seed : {1u, 2u, 3u}) {
       auto [c, map] = Load(name, GlobalVariant::kRrtStarSizeAware);
       c.planner.seed = seed;
-      const GlobalPath path = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+      const GlobalPath path = MakeGlobalPlanner(c.planner)->Plan(map, c.start_W, c.goal_W);
       ASSERT_TRUE(path.ok()) << name << " seed " << seed << ": " << path.reason;
       EXPECT_GE(MinClearance(path.waypoints_W, OccupiedCentres(map)), c.planner.safety_distance_m)
           << name << " seed " << seed;
@@ -131,7 +131,7 @@ TEST(GlobalPlanner, SizeAwareNeverCrossesAGapNarrowerThanTwiceTheSafetyDistance)
   for (std::uint32_t seed : {1u, 2u, 3u, 4u}) {
     auto [c, map] = Load("narrow_gap.json", GlobalVariant::kRrtStarSizeAware);
     c.planner.seed = seed;
-    GlobalPath path = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+    GlobalPath path = MakeGlobalPlanner(c.planner)->Plan(map, c.start_W, c.goal_W);
     ASSERT_TRUE(path.ok()) << path.reason;
     ForEachSample(path.waypoints_W, [&](const Eigen::Vector3d& p) {
       if (std::abs(p.x()) <= 0.1) {
@@ -139,7 +139,7 @@ TEST(GlobalPlanner, SizeAwareNeverCrossesAGapNarrowerThanTwiceTheSafetyDistance)
       }
     });
     c.planner.variant = GlobalVariant::kRrtStar;
-    path = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+    path = MakeGlobalPlanner(c.planner)->Plan(map, c.start_W, c.goal_W);
     ASSERT_TRUE(path.ok()) << path.reason;
     EXPECT_FALSE(CrossesOccupied(path.waypoints_W, map));
     bool through_slot = false;
@@ -155,7 +155,7 @@ TEST(GlobalPlanner, SizeAwareNeverCrossesAGapNarrowerThanTwiceTheSafetyDistance)
 TEST(GlobalPlanner, ThroughTheRing) {
   auto [c, map] = Load("ring.json", GlobalVariant::kRrtStarSizeAware);
   c.planner.max_iterations = 10000;
-  const GlobalPath path = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+  const GlobalPath path = MakeGlobalPlanner(c.planner)->Plan(map, c.start_W, c.goal_W);
   ASSERT_TRUE(path.ok()) << path.reason;
   ExpectEndpoints(path, c);
   EXPECT_GE(MinClearance(path.waypoints_W, OccupiedCentres(map)), 0.2);
@@ -170,7 +170,7 @@ TEST(GlobalPlanner, GoalInsideAnObstacleIsNoPathPromptly) {
   for (GlobalVariant v :
        {GlobalVariant::kNaive, GlobalVariant::kRrtStar, GlobalVariant::kRrtStarSizeAware}) {
     auto [c, map] = Load("wall.json", v);
-    const GlobalPath path = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, {-0.05, 0.05, 0.5});
+    const GlobalPath path = MakeGlobalPlanner(c.planner)->Plan(map, c.start_W, {-0.05, 0.05, 0.5});
     EXPECT_FALSE(path.ok()) << ToString(v);
     EXPECT_TRUE(path.waypoints_W.empty());
     EXPECT_FALSE(path.reason.empty());
@@ -184,14 +184,14 @@ TEST(GlobalPlanner, StartOutsideTheBoundsIsAClearError) {
     auto [c, map] = Load("wall.json", v);
     const auto planner = MakeGlobalPlanner(c.planner);
     try {
-      planner->plan(map, {-5.0, 0.0, 1.0}, c.goal_W);
+      planner->Plan(map, {-5.0, 0.0, 1.0}, c.goal_W);
       FAIL() << "expected std::invalid_argument";
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find("start (-5, 0, 1) is outside the planning bounds"),
                 std::string::npos)
           << e.what();
     }
-    EXPECT_THROW(planner->plan(map, c.start_W, {0, 0, std::nan("")}), std::invalid_argument);
+    EXPECT_THROW(planner->Plan(map, c.start_W, {0, 0, std::nan("")}), std::invalid_argument);
   }
 }
 
@@ -222,9 +222,9 @@ TEST(GlobalPlanner, HeightTermKeepsThePathNearTheGoalHeight) {
     auto [c, map] = Load("wall.json", GlobalVariant::kRrtStar);
     c.planner.seed = seed;
     c.planner.k_height = 0.0;
-    const GlobalPath free_height = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+    const GlobalPath free_height = MakeGlobalPlanner(c.planner)->Plan(map, c.start_W, c.goal_W);
     c.planner.k_height = 20.0;
-    const GlobalPath held = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+    const GlobalPath held = MakeGlobalPlanner(c.planner)->Plan(map, c.start_W, c.goal_W);
     ASSERT_TRUE(free_height.ok() && held.ok());
     EXPECT_LT(MaxHeightDeviation(held, c.goal_W.z()), 0.15) << "seed " << seed;
     over_without += MaxHeightDeviation(free_height, c.goal_W.z()) > 0.3 ? 1 : 0;
@@ -238,14 +238,14 @@ TEST(GlobalPlanner, SolveClearSolveAgain) {
     auto [c, map] = Load("narrow_gaps.json", v);
     c.planner.max_iterations = 1500;
     const auto planner = MakeGlobalPlanner(c.planner);
-    const GlobalPath first = planner->plan(map, c.start_W, c.goal_W);
-    planner->clear();
-    const GlobalPath second = planner->plan(map, c.start_W, c.goal_W);
+    const GlobalPath first = planner->Plan(map, c.start_W, c.goal_W);
+    planner->Clear();
+    const GlobalPath second = planner->Plan(map, c.start_W, c.goal_W);
     ASSERT_TRUE(first.ok() && second.ok()) << ToString(v);
     ExpectEndpoints(second, c);
-    EXPECT_TRUE(planner->pathValid(map, second.waypoints_W));
+    EXPECT_TRUE(planner->PathValid(map, second.waypoints_W));
     // Solving again without clear also works (it starts afresh for the map as it is now).
-    EXPECT_TRUE(planner->plan(map, c.goal_W, c.start_W).ok()) << ToString(v);
+    EXPECT_TRUE(planner->Plan(map, c.goal_W, c.start_W).ok()) << ToString(v);
   }
 }
 
@@ -256,7 +256,7 @@ TEST(GlobalPlanner, TinyTimeBudgetIsHonoured) {
     c.planner.time_limit_s = 0.02;
     const auto planner = MakeGlobalPlanner(c.planner);
     const auto t0 = std::chrono::steady_clock::now();
-    const GlobalPath path = planner->plan(map, c.start_W, c.goal_W);
+    const GlobalPath path = planner->Plan(map, c.start_W, c.goal_W);
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // Without the budget nothing would end this search (no iteration limit); the slack is for a
@@ -272,18 +272,18 @@ TEST(GlobalPlanner, SaysWhichConditionEndedTheSearch) {
     auto [c, map] = Load("narrow_gaps.json", v);
     c.planner.max_iterations = 300;
     c.planner.time_limit_s = 600;  // a safety net only
-    GlobalPath path = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+    GlobalPath path = MakeGlobalPlanner(c.planner)->Plan(map, c.start_W, c.goal_W);
     EXPECT_EQ(path.ended_by, Termination::kIterations) << ToString(v);
     EXPECT_EQ(path.iterations, 300u);
     c.planner.max_iterations = 100000;
     c.planner.stop_at_first_solution = true;
-    path = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+    path = MakeGlobalPlanner(c.planner)->Plan(map, c.start_W, c.goal_W);
     ASSERT_TRUE(path.ok()) << ToString(v);
     EXPECT_EQ(path.ended_by, Termination::kFirstSolution) << ToString(v);
     EXPECT_LT(path.iterations, 100000u);
   }
   auto [c, map] = Load("narrow_gaps.json", GlobalVariant::kNaive);
-  EXPECT_EQ(MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W).ended_by,
+  EXPECT_EQ(MakeGlobalPlanner(c.planner)->Plan(map, c.start_W, c.goal_W).ended_by,
             Termination::kNone);
   EXPECT_STREQ(ToString(Termination::kTimeLimit), "time_limit");
 }
@@ -299,7 +299,7 @@ TEST(GlobalPlanner, TheCallerCanEndASearch) {
     std::atomic<bool> cancel{true};
     PlanStop stop;
     stop.cancel = &cancel;
-    GlobalPath path = planner->plan(map, c.start_W, c.goal_W, stop);
+    GlobalPath path = planner->Plan(map, c.start_W, c.goal_W, stop);
     EXPECT_EQ(path.ended_by, Termination::kCancelled);
     EXPECT_FALSE(path.ok());
     EXPECT_EQ(path.iterations, 0u);
@@ -310,7 +310,7 @@ TEST(GlobalPlanner, TheCallerCanEndASearch) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       cancel = true;
     });
-    path = planner->plan(map, c.start_W, c.goal_W, stop);
+    path = planner->Plan(map, c.start_W, c.goal_W, stop);
     canceller.join();
     double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(path.ended_by, Termination::kCancelled);
@@ -320,7 +320,7 @@ TEST(GlobalPlanner, TheCallerCanEndASearch) {
     PlanStop by_deadline;
     t0 = std::chrono::steady_clock::now();
     by_deadline.deadline = t0 + std::chrono::milliseconds(50);
-    path = planner->plan(map, c.start_W, c.goal_W, by_deadline);
+    path = planner->Plan(map, c.start_W, c.goal_W, by_deadline);
     elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(path.ended_by, Termination::kDeadline);
     EXPECT_GT(path.iterations, 0u);
@@ -333,7 +333,7 @@ TEST(GlobalPlanner, TheCallerCanEndASearch) {
     PlanStop idle;
     idle.cancel = &never;
     idle.deadline = std::chrono::steady_clock::now() + std::chrono::hours(1);
-    path = MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W, idle);
+    path = MakeGlobalPlanner(c.planner)->Plan(map, c.start_W, c.goal_W, idle);
     EXPECT_EQ(path.ended_by, Termination::kIterations);
     EXPECT_EQ(path.iterations, 300u);
   }
@@ -357,7 +357,7 @@ TEST(GlobalPlanner, RefusesPlanningVolumesItCannotHold) {
             std::string::npos);
   // The grid itself refuses it too (it used to overflow a float-to-int cast into one cell).
   OccupancyMap map;
-  EXPECT_THROW(MakeGlobalPlanner(p)->plan(map, {0, 0, 1}, {1, 0, 1}), std::invalid_argument);
+  EXPECT_THROW(MakeGlobalPlanner(p)->Plan(map, {0, 0, 1}, {1, 0, 1}), std::invalid_argument);
   p.variant = GlobalVariant::kNaive;  // no grid
   EXPECT_TRUE(CheckGridSize(p, 0.1).ok());
   // The navigator refuses it at construction.
@@ -388,13 +388,13 @@ TEST(GlobalPlanner, UnknownSpaceSwitch) {
   p.variant = GlobalVariant::kRrtStar;
   p.max_iterations = 2000;
   p.unknown_traversable = false;
-  const GlobalPath inside = MakeGlobalPlanner(p)->plan(map, {-2, 0, 1}, {2, 0, 1});
+  const GlobalPath inside = MakeGlobalPlanner(p)->Plan(map, {-2, 0, 1}, {2, 0, 1});
   ASSERT_TRUE(inside.ok()) << inside.reason;
   ForEachSample(inside.waypoints_W,
                 [&](const Eigen::Vector3d& q) { EXPECT_EQ(map.occupancy(q), Occupancy::kFree); });
-  EXPECT_FALSE(MakeGlobalPlanner(p)->plan(map, {-2, 0, 1}, {2, 2, 1}).ok());  // goal unknown
+  EXPECT_FALSE(MakeGlobalPlanner(p)->Plan(map, {-2, 0, 1}, {2, 2, 1}).ok());  // goal unknown
   p.unknown_traversable = true;
-  EXPECT_TRUE(MakeGlobalPlanner(p)->plan(map, {-2, 0, 1}, {2, 2, 1}).ok());
+  EXPECT_TRUE(MakeGlobalPlanner(p)->Plan(map, {-2, 0, 1}, {2, 2, 1}).ok());
 }
 
 }  // namespace

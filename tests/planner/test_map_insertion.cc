@@ -1,6 +1,6 @@
 // The fast map insertion against OctoMap's insertPointCloud (the kOctomap backend): random scans
 // built to hit the corner cases, every voxel's log-odds compared bit for bit, in the grid and in
-// the synced tree; the readers (occupancyAt, blockedBits) against the reference tree; the sync
+// the synced tree; the readers (OccupancyAt, BlockedBits) against the reference tree; the sync
 // through pruning; files round trip; the backend parameter.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -132,18 +132,18 @@ TEST(MapInsertion, RandomScansGiveTheReferenceLogOddsBitForBit) {
     for (int scan = 0; scan < 16; ++scan) {
       const Eigen::Isometry3d X_WS = RandomPose(rng, spread);
       const auto pts = RandomScan(rng, X_WS, p.resolution_m, p.max_range_m);
-      const InsertStats a = m.fast.insertScan(pts, X_WS);
-      const InsertStats b = m.ref.insertScan(pts, X_WS);
+      const InsertStats a = m.fast.InsertScan(pts, X_WS);
+      const InsertStats b = m.ref.InsertScan(pts, X_WS);
       ASSERT_EQ(a.inserted, b.inserted);
       ASSERT_EQ(a.beyond_max_range, b.beyond_max_range);
       if (scan % 6 == 5) {  // edits between scans, and a sync in the middle of the run
         const Eigen::Vector3d c = X_WS.translation();
-        EXPECT_EQ(m.fast.markFreeIfUnknown(c, 0.4, c.z() - 0.5, c.z() + 0.5),
-                  m.ref.markFreeIfUnknown(c, 0.4, c.z() - 0.5, c.z() + 0.5));
-        EXPECT_EQ(m.fast.setOccupied(c + Eigen::Vector3d(0.3, 0, 0)),
-                  m.ref.setOccupied(c + Eigen::Vector3d(0.3, 0, 0)));
-        EXPECT_EQ(m.fast.setFree(c - Eigen::Vector3d(0.3, 0, 0)),
-                  m.ref.setFree(c - Eigen::Vector3d(0.3, 0, 0)));
+        EXPECT_EQ(m.fast.MarkFreeIfUnknown(c, 0.4, c.z() - 0.5, c.z() + 0.5),
+                  m.ref.MarkFreeIfUnknown(c, 0.4, c.z() - 0.5, c.z() + 0.5));
+        EXPECT_EQ(m.fast.SetOccupied(c + Eigen::Vector3d(0.3, 0, 0)),
+                  m.ref.SetOccupied(c + Eigen::Vector3d(0.3, 0, 0)));
+        EXPECT_EQ(m.fast.SetFree(c - Eigen::Vector3d(0.3, 0, 0)),
+                  m.ref.SetFree(c - Eigen::Vector3d(0.3, 0, 0)));
         ExpectSame(m, "mid-run");
       }
     }
@@ -175,8 +175,8 @@ TEST(MapInsertion, BlockedBitsAtTheEdgesOfTheKeyRange) {
   const Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   std::vector<Eigen::Vector3f> pts;
   for (int i = 0; i < 200; ++i) pts.emplace_back(0.01f * i, 0.5f, -0.3f);
-  m.fast.insertScan(pts, X);
-  m.ref.insertScan(pts, X);
+  m.fast.InsertScan(pts, X);
+  m.ref.InsertScan(pts, X);
   const std::array<std::array<int, 3>, 4> sizes = {{{1, 1, 1}, {64, 1, 1}, {130, 3, 2}, {0, 5, 5}}};
   const octomap::key_type top = 65535 - 40;
   for (const auto& size : sizes) {
@@ -204,8 +204,8 @@ TEST(MapInsertion, SyncThroughPrunedNodesAndFilesRoundTrip) {
       for (int j = 0; j < 40; ++j)
         pts.emplace_back(3.0f, -1.0f + 0.05f * static_cast<float>(i),
                          -1.0f + 0.05f * static_cast<float>(j));
-    m.fast.insertScan(pts, X);
-    m.ref.insertScan(pts, X);
+    m.fast.InsertScan(pts, X);
+    m.ref.InsertScan(pts, X);
     if (scan % 3 == 0) ExpectSame(m, "pruning");
   }
   ExpectSame(m, "end");
@@ -221,10 +221,10 @@ TEST(MapInsertion, SyncThroughPrunedNodesAndFilesRoundTrip) {
   for (const char* ext : {".ot", ".bt"}) {
     SCOPED_TRACE(ext);
     const auto file = dir / (std::string("map") + ext);
-    m.fast.save(file);
+    m.fast.Save(file);
     Pair loaded(p);
-    loaded.fast.load(file);
-    loaded.ref.load(file);
+    loaded.fast.Load(file);
+    loaded.ref.Load(file);
     const auto saved = Voxels(internal::SyncedTree(m.fast));
     if (std::string(ext) == ".ot") {
       EXPECT_TRUE(SameVoxelSets(Voxels(internal::SyncedTree(loaded.fast)), saved, "loaded .ot"));
@@ -234,8 +234,8 @@ TEST(MapInsertion, SyncThroughPrunedNodesAndFilesRoundTrip) {
     for (int scan = 0; scan < 4; ++scan) {
       const Eigen::Isometry3d X = RandomPose(rng, 2.0);
       const auto pts = RandomScan(rng, X, p.resolution_m, p.max_range_m);
-      loaded.fast.insertScan(pts, X);
-      loaded.ref.insertScan(pts, X);
+      loaded.fast.InsertScan(pts, X);
+      loaded.ref.InsertScan(pts, X);
     }
     ExpectSame(loaded, "after loading and inserting");
   }
@@ -256,15 +256,15 @@ TEST(MapInsertion, LoadRefusesMapsPastTheVoxelLimit) {
     out.write(&no_children, 1);
   }
   OccupancyMap map;
-  map.setOccupied({1, 1, 1});
+  map.SetOccupied({1, 1, 1});
   try {
-    map.load(file);
-    ADD_FAILURE() << "load() took a map of 2^48 voxels";
+    map.Load(file);
+    ADD_FAILURE() << "Load() took a map of 2^48 voxels";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("finest-level voxels"), std::string::npos) << e.what();
   }
   EXPECT_EQ(map.occupancy({1, 1, 1}), Occupancy::kOccupied);  // left as it was
-  EXPECT_EQ(map.knownVoxelCount(), 1u);
+  EXPECT_EQ(map.KnownVoxelCount(), 1u);
   std::filesystem::remove(file);
 }
 

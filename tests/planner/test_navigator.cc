@@ -43,7 +43,7 @@ template <typename Hook>
 std::vector<Record> Fly(Navigator& nav, BoxScene& scene, Pose start, double max_s,
                         Hook before_cycle) {
   // Takeoff: the column below the start was flown through, so it is free (the sim does the same).
-  nav.markTakeoffArea(start.p_W, nav.params().dwa.r_drone_m, 0.0, start.p_W.z());
+  nav.MarkTakeoffArea(start.p_W, nav.params().dwa.r_drone_m, 0.0, start.p_W.z());
   Pose pose = start;
   Twist v;
   std::vector<Record> log;
@@ -59,9 +59,9 @@ std::vector<Record> Fly(Navigator& nav, BoxScene& scene, Pose start, double max_
                          8.0);
       cloud.stamp_s = t;
     }
-    const NavigatorOutput out = nav.update(t, X_WB, v, scan ? &cloud : nullptr);
+    const NavigatorOutput out = nav.Update(t, X_WB, v, scan ? &cloud : nullptr);
     log.push_back({t, pose.p_W, pose.yaw_rad, out, nav.path()});
-    if (nav.missionComplete()) break;
+    if (nav.MissionComplete()) break;
     v = out.command;
     pose = PredictPose(pose, v, kT);
   }
@@ -92,17 +92,17 @@ TEST(Navigator, RejectsBadMissions) {
 TEST(Navigator, WaitsForTheMapThenHoversAtTheGoal) {
   BoxScene scene;
   Navigator nav(Params(GlobalVariant::kNaive), {{1.5, 0.5, 1.2}});
-  const NavigatorOutput waiting = nav.update(0.0, PoseXYZYaw({-1.5, 0, 1}, 0), {}, nullptr);
+  const NavigatorOutput waiting = nav.Update(0.0, PoseXYZYaw({-1.5, 0, 1}, 0), {}, nullptr);
   EXPECT_EQ(waiting.state, NavigatorState::kWaitingForMap);
   EXPECT_EQ(waiting.command.vx_mps, 0.0);
   const auto log = Fly(nav, scene, {{-1.5, 0, 1}, 0.0}, 60.0);
-  ASSERT_TRUE(nav.missionComplete()) << "last position " << log.back().p_W.transpose();
+  ASSERT_TRUE(nav.MissionComplete()) << "last position " << log.back().p_W.transpose();
   EXPECT_EQ(log.back().out.state, NavigatorState::kGoalReached);
   EXPECT_LE((log.back().p_W - Eigen::Vector3d(1.5, 0.5, 1.2)).norm(), 0.2);
   // Once there, it hovers and stays reached.
   for (int i = 1; i <= 5; ++i) {
     const NavigatorOutput out =
-        nav.update(log.back().t + i * kT, PoseXYZYaw(log.back().p_W, 0.0), {}, nullptr);
+        nav.Update(log.back().t + i * kT, PoseXYZYaw(log.back().p_W, 0.0), {}, nullptr);
     EXPECT_EQ(out.state, NavigatorState::kGoalReached);
     EXPECT_EQ(out.command.vx_mps, 0.0);
     EXPECT_EQ(out.command.vz_mps, 0.0);
@@ -127,13 +127,13 @@ TEST(Navigator, GoalHorizonKeepsTheVerticalPresetFromClimbingAwayFromTheGoal) {
     Navigator nav(p, {goal});
     // The space around it was flown through and seen on the way (the OS0-32's +-45 deg leaves the
     // cone above unobserved from here).
-    nav.markTakeoffArea(p_W, 1.2, 0.2, 2.5);
+    nav.MarkTakeoffArea(p_W, 1.2, 0.2, 2.5);
     NavigatorOutput out;
     for (int k = 0; k < 5; ++k) {  // hovering there, scanning
       PointCloud cloud =
           scene.scan(PoseXYZYaw(p_W + Eigen::Vector3d(0, 0, 0.1), 0.0), 32, 1024, 8.0);
       cloud.stamp_s = k * kT;
-      out = nav.update(k * kT, PoseXYZYaw(p_W, 0.0), {}, &cloud);
+      out = nav.Update(k * kT, PoseXYZYaw(p_W, 0.0), {}, &cloud);
     }
     ASSERT_FALSE(out.dwa.emergency_brake);
     if (horizon) {
@@ -148,16 +148,16 @@ TEST(Navigator, GoalHorizonKeepsTheVerticalPresetFromClimbingAwayFromTheGoal) {
 TEST(Navigator, ChosenBeamIsTheBeamOfTheChosenCommand) {
   BoxScene scene;  // the room's +x wall is at x = 3
   Navigator nav(Params(GlobalVariant::kNaive), {Eigen::Vector3d(2.5, 0, 1.0)});
-  EXPECT_TRUE(nav.chosenBeam().empty());  // no update yet
+  EXPECT_TRUE(nav.ChosenBeam().empty());  // no update yet
   const Eigen::Vector3d p_W(1.6, 0, 1.0);
   NavigatorOutput out;
   for (int k = 0; k < 3; ++k) {
     PointCloud cloud = scene.scan(PoseXYZYaw(p_W, 0.0), 32, 1024, 8.0);
     cloud.stamp_s = k * kT;
-    out = nav.update(k * kT, PoseXYZYaw(p_W, 0.0), {}, &cloud);
+    out = nav.Update(k * kT, PoseXYZYaw(p_W, 0.0), {}, &cloud);
   }
   ASSERT_EQ(out.state, NavigatorState::kTracking);
-  const std::vector<BeamRay> beam = nav.chosenBeam();
+  const std::vector<BeamRay> beam = nav.ChosenBeam();
   const Dwa3dParams& d = nav.params().dwa;
   EXPECT_EQ(beam.size(), BeamAngles(d.psi_max_beam_rad, d.delta_psi_rad).size() *
                              BeamAngles(d.theta_max_beam_rad, d.delta_theta_rad).size());
@@ -176,23 +176,23 @@ TEST(Navigator, KeepsTheLastEvaluationOnlyWhenAsked) {
   BoxScene scene;
   Navigator plain(Params(GlobalVariant::kNaive), {Eigen::Vector3d(2.5, 0, 1.0)});
   Navigator kept(Params(GlobalVariant::kNaive), {Eigen::Vector3d(2.5, 0, 1.0)});
-  kept.setKeepEvaluation(true);
+  kept.SetKeepEvaluation(true);
   const Eigen::Vector3d p_W(1.6, 0, 1.0);
   NavigatorOutput a, b;
   for (int k = 0; k < 3; ++k) {
     PointCloud cloud = scene.scan(PoseXYZYaw(p_W, 0.0), 32, 1024, 8.0);
     cloud.stamp_s = k * kT;
-    a = plain.update(k * kT, PoseXYZYaw(p_W, 0.0), {}, &cloud);
-    b = kept.update(k * kT, PoseXYZYaw(p_W, 0.0), {}, &cloud);
+    a = plain.Update(k * kT, PoseXYZYaw(p_W, 0.0), {}, &cloud);
+    b = kept.Update(k * kT, PoseXYZYaw(p_W, 0.0), {}, &cloud);
   }
-  EXPECT_EQ(plain.lastEvaluation(), nullptr);
-  ASSERT_NE(kept.lastEvaluation(), nullptr);
+  EXPECT_EQ(plain.LastEvaluation(), nullptr);
+  ASSERT_NE(kept.LastEvaluation(), nullptr);
   // Recording changes nothing: the same command and score.
   EXPECT_EQ(a.command.vx_mps, b.command.vx_mps);
   EXPECT_EQ(a.command.vz_mps, b.command.vz_mps);
   EXPECT_EQ(a.command.wz_radps, b.command.wz_radps);
   EXPECT_EQ(a.dwa.score, b.dwa.score);
-  const Evaluation& e = *kept.lastEvaluation();
+  const Evaluation& e = *kept.LastEvaluation();
   EXPECT_EQ(e.candidates.size(), b.dwa.candidates);
   // The chosen command is one of the candidates, admissible, with the decision's G.
   bool found = false;
@@ -213,7 +213,7 @@ TEST(Navigator, TwoGoalMissionThereAndBack) {
   const Eigen::Vector3d room(2.0, 0.0, 1.0), home(-2.0, 0.0, 1.0);
   Navigator nav(Params(GlobalVariant::kRrtStarSizeAware), {room, home});
   const auto log = Fly(nav, scene, {{-2.0, 0.0, 1.0}, 0.0}, 150.0);
-  ASSERT_TRUE(nav.missionComplete()) << "last position " << log.back().p_W.transpose();
+  ASSERT_TRUE(nav.MissionComplete()) << "last position " << log.back().p_W.transpose();
   // Goals are reached in order: the index only grows, and each goal was visited.
   std::size_t index = 0;
   bool visited_room = false;
@@ -233,7 +233,7 @@ TEST(Navigator, WaypointSwitching) {
   scene.obstacles.push_back({{-0.2, -0.8, 0.0}, {0.1, 0.7, 2.9}});  // wall to go round
   Navigator nav(Params(GlobalVariant::kRrtStarSizeAware), {{2.0, 0.0, 1.0}});
   const auto log = Fly(nav, scene, {{-2.0, 0.0, 1.0}, 0.0}, 80.0);
-  ASSERT_TRUE(nav.missionComplete());
+  ASSERT_TRUE(nav.MissionComplete());
   const std::vector<Eigen::Vector3d>& path = log.front().path;
   ASSERT_GE(path.size(), 3u) << "the wall needs at least one intermediate waypoint";
   std::size_t switches = 0;
@@ -287,7 +287,7 @@ TEST(Navigator, ReplansWhenANewObstacleCutsThePath) {
       }
     }
     EXPECT_NE(path, first_path);
-    EXPECT_TRUE(nav.missionComplete());
+    EXPECT_TRUE(nav.MissionComplete());
   }
 }
 
@@ -295,9 +295,9 @@ TEST(Navigator, NoPathHoversAndSaysSo) {
   BoxScene scene;
   scene.obstacles.push_back({{1.0, -3.0, 0.0}, {1.3, 3.0, 3.0}});  // wall across the room
   Navigator nav(Params(GlobalVariant::kRrtStarSizeAware), {{2.2, 0.0, 1.0}});
-  nav.markTakeoffArea({-2, 0, 1}, 0.4, 0.0, 1.0);
+  nav.MarkTakeoffArea({-2, 0, 1}, 0.4, 0.0, 1.0);
   PointCloud cloud = scene.scan(PoseXYZYaw({-2, 0, 1.1}, 0), 32, 256, 8.0);
-  NavigatorOutput out = nav.update(0.0, PoseXYZYaw({-2, 0, 1}, 0), {}, &cloud);
+  NavigatorOutput out = nav.Update(0.0, PoseXYZYaw({-2, 0, 1}, 0), {}, &cloud);
   // The wall's face is seen but what lies behind it is unknown, so RRT* plans through unknown
   // space... only if it can get there: it cannot pass the wall.
   EXPECT_EQ(out.state, NavigatorState::kNoPath);
@@ -311,7 +311,7 @@ TEST(Navigator, NoPathHoversAndSaysSo) {
 class StaleInputs : public ::testing::Test {
  protected:
   StaleInputs() : nav_(Params(GlobalVariant::kNaive), {{2.0, 0.0, 1.0}}) {
-    nav_.markTakeoffArea(pose_.p_W, 0.4, 0.0, pose_.p_W.z());
+    nav_.MarkTakeoffArea(pose_.p_W, 0.4, 0.0, pose_.p_W.z());
   }
   PointCloud Scan(double t) const {
     PointCloud c = scene_.scan(PoseXYZYaw(pose_.p_W + Eigen::Vector3d(0, 0, 0.1), pose_.yaw_rad),
@@ -325,7 +325,7 @@ class StaleInputs : public ::testing::Test {
     PointCloud own;
     if (fresh) own = Scan(t);
     const NavigatorOutput out =
-        nav_.update(t, PoseXYZYaw(pose_.p_W, pose_.yaw_rad), v_, fresh ? &own : cloud);
+        nav_.Update(t, PoseXYZYaw(pose_.p_W, pose_.yaw_rad), v_, fresh ? &own : cloud);
     v_ = out.command;
     pose_ = PredictPose(pose_, v_, kT);
     return out;
@@ -404,16 +404,16 @@ TEST_F(StaleInputs, NonFiniteInputsAreRefusedAtTheBoundaryAndNeverPoisonTheMap) 
   bad_velocity.wz_radps = nan;
   const RangeReading bad_range{{nan, 0, 1}, 1.0};
   for (int i = 0; i < 3; ++i, ++k) {
-    NavigatorOutput out = nav_.update(k * kT, bad_pose, v_, &bad_cloud, &bad_range);
+    NavigatorOutput out = nav_.Update(k * kT, bad_pose, v_, &bad_cloud, &bad_range);
     EXPECT_TRUE(out.pose_rejected);
     EXPECT_TRUE(out.cloud_rejected);
     EXPECT_EQ(out.state, NavigatorState::kSensorStale);
     EXPECT_TRUE(IsHover(out.command));
-    out = nav_.update(k * kT + 0.01, PoseXYZYaw(pose_.p_W, 0), bad_velocity, &bad_stamp);
+    out = nav_.Update(k * kT + 0.01, PoseXYZYaw(pose_.p_W, 0), bad_velocity, &bad_stamp);
     EXPECT_TRUE(out.pose_rejected);
     EXPECT_TRUE(out.cloud_rejected);
     EXPECT_TRUE(IsHover(out.command));
-    out = nav_.update(nan, PoseXYZYaw(pose_.p_W, 0), v_, nullptr);
+    out = nav_.Update(nan, PoseXYZYaw(pose_.p_W, 0), v_, nullptr);
     EXPECT_TRUE(out.pose_rejected);
     EXPECT_TRUE(IsHover(out.command));
   }

@@ -42,7 +42,7 @@ TEST(OccupancyMap, DefaultsAndValidation) {
 TEST(OccupancyMap, InsertScanInSensorFrameWithSensorPose) {
   OccupancyMap map;
   // Sensor at (1, 1, 1) facing +y: sensor x is world +y, so the wall lands at y = 3.
-  const auto stats = map.insertScan(WallAhead(2.0f), Pose({1, 1, 1}, M_PI / 2));
+  const auto stats = map.InsertScan(WallAhead(2.0f), Pose({1, 1, 1}, M_PI / 2));
   EXPECT_EQ(stats.inserted, 41u * 41u);
   EXPECT_EQ(map.occupancy({1.0, 3.0, 1.0}), Occupancy::kOccupied);
   EXPECT_EQ(map.occupancy({1.0, 2.0, 1.0}), Occupancy::kFree);     // on the ray: cleared
@@ -56,7 +56,7 @@ TEST(OccupancyMap, NonFiniteAndFarPointsAreDroppedAndCounted) {
                                       {1, std::numeric_limits<float>::infinity(), 0},
                                       {1e7f, 0, 0},  // beyond the tree's +-3276.8 m key range
                                       {1, 0, 0}};
-  const auto stats = map.insertScan(pts, Pose({0, 0, 1}, 0));
+  const auto stats = map.InsertScan(pts, Pose({0, 0, 1}, 0));
   EXPECT_EQ(stats.dropped_nonfinite, 2u);
   EXPECT_EQ(stats.dropped_out_of_key_range, 1u);
   EXPECT_EQ(stats.inserted, 1u);
@@ -65,7 +65,7 @@ TEST(OccupancyMap, NonFiniteAndFarPointsAreDroppedAndCounted) {
   // A non-finite sensor pose inserts nothing.
   Eigen::Isometry3d bad = Pose({0, 0, 1}, 0);
   bad.translation().x() = std::nan("");
-  const auto none = map.insertScan(WallAhead(2.0f), bad);
+  const auto none = map.InsertScan(WallAhead(2.0f), bad);
   EXPECT_EQ(none.inserted, 0u);
   EXPECT_EQ(none.dropped_nonfinite, 41u * 41u);
   EXPECT_EQ(map.occupancy({std::nan(""), 0.0, 0.0}), Occupancy::kUnknown);
@@ -75,7 +75,7 @@ TEST(OccupancyMap, MaxRangeClearsButDoesNotMark) {
   OccupancyMapParams params;
   params.max_range_m = 3.0;
   OccupancyMap map(params);
-  const auto stats = map.insertScan({{5.0f, 0.0f, 0.0f}}, Pose({0, 0, 1}, 0));
+  const auto stats = map.InsertScan({{5.0f, 0.0f, 0.0f}}, Pose({0, 0, 1}, 0));
   EXPECT_EQ(stats.beyond_max_range, 1u);
   EXPECT_EQ(map.occupancy({5.0, 0.0, 1.0}), Occupancy::kUnknown);  // endpoint not marked
   EXPECT_EQ(map.occupancy({2.5, 0.0, 1.0}), Occupancy::kFree);     // cleared up to 3 m
@@ -84,46 +84,46 @@ TEST(OccupancyMap, MaxRangeClearsButDoesNotMark) {
 
 TEST(OccupancyMap, CastRayReturnsDistanceToVoxelCentre) {
   OccupancyMap map;
-  map.insertScan(WallAhead(2.0f), Pose({0.05, 0.05, 1.05}, 0));  // wall voxels centred x = 2.05
+  map.InsertScan(WallAhead(2.0f), Pose({0.05, 0.05, 1.05}, 0));  // wall voxels centred x = 2.05
   const Eigen::Vector3d o(0.05, 0.05, 1.05);                     // a voxel centre
-  RayHit hit = map.castRay(o, {1, 0, 0}, 5.0, true);
+  RayHit hit = map.CastRay(o, {1, 0, 0}, 5.0, true);
   ASSERT_EQ(hit.kind, RayHit::Kind::kOccupied);
   EXPECT_NEAR(hit.distance_m, 2.0, 1e-6);
   // Too short to reach the centre of the wall voxel.
-  EXPECT_FALSE(map.castRay(o, {1, 0, 0}, 1.95, true).hit());
-  EXPECT_TRUE(map.castRay(o, {2, 0, 0}, 2.01, true).hit());  // direction need not be unit
+  EXPECT_FALSE(map.CastRay(o, {1, 0, 0}, 1.95, true).hit());
+  EXPECT_TRUE(map.CastRay(o, {2, 0, 0}, 2.01, true).hit());  // direction need not be unit
   // Backwards is unknown space: an obstacle only when unknown counts as one.
-  hit = map.castRay(o, {-1, 0, 0}, 1.0, true);
+  hit = map.CastRay(o, {-1, 0, 0}, 1.0, true);
   ASSERT_EQ(hit.kind, RayHit::Kind::kUnknown);
   EXPECT_NEAR(hit.distance_m, 0.1, 1e-6);  // the first voxel behind the origin's own
-  EXPECT_FALSE(map.castRay(o, {-1, 0, 0}, 1.0, false).hit());
+  EXPECT_FALSE(map.CastRay(o, {-1, 0, 0}, 1.0, false).hit());
 }
 
 TEST(OccupancyMap, CastRayDiagonalAndOriginVoxel) {
   OccupancyMap map;
-  ASSERT_TRUE(map.setOccupied({1.05, 1.05, 1.05}));
+  ASSERT_TRUE(map.SetOccupied({1.05, 1.05, 1.05}));
   // Known free elsewhere along the diagonal, so unknown does not interfere.
-  for (int i = 0; i < 10; ++i) map.setFree({0.05 + 0.1 * i, 0.05 + 0.1 * i, 0.05 + 0.1 * i});
-  ASSERT_TRUE(map.setOccupied({1.05, 1.05, 1.05}));
-  const RayHit hit = map.castRay({0.05, 0.05, 0.05}, {1, 1, 1}, 3.0, false);
+  for (int i = 0; i < 10; ++i) map.SetFree({0.05 + 0.1 * i, 0.05 + 0.1 * i, 0.05 + 0.1 * i});
+  ASSERT_TRUE(map.SetOccupied({1.05, 1.05, 1.05}));
+  const RayHit hit = map.CastRay({0.05, 0.05, 0.05}, {1, 1, 1}, 3.0, false);
   ASSERT_EQ(hit.kind, RayHit::Kind::kOccupied);
   EXPECT_NEAR(hit.distance_m, std::sqrt(3.0), 1e-6);
   // From inside an occupied voxel the hit is that voxel.
-  const RayHit inside = map.castRay({1.02, 1.08, 1.05}, {0, 0, 1}, 1.0, false);
+  const RayHit inside = map.CastRay({1.02, 1.08, 1.05}, {0, 0, 1}, 1.0, false);
   ASSERT_EQ(inside.kind, RayHit::Kind::kOccupied);
   EXPECT_NEAR(inside.distance_m, std::hypot(0.03, 0.03), 1e-6);
 }
 
 TEST(OccupancyMap, CastRayRejectsBadInput) {
   OccupancyMap map;
-  map.setOccupied({0.55, 0.05, 0.05});
-  EXPECT_FALSE(map.castRay({std::nan(""), 0, 0}, {1, 0, 0}, 1, true).hit());
-  EXPECT_FALSE(map.castRay({0, 0, 0}, {0, 0, 0}, 1, true).hit());
-  EXPECT_FALSE(map.castRay({0, 0, 0}, {1, std::nan(""), 0}, 1, true).hit());
+  map.SetOccupied({0.55, 0.05, 0.05});
+  EXPECT_FALSE(map.CastRay({std::nan(""), 0, 0}, {1, 0, 0}, 1, true).hit());
+  EXPECT_FALSE(map.CastRay({0, 0, 0}, {0, 0, 0}, 1, true).hit());
+  EXPECT_FALSE(map.CastRay({0, 0, 0}, {1, std::nan(""), 0}, 1, true).hit());
   EXPECT_FALSE(
-      map.castRay({0, 0, 0}, {1, 0, 0}, std::numeric_limits<double>::infinity(), true).hit());
-  EXPECT_FALSE(map.setOccupied({1e9, 0, 0}));
-  EXPECT_FALSE(map.setOccupied({0, std::nan(""), 0}));
+      map.CastRay({0, 0, 0}, {1, 0, 0}, std::numeric_limits<double>::infinity(), true).hit());
+  EXPECT_FALSE(map.SetOccupied({1e9, 0, 0}));
+  EXPECT_FALSE(map.SetOccupied({0, std::nan(""), 0}));
 }
 
 // Coordinates far past the tree's cube are refused before OctoMap's int cast (undefined
@@ -134,13 +134,13 @@ TEST(OccupancyMap, FarCoordinatesAreRefusedBeforeTheKeyCast) {
     params.insertion = insertion;
     OccupancyMap map(params);
     for (const double far : {1e10, -1e10, 1e300, -1e300}) {
-      EXPECT_FALSE(map.setOccupied({0, far, 0}));
+      EXPECT_FALSE(map.SetOccupied({0, far, 0}));
       EXPECT_EQ(map.occupancy({far, 0, 1}), Occupancy::kUnknown);
-      EXPECT_EQ(map.castRay({0, 0, far}, {1, 0, 0}, 1, true).kind, RayHit::Kind::kUnknown);
-      const InsertStats from_far = map.insertScan(WallAhead(1.0f), Pose({far, 0, 1}, 0));
+      EXPECT_EQ(map.CastRay({0, 0, far}, {1, 0, 0}, 1, true).kind, RayHit::Kind::kUnknown);
+      const InsertStats from_far = map.InsertScan(WallAhead(1.0f), Pose({far, 0, 1}, 0));
       EXPECT_EQ(from_far.inserted, 0u);
       const InsertStats to_far =
-          map.insertScan({Eigen::Vector3f(static_cast<float>(far), 0, 0)}, Pose({0, 0, 1}, 0));
+          map.InsertScan({Eigen::Vector3f(static_cast<float>(far), 0, 0)}, Pose({0, 0, 1}, 0));
       EXPECT_EQ(to_far.inserted, 0u);
     }
   }
@@ -149,29 +149,29 @@ TEST(OccupancyMap, FarCoordinatesAreRefusedBeforeTheKeyCast) {
 TEST(OccupancyMap, MovedObstacleIsClearedByLaterScans) {
   OccupancyMap map;
   const auto X = Pose({0, 0, 1}, 0);
-  for (int i = 0; i < 3; ++i) map.insertScan(WallAhead(1.0f), X);
+  for (int i = 0; i < 3; ++i) map.InsertScan(WallAhead(1.0f), X);
   ASSERT_EQ(map.occupancy({1.0, 0.0, 1.0}), Occupancy::kOccupied);
-  for (int i = 0; i < 10; ++i) map.insertScan(WallAhead(3.0f), X);  // the wall moved back
+  for (int i = 0; i < 10; ++i) map.InsertScan(WallAhead(3.0f), X);  // the wall moved back
   EXPECT_EQ(map.occupancy({1.0, 0.0, 1.0}), Occupancy::kFree);
   EXPECT_EQ(map.occupancy({3.0, 0.0, 1.0}), Occupancy::kOccupied);
 }
 
 TEST(OccupancyMap, SaveAndLoadBtAndOt) {
   OccupancyMap map;
-  map.insertScan(WallAhead(2.0f), Pose({0, 0, 1}, 0));
+  map.InsertScan(WallAhead(2.0f), Pose({0, 0, 1}, 0));
   const auto dir = std::filesystem::temp_directory_path() / "dwa3d_map_test";
   std::filesystem::create_directories(dir);
   for (const char* name : {"map.bt", "map.ot"}) {
-    map.save(dir / name);
+    map.Save(dir / name);
     OccupancyMap loaded;
-    loaded.load(dir / name);
+    loaded.Load(dir / name);
     EXPECT_EQ(loaded.occupancy({2.0, 0.0, 1.0}), Occupancy::kOccupied) << name;
     EXPECT_EQ(loaded.occupancy({1.0, 0.0, 1.0}), Occupancy::kFree) << name;
-    EXPECT_EQ(loaded.occupiedVoxelCount(), map.occupiedVoxelCount()) << name;
+    EXPECT_EQ(loaded.OccupiedVoxelCount(), map.OccupiedVoxelCount()) << name;
   }
   OccupancyMap other;
-  EXPECT_THROW(other.load(dir / "missing.bt"), std::runtime_error);
-  EXPECT_THROW(map.save(dir / "map.txt"), std::runtime_error);
+  EXPECT_THROW(other.Load(dir / "missing.bt"), std::runtime_error);
+  EXPECT_THROW(map.Save(dir / "map.txt"), std::runtime_error);
   std::filesystem::remove_all(dir);
 }
 

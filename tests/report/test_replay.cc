@@ -18,10 +18,10 @@ TEST(Replay, OccupiedVoxelKeysExpandsPrunedLeavesExactly) {
     params.insertion = insertion;
     OccupancyMap map(params);
     auto set = [&](unsigned x, unsigned y, unsigned z, bool occupied) {
-      const Eigen::Vector3d p_W = map.centerOf(
+      const Eigen::Vector3d p_W = map.CenterOf(
           octomap::OcTreeKey(static_cast<octomap::key_type>(x), static_cast<octomap::key_type>(y),
                              static_cast<octomap::key_type>(z)));
-      ASSERT_TRUE(occupied ? map.setOccupied(p_W) : map.setFree(p_W));
+      ASSERT_TRUE(occupied ? map.SetOccupied(p_W) : map.SetFree(p_W));
     };
     const unsigned o = 32768;
     for (unsigned x = 0; x < 4; ++x)  // a 4x4x4 block aligned to 4: pruned to one leaf
@@ -35,7 +35,7 @@ TEST(Replay, OccupiedVoxelKeysExpandsPrunedLeavesExactly) {
     set(o + 2, o + 1, o + 1, false);
     set(o + 3, o + 3, o + 3, false);
     bool pruned = false;
-    map.forEachOccupiedLeaf([&](const OccupiedLeaf& leaf) { pruned = pruned || leaf.cells > 1; });
+    map.ForEachOccupiedLeaf([&](const OccupiedLeaf& leaf) { pruned = pruned || leaf.cells > 1; });
     ASSERT_TRUE(pruned) << "the test needs pruned occupied leaves";
     std::vector<std::uint64_t> expected;
     for (unsigned x = o - 16; x < o + 16; ++x)
@@ -44,7 +44,7 @@ TEST(Replay, OccupiedVoxelKeysExpandsPrunedLeavesExactly) {
           const octomap::OcTreeKey key(static_cast<octomap::key_type>(x),
                                        static_cast<octomap::key_type>(y),
                                        static_cast<octomap::key_type>(z));
-          if (map.occupancyAt(key) == Occupancy::kOccupied) expected.push_back(Pack(x, y, z));
+          if (map.OccupancyAt(key) == Occupancy::kOccupied) expected.push_back(Pack(x, y, z));
         }
     EXPECT_EQ(expected.size(), 64u + 8u + 2u);
     EXPECT_EQ(OccupiedVoxelKeys(map), expected);

@@ -29,7 +29,7 @@ dwa3d_add_gtest(test_run_cli LABEL integration SOURCES test_run_cli.cc
 add_dependencies(test_run_cli dwa3d-sim)
 
 # Exactness: the fast paths (dense DWA-3D ray casts, block-grid map insertion) and the reference
-# paths (OctoMap castRay, OctoMap insertion) fly the same run, byte for byte: trajectory.csv,
+# paths (OctoMap CastRay, OctoMap insertion) fly the same run, byte for byte: trajectory.csv,
 # paths.json and the simulated fields of summary.json (tools/check_identical.py; the whole suite:
 # tools/check_identical.py -j 2).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

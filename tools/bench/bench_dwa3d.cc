@@ -3,7 +3,7 @@
 // repetition), and candidates and rays per cycle as counters; both presets, with and without the
 // swept-body check (Dwa3dParams::swept_check), with both cast backends (Dwa3dParams::
 // cast_backend: 0 dense, 1 octomap, the reference) in the same run. BM_DenseRefresh times the
-// dense backend's map mirror alone (OccupancyMap::blockedBits over DenseCastBox), which
+// dense backend's map mirror alone (OccupancyMap::BlockedBits over DenseCastBox), which
 // BM_Dwa3dCycle/backend:0 includes; the speed-up is the ratio of the cycle medians.
 //
 //   build/bin/bench_dwa3d   (200 repetitions of one cycle each, the default below)
@@ -36,7 +36,7 @@ struct Fixture {
          {Vector3d(0, 0, 1.2), Vector3d(-1.5, 1.5, 1.0), Vector3d(1.8, -1.8, 1.5),
           Vector3d(-2.0, -2.0, 2.0), Vector3d(2.0, 2.0, 0.8)}) {
       const dwa3d::PointCloud cloud = scene.scan(dwa3d::testing::PoseXYZYaw(s, 0.0));
-      map.insertScan(cloud.points_S, cloud.X_WS);
+      map.InsertScan(cloud.points_S, cloud.X_WS);
     }
   }
 };
@@ -80,11 +80,11 @@ void BM_Dwa3dCycle(benchmark::State& state) {
     if (params.cast_backend == dwa3d::CastBackend::kDense) {
       state.PauseTiming();
       const double t0 = ThreadCpuSeconds();
-      grid.refresh(fixture.map, lo, hi, params.unknown_is_obstacle);
+      grid.Refresh(fixture.map, lo, hi, params.unknown_is_obstacle);
       refresh_s += ThreadCpuSeconds() - t0;
       state.ResumeTiming();
     }
-    d = planner.plan(pose, current, goal, fixture.map);
+    d = planner.Plan(pose, current, goal, fixture.map);
     benchmark::DoNotOptimize(d);
   }
   if (params.cast_backend == dwa3d::CastBackend::kDense) {
@@ -104,7 +104,7 @@ BENCHMARK(BM_Dwa3dCycle)
     ->ComputeStatistics("p99", [](const std::vector<double>& v) { return Percentile(v, 0.99); })
     ->ReportAggregatesOnly(true);
 
-// The dense backend's refresh alone: the box plan() mirrors, through blockedBits.
+// The dense backend's refresh alone: the box Plan() mirrors, through BlockedBits.
 void BM_DenseRefresh(benchmark::State& state) {
   static const Fixture fixture;
   dwa3d::Dwa3dParams params;
@@ -113,7 +113,7 @@ void BM_DenseRefresh(benchmark::State& state) {
   dwa3d::DenseCastBox(kPose, kCurrent, params, fixture.map.resolution(), &lo, &hi);
   dwa3d::BlockedGrid grid;
   for (auto _ : state) {
-    grid.refresh(fixture.map, lo, hi, params.unknown_is_obstacle);
+    grid.Refresh(fixture.map, lo, hi, params.unknown_is_obstacle);
     benchmark::DoNotOptimize(grid);
   }
   state.counters["voxels"] = static_cast<double>(grid.size()[0]) * grid.size()[1] * grid.size()[2];

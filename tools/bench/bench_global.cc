@@ -29,7 +29,7 @@ void Run(benchmark::State& state, bool first_solution) {
   for (auto _ : state) {
     c.planner.seed = ++seed;
     const dwa3d::GlobalPath path =
-        dwa3d::MakeGlobalPlanner(c.planner)->plan(map, c.start_W, c.goal_W);
+        dwa3d::MakeGlobalPlanner(c.planner)->Plan(map, c.start_W, c.goal_W);
     state.SetIterationTime(path.planning_time_s);
     cost += path.cost;
     iterations += path.iterations;

@@ -1,10 +1,10 @@
 // Map insertion: per-scan time of the fast insertion against OctoMap's insertPointCloud, on 50
 // real OS0-32 frames (Embree emulator, the scenario's noise and dust) along a path through the
 // wall arena and through the tunnel, in the same run. Each benchmark iteration inserts the 50
-// scans into a fresh map, timing each insertScan alone in thread CPU time (manual time: the
+// scans into a fresh map, timing each InsertScan alone in thread CPU time (manual time: the
 // reported time is per 50 scans); the counters give the per-scan median, p90 and max over all
 // iterations, and the program ends with the median ratios. Also: the tree sync a reader pays after
-// each fast scan, and blockedBits for DWA-3D's 84^3-voxel box against a per-voxel tree search. Run:
+// each fast scan, and BlockedBits for DWA-3D's 84^3-voxel box against a per-voxel tree search. Run:
 // build/bin/bench_map [--benchmark_min_time=2]
 #include <benchmark/benchmark.h>
 
@@ -62,7 +62,7 @@ void Report(benchmark::State& state, int scene, const char* variant,
   Medians()[std::string(SceneName(scene)) + "/" + variant] = median_ms;
 }
 
-// OccupancyMap::insertScan with either backend (kOctomap also mirrors the grid's bits).
+// OccupancyMap::InsertScan with either backend (kOctomap also mirrors the grid's bits).
 void BM_InsertScan(benchmark::State& state) {
   const int scene = static_cast<int>(state.range(0));
   const bool fast = state.range(1) == 0;
@@ -76,12 +76,12 @@ void BM_InsertScan(benchmark::State& state) {
     double total_s = 0.0;
     for (std::size_t i = 0; i < scans.X_WS.size(); ++i) {
       const auto t0 = Clock::now();
-      benchmark::DoNotOptimize(map.insertScan(scans.points_S[i], scans.X_WS[i]));
+      benchmark::DoNotOptimize(map.InsertScan(scans.points_S[i], scans.X_WS[i]));
       const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
       per_scan_s.push_back(dt);
       total_s += dt;
     }
-    voxels = map.knownVoxelCount();
+    voxels = map.KnownVoxelCount();
     state.SetIterationTime(total_s);
   }
   Report(state, scene, fast ? "fast" : "octomap_backend", per_scan_s, voxels);
@@ -92,7 +92,7 @@ BENCHMARK(BM_InsertScan)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
-// The present code path, bare: the cloud to W as insertScan does, OcTree::insertPointCloud.
+// The present code path, bare: the cloud to W as InsertScan does, OcTree::insertPointCloud.
 void BM_OctomapInsertPointCloud(benchmark::State& state) {
   const int scene = static_cast<int>(state.range(0));
   const testing::RealScans& scans = Scans(scene);
@@ -158,7 +158,7 @@ void BM_SideBySide(benchmark::State& state) {
     double total_s = 0.0;
     for (std::size_t i = 0; i < scans.X_WS.size(); ++i) {
       const auto t0 = Clock::now();
-      benchmark::DoNotOptimize(map.insertScan(scans.points_S[i], scans.X_WS[i]));
+      benchmark::DoNotOptimize(map.InsertScan(scans.points_S[i], scans.X_WS[i]));
       const auto t1 = Clock::now();
       const Eigen::Isometry3d& X_WS = scans.X_WS[i];
       octomap::Pointcloud cloud;
@@ -196,7 +196,7 @@ BENCHMARK(BM_SideBySide)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
-// What a reader of the tree pays after each fast scan: insertScan then tree() (the sync).
+// What a reader of the tree pays after each fast scan: InsertScan then tree() (the sync).
 void BM_FastInsertThenSync(benchmark::State& state) {
   const int scene = static_cast<int>(state.range(0));
   const testing::RealScans& scans = Scans(scene);
@@ -206,7 +206,7 @@ void BM_FastInsertThenSync(benchmark::State& state) {
     double total_s = 0.0;
     for (std::size_t i = 0; i < scans.X_WS.size(); ++i) {
       const auto t0 = Clock::now();
-      map.insertScan(scans.points_S[i], scans.X_WS[i]);
+      map.InsertScan(scans.points_S[i], scans.X_WS[i]);
       const auto t1 = Clock::now();
       benchmark::DoNotOptimize(&internal::SyncedTree(map));
       const auto t2 = Clock::now();
@@ -227,7 +227,7 @@ BENCHMARK(BM_FastInsertThenSync)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
-// blockedBits for an 84^3 box around the last pose (grid words) against the reference reading
+// BlockedBits for an 84^3 box around the last pose (grid words) against the reference reading
 // (one tree search per voxel, as the accessor's first implementation did).
 void BM_BlockedBits(benchmark::State& state) {
   const int scene = static_cast<int>(state.range(0));
@@ -235,7 +235,7 @@ void BM_BlockedBits(benchmark::State& state) {
   const testing::RealScans& scans = Scans(scene);
   OccupancyMap map(scans.map);
   for (std::size_t i = 0; i < scans.X_WS.size(); ++i)
-    map.insertScan(scans.points_S[i], scans.X_WS[i]);
+    map.InsertScan(scans.points_S[i], scans.X_WS[i]);
   const octomap::OcTree& tree = internal::SyncedTree(map);
   const Eigen::Vector3d c = scans.X_WS.back().translation();
   const octomap::OcTreeKey k = tree.coordToKey(c.x(), c.y(), c.z());
@@ -257,7 +257,7 @@ void BM_BlockedBits(benchmark::State& state) {
             if (n == nullptr || tree.isNodeOccupied(n)) bits[i / 64] |= 1ull << (i % 64);
           }
     } else {
-      map.blockedBits(lo, {84, 84, 84}, /*unknown_is_obstacle=*/true, &bits);
+      map.BlockedBits(lo, {84, 84, 84}, /*unknown_is_obstacle=*/true, &bits);
     }
     benchmark::DoNotOptimize(bits.data());
   }

@@ -57,8 +57,8 @@ struct NavigatorParams {
   // above the goal instead of reaching it. Off: the paper's beam everywhere.
   bool goal_horizon = true;
   // Stale sensors (docs/hardening.md "Faults"). The navigator never flies on data it cannot
-  // trust: with no fresh LiDAR frame for more than scan_timeout_s (by the t_s of update()), or
-  // a pose estimate, velocity or t_s that is not finite, update() commands hover (zero
+  // trust: with no fresh LiDAR frame for more than scan_timeout_s (by the t_s of Update()), or
+  // a pose estimate, velocity or t_s that is not finite, Update() commands hover (zero
   // velocities: the flight controller brakes to a stop) and reports kSensorStale; it resumes,
   // keeping its path, on the first cycle whose inputs are fresh again. A frame is not fresh
   // when it is refused: a non-finite stamp or sensor pose, or a repeat of the last frame
@@ -182,43 +182,43 @@ class Navigator {
   // new downward rangefinder reading, or null. Never throws on bad inputs and always returns a
   // finite command: non-finite inputs are refused at this boundary (nothing of them reaches the
   // map or the planners) and stale ones make it hover (NavigatorParams::scan_timeout_s).
-  NavigatorOutput update(double t_s, const Eigen::Isometry3d& X_WB, const Twist& velocity,
+  NavigatorOutput Update(double t_s, const Eigen::Isometry3d& X_WB, const Twist& velocity,
                          const PointCloud* cloud, const RangeReading* range = nullptr);
 
   // Before the mission flies (on the ground, taking off, hovering at the start) the drone maps
   // without planning: inserts a LiDAR frame (points in S with X_WS) into the map. No freshness
-  // bookkeeping (that starts with update()); non-finite points or a non-finite X_WS insert
-  // nothing of them (OccupancyMap::insertScan).
-  InsertStats observe(const PointCloud& cloud);
+  // bookkeeping (that starts with Update()); non-finite points or a non-finite X_WS insert
+  // nothing of them (OccupancyMap::InsertScan).
+  InsertStats Observe(const PointCloud& cloud);
   // The takeoff area, free by definition: marks free the unknown voxels whose centres lie in the
   // vertical cylinder of radius_m around axis_W between z_min_m and z_max_m (e.g. the column the
   // drone came up through). Observed voxels keep their state; non-finite input marks nothing.
   // Returns the count.
-  std::size_t markTakeoffArea(const Eigen::Vector3d& axis_W, double radius_m, double z_min_m,
+  std::size_t MarkTakeoffArea(const Eigen::Vector3d& axis_W, double radius_m, double z_min_m,
                               double z_max_m);
 
   const OccupancyMap& map() const { return map_; }
   const std::vector<Eigen::Vector3d>& path() const { return path_.waypoints_W; }
   const std::vector<Eigen::Vector3d>& goals() const { return goals_; }
-  bool missionComplete() const { return goal_index_ >= goals_.size(); }
+  bool MissionComplete() const { return goal_index_ >= goals_.size(); }
   const NavigatorParams& params() const { return params_; }
 
-  // The beam of the command chosen by the last update(), cast again on the map as it is now
+  // The beam of the command chosen by the last Update(), cast again on the map as it is now
   // (rays that met something have hit_m >= 0); empty when that update chose no command (no
   // map, no path, an emergency brake). For display: it costs one beam, only when asked.
-  std::vector<BeamRay> chosenBeam() const;
+  std::vector<BeamRay> ChosenBeam() const;
 
-  // Off by default. When on, each update() keeps DWA-3D's evaluation record (every candidate,
+  // Off by default. When on, each Update() keeps DWA-3D's evaluation record (every candidate,
   // dwa3d.h's Evaluation) of that cycle, for replays; when off it costs nothing.
-  void setKeepEvaluation(bool on) { keep_evaluation_ = on; }
-  // The last update()'s record; null when off or when that update ran no DWA-3D cycle.
-  const Evaluation* lastEvaluation() const {
+  void SetKeepEvaluation(bool on) { keep_evaluation_ = on; }
+  // The last Update()'s record; null when off or when that update ran no DWA-3D cycle.
+  const Evaluation* LastEvaluation() const {
     return last_evaluation_ ? &*last_evaluation_ : nullptr;
   }
 
  private:
-  bool planTo(double t_s, const Eigen::Vector3d& p_W, NavigatorOutput* out);
-  void advanceWaypoint(const Eigen::Vector3d& p_W);
+  bool PlanTo(double t_s, const Eigen::Vector3d& p_W, NavigatorOutput* out);
+  void AdvanceWaypoint(const Eigen::Vector3d& p_W);
 
   NavigatorParams params_;
   std::vector<Eigen::Vector3d> goals_;
@@ -234,16 +234,16 @@ class Navigator {
   double last_plan_t_s_ = 0.0;
   double last_check_t_s_ = 0.0;
   bool map_changed_ = false;
-  // The last LiDAR frame accepted: when it arrived (update()'s t_s), its stamp, pose and size.
+  // The last LiDAR frame accepted: when it arrived (Update()'s t_s), its stamp, pose and size.
   bool have_scan_ = false;
   double last_scan_t_s_ = 0.0;
   double last_scan_stamp_s_ = 0.0;
   Eigen::Isometry3d last_scan_X_WS_ = Eigen::Isometry3d::Identity();
   std::size_t last_scan_points_ = 0;
-  bool acceptCloud(double t_s, const PointCloud& cloud);
+  bool AcceptCloud(double t_s, const PointCloud& cloud);
   // The ray limit of the final approach (applied while final_approach_), with the cast backend
-  // of params().dwa for update() and chosenBeam() alike.
-  RayHorizon approachHorizon() const;
+  // of params().dwa for Update() and ChosenBeam() alike.
+  RayHorizon ApproachHorizon() const;
   bool final_approach_ = false;
   Eigen::Vector3d approach_goal_W_ = Eigen::Vector3d::Zero();
   std::optional<Decision> last_decision_;

@@ -6,12 +6,14 @@
 // checks of Validate() (CheckRanges below) and the generated reference (docs/parameters.md,
 // dwa3d-plan --parameters). An Archive provides
 //   template <class T> void Visit(const ParamInfo& info, T* value);
-// for T = double, int, bool, Eigen::Vector3d (a range applies to each component) and the enums
-// with EnumValues (below).
+// for T = double, int, bool, Eigen::Vector3d (a range applies to each component), the enums with
+// EnumValues (below) and, in the simulator's structs, std::string, std::filesystem::path and
+// lists of numbers, points and strings (a range applies to each element).
 #pragma once
 
 #include <Eigen/Core>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -117,12 +119,27 @@ class CheckRanges {
       }
     }
   }
+  void Visit(const ParamInfo& info, std::vector<double>* v) {
+    for (std::size_t i = 0; i < v->size(); ++i) Element(info, i, &(*v)[i]);
+  }
+  void Visit(const ParamInfo& info, std::vector<Eigen::Vector3d>* v) {
+    for (std::size_t i = 0; i < v->size(); ++i) Element(info, i, &(*v)[i]);
+  }
   template <class T>
-  void Visit(const ParamInfo&, T*) {}  // bools and enums: any value is in range
+  void Visit(const ParamInfo&, T*) {}  // bools, enums, strings, paths: any value is in range
 
   ValidationReport report;
 
  private:
+  // A list element's error names the element: "times_s.2".
+  template <class T>
+  void Element(const ParamInfo& info, std::size_t i, T* v) {
+    const std::size_t before = report.errors.size();
+    Visit(info, v);
+    if (report.errors.size() != before) {
+      report.errors.back().key.append(".").append(std::to_string(i));  // not "." + (-Wrestrict)
+    }
+  }
   bool limits_;
 };
 
@@ -149,6 +166,29 @@ class MarkdownRows {
     Row(info,
         "[" + ParamNumber(v->x()) + ", " + ParamNumber(v->y()) + ", " + ParamNumber(v->z()) + "]",
         RangeText(info) == "any" ? "3 numbers" : "3 numbers, each " + Range(info));
+  }
+  void Visit(const ParamInfo& info, std::string* v) {
+    Row(info, v->empty() ? "\"\"" : std::string("`").append(*v).append("`"), "text");
+  }
+  void Visit(const ParamInfo& info, std::filesystem::path* v) {
+    Row(info, v->empty() ? "none" : std::string("`").append(v->string()).append("`"),
+        "a file (relative to the scenario)");
+  }
+  void Visit(const ParamInfo& info, std::vector<double>* v) {
+    std::string value;
+    for (double x : *v) value.append(value.empty() ? "" : ", ").append(ParamNumber(x));
+    Row(info, "[" + value + "]",
+        RangeText(info) == "any" ? "numbers" : "numbers, each " + Range(info));
+  }
+  void Visit(const ParamInfo& info, std::vector<std::string>* v) {
+    std::string value;
+    for (const std::string& x : *v) value.append(value.empty() ? "" : ", ").append(x);
+    Row(info, "[" + value + "]", "a list of names");
+  }
+  void Visit(const ParamInfo& info, std::vector<Eigen::Vector3d>* v) {
+    Row(info, v->empty() ? "[]" : std::to_string(v->size()) + " points",
+        RangeText(info) == "any" ? "points [x, y, z]"
+                                 : "points [x, y, z], each number " + Range(info));
   }
   template <class E>
   void Visit(const ParamInfo& info, E* v) {

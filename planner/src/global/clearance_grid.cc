@@ -112,7 +112,7 @@ ClearanceGrid::ClearanceGrid(const OccupancyMap& map, const Eigen::AlignedBox3d&
   }
 }
 
-bool ClearanceGrid::cellOf(const Eigen::Vector3d& p_W, Eigen::Vector3i* c) const {
+bool ClearanceGrid::CellOf(const Eigen::Vector3d& p_W, Eigen::Vector3i* c) const {
   if (!p_W.allFinite()) return false;
   const Eigen::Vector3d f = ((p_W - origin_W_) / res_).array().floor();
   if ((f.array() < 0).any() || (f.array() >= n_.cast<double>().array()).any()) return false;
@@ -122,26 +122,26 @@ bool ClearanceGrid::cellOf(const Eigen::Vector3d& p_W, Eigen::Vector3i* c) const
 
 bool ClearanceGrid::inside(const Eigen::Vector3d& p_W) const {
   Eigen::Vector3i c;
-  return cellOf(p_W, &c);
+  return CellOf(p_W, &c);
 }
 
 bool ClearanceGrid::blocked(const Eigen::Vector3d& p_W) const {
   Eigen::Vector3i c;
-  return !cellOf(p_W, &c) || blocked_[index(c)] != 0;
+  return !CellOf(p_W, &c) || blocked_[index(c)] != 0;
 }
 
 double ClearanceGrid::clearance(const Eigen::Vector3d& p_W) const {
   Eigen::Vector3i c;
-  if (!cellOf(p_W, &c)) return 0.0;
+  if (!CellOf(p_W, &c)) return 0.0;
   return clearance_m_[index(c)];
 }
 
-bool ClearanceGrid::sphereClear(const Eigen::Vector3d& p_W, double radius_m) const {
+bool ClearanceGrid::SphereClear(const Eigen::Vector3d& p_W, double radius_m) const {
   const double half_diag = 0.5 * std::sqrt(3.0) * res_;
   return clearance(p_W) >= radius_m + half_diag;
 }
 
-bool ClearanceGrid::sweptSphereClear(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
+bool ClearanceGrid::SweptSphereClear(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
                                      double radius_m) const {
   const double len = (b_W - a_W).norm();
   const int steps = std::max(1, static_cast<int>(std::ceil(len / (0.25 * res_))));
@@ -154,9 +154,9 @@ bool ClearanceGrid::sweptSphereClear(const Eigen::Vector3d& a_W, const Eigen::Ve
   return true;
 }
 
-bool ClearanceGrid::lineOfSight(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const {
+bool ClearanceGrid::LineOfSight(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const {
   Eigen::Vector3i c, end;
-  if (!cellOf(a_W, &c) || !cellOf(b_W, &end)) return false;
+  if (!CellOf(a_W, &c) || !CellOf(b_W, &end)) return false;
   const Eigen::Vector3d d = b_W - a_W;
   int step[3];
   double t_max[3], t_delta[3];

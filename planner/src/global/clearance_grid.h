@@ -26,19 +26,19 @@ class ClearanceGrid {
   // +inf when the grid holds no obstacle).
   double clearance(const Eigen::Vector3d& p_W) const;
   // True when no cell the segment passes through is blocked (exact voxel traversal).
-  bool lineOfSight(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const;
+  bool LineOfSight(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const;
   // True when every point of the segment is at least `radius_m` from every obstacle centre:
   // samples at most res/4 apart, each cell's clearance minus the worst case offset of a point
   // within its cell (half the cell diagonal) and between samples (half the spacing).
-  bool sweptSphereClear(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
+  bool SweptSphereClear(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
                         double radius_m) const;
   // The check for a single point with the same margin.
-  bool sphereClear(const Eigen::Vector3d& p_W, double radius_m) const;
+  bool SphereClear(const Eigen::Vector3d& p_W, double radius_m) const;
 
   double resolution() const { return res_; }
 
  private:
-  bool cellOf(const Eigen::Vector3d& p_W, Eigen::Vector3i* c) const;
+  bool CellOf(const Eigen::Vector3d& p_W, Eigen::Vector3i* c) const;
   std::size_t index(const Eigen::Vector3i& c) const {
     return (static_cast<std::size_t>(c.z()) * static_cast<std::size_t>(n_.y()) +
             static_cast<std::size_t>(c.y())) *

@@ -163,16 +163,16 @@ struct Validity {
 
   Validity(const internal::ClearanceGrid& g, bool aware, double r, const Eigen::Vector3d& s)
       : grid(g), size_aware(aware), radius_m(r), start(s) {
-    relax_start = size_aware && !grid.blocked(s) && !grid.sphereClear(s, r);
+    relax_start = size_aware && !grid.blocked(s) && !grid.SphereClear(s, r);
   }
-  bool isRelaxed(const Eigen::Vector3d& p) const { return relax_start && p == start; }
+  bool IsRelaxed(const Eigen::Vector3d& p) const { return relax_start && p == start; }
   bool state(const Eigen::Vector3d& p) const {
-    if (!size_aware || isRelaxed(p)) return !grid.blocked(p);
-    return grid.sphereClear(p, radius_m);
+    if (!size_aware || IsRelaxed(p)) return !grid.blocked(p);
+    return grid.SphereClear(p, radius_m);
   }
   bool motion(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-    if (!size_aware || isRelaxed(a) || isRelaxed(b)) return grid.lineOfSight(a, b);
-    return grid.sweptSphereClear(a, b, radius_m);
+    if (!size_aware || IsRelaxed(a) || IsRelaxed(b)) return grid.LineOfSight(a, b);
+    return grid.SweptSphereClear(a, b, radius_m);
   }
 };
 
@@ -271,8 +271,8 @@ void Finish(std::vector<Eigen::Vector3d> waypoints_W, const GlobalPlannerParams&
 class NaivePlanner final : public GlobalPlanner {
  public:
   explicit NaivePlanner(const GlobalPlannerParams& p) : GlobalPlanner(p) {}
-  using GlobalPlanner::plan;
-  GlobalPath plan(const OccupancyMap& map, const Eigen::Vector3d& start_W,
+  using GlobalPlanner::Plan;
+  GlobalPath Plan(const OccupancyMap& map, const Eigen::Vector3d& start_W,
                   const Eigen::Vector3d& goal_W, const PlanStop&) override {
     CheckEndpoint(params_, start_W, "start");
     CheckEndpoint(params_, goal_W, "goal");
@@ -284,18 +284,18 @@ class NaivePlanner final : public GlobalPlanner {
     Finish({start_W, goal_W}, params_, &path);
     return path;
   }
-  bool pathValid(const OccupancyMap&, const std::vector<Eigen::Vector3d>&) const override {
+  bool PathValid(const OccupancyMap&, const std::vector<Eigen::Vector3d>&) const override {
     return true;
   }
-  void clear() override {}
+  void Clear() override {}
 };
 
 class RrtStarPlanner final : public GlobalPlanner {
  public:
   explicit RrtStarPlanner(const GlobalPlannerParams& p) : GlobalPlanner(p) {}
 
-  using GlobalPlanner::plan;
-  GlobalPath plan(const OccupancyMap& map, const Eigen::Vector3d& start_W,
+  using GlobalPlanner::Plan;
+  GlobalPath Plan(const OccupancyMap& map, const Eigen::Vector3d& start_W,
                   const Eigen::Vector3d& goal_W, const PlanStop& stop) override {
     CheckEndpoint(params_, start_W, "start");
     CheckEndpoint(params_, goal_W, "goal");
@@ -318,10 +318,10 @@ class RrtStarPlanner final : public GlobalPlanner {
       path.reason = "stopped by the caller before the search";
       return path;
     }
-    const internal::ClearanceGrid grid = makeGrid(map);
-    const Validity validity(grid, sizeAware(), params_.safety_distance_m, start_W);
+    const internal::ClearanceGrid grid = MakeGrid(map);
+    const Validity validity(grid, SizeAware(), params_.safety_distance_m, start_W);
     if (!validity.state(goal_W)) {
-      path.reason = sizeAware() ? "goal has no free sphere of safety_distance_m"
+      path.reason = SizeAware() ? "goal has no free sphere of safety_distance_m"
                                 : "goal is inside an obstacle";
       path.planning_time_s = elapsed();
       return path;
@@ -421,25 +421,25 @@ class RrtStarPlanner final : public GlobalPlanner {
     return path;
   }
 
-  bool pathValid(const OccupancyMap& map, const std::vector<Eigen::Vector3d>& w) const override {
+  bool PathValid(const OccupancyMap& map, const std::vector<Eigen::Vector3d>& w) const override {
     if (w.empty()) return false;
-    const internal::ClearanceGrid grid = makeGrid(map);
-    const Validity validity(grid, sizeAware(), params_.safety_distance_m, w.front());
+    const internal::ClearanceGrid grid = MakeGrid(map);
+    const Validity validity(grid, SizeAware(), params_.safety_distance_m, w.front());
     for (std::size_t i = 1; i < w.size(); ++i) {
       if (!validity.motion(w[i - 1], w[i])) return false;
     }
     return true;
   }
 
-  void clear() override {
+  void Clear() override {
     if (planner_) planner_->clear();
     planner_.reset();
   }
 
  private:
-  bool sizeAware() const { return params_.variant == GlobalVariant::kRrtStarSizeAware; }
-  internal::ClearanceGrid makeGrid(const OccupancyMap& map) const {
-    const double pad = (sizeAware() ? params_.safety_distance_m : 0.0) + 2.0 * map.resolution();
+  bool SizeAware() const { return params_.variant == GlobalVariant::kRrtStarSizeAware; }
+  internal::ClearanceGrid MakeGrid(const OccupancyMap& map) const {
+    const double pad = (SizeAware() ? params_.safety_distance_m : 0.0) + 2.0 * map.resolution();
     return internal::ClearanceGrid(map, params_.bounds_W, pad, !params_.unknown_traversable);
   }
 

@@ -6,7 +6,7 @@
 // occupancy threshold, OctoMap's isNodeOccupied), at_min / at_max (log-odds <= / >= the clamping
 // thresholds: updateNode's early abort, decided without touching the floats), dirty (changed
 // since the tree was last brought up to date) and seen (visited by the scan being inserted). A
-// row of 64 along x lets blockedBits copy whole words. A block is 19,984 bytes (16 KiB of
+// row of 64 along x lets BlockedBits copy whole words. A block is 19,984 bytes (16 KiB of
 // floats, 3.5 KiB of bits): 4.9 bytes a voxel.
 //
 // ScanInserter reproduces OcTree::insertPointCloud(cloud, origin, maxrange, lazy_eval = false,
@@ -99,7 +99,7 @@ class BlockGrid {
   std::size_t KnownCount() const;
   std::size_t OccupiedCount() const;
 
-  // See OccupancyMap::blockedBits.
+  // See OccupancyMap::BlockedBits.
   void BlockedBits(const octomap::OcTreeKey& lo, const std::array<int, 3>& size,
                    bool unknown_is_obstacle, std::vector<std::uint64_t>* bits) const;
 

@@ -37,7 +37,7 @@ constexpr const char* kForwardCamera = "fpv";
 
 std::vector<Voxel> OccupiedVoxels(const OccupancyMap& map, std::size_t max_voxels) {
   std::vector<Voxel> voxels;
-  map.forEachOccupiedLeaf([&](const OccupiedLeaf& leaf) {
+  map.ForEachOccupiedLeaf([&](const OccupiedLeaf& leaf) {
     voxels.push_back({leaf.center_W, leaf.size_m});
   });
   if (voxels.size() > max_voxels) {

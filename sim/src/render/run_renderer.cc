@@ -155,7 +155,7 @@ Overlays OverlaysOf(const run::RunView& view, const OverlayToggles& on) {
     o.lidar_points_W.reserve(view.last_cloud->points_S.size());
     for (const auto& p_S : view.last_cloud->points_S) o.lidar_points_W.push_back(X_WS * p_S);
   }
-  if (on.beam) o.beam = nav.chosenBeam();
+  if (on.beam) o.beam = nav.ChosenBeam();
   return o;
 }
 

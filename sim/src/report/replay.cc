@@ -49,7 +49,7 @@ void AppendKey(std::uint64_t packed, std::vector<std::uint16_t>* out) {
 
 std::vector<std::uint64_t> OccupiedVoxelKeys(const OccupancyMap& map) {
   std::vector<std::uint64_t> keys;
-  map.forEachOccupiedLeaf([&keys](const OccupiedLeaf& leaf) {
+  map.ForEachOccupiedLeaf([&keys](const OccupiedLeaf& leaf) {
     const octomap::OcTreeKey& lo = leaf.key_lo;
     for (int x = 0; x < leaf.cells; ++x) {
       for (int y = 0; y < leaf.cells; ++y) {
@@ -150,7 +150,7 @@ void ReplayRecorder::Observe(const run::RunView& view) noexcept {
       if (view.navigator) {
         s.resolution_m = view.navigator->map().resolution();
         octomap::OcTreeKey origin;
-        view.navigator->map().keyOf(Eigen::Vector3d::Zero(), &origin);  // always in range
+        view.navigator->map().KeyOf(Eigen::Vector3d::Zero(), &origin);  // always in range
         s.key_origin = origin[0];
       }
     }
@@ -170,7 +170,7 @@ void ReplayRecorder::Impl::Record(const run::RunView& v, const run::TrajectorySa
   cycle_t.push_back(static_cast<float>(row.t_s));
   // The navigator holds only the latest cycle's records: an older row (never expected, the
   // recorder looks every cycle) gets none.
-  const Evaluation* eval = latest ? v.navigator->lastEvaluation() : nullptr;
+  const Evaluation* eval = latest ? v.navigator->LastEvaluation() : nullptr;
   if (eval) {
     const Twist& chosen = row.command;
     const bool brake = row.state == NavigatorState::kEmergencyBrake;
@@ -185,7 +185,7 @@ void ReplayRecorder::Impl::Record(const run::RunView& v, const run::TrajectorySa
   }
   eval_begin.push_back(static_cast<std::uint32_t>(cand_flags.size()));
 
-  const std::vector<BeamRay> beam = latest ? v.navigator->chosenBeam() : std::vector<BeamRay>{};
+  const std::vector<BeamRay> beam = latest ? v.navigator->ChosenBeam() : std::vector<BeamRay>{};
   const Eigen::Vector3d origin = beam.empty() ? Eigen::Vector3d::Zero() : beam.front().origin_W;
   beam_origin.insert(beam_origin.end(),
                      {static_cast<float>(origin.x()), static_cast<float>(origin.y()),

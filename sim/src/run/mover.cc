@@ -73,4 +73,10 @@ const Eigen::Vector3d& Mover::Advance(double t_s, const Eigen::Vector3d& drone_p
   return p_W_;
 }
 
+const char* ToString(MoverStart s) { return s == MoverStart::kAtTime ? "time" : "drone_moves"; }
+
+const char* ToString(MoverStop s) {
+  return s == MoverStop::kOnArrival ? "arrival" : "blocking_path";
+}
+
 }  // namespace dwa3d::sim::run

@@ -154,7 +154,7 @@ Simulation::Simulation(const SimulationConfig& config) : impl_(std::make_unique<
   NavigatorParams nav = config.navigator;
   nav.global.seed = static_cast<std::uint32_t>(config.seed);
   s.navigator = std::make_unique<Navigator>(nav, config.goals_W);
-  s.navigator->setKeepEvaluation(config.record_evaluations);
+  s.navigator->SetKeepEvaluation(config.record_evaluations);
   s.schedule.emplace(config.navigator_period_s, config.lidar.period_s(), s.vehicle->timestep_s());
 }
 
@@ -197,7 +197,7 @@ RunResult Simulation::Run(RunObserver* observer) {
   const std::vector<Eigen::Vector3d>& goals_W = s.navigator->goals();
 
   // Takeoff: the drone came up through the column below its start.
-  s.navigator->markTakeoffArea(c.start_p_W, c.navigator.dwa.r_drone_m, c.ground_z_m,
+  s.navigator->MarkTakeoffArea(c.start_p_W, c.navigator.dwa.r_drone_m, c.ground_z_m,
                                c.start_p_W.z());
 
   const mjModel& m = s.vehicle->model();
@@ -251,7 +251,7 @@ RunResult Simulation::Run(RunObserver* observer) {
           if (navigating || s.estimator->drifts()) {  // drift: inserted at the cycle, corrected
             pending_cloud = std::move(cloud);
           } else {
-            s.navigator->observe(*cloud);
+            s.navigator->Observe(*cloud);
           }
         }
         lap.To(&loop_times.lidar_s);
@@ -287,7 +287,7 @@ RunResult Simulation::Run(RunObserver* observer) {
             s.estimator->Estimate(t, X_WB, range, rf ? &rf->X_WS : nullptr, navigating);
         if (pending_cloud) pending_cloud->X_WS = estimate.Correct(pending_cloud->X_WS);
         if (!navigating && pending_cloud) {  // a hover scan, drifting
-          s.navigator->observe(*pending_cloud);
+          s.navigator->Observe(*pending_cloud);
           pending_cloud.reset();
         }
         row.X_WB_estimate = estimate.X_WB;
@@ -303,7 +303,7 @@ RunResult Simulation::Run(RunObserver* observer) {
                                            ? Eigen::Vector3d(estimate.C_W * rf->X_WS.translation())
                                            : Eigen::Vector3d(rf->X_WS.translation());
           RangeReading reading{p_WR, range.value_or(0.0)};
-          const NavigatorOutput out = s.navigator->update(t, estimate.X_WB, measured,
+          const NavigatorOutput out = s.navigator->Update(t, estimate.X_WB, measured,
                                                           pending_cloud ? &*pending_cloud : nullptr,
                                                           range ? &reading : nullptr);
           pending_cloud.reset();
@@ -328,7 +328,7 @@ RunResult Simulation::Run(RunObserver* observer) {
         loop_times = LoopTimes{};
         r.trajectory.push_back(row);
 
-        if (s.navigator->missionComplete()) {
+        if (s.navigator->MissionComplete()) {
           r.time_to_goal_s = t - c.initial_hover_s;
           finish(Outcome::kSuccess, "every goal reached");
           break;

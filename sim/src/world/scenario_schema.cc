@@ -51,17 +51,8 @@ constexpr EnumName<DoorSide> kDoorSides[] = {{"+x", DoorSide::kPlusX},
                                              {"-x", DoorSide::kMinusX},
                                              {"+y", DoorSide::kPlusY},
                                              {"-y", DoorSide::kMinusY}};
-constexpr EnumName<MoverStart> kMoverStarts[] = {{"time", MoverStart::kAtTime},
-                                                 {"drone_moves", MoverStart::kWhenDroneMoves}};
-constexpr EnumName<MoverStop> kMoverStops[] = {{"arrival", MoverStop::kOnArrival},
-                                               {"blocking_path", MoverStop::kWhenBlockingPath}};
 constexpr EnumName<DwaPreset> kPresets[] = {{"lateral", DwaPreset::kLateral},
                                             {"vertical", DwaPreset::kVertical}};
-constexpr EnumName<AvoidanceSide> kSides[] = {{"none", AvoidanceSide::kNone},
-                                              {"over", AvoidanceSide::kOver},
-                                              {"under", AvoidanceSide::kUnder},
-                                              {"beside", AvoidanceSide::kBeside},
-                                              {"through", AvoidanceSide::kThrough}};
 
 // ---- visitors (one list of keys per struct) ----------------------------------------------------
 
@@ -175,15 +166,6 @@ std::string ObjMeshProblem(const fs::path& file) {
   return "";
 }
 
-template <class V>
-void CheckPositive(V& v, const std::string& key, double x) {
-  v.Check(x > 0.0, key, "must be > 0");
-}
-template <class V>
-void CheckPositive(V& v, const std::string& key, const Eigen::Vector3d& x) {
-  v.Check((x.array() > 0.0).all(), key, "every component must be > 0");
-}
-
 // What is wrong with a mesh file, or "": the checks MuJoCo would otherwise fail on (as an
 // internal-looking error), and the mesh limits (docs/hardening.md, "Limits").
 constexpr std::uint32_t kMaxMeshTriangles = 200000;
@@ -232,131 +214,6 @@ std::string MeshProblem(const fs::path& file) {
   return "must be an .stl, .obj or .msh file";
 }
 
-template <class V>
-void VisitObstacle(V& v, Obstacle& o) {
-  v.Field("name", &o.name, true);
-  v.Check(!o.name.empty(), "name", "must not be empty");
-  v.Enum("type", &o.type, kObstacleTypes, true);
-  using T = ObstacleType;
-  if (o.type == T::kPipe) {
-    v.Field("from_W", &o.from_W, true);
-    v.Field("to_W", &o.to_W, true);
-    v.Check((o.to_W - o.from_W).norm() > 1e-6, "to_W", "must differ from from_W");
-  } else {
-    v.Field("pos_W", &o.pos_W, true);
-  }
-  if (o.type != T::kSphere && o.type != T::kRing && o.type != T::kPipe) {
-    v.Field("yaw_rad", &o.yaw_rad);
-  }
-  switch (o.type) {
-    case T::kBox:
-      v.Field("size_m", &o.size_m, true);
-      CheckPositive(v, "size_m", o.size_m);
-      break;
-    case T::kCylinder:
-      v.Field("radius_m", &o.radius_m, true);
-      v.Field("height_m", &o.height_m, true);
-      CheckPositive(v, "radius_m", o.radius_m);
-      CheckPositive(v, "height_m", o.height_m);
-      break;
-    case T::kSphere:
-      v.Field("radius_m", &o.radius_m, true);
-      CheckPositive(v, "radius_m", o.radius_m);
-      break;
-    case T::kPipe:
-      v.Field("radius_m", &o.radius_m, true);
-      CheckPositive(v, "radius_m", o.radius_m);
-      break;
-    case T::kWall:
-      v.Field("length_m", &o.length_m, true);
-      v.Field("thickness_m", &o.thickness_m, true);
-      v.Field("height_m", &o.height_m, true);
-      CheckPositive(v, "length_m", o.length_m);
-      CheckPositive(v, "thickness_m", o.thickness_m);
-      CheckPositive(v, "height_m", o.height_m);
-      break;
-    case T::kRing:
-      v.Field("radius_m", &o.radius_m, true);
-      v.Field("tube_radius_m", &o.tube_radius_m, true);
-      v.Field("axis_W", &o.axis_W);
-      v.Field("segments", &o.segments);
-      CheckPositive(v, "tube_radius_m", o.tube_radius_m);
-      v.Check(o.radius_m > o.tube_radius_m, "radius_m", "must be > tube_radius_m");
-      v.Check(o.axis_W.norm() > 1e-6, "axis_W", "must not be zero");
-      v.Check(o.segments >= 6 && o.segments <= 360, "segments", "must be in [6, 360]");
-      break;
-    case T::kSlope:
-      v.Field("size_m", &o.size_m, true);
-      v.Field("pitch_rad", &o.pitch_rad, true);
-      CheckPositive(v, "size_m", o.size_m);
-      v.Check(std::abs(o.pitch_rad) < M_PI / 2, "pitch_rad", "must be in (-pi/2, pi/2)");
-      break;
-    case T::kRoom:
-      v.Field("size_m", &o.size_m, true);
-      v.Field("thickness_m", &o.thickness_m);
-      v.Field("ceiling", &o.ceiling);
-      v.Field("door", &o.door);
-      CheckPositive(v, "size_m", o.size_m);
-      CheckPositive(v, "thickness_m", o.thickness_m);
-      if (o.door) {
-        v.Enum("door_side", &o.door_side, kDoorSides);
-        v.Field("door_width_m", &o.door_width_m);
-        v.Field("door_height_m", &o.door_height_m);
-        v.Field("door_offset_m", &o.door_offset_m);
-        CheckPositive(v, "door_width_m", o.door_width_m);
-        CheckPositive(v, "door_height_m", o.door_height_m);
-        const bool along_y = o.door_side == DoorSide::kPlusX || o.door_side == DoorSide::kMinusX;
-        const double wall_len = along_y ? o.size_m.y() : o.size_m.x();
-        v.Check(std::abs(o.door_offset_m) + o.door_width_m / 2 <= wall_len / 2, "door_width_m",
-                "the door does not fit in its wall");
-        v.Check(o.door_height_m <= o.size_m.z(), "door_height_m", "must be <= the room height");
-      }
-      break;
-    case T::kMesh:
-      v.Path("file", &o.file, true);
-      if constexpr (V::kReading) {
-        const std::string problem = MeshProblem(o.file);
-        v.Check(problem.empty(), "file", problem);
-      }
-      v.Field("scale", &o.scale);
-      CheckPositive(v, "scale", o.scale);
-      break;
-  }
-}
-
-template <class V>
-void VisitMover(V& v, MovingObstacle& m) {
-  v.Field("name", &m.name, true);
-  v.Check(!m.name.empty(), "name", "must not be empty");
-  v.Enum("shape", &m.shape, kObstacleTypes, true);
-  v.Check(m.shape == ObstacleType::kBox || m.shape == ObstacleType::kCylinder ||
-              m.shape == ObstacleType::kSphere,
-          "shape", "must be box, cylinder or sphere");
-  if (m.shape == ObstacleType::kBox) {
-    v.Field("size_m", &m.size_m, true);
-    CheckPositive(v, "size_m", m.size_m);
-  } else {
-    v.Field("radius_m", &m.radius_m, true);
-    CheckPositive(v, "radius_m", m.radius_m);
-  }
-  if (m.shape == ObstacleType::kCylinder) {
-    v.Field("height_m", &m.height_m, true);
-    CheckPositive(v, "height_m", m.height_m);
-  }
-  v.Field("waypoints_W", &m.script.waypoints_W, true);
-  v.Check(m.script.waypoints_W.size() >= 2, "waypoints_W", "needs at least 2 waypoints");
-  v.Field("speed_mps", &m.script.speed_mps);
-  CheckPositive(v, "speed_mps", m.script.speed_mps);
-  v.Enum("start", &m.script.start, kMoverStarts);
-  v.Field("start_time_s", &m.script.start_time_s);
-  v.Check(m.script.start_time_s >= 0.0, "start_time_s", "must be >= 0");
-  v.Field("drone_moving_speed_mps", &m.script.drone_moving_speed_mps);
-  CheckPositive(v, "drone_moving_speed_mps", m.script.drone_moving_speed_mps);
-  v.Enum("stop", &m.script.stop, kMoverStops);
-  v.Field("blocking_distance_m", &m.script.blocking_distance_m);
-  CheckPositive(v, "blocking_distance_m", m.script.blocking_distance_m);
-}
-
 // A struct's Serialize (param_info.h) through a Reader or Writer.
 template <class V, class T>
 void Serialized(V& v, T* value) {
@@ -377,6 +234,46 @@ void CheckSerialized(V& v, const T& value) {
 template <class V, class T>
 void SerializedList(V& v, const char* key, std::vector<T>* list) {
   v.List(key, list, [](V& e, T& element) { Serialized(e, &element); });
+}
+
+// A static obstacle: its Serialize, then what a range cannot say.
+template <class V>
+void VisitObstacle(V& v, Obstacle& o) {
+  Serialized(v, &o);
+  CheckSerialized(v, o);
+  v.Check(!o.name.empty(), "name", "must not be empty");
+  using T = ObstacleType;
+  if (o.type == T::kPipe) {
+    v.Check((o.to_W - o.from_W).norm() > 1e-6, "to_W", "must differ from from_W");
+  }
+  if (o.type == T::kRing) {
+    v.Check(o.radius_m > o.tube_radius_m, "radius_m", "must be > tube_radius_m");
+    v.Check(o.axis_W.norm() > 1e-6, "axis_W", "must not be zero");
+  }
+  if (o.type == T::kRoom && o.door) {
+    const bool along_y = o.door_side == DoorSide::kPlusX || o.door_side == DoorSide::kMinusX;
+    const double wall_len = along_y ? o.size_m.y() : o.size_m.x();
+    v.Check(std::abs(o.door_offset_m) + o.door_width_m / 2 <= wall_len / 2, "door_width_m",
+            "the door does not fit in its wall");
+    v.Check(o.door_height_m <= o.size_m.z(), "door_height_m", "must be <= the room height");
+  }
+  if constexpr (V::kReading) {
+    if (o.type == T::kMesh) {
+      const std::string problem = MeshProblem(o.file);
+      v.Check(problem.empty(), "file", problem);
+    }
+  }
+}
+
+template <class V>
+void VisitMover(V& v, MovingObstacle& m) {
+  Serialized(v, &m);
+  CheckSerialized(v, m);
+  v.Check(!m.name.empty(), "name", "must not be empty");
+  v.Check(m.shape == ObstacleType::kBox || m.shape == ObstacleType::kCylinder ||
+              m.shape == ObstacleType::kSphere,
+          "shape", "must be box, cylinder or sphere");
+  v.Check(m.script.waypoints_W.size() >= 2, "waypoints_W", "needs at least 2 waypoints");
 }
 
 template <class V>
@@ -421,29 +318,16 @@ void VisitCriteria(V& v, Criteria& c) {
   Serialized(v, &c);
   CheckSerialized(v, c);
   v.List("avoidance", &c.avoidance, [](V& a, ExpectedAvoidance& e) {
-    a.Field("obstacle", &e.obstacle, true);
-    a.Enum("side", &e.side, kSides, true);
+    Serialized(a, &e);
     a.Check(e.side != AvoidanceSide::kNone, "side", "must be over, under, beside or through");
   });
 }
 
+// H.264 with 4:2:0 chroma needs an even size.
 template <class V>
-void VisitOverlays(V& v, render::OverlayToggles& o) {
-  v.Field("trajectory", &o.trajectory);
-  v.Field("global_path", &o.global_path);
-  v.Field("subgoal", &o.subgoal);
-  v.Field("goals", &o.goals);
-  v.Field("voxels", &o.voxels);
-  v.Field("lidar", &o.lidar);
-  v.Field("beam", &o.beam);
-}
-
-template <class V>
-void CheckImageSize(V& v, int width, int height, bool even) {
-  v.Check(width >= 16 && width <= 8192, "width", "must be in [16, 8192] pixels");
-  v.Check(height >= 16 && height <= 8192, "height", "must be in [16, 8192] pixels");
-  v.Check(!even || width % 2 == 0, "width", "must be even (H.264, 4:2:0)");
-  v.Check(!even || height % 2 == 0, "height", "must be even (H.264, 4:2:0)");
+void CheckEvenSize(V& v, int width, int height) {
+  v.Check(width % 2 == 0, "width", "must be even (H.264, 4:2:0)");
+  v.Check(height % 2 == 0, "height", "must be even (H.264, 4:2:0)");
 }
 
 // A camera name a frame can use: built in, or one of the world's (any name when an MJCF
@@ -460,49 +344,28 @@ void CheckCamera(V& v, const std::string& key, const std::string& name, const Wo
 
 template <class V>
 void VisitSnapshots(V& v, render::SnapshotConfig& c, const World& world) {
-  v.Field("enabled", &c.enabled);
-  v.Field("cameras", &c.cameras);
-  v.Field("times_s", &c.times_s);
-  v.Field("every_s", &c.every_s);
-  v.Field("events", &c.events);
-  v.Field("width", &c.width);
-  v.Field("height", &c.height);
-  v.Field("max_images", &c.max_images);
-  v.Field("contact_sheet_columns", &c.contact_sheet_columns);
-  v.Field("contact_sheet_thumb_width", &c.contact_sheet_thumb_width);
-  v.Section("overlays", [&](V& o) { VisitOverlays(o, c.overlays); });
+  Serialized(v, &c);
+  v.Section("overlays", [&](V& o) { Serialized(o, &c.overlays); });
+  CheckSerialized(v, c);
   v.Check(!c.cameras.empty(), "cameras", "needs at least one camera");
   for (std::size_t i = 0; i < c.cameras.size(); ++i) {
     CheckCamera(v, "cameras." + std::to_string(i), c.cameras[i], world);
   }
-  for (std::size_t i = 0; i < c.times_s.size(); ++i) {
-    v.Check(c.times_s[i] >= 0.0, "times_s." + std::to_string(i), "must be >= 0");
-  }
-  v.Check(c.every_s >= 0.0, "every_s", "must be >= 0 (0: never)");
   for (std::size_t i = 0; i < c.events.size(); ++i) {
     v.Check(run::EventFromName(c.events[i]) != 0, "events." + std::to_string(i),
             "unknown event '" + c.events[i] +
                 "' (expected start, first_obstacle, emergency_brake, collision, goal_reached or "
                 "end)");
   }
-  CheckImageSize(v, c.width, c.height, false);
-  v.Check(c.max_images >= 1, "max_images", "must be >= 1");
-  v.Check(c.contact_sheet_columns >= 1, "contact_sheet_columns", "must be >= 1");
-  v.Check(c.contact_sheet_thumb_width >= 16 && c.contact_sheet_thumb_width <= 4096,
-          "contact_sheet_thumb_width", "must be in [16, 4096] pixels");
 }
 
 template <class V>
 void VisitVideo(V& v, render::VideoConfig& c, const World& world) {
-  v.Field("enabled", &c.enabled);
-  v.Field("camera", &c.camera);
-  v.Field("fps", &c.fps);
-  v.Field("width", &c.width);
-  v.Field("height", &c.height);
-  v.Section("overlays", [&](V& o) { VisitOverlays(o, c.overlays); });
+  Serialized(v, &c);
+  v.Section("overlays", [&](V& o) { Serialized(o, &c.overlays); });
+  CheckSerialized(v, c);
   CheckCamera(v, "camera", c.camera, world);
-  v.Check(c.fps > 0.0 && c.fps <= 240.0, "fps", "must be in (0, 240]");
-  CheckImageSize(v, c.width, c.height, true);
+  CheckEvenSize(v, c.width, c.height);
 }
 
 bool Inside(const Arena& a, const Eigen::Vector3d& p) {
@@ -540,14 +403,11 @@ void VisitScenario(V& v, Scenario& s) {
       }
     }
     w.List("cameras", &s.world.cameras, [](V& c, NamedCamera& e) {
-      c.Field("name", &e.name, true);
-      c.Field("pos_W", &e.pos_W, true);
-      c.Field("lookat_W", &e.lookat_W, true);
-      c.Field("fovy_deg", &e.fovy_deg);
+      Serialized(c, &e);
+      CheckSerialized(c, e);
       c.Check(!e.name.empty() && !render::IsBuiltInCamera(e.name) && e.name != "fpv", "name",
               "must be a new name (chase, top, side, forward and fpv are taken)");
       c.Check((e.lookat_W - e.pos_W).norm() > 1e-6, "lookat_W", "must differ from pos_W");
-      c.Check(e.fovy_deg > 0.0 && e.fovy_deg < 180.0, "fovy_deg", "must be in (0, 180)");
     });
     if constexpr (V::kReading) {
       std::set<std::string> cameras;
@@ -623,7 +483,10 @@ void VisitScenario(V& v, Scenario& s) {
     se.Section("lidar", [&](V& l) { VisitLidar(l, s.sensors); });
     se.Section("rangefinder", [&](V& r) { Serialized(r, &s.sensors.rangefinder); });
   });
-  v.Section("vehicle", [&](V& ve) { ve.Field("controller_rate_hz", &s.controller_rate_hz); });
+  v.Section("vehicle", [&](V& ve) {
+    Serialized(ve, &s.vehicle);
+    CheckSerialized(ve, s.vehicle);
+  });
   v.Section("wind", [&](V& w) { VisitWind(w, s.wind); });
   v.Section("localization", [&](V& l) { Serialized(l, &s.localization); });
   v.Section("faults", [&](V& f) { VisitLoopFaults(f, s.faults); });
@@ -646,10 +509,6 @@ void VisitScenario(V& v, Scenario& s) {
 }
 
 // ---- limits and cross-checks on the parsed scenario ---------------------------------------------
-
-std::string Dotted(const std::string& a, std::size_t i, const std::string& b) {
-  return a + "." + std::to_string(i) + "." + b;
-}
 
 // Whether p lies inside obstacle o (primitives; rooms and meshes are not checked).
 bool InsideObstacle(const Obstacle& o, const Eigen::Vector3d& p) {
@@ -689,13 +548,6 @@ bool InsideObstacle(const Obstacle& o, const Eigen::Vector3d& p) {
 }
 
 template <class R>
-void CheckPlace(const R& at, const std::string& key, const Eigen::Vector3d& p) {
-  if ((p.array().abs() > kMaxCoordinate_m).any()) {
-    at.Fail(key, "must lie within +-10000 m of the origin (the coordinate limit)");
-  }
-}
-
-template <class R>
 void CheckLimits(const Scenario& s, const R& at) {
   const Arena& a = s.world.arena;
   const double res = s.planner.navigator.map.resolution_m;
@@ -717,13 +569,6 @@ void CheckLimits(const Scenario& s, const R& at) {
   for (std::size_t i = 0; i < s.world.obstacles.size(); ++i) {
     const Obstacle& o = s.world.obstacles[i];
     const std::string key = "world.obstacles." + std::to_string(i);
-    if (o.type == ObstacleType::kPipe) {
-      CheckPlace(at, key + ".from_W", o.from_W);
-      CheckPlace(at, key + ".to_W", o.to_W);
-    } else {
-      CheckPlace(at, key + ".pos_W", o.pos_W);
-    }
-    if (std::abs(o.yaw_rad) > kMaxAngle_rad) at.Fail(key + ".yaw_rad", "must be in [-100, 100]");
     if (InsideObstacle(o, s.start.pos_W)) {
       at.Fail("start.pos_W", "inside obstacle '" + o.name + "' (" + key + ")");
     }
@@ -733,16 +578,6 @@ void CheckLimits(const Scenario& s, const R& at) {
                 "inside obstacle '" + o.name + "' (" + key + ")");
       }
     }
-  }
-  for (std::size_t i = 0; i < s.world.moving_obstacles.size(); ++i) {
-    const auto& w = s.world.moving_obstacles[i].script.waypoints_W;
-    for (std::size_t k = 0; k < w.size(); ++k) {
-      CheckPlace(at, Dotted("world.moving_obstacles", i, "waypoints_W." + std::to_string(k)), w[k]);
-    }
-  }
-  for (std::size_t i = 0; i < s.world.cameras.size(); ++i) {
-    CheckPlace(at, Dotted("world.cameras", i, "pos_W"), s.world.cameras[i].pos_W);
-    CheckPlace(at, Dotted("world.cameras", i, "lookat_W"), s.world.cameras[i].lookat_W);
   }
 }
 
@@ -786,7 +621,7 @@ Scenario ParseDocument(const YAML::Node& doc, const Context& ctx) {
   fail_first("faults", s.faults.Validate());
   fail_first("wind", s.wind.Validate());
   vehicle::VehicleSimConfig vc;
-  vc.controller.rate_hz = s.controller_rate_hz;
+  vc.controller.rate_hz = s.vehicle.controller_rate_hz;
   try {
     vc.controller.Validate();
   } catch (const std::invalid_argument& e) {
@@ -812,6 +647,13 @@ const char* ToString(ArenaType t) {
 const char* ToString(ObstacleType t) {
   for (const auto& e : kObstacleTypes) {
     if (e.value == t) return e.name;
+  }
+  return "?";
+}
+
+const char* ToString(DoorSide s) {
+  for (const auto& e : kDoorSides) {
+    if (e.value == s) return e.name;
   }
   return "?";
 }

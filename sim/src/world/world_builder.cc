@@ -389,7 +389,7 @@ run::SimulationConfig ToSimulationConfig(const Scenario& scenario,
   c.navigator.global.bounds_W =
       Eigen::AlignedBox3d(scenario.world.arena.min_W, scenario.world.arena.max_W);
   c.navigator.global.seed = static_cast<std::uint32_t>(scenario.seed & 0xffffffffu);
-  c.vehicle.controller.rate_hz = scenario.controller_rate_hz;
+  c.vehicle.controller.rate_hz = scenario.vehicle.controller_rate_hz;
   c.vehicle.wind = scenario.wind;
   // The random gust train is one more stream of the scenario seed.
   c.vehicle.wind.random.seed = sensors::StreamSeed(scenario.seed, "wind", 0.0);

@@ -474,6 +474,8 @@ class ParamArchive {
       } else {
         v_.Field(info.name, value, info.required);
       }
+    } else if constexpr (std::is_same_v<T, fs::path>) {
+      v_.Path(info.name, value, info.required);
     } else {
       v_.Field(info.name, value, info.required);
     }

@@ -29,8 +29,8 @@ int main() {
   for (int i = -n; i < 2 * n; ++i) {
     for (int j = -2 * n; j < 2 * n; ++j) {
       for (int k = 0; k < 3 * n; ++k) {
-        map.setFree(Eigen::Vector3d(at(i), at(j), at(k)));
-        if (i == 2 * n - 1) map.setOccupied(Eigen::Vector3d(at(2 * n), at(j), at(k)));
+        map.SetFree(Eigen::Vector3d(at(i), at(j), at(k)));
+        if (i == 2 * n - 1) map.SetOccupied(Eigen::Vector3d(at(2 * n), at(j), at(k)));
       }
     }
   }
@@ -40,15 +40,15 @@ int main() {
   pose.p_W = Eigen::Vector3d(0.0, 0.0, 1.0);
   dwa3d::Evaluation evaluation;
   const dwa3d::Decision d =
-      planner.plan(pose, dwa3d::Twist{}, Eigen::Vector3d(4.0, 0.0, 1.0), map, &evaluation);
+      planner.Plan(pose, dwa3d::Twist{}, Eigen::Vector3d(4.0, 0.0, 1.0), map, &evaluation);
 
-  const dwa3d::RayHit hit = map.castRay(pose.p_W, Eigen::Vector3d::UnitX(), 5.0, true);
+  const dwa3d::RayHit hit = map.CastRay(pose.p_W, Eigen::Vector3d::UnitX(), 5.0, true);
 
   dwa3d::GlobalPlannerParams gp;
   gp.variant = dwa3d::GlobalVariant::kNaive;
   gp.bounds_W = Eigen::AlignedBox3d(Eigen::Vector3d(-1, -3, 0), Eigen::Vector3d(5, 3, 3));
   const std::unique_ptr<dwa3d::GlobalPlanner> global = dwa3d::MakeGlobalPlanner(gp);
-  const dwa3d::GlobalPath path = global->plan(map, pose.p_W, Eigen::Vector3d(4.0, 0.0, 1.0));
+  const dwa3d::GlobalPath path = global->Plan(map, pose.p_W, Eigen::Vector3d(4.0, 0.0, 1.0));
 
   bool ok = true;
   ok &= Check(d.candidates > 0 && d.candidates == evaluation.candidates.size(), "candidates");
@@ -64,6 +64,6 @@ int main() {
       "dwa3d_consumer: %zu candidates, %zu admissible, command (%.3f, %.3f, %.3f), "
       "wall at %.3f m, %zu occupied voxels: %s\n",
       d.candidates, d.admissible, d.command.vx_mps, d.command.vz_mps, d.command.wz_radps,
-      hit.distance_m, map.occupiedVoxelCount(), ok ? "ok" : "FAILED");
+      hit.distance_m, map.OccupiedVoxelCount(), ok ? "ok" : "FAILED");
   return ok ? 0 : 1;
 }

@@ -19,8 +19,8 @@ void ExpectSameMaps(const testing::RealScans& scans) {
   OccupancyMap ref(p);
   std::size_t points = 0;
   for (std::size_t i = 0; i < scans.X_WS.size(); ++i) {
-    const InsertStats a = fast.insertScan(scans.points_S[i], scans.X_WS[i]);
-    const InsertStats b = ref.insertScan(scans.points_S[i], scans.X_WS[i]);
+    const InsertStats a = fast.InsertScan(scans.points_S[i], scans.X_WS[i]);
+    const InsertStats b = ref.InsertScan(scans.points_S[i], scans.X_WS[i]);
     ASSERT_EQ(a.inserted, b.inserted);
     points += a.inserted;
     if (i == 24) {  // halfway: compare, and sync the fast tree once mid-run

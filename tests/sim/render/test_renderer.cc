@@ -198,8 +198,8 @@ TEST(Renderer, VehicleCamerasFollowTheDrone) {
 
 TEST(Renderer, OccupiedVoxelsComeFromTheMap) {
   OccupancyMap map;
-  map.setOccupied({0.05, 0.05, 0.05});
-  map.setOccupied({1.05, 0.05, 2.05});
+  map.SetOccupied({0.05, 0.05, 0.05});
+  map.SetOccupied({1.05, 0.05, 2.05});
   std::vector<Voxel> v = OccupiedVoxels(map);
   ASSERT_EQ(v.size(), 2u);
   EXPECT_NEAR(v[0].size_m, 0.1, 1e-9);

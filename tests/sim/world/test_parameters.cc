@@ -4,9 +4,11 @@
 
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dwa3d/param_info.h"
+#include "dwa3d/sim/render/render_config.h"
 #include "dwa3d/sim/world/scenario.h"
 #include "dwa3d/test/field_names.h"
 
@@ -45,6 +47,35 @@ TEST(SimParameters, EachFieldOnceUnderANameThatCarriesItsUnit) {
   ExpectEachFieldOnceWithItsUnit(vehicle::DiscreteGust{}, 4, "DiscreteGust");
   ExpectEachFieldOnceWithItsUnit(vehicle::RandomGustConfig{}, 8, "RandomGustConfig");
   ExpectEachFieldOnceWithItsUnit(vehicle::WindRegion{}, 3, "WindRegion");
+  ExpectEachFieldOnceWithItsUnit(VehicleOptions{}, 1, "VehicleOptions");
+  ExpectEachFieldOnceWithItsUnit(NamedCamera{}, 4, "NamedCamera");
+  ExpectEachFieldOnceWithItsUnit(ExpectedAvoidance{}, 2, "ExpectedAvoidance");
+  ExpectEachFieldOnceWithItsUnit(render::OverlayToggles{}, 7, "OverlayToggles");
+  ExpectEachFieldOnceWithItsUnit(render::SnapshotConfig{}, 10, "SnapshotConfig");
+  ExpectEachFieldOnceWithItsUnit(render::VideoConfig{}, 5, "VideoConfig");
+}
+
+// The obstacles visit the keys of their type only: each type's fields once, with their units.
+TEST(SimParameters, EachObstacleTypeVisitsItsOwnFields) {
+  using T = ObstacleType;
+  const std::vector<std::pair<T, std::size_t>> counts = {
+      {T::kBox, 5},  {T::kCylinder, 6}, {T::kSphere, 4}, {T::kWall, 7}, {T::kRing, 7},
+      {T::kPipe, 5}, {T::kSlope, 6},    {T::kRoom, 12},  {T::kMesh, 6}};
+  for (const auto& [type, fields] : counts) {
+    Obstacle o;
+    o.type = type;
+    ExpectEachFieldOnceWithItsUnit(o, fields, ToString(type));
+  }
+  Obstacle closed_room;
+  closed_room.type = T::kRoom;
+  closed_room.door = false;  // no door: none of its four keys
+  ExpectEachFieldOnceWithItsUnit(closed_room, 8, "room without a door");
+  for (const auto& [shape, fields] : std::vector<std::pair<T, std::size_t>>{
+           {T::kBox, 10}, {T::kCylinder, 11}, {T::kSphere, 10}}) {
+    MovingObstacle m;
+    m.shape = shape;
+    ExpectEachFieldOnceWithItsUnit(m, fields, ToString(shape));
+  }
 }
 
 // A default-constructed struct is valid: the defaults lie in the ranges Serialize states.
@@ -53,6 +84,15 @@ TEST(SimParameters, DefaultsPassTheirOwnValidate) {
   EXPECT_TRUE(RangeReport(Arena{}).ok());
   EXPECT_TRUE(RangeReport(StartPose{}).ok());
   EXPECT_TRUE(RangeReport(Criteria{}).ok());
+  EXPECT_TRUE(RangeReport(VehicleOptions{}).ok());
+  EXPECT_TRUE(RangeReport(NamedCamera{}).ok());
+  EXPECT_TRUE(RangeReport(render::SnapshotConfig{}).ok());
+  EXPECT_TRUE(RangeReport(render::VideoConfig{}).ok());
+  for (ObstacleType type : EnumValues<ObstacleType>::kAll) {
+    Obstacle o;
+    o.type = type;
+    EXPECT_TRUE(RangeReport(o).ok()) << ToString(type);
+  }
   EXPECT_TRUE(sensors::Os0Config{}.Validate().ok());
   EXPECT_TRUE(sensors::RangefinderConfig{}.Validate().ok());
   EXPECT_TRUE(sensors::LocalizationConfig{}.Validate().ok());

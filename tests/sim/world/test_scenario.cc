@@ -149,7 +149,7 @@ TEST(Scenario, FullFileReadsEveryFeature) {
   ASSERT_EQ(s.sensors.lidar.faults.dust.size(), 1u);
   EXPECT_EQ(s.sensors.lidar.faults.reduced_rates[0].keep_every_n, 2);
   EXPECT_TRUE(s.sensors.rangefinder.range_noise);
-  EXPECT_DOUBLE_EQ(s.controller_rate_hz, 500.0);
+  EXPECT_DOUBLE_EQ(s.vehicle.controller_rate_hz, 500.0);
   ASSERT_EQ(s.wind.gusts.size(), 1u);
   EXPECT_TRUE(std::isinf(s.wind.gusts[0].hold_s));
   EXPECT_TRUE(s.wind.random.enabled);

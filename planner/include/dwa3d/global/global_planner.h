@@ -164,11 +164,11 @@ const char* ToString(Termination t);
 
 // A caller's own end to one search, on top of the parameters' (max_iterations, time_limit_s):
 // a deadline on the steady clock and a flag that another thread may set to cancel. The search
-// checks both before it starts and at every RRT* iteration; when one of them ends it, plan()
+// checks both before it starts and at every RRT* iteration; when one of them ends it, Plan()
 // returns the best path found so far (kOk) or kNoPath, with ended_by saying which.
 struct PlanStop {
   std::optional<std::chrono::steady_clock::time_point> deadline;
-  const std::atomic<bool>* cancel = nullptr;  // not owned; outlives the plan() call
+  const std::atomic<bool>* cancel = nullptr;  // not owned; outlives the Plan() call
 };
 
 struct GlobalPath {
@@ -199,21 +199,21 @@ class GlobalPlanner {
   // safety_distance_m to an obstacle (a drone replanning mid-flight) is accepted, and the
   // segments leaving it need line of sight only; every other waypoint and segment keeps it.
   // `stop`: the caller's deadline or cancel flag (none by default).
-  virtual GlobalPath plan(const OccupancyMap& map, const Eigen::Vector3d& start_W,
+  virtual GlobalPath Plan(const OccupancyMap& map, const Eigen::Vector3d& start_W,
                           const Eigen::Vector3d& goal_W, const PlanStop& stop) = 0;
-  GlobalPath plan(const OccupancyMap& map, const Eigen::Vector3d& start_W,
+  GlobalPath Plan(const OccupancyMap& map, const Eigen::Vector3d& start_W,
                   const Eigen::Vector3d& goal_W) {
-    return plan(map, start_W, goal_W, PlanStop{});
+    return Plan(map, start_W, goal_W, PlanStop{});
   }
 
   // Whether every segment of `waypoints_W` is still valid for this planner in `map` (used for
-  // replanning when the map changes). The naive planner's path is always valid. As in plan(),
+  // replanning when the map changes). The naive planner's path is always valid. As in Plan(),
   // a first waypoint closer than safety_distance_m to an obstacle needs only line of sight out.
-  virtual bool pathValid(const OccupancyMap& map,
+  virtual bool PathValid(const OccupancyMap& map,
                          const std::vector<Eigen::Vector3d>& waypoints_W) const = 0;
 
   // Forgets every search structure (OMPL's Planner::clear); the next plan starts afresh.
-  virtual void clear() = 0;
+  virtual void Clear() = 0;
 
   const GlobalPlannerParams& params() const { return params_; }
 

@@ -5,7 +5,7 @@
 // pose estimate, the current velocity, the tracked subgoal and the occupancy map.
 //
 // Frames: W (world, z up); yaw about W's z. Units: metres, seconds, radians.
-// Thread safety: plan() is const and touches no shared state; one planner may serve several
+// Thread safety: Plan() is const and touches no shared state; one planner may serve several
 // threads as long as the map is not being modified meanwhile. Non-copyable (it owns its params).
 #pragma once
 
@@ -38,7 +38,7 @@ struct CandidateEvaluation {
   double g = 0.0;
 };
 
-// Filled by plan() when asked for: every candidate in V_s and V_d, in CandidateVelocities order.
+// Filled by Plan() when asked for: every candidate in V_s and V_d, in CandidateVelocities order.
 struct Evaluation {
   std::vector<CandidateEvaluation> candidates;
 };
@@ -77,30 +77,30 @@ class Dwa3dPlanner {
   // params().cast_backend says; both backends give the same Decision and Evaluation, except
   // that with kDense the beam's rays may stop early at the running minimum (rays_cast still
   // counts every ray of every beam and sweep). Non-finite inputs yield an emergency brake.
-  Decision plan(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W,
+  Decision Plan(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W,
                 const OccupancyMap& map, Evaluation* evaluation = nullptr,
                 const RayHorizon* horizon = nullptr) const;
 
   // BeamRays of (predicted, v) on the map, with params().cast_backend and the horizon: every
   // ray cast in full (for display).
-  std::vector<BeamRay> beamRays(const Pose& predicted, const Twist& v, const OccupancyMap& map,
+  std::vector<BeamRay> BeamRays(const Pose& predicted, const Twist& v, const OccupancyMap& map,
                                 const RayHorizon* horizon = nullptr) const;
 
   // The same with any obstacle query (tests use analytic geometry); see RayCastFn.
-  Decision plan(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W,
+  Decision Plan(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W,
                 const RayCastFn& cast, Evaluation* evaluation = nullptr) const;
 
   const Dwa3dParams& params() const { return params_; }
 
  private:
-  Decision planDense(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W,
+  Decision PlanDense(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W,
                      const OccupancyMap& map, Evaluation* evaluation,
                      const RayHorizon* horizon) const;
 
   Dwa3dParams params_;
 };
 
-// The world box the kDense backend mirrors for one plan() (BlockedGrid::refresh): it holds every
+// The world box the kDense backend mirrors for one Plan() (BlockedGrid::Refresh): it holds every
 // ray of every candidate's beam and sweep. Only speed depends on it (reads outside it fall back
 // to the map). Exposed for benchmarks and tests.
 void DenseCastBox(const Pose& pose, const Twist& current, const Dwa3dParams& p, double resolution_m,

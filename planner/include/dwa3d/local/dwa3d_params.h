@@ -13,11 +13,11 @@ namespace dwa3d {
 
 inline constexpr double kDegToRad = 0.017453292519943295;
 
-// How Dwa3dPlanner::plan(..., const OccupancyMap&, ...) casts its rays. Both give the same
+// How Dwa3dPlanner::Plan(..., const OccupancyMap&, ...) casts its rays. Both give the same
 // decision and evaluation record, bit for bit (tests/planner/test_dense_cast.cc).
 enum class CastBackend {
-  kDense,    // BlockedGrid: a dense bitset of the map around the vehicle, filled once per plan()
-  kOctomap,  // OccupancyMap::castRay per ray (an OcTree search per voxel): the reference
+  kDense,    // BlockedGrid: a dense bitset of the map around the vehicle, filled once per Plan()
+  kOctomap,  // OccupancyMap::CastRay per ray (an OcTree search per voxel): the reference
 };
 const char* ToString(CastBackend b);                               // "dense", "octomap"
 bool ParseCastBackend(const std::string& text, CastBackend* out);  // false for other text

@@ -1,12 +1,12 @@
 // BlockedGrid: a dense, robot-centric mirror of an OccupancyMap's "blocked" voxels (occupied, or
-// unknown when unknown_is_obstacle) over a key box, and OccupancyMap::castRay on it.
+// unknown when unknown_is_obstacle) over a key box, and OccupancyMap::CastRay on it.
 //
-// castRay() here walks the same voxels in the same order with the same double arithmetic as
-// OccupancyMap::castRay and returns the same distance, bit for bit: only the per-voxel lookup
+// CastRay() here walks the same voxels in the same order with the same double arithmetic as
+// OccupancyMap::CastRay and returns the same distance, bit for bit: only the per-voxel lookup
 // differs (one bit instead of an OcTree search). Voxels outside the box are read from the map
-// (OccupancyMap::occupancyAt), so results never depend on the box, only the speed does.
+// (OccupancyMap::OccupancyAt), so results never depend on the box, only the speed does.
 //
-// Frames: W. Units: metres. Ownership: refresh() keeps a pointer to the map, which must outlive
+// Frames: W. Units: metres. Ownership: Refresh() keeps a pointer to the map, which must outlive
 // the grid and must not change while the grid is read (refresh again after it changes).
 // Thread safety: const members may be called from several threads at once.
 #pragma once
@@ -27,23 +27,23 @@ class BlockedGrid {
  public:
   // Mirrors the key box covering the world box [lo_W, hi_W] (clamped to the tree's key range and
   // to kMaxSide voxels a side; what is cut off is still read exactly, from the map) through
-  // OccupancyMap::blockedBits. Non-finite corners leave the box empty (every read falls back).
-  void refresh(const OccupancyMap& map, const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W,
+  // OccupancyMap::BlockedBits. Non-finite corners leave the box empty (every read falls back).
+  void Refresh(const OccupancyMap& map, const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W,
                bool unknown_is_obstacle);
 
-  // map.castRay(origin_W, dir_W, max_length_m, unknown_is_obstacle) as a distance: the hit's
-  // distance_m, or -1 when it meets nothing. Needs a refresh() first.
-  double castRay(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
+  // map.CastRay(origin_W, dir_W, max_length_m, unknown_is_obstacle) as a distance: the hit's
+  // distance_m, or -1 when it meets nothing. Needs a Refresh() first.
+  double CastRay(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
                  double max_length_m) const {
-    return castRayBelow(origin_W, dir_W, max_length_m, std::numeric_limits<double>::infinity());
+    return CastRayBelow(origin_W, dir_W, max_length_m, std::numeric_limits<double>::infinity());
   }
 
-  // For a running minimum: castRay's value whenever that is < cut_m; otherwise castRay's value
+  // For a running minimum: CastRay's value whenever that is < cut_m; otherwise CastRay's value
   // or -1 (the walk stops once no voxel it has not reached can have its centre nearer than
-  // cut_m). min(cut_m, result >= 0 ? result : cut_m) is therefore exactly what castRay gives.
-  double castRayBelow(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
+  // cut_m). min(cut_m, result >= 0 ? result : cut_m) is therefore exactly what CastRay gives.
+  double CastRayBelow(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
                       double max_length_m, double cut_m) const {
-    return castRayBelow(origin(origin_W), dir_W, max_length_m, cut_m);
+    return CastRayBelow(origin(origin_W), dir_W, max_length_m, cut_m);
   }
 
   // A ray origin with its voxel looked up once, for many rays from it (a beam).
@@ -62,25 +62,25 @@ class BlockedGrid {
   // not, up to about max_m: cubes of voxels around p_W's voxel verified empty in the box.
   // 0 when p_W's voxel is blocked or outside the box.
   double clearance(const Eigen::Vector3d& p_W, double max_m) const;
-  double castRayBelow(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m,
+  double CastRayBelow(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m,
                       double cut_m) const;
 
-  // castRayBelow for two rays from one origin with one cut, walked side by side (a voxel walk is
+  // CastRayBelow for two rays from one origin with one cut, walked side by side (a voxel walk is
   // a chain of dependent additions; two at once keep the CPU busy): *result_a, *result_b.
-  void castRayPairBelow(const Origin& origin, const Eigen::Vector3d& dir_a, double length_a,
+  void CastRayPairBelow(const Origin& origin, const Eigen::Vector3d& dir_a, double length_a,
                         const Eigen::Vector3d& dir_b, double length_b, double cut_m,
                         double* result_a, double* result_b) const;
 
   // False only when no voxel meeting the world box [lo_W, hi_W] (one voxel added around it) is
   // blocked: that key box lies in the mirror and none of its bits is set.
-  bool anyBlocked(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) const;
+  bool AnyBlocked(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) const;
 
   // Whether the voxel with this key is blocked (the box, or the map outside it).
   bool blocked(const octomap::OcTreeKey& key) const;
 
   const octomap::OcTreeKey& lo() const { return lo_; }
   const std::array<int, 3>& size() const { return size_; }  // voxels per axis (x, y, z)
-  bool inBox(const octomap::OcTreeKey& key) const {
+  bool InBox(const octomap::OcTreeKey& key) const {
     return static_cast<unsigned>(key[0] - lo_[0]) < static_cast<unsigned>(size_[0]) &&
            static_cast<unsigned>(key[1] - lo_[1]) < static_cast<unsigned>(size_[1]) &&
            static_cast<unsigned>(key[2] - lo_[2]) < static_cast<unsigned>(size_[2]);
@@ -89,7 +89,7 @@ class BlockedGrid {
   static constexpr int kMaxSide = 256;
 
  private:
-  // A ray's walk, set up as castRay sets it up.
+  // A ray's walk, set up as CastRay sets it up.
   struct Walk {
     const Eigen::Vector3d* origin_W;
     double max_length_m;
@@ -100,27 +100,27 @@ class BlockedGrid {
     double t_delta[3];
     bool unchecked;  // every voxel it can read is in the box and off the tree's edges
   };
-  // Returns false with *result set when castRay returns before walking.
-  bool setUp(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m, double cut_m,
+  // Returns false with *result set when CastRay returns before walking.
+  bool SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m, double cut_m,
              Walk* w, double* result) const;
   // The general walk: reads outside the box from the map, stops at the tree's edges.
-  double walkChecked(Walk& w) const;
+  double WalkChecked(Walk& w) const;
   // Distance of the blocked voxel at bit index `at` when within reach; -1 otherwise.
-  double hitAt(const Walk& w, std::uint64_t at) const;
+  double HitAt(const Walk& w, std::uint64_t at) const;
   bool fallback(const octomap::OcTreeKey& key) const;
-  std::uint64_t bitIndex(const octomap::OcTreeKey& key) const {
+  std::uint64_t BitIndex(const octomap::OcTreeKey& key) const {
     return static_cast<std::uint64_t>(key[0] - lo_[0]) +
            static_cast<std::uint64_t>(size_[0]) *
                (static_cast<std::uint64_t>(key[1] - lo_[1]) +
                 static_cast<std::uint64_t>(size_[1]) * static_cast<std::uint64_t>(key[2] - lo_[2]));
   }
   // Bit index steps of the walk's axes.
-  std::array<std::ptrdiff_t, 3> bitSteps(const Walk& w) const {
+  std::array<std::ptrdiff_t, 3> BitSteps(const Walk& w) const {
     return {w.step[0], w.step[1] * static_cast<std::ptrdiff_t>(size_[0]),
             w.step[2] * static_cast<std::ptrdiff_t>(size_[0]) * size_[1]};
   }
   // Whether any bit of the box-relative key box [a, b] (inclusive, inside the box) is set.
-  bool anyBit(const int a[3], const int b[3]) const;
+  bool AnyBit(const int a[3], const int b[3]) const;
   bool bit(std::uint64_t at) const { return ((bits_[at >> 6] >> (at & 63)) & 1u) != 0; }
 
   const OccupancyMap* map_ = nullptr;
@@ -130,7 +130,7 @@ class BlockedGrid {
   std::array<int, 3> size_{0, 0, 0};
   std::vector<std::uint64_t> bits_;
   // A voxel's centre is within this of any point of it (half its diagonal), plus a margin far
-  // above the walk's rounding: castRayBelow's stopping distance past the cut.
+  // above the walk's rounding: CastRayBelow's stopping distance past the cut.
   double cut_slack_m_ = 0.0;
   double inv_res_ = 0.0;  // for the conservative reach bound only
 };

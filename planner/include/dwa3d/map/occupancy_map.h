@@ -4,15 +4,15 @@
 // world frame W. Units: metres. Not thread-safe: one thread inserts and queries (reads from
 // several threads are safe while nobody inserts or sets voxels).
 //
-// The OctoMap tree is the map of record (saved, planned on, drawn, read by castRay). Insertion
+// The OctoMap tree is the map of record (saved, planned on, drawn, read by CastRay). Insertion
 // backends:
 //   kFast     a sparse block grid beside the tree holds every voxel the tree knows (log-odds,
-//             occupied/known bits); insertScan updates the grid, bit for bit as OctoMap's
+//             occupied/known bits); InsertScan updates the grid, bit for bit as OctoMap's
 //             insertPointCloud would the tree, and remembers the changed voxels; the tree is
-//             brought up to date (under a lock) the next time it is read: castRay(), save(),
-//             forEachOccupiedLeaf(). The fast readers (occupancy, occupancyAt, blockedBits, the
+//             brought up to date (under a lock) the next time it is read: CastRay(), Save(),
+//             ForEachOccupiedLeaf(). The fast readers (occupancy, OccupancyAt, BlockedBits, the
 //             counts) read the grid and never wait for the tree.
-//   kOctomap  the reference, the code this replaced: insertScan calls OcTree::insertPointCloud
+//   kOctomap  the reference, the code this replaced: InsertScan calls OcTree::insertPointCloud
 //             and every reader searches the tree (no grid).
 // Both give the same tree and the same readings, voxel for voxel
 // (tests/planner/test_map_insertion.cc, tests/sim/map/test_map_real_scans.cc). The tree itself
@@ -174,7 +174,7 @@ class OccupancyMap {
   // Inserts one scan: free space along each ray from the sensor origin, endpoints occupied.
   // Non-finite points and points outside the tree's key range are dropped and counted. A
   // non-finite X_WS inserts nothing (every point is counted as dropped_nonfinite).
-  InsertStats insertScan(const std::vector<Eigen::Vector3f>& points_S,
+  InsertStats InsertScan(const std::vector<Eigen::Vector3f>& points_S,
                          const Eigen::Isometry3d& X_WS);
 
   // Occupancy of the voxel containing p_W (unknown for non-finite or out-of-range points).
@@ -182,57 +182,57 @@ class OccupancyMap {
 
   // Marks the voxel containing p_W as occupied / free with full confidence (clamped). Returns
   // false for non-finite or out-of-range points. For building maps from known geometry.
-  bool setOccupied(const Eigen::Vector3d& p_W);
-  bool setFree(const Eigen::Vector3d& p_W);
+  bool SetOccupied(const Eigen::Vector3d& p_W);
+  bool SetFree(const Eigen::Vector3d& p_W);
 
   // Marks free every *unknown* voxel whose centre lies in the vertical cylinder of radius_m
   // around axis_W between z_min_m and z_max_m (observed voxels keep their state). For space the
   // drone occupies or has flown through, which its sensor may never see. Returns the count.
-  std::size_t markFreeIfUnknown(const Eigen::Vector3d& axis_W, double radius_m, double z_min_m,
+  std::size_t MarkFreeIfUnknown(const Eigen::Vector3d& axis_W, double radius_m, double z_min_m,
                                 double z_max_m);
 
   // Walks the voxels along the ray from origin_W in direction dir_W (need not be unit) and
   // returns the first occupied voxel, or the first unknown one when unknown_is_obstacle, whose
   // centre lies within max_length_m of the origin. The voxel containing the origin counts.
   // Non-finite input or a zero direction returns kNothing.
-  RayHit castRay(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W, double max_length_m,
+  RayHit CastRay(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W, double max_length_m,
                  bool unknown_is_obstacle) const;
 
-  // The state of the voxel with this key: what castRay reads (occupied at or above the
+  // The state of the voxel with this key: what CastRay reads (occupied at or above the
   // occupancy threshold; unknown where the tree holds no node). kFast reads the grid (no sync).
-  Occupancy occupancyAt(const octomap::OcTreeKey& key) const;
+  Occupancy OccupancyAt(const octomap::OcTreeKey& key) const;
 
   // The log-odds the map holds for the voxel with this key (the tree's leaf value, also before
   // the tree is synced); false where unknown. kFast reads the grid, kOctomap the tree.
-  bool logOddsAt(const octomap::OcTreeKey& key, float* log_odds) const;
+  bool LogOddsAt(const octomap::OcTreeKey& key, float* log_odds) const;
 
   // For fast readers (DWA-3D's dense beam cast): one bit per voxel of the key box
   // [lo, lo + size) on each axis, x fastest, then y, then z (bit i is bit i % 64 of word i / 64),
-  // set where occupancyAt() is kOccupied, or kUnknown when unknown_is_obstacle. Keys past the
+  // set where OccupancyAt() is kOccupied, or kUnknown when unknown_is_obstacle. Keys past the
   // tree's range read unknown. `bits` is resized to ceil(size_x size_y size_z / 64) words.
-  void blockedBits(const octomap::OcTreeKey& lo, const std::array<int, 3>& size,
+  void BlockedBits(const octomap::OcTreeKey& lo, const std::array<int, 3>& size,
                    bool unknown_is_obstacle, std::vector<std::uint64_t>* bits) const;
 
   // .bt stores occupancy only (binary); .ot stores the full tree. Both throw std::runtime_error
-  // naming the file on failure; load() keeps this map's insertion parameters. kFast: load()
+  // naming the file on failure; Load() keeps this map's insertion parameters. kFast: Load()
   // fills the grid from the tree's leaves (coarse leaves expanded) and throws std::runtime_error,
   // leaving the map as it was, when the file holds more than kMaxLoadedVoxels such voxels.
-  void save(const std::filesystem::path& path) const;
-  void load(const std::filesystem::path& path);
+  void Save(const std::filesystem::path& path) const;
+  void Load(const std::filesystem::path& path);
   static constexpr std::size_t kMaxLoadedVoxels = std::size_t{1} << 25;  // ~4.9 bytes each
 
   double resolution() const;
-  std::size_t occupiedVoxelCount() const;  // finest-level voxels (coarse leaves count all theirs)
-  std::size_t knownVoxelCount() const;     // finest-level voxels the tree knows
+  std::size_t OccupiedVoxelCount() const;  // finest-level voxels (coarse leaves count all theirs)
+  std::size_t KnownVoxelCount() const;     // finest-level voxels the tree knows
   // Calls visit() for every occupied leaf of the tree, in the tree's order, after bringing the
   // tree up to date (kFast: the voxels changed since the last read, under a lock, so concurrent
-  // readers are safe while nobody inserts). For drawing and recording the map; save() exports it.
-  void forEachOccupiedLeaf(const std::function<void(const OccupiedLeaf&)>& visit) const;
+  // readers are safe while nobody inserts). For drawing and recording the map; Save() exports it.
+  void ForEachOccupiedLeaf(const std::function<void(const OccupiedLeaf&)>& visit) const;
 
   // The key of the voxel containing p_W; false for non-finite points and points outside the
-  // tree's key range. centerOf() is the centre of the voxel with that key.
-  bool keyOf(const Eigen::Vector3d& p_W, octomap::OcTreeKey* key) const;
-  Eigen::Vector3d centerOf(const octomap::OcTreeKey& key) const;
+  // tree's key range. CenterOf() is the centre of the voxel with that key.
+  bool KeyOf(const Eigen::Vector3d& p_W, octomap::OcTreeKey* key) const;
+  Eigen::Vector3d CenterOf(const octomap::OcTreeKey& key) const;
   const OccupancyMapParams& params() const { return params_; }
 
  private:
@@ -240,10 +240,10 @@ class OccupancyMap {
 
   struct Mirror;  // the block grid, the scan scratch and the sync state (occupancy_map.cc)
 
-  void applyParams();
-  void syncTree() const;  // kFast: dirty grid voxels -> tree
-  void setVoxel(const octomap::OcTreeKey& key, float log_odds);
-  void rebuildGrid();
+  void ApplyParams();
+  void SyncTree() const;  // kFast: dirty grid voxels -> tree
+  void SetVoxel(const octomap::OcTreeKey& key, float log_odds);
+  void RebuildGrid();
 
   OccupancyMapParams params_;
   std::unique_ptr<octomap::OcTree> tree_;

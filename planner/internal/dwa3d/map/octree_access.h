@@ -1,6 +1,6 @@
 // The OctoMap tree behind an OccupancyMap, for the planner's own code (key arithmetic) and for
 // the tests and benchmarks that compare the map with OctoMap itself. Not installed, not part of
-// the API: other readers use OccupancyMap's keys, forEachOccupiedLeaf() and save().
+// the API: other readers use OccupancyMap's keys, ForEachOccupiedLeaf() and Save().
 #pragma once
 
 #include <octomap/OcTree.h>
@@ -13,7 +13,7 @@ struct OcTreeAccess {
   // Brought up to date first (kFast: the voxels changed since the last read, under a lock, so
   // concurrent readers are safe while nobody inserts).
   static const octomap::OcTree& Synced(const OccupancyMap& map) {
-    map.syncTree();
+    map.SyncTree();
     return *map.tree_;
   }
   // For key arithmetic only (coordToKey, keyToCoord, resolution, depth): its nodes may be stale.

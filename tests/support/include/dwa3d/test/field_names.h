@@ -27,6 +27,8 @@ struct FieldNames {
         {"m", {"_m", "_W", "_R"}},  // a point or vector in a frame is in metres (p_W)
         {"s", {"_s"}},
         {"rad", {"_rad"}},
+        {"deg", {"_deg"}},
+        {"fps", {"fps"}},  // frames per second: the name is the unit
         {"m/s", {"_mps"}},
         {"rad/s", {"_radps"}},
         {"m/s^2", {"_mps2"}},

@@ -14,8 +14,10 @@
 
 namespace dwa3d::sim::run {
 
-enum class MoverStart { kAtTime, kWhenDroneMoves };      // YAML "time", "drone_moves"
-enum class MoverStop { kOnArrival, kWhenBlockingPath };  // YAML "arrival", "blocking_path"
+enum class MoverStart { kAtTime, kWhenDroneMoves };
+const char* ToString(MoverStart s);  // "time", "drone_moves"
+enum class MoverStop { kOnArrival, kWhenBlockingPath };
+const char* ToString(MoverStop s);  // "arrival", "blocking_path"
 
 struct MoverScript {
   std::vector<Eigen::Vector3d> waypoints_W;  // >= 2; the first is the initial position

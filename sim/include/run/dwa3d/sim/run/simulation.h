@@ -75,7 +75,7 @@ struct SimulationConfig {
   };
   std::vector<MovingBody> movers;
   std::uint64_t seed = 1;
-  // The navigator keeps each cycle's DWA-3D evaluation record (Navigator::lastEvaluation) for
+  // The navigator keeps each cycle's DWA-3D evaluation record (Navigator::LastEvaluation) for
   // observers such as the replay recorder; off: it costs nothing and changes no decision.
   bool record_evaluations = false;
 

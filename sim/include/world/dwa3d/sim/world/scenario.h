@@ -35,11 +35,22 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The limits of a scenario's places, angles and times (docs/hardening.md, "Limits").
+inline constexpr double kMaxCoordinate_m = 1e4;    // any position, the arena's corners
+inline constexpr double kMaxAngle_rad = 100.0;     // yaw angles (about 16 turns)
+inline constexpr double kMaxTimeLimit_s = 3600.0;  // simulated time of one run
+
+// The ParamInfo of a size, speed or scale that must be > 0.
+inline ParamInfo Positive(const char* key, const char* unit, const char* doc) {
+  return ParamInfo{key, unit, doc, 0.0, std::numeric_limits<double>::infinity(), true};
+}
+
 enum class ObstacleType { kBox, kCylinder, kSphere, kWall, kRing, kPipe, kSlope, kRoom, kMesh };
 const char* ToString(ObstacleType t);
 bool ParseObstacleType(const std::string& text, ObstacleType* out);
 
-enum class DoorSide { kPlusX, kMinusX, kPlusY, kMinusY };  // "+x", "-x", "+y", "-y"
+enum class DoorSide { kPlusX, kMinusX, kPlusY, kMinusY };
+const char* ToString(DoorSide s);  // "+x", "-x", "+y", "-y"
 
 // A static obstacle. Only the fields of its type are read and written (others are unknown keys).
 struct Obstacle {
@@ -70,6 +81,87 @@ struct Obstacle {
   bool ceiling = true;                              // room
   std::filesystem::path file;                       // mesh (STL/OBJ/MSH), absolute after loading
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();  // mesh
+
+  // The fields of its type once (param_info.h): `world.obstacles[]`, `type` first. The reader
+  // adds a non-empty name, to_W != from_W, radius_m > tube_radius_m, a non-zero axis_W, a door
+  // that fits its wall and a mesh file MuJoCo can read.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    using T = ObstacleType;
+    a->Visit(Required({"name", "", "unique among all obstacles; the MJCF geom name (prefix)"}),
+             &name);
+    a->Visit(Required({"type", "", "the shape; only its own keys below are read"}), &type);
+    if (type == T::kPipe) {
+      a->Visit(Required({"from_W", "m", "pipe: one end of its axis, in W", -kMaxCoordinate_m,
+                         kMaxCoordinate_m}),
+               &from_W);
+      a->Visit(Required({"to_W", "m", "pipe: the other end", -kMaxCoordinate_m, kMaxCoordinate_m}),
+               &to_W);
+    } else {
+      a->Visit(
+          Required({"pos_W", "m", "the shape's centre in W (wall, room: the centre of its base)",
+                    -kMaxCoordinate_m, kMaxCoordinate_m}),
+          &pos_W);
+    }
+    if (type != T::kSphere && type != T::kRing && type != T::kPipe) {
+      a->Visit(ParamInfo{"yaw_rad", "rad", "about W's z", -kMaxAngle_rad, kMaxAngle_rad}, &yaw_rad);
+    }
+    switch (type) {
+      case T::kBox:
+        a->Visit(Required(Positive("size_m", "m", "full extents x, y, z in its own frame")),
+                 &size_m);
+        break;
+      case T::kCylinder:
+        a->Visit(Required(Positive("radius_m", "m", "of its circle (its axis is W's z)")),
+                 &radius_m);
+        a->Visit(Required(Positive("height_m", "m", "centred on pos_W")), &height_m);
+        break;
+      case T::kSphere:
+      case T::kPipe:
+        a->Visit(Required(Positive("radius_m", "m", "of the sphere, or of the pipe's tube")),
+                 &radius_m);
+        break;
+      case T::kWall:
+        a->Visit(Required(Positive("length_m", "m", "along its local x (yaw_rad turns it)")),
+                 &length_m);
+        a->Visit(Required(Positive("thickness_m", "m", "along its local y")), &thickness_m);
+        a->Visit(Required(Positive("height_m", "m", "from its base up")), &height_m);
+        break;
+      case T::kRing:
+        a->Visit(Required(Positive("radius_m", "m", "the tube's centre circle")), &radius_m);
+        a->Visit(Required(Positive("tube_radius_m", "m", "the tube")), &tube_radius_m);
+        a->Visit(ParamInfo{"axis_W", "", "the normal of its plane, in W (any length)"}, &axis_W);
+        a->Visit(ParamInfo{"segments", "", "capsules around the circle", 6, 360}, &segments);
+        break;
+      case T::kSlope:
+        a->Visit(Required(Positive("size_m", "m", "length, width, thickness")), &size_m);
+        a->Visit(Required({"pitch_rad", "rad", "about its local y (positive: the +x end goes down)",
+                           -kHalfPi, kHalfPi, true, true}),
+                 &pitch_rad);
+        break;
+      case T::kRoom:
+        a->Visit(Required(Positive("size_m", "m", "inner extents x, y, z")), &size_m);
+        a->Visit(Positive("thickness_m", "m", "its walls (and ceiling)"), &thickness_m);
+        a->Visit(ParamInfo{"ceiling", "", "the room has a ceiling"}, &ceiling);
+        a->Visit(ParamInfo{"door", "", "a door in one wall, from the floor up"}, &door);
+        if (door) {
+          a->Visit(ParamInfo{"door_side", "", "the wall the door is in"}, &door_side);
+          a->Visit(Positive("door_width_m", "m", "centred at door_offset_m"), &door_width_m);
+          a->Visit(Positive("door_height_m", "m", "at most the room's height"), &door_height_m);
+          a->Visit(ParamInfo{"door_offset_m", "m", "from the wall's centre, along it",
+                             -kMaxCoordinate_m, kMaxCoordinate_m},
+                   &door_offset_m);
+        }
+        break;
+      case T::kMesh:
+        a->Visit(Required({"file", "", "an STL (binary), OBJ or MSH file"}), &file);
+        a->Visit(Positive("scale", "", "per axis, of the file's coordinates"), &scale);
+        break;
+    }
+  }
+
+ private:
+  static constexpr double kHalfPi = 1.5707963267948966;
 };
 
 using MoverStart = run::MoverStart;  // "time", "drone_moves"
@@ -86,12 +178,45 @@ struct MovingObstacle {
   double radius_m = 0.25;                            // cylinder, sphere
   double height_m = 1.0;                             // cylinder
   run::MoverScript script;
-};
 
-// The limits of a scenario's places, angles and times (docs/hardening.md, "Limits").
-inline constexpr double kMaxCoordinate_m = 1e4;    // any position, the arena's corners
-inline constexpr double kMaxAngle_rad = 100.0;     // yaw angles (about 16 turns)
-inline constexpr double kMaxTimeLimit_s = 3600.0;  // simulated time of one run
+  // Every field once (param_info.h), the script's beside the shape's: `world.moving_obstacles[]`,
+  // `shape` first (another shape reads none of the shape's keys). The reader adds a non-empty
+  // name and box, cylinder or sphere.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Required({"name", "", "unique among all obstacles; the MuJoCo mocap body"}), &name);
+    a->Visit(Required({"shape", "", "box, cylinder or sphere"}), &shape);
+    if (shape == ObstacleType::kBox) {
+      a->Visit(Required(Positive("size_m", "m", "box: full extents")), &size_m);
+    } else if (shape == ObstacleType::kCylinder || shape == ObstacleType::kSphere) {
+      a->Visit(Required(Positive("radius_m", "m", "cylinder, sphere")), &radius_m);
+    }
+    if (shape == ObstacleType::kCylinder) {
+      a->Visit(Required(Positive("height_m", "m", "cylinder")), &height_m);
+    }
+    a->Visit(Required({"waypoints_W", "m",
+                       "at least 2, in W: the first is where it starts, then it moves from one "
+                       "to the next",
+                       -kMaxCoordinate_m, kMaxCoordinate_m}),
+             &script.waypoints_W);
+    a->Visit(Positive("speed_mps", "m/s", "along the waypoints"), &script.speed_mps);
+    a->Visit(ParamInfo{"start", "",
+                       "time: at start_time_s; drone_moves: start_time_s after the "
+                       "drone first moves faster than drone_moving_speed_mps"},
+             &script.start);
+    a->Visit(ParamInfo{"start_time_s", "s", "simulated time (time) or delay (drone_moves)", 0.0,
+                       kMaxTimeLimit_s},
+             &script.start_time_s);
+    a->Visit(Positive("drone_moving_speed_mps", "m/s", "drone_moves: the drone moves above this"),
+             &script.drone_moving_speed_mps);
+    a->Visit(ParamInfo{"stop", "",
+                       "arrival: at the last waypoint; blocking_path: also once it is "
+                       "within blocking_distance_m of the drone's path to its goal"},
+             &script.stop);
+    a->Visit(Positive("blocking_distance_m", "m", "blocking_path: how close counts as blocking"),
+             &script.blocking_distance_m);
+  }
+};
 
 enum class ArenaType { kNone, kBox, kTunnel };
 const char* ToString(ArenaType t);  // "none", "box", "tunnel"
@@ -134,6 +259,21 @@ struct NamedCamera {
   Eigen::Vector3d pos_W = Eigen::Vector3d(0, -4, 3);
   Eigen::Vector3d lookat_W = Eigen::Vector3d(0, 0, 1);
   double fovy_deg = 60.0;
+
+  // Every field once (param_info.h): `world.cameras[]`; the reader adds a new name and
+  // lookat_W != pos_W.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Required({"name", "", "unique; not chase, top, side, forward or fpv (built in)"}),
+             &name);
+    a->Visit(Required({"pos_W", "m", "where it stands, in W", -kMaxCoordinate_m, kMaxCoordinate_m}),
+             &pos_W);
+    a->Visit(Required({"lookat_W", "m", "the point it looks at, in W", -kMaxCoordinate_m,
+                       kMaxCoordinate_m}),
+             &lookat_W);
+    a->Visit(ParamInfo{"fovy_deg", "deg", "the vertical field of view", 0.0, 180.0, true, true},
+             &fovy_deg);
+  }
 };
 
 struct World {
@@ -161,6 +301,22 @@ struct StartPose {
     a->Visit(ParamInfo{"ground_z_m", "m", "the floor under the start (below pos_W)",
                        -kMaxCoordinate_m, kMaxCoordinate_m},
              &ground_z_m);
+  }
+};
+
+// The vehicle's options a scenario sets (section `vehicle:`; the model is models/).
+struct VehicleOptions {
+  double controller_rate_hz = 250.0;  // the flight controller's rate
+
+  // Every field once (param_info.h): `vehicle`; the reader adds a whole number of physics steps
+  // per controller period.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(ParamInfo{"controller_rate_hz", "Hz",
+                       "the flight controller's rate (physics: 1 kHz; a whole number of steps "
+                       "per period)",
+                       0.0, 1000.0, true},
+             &controller_rate_hz);
   }
 };
 
@@ -203,6 +359,14 @@ using AvoidanceSide = run::Avoidance;  // "none", "over", "under", "beside", "th
 struct ExpectedAvoidance {
   std::string obstacle;                         // a static obstacle's name
   AvoidanceSide side = AvoidanceSide::kBeside;  // over, under, beside or through (not none)
+
+  // Every field once (param_info.h): `criteria.avoidance[]`; the reader adds a static obstacle's
+  // name and a side other than none.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Required({"obstacle", "", "a static obstacle's name"}), &obstacle);
+    a->Visit(Required({"side", "", "the way the true trajectory passes it (not none)"}), &side);
+  }
 };
 
 struct Criteria {
@@ -248,7 +412,7 @@ struct Scenario {
   std::vector<Eigen::Vector3d> goals_W;  // required: `mission.goal_W` or `mission.goals_W`
   PlannerConfig planner;
   SensorConfig sensors;
-  double controller_rate_hz = 250.0;  // vehicle: flight controller rate
+  VehicleOptions vehicle;
   vehicle::WindConfig wind;
   LocalizationConfig localization;
   sensors::LoopFaults faults;  // section `faults:` (the LiDAR's own: sensors.lidar.faults)
@@ -311,5 +475,31 @@ template <>
 struct EnumValues<sim::world::ArenaType> {
   static constexpr sim::world::ArenaType kAll[] = {
       sim::world::ArenaType::kNone, sim::world::ArenaType::kBox, sim::world::ArenaType::kTunnel};
+};
+template <>
+struct EnumValues<sim::world::ObstacleType> {
+  using T = sim::world::ObstacleType;
+  static constexpr T kAll[] = {T::kBox,  T::kCylinder, T::kSphere, T::kWall, T::kRing,
+                               T::kPipe, T::kSlope,    T::kRoom,   T::kMesh};
+};
+template <>
+struct EnumValues<sim::run::MoverStart> {
+  static constexpr sim::run::MoverStart kAll[] = {sim::run::MoverStart::kAtTime,
+                                                  sim::run::MoverStart::kWhenDroneMoves};
+};
+template <>
+struct EnumValues<sim::run::MoverStop> {
+  static constexpr sim::run::MoverStop kAll[] = {sim::run::MoverStop::kOnArrival,
+                                                 sim::run::MoverStop::kWhenBlockingPath};
+};
+template <>
+struct EnumValues<sim::run::Avoidance> {
+  using T = sim::run::Avoidance;
+  static constexpr T kAll[] = {T::kNone, T::kOver, T::kUnder, T::kBeside, T::kThrough};
+};
+template <>
+struct EnumValues<sim::world::DoorSide> {
+  using T = sim::world::DoorSide;
+  static constexpr T kAll[] = {T::kPlusX, T::kMinusX, T::kPlusY, T::kMinusY};
 };
 }  // namespace dwa3d

@@ -71,13 +71,13 @@ inline ::testing::AssertionResult SameVoxelSets(
   return ::testing::AssertionSuccess();
 }
 
-// The grid of `fast` (logOddsAt, occupancyAt, knownVoxelCount, occupiedVoxelCount; read before
+// The grid of `fast` (LogOddsAt, OccupancyAt, KnownVoxelCount, OccupiedVoxelCount; read before
 // any tree sync) against `ref`'s tree, every voxel, exact float bits.
 inline ::testing::AssertionResult GridMatchesTree(
     const OccupancyMap& fast, const OccupancyMap& ref,
     const std::unordered_map<std::uint64_t, std::uint32_t>& ref_voxels) {
-  if (fast.knownVoxelCount() != ref_voxels.size()) {
-    return ::testing::AssertionFailure() << "grid knows " << fast.knownVoxelCount()
+  if (fast.KnownVoxelCount() != ref_voxels.size()) {
+    return ::testing::AssertionFailure() << "grid knows " << fast.KnownVoxelCount()
                                          << " voxels, the reference tree " << ref_voxels.size();
   }
   const float occ = internal::SyncedTree(ref).getOccupancyThresLog();
@@ -85,7 +85,7 @@ inline ::testing::AssertionResult GridMatchesTree(
   for (const auto& [k, v] : ref_voxels) {
     const auto key = UnpackKey(k);
     float lo = 0;
-    if (!fast.logOddsAt(key, &lo) || Bits(lo) != v) {
+    if (!fast.LogOddsAt(key, &lo) || Bits(lo) != v) {
       return ::testing::AssertionFailure() << "grid log-odds differ at key (" << key[0] << ", "
                                            << key[1] << ", " << key[2] << ")";
     }
@@ -93,20 +93,20 @@ inline ::testing::AssertionResult GridMatchesTree(
     std::memcpy(&ref_v, &v, sizeof ref_v);
     const Occupancy want = ref_v >= occ ? Occupancy::kOccupied : Occupancy::kFree;
     occupied += want == Occupancy::kOccupied;
-    if (fast.occupancyAt(key) != want || ref.occupancyAt(key) != want) {
+    if (fast.OccupancyAt(key) != want || ref.OccupancyAt(key) != want) {
       return ::testing::AssertionFailure()
-             << "occupancyAt differs at key (" << key[0] << ", " << key[1] << ", " << key[2] << ")";
+             << "OccupancyAt differs at key (" << key[0] << ", " << key[1] << ", " << key[2] << ")";
     }
   }
-  if (fast.occupiedVoxelCount() != occupied || ref.occupiedVoxelCount() != occupied) {
+  if (fast.OccupiedVoxelCount() != occupied || ref.OccupiedVoxelCount() != occupied) {
     return ::testing::AssertionFailure()
-           << "occupiedVoxelCount " << fast.occupiedVoxelCount() << " / "
-           << ref.occupiedVoxelCount() << " against " << occupied;
+           << "OccupiedVoxelCount " << fast.OccupiedVoxelCount() << " / "
+           << ref.OccupiedVoxelCount() << " against " << occupied;
   }
   return ::testing::AssertionSuccess();
 }
 
-// blockedBits of `map` for the box against a per-voxel reading of `tree` (search, as the
+// BlockedBits of `map` for the box against a per-voxel reading of `tree` (search, as the
 // reference implementation did).
 inline ::testing::AssertionResult BlockedBitsMatchTree(const OccupancyMap& map,
                                                        const octomap::OcTree& tree,
@@ -114,7 +114,7 @@ inline ::testing::AssertionResult BlockedBitsMatchTree(const OccupancyMap& map,
                                                        const std::array<int, 3>& size,
                                                        bool unknown_is_obstacle) {
   std::vector<std::uint64_t> bits;
-  map.blockedBits(lo, size, unknown_is_obstacle, &bits);
+  map.BlockedBits(lo, size, unknown_is_obstacle, &bits);
   const std::size_t n = static_cast<std::size_t>(std::max(0, size[0])) *
                         static_cast<std::size_t>(std::max(0, size[1])) *
                         static_cast<std::size_t>(std::max(0, size[2]));

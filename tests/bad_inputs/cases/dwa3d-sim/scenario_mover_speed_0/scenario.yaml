@@ -1,0 +1,13 @@
+name: bad
+world:
+  arena: {type: box, min_W: [-3, -3, 0], max_W: [3, 3, 6]}
+  obstacles:
+    - {name: wall, type: wall, pos_W: [0, 0, 0], length_m: 1.5, thickness_m: 0.3, height_m: 1}
+  moving_obstacles:
+    - name: m
+      shape: sphere
+      radius_m: 0.2
+      waypoints_W: [[0, 1, 1], [1, 1, 1]]
+      speed_mps: 0
+start: {pos_W: [-2, 0, 1]}
+mission: {goal_W: [2, 0, 1]}

@@ -1,0 +1,8 @@
+name: bad
+world:
+  arena: {type: box, min_W: [-3, -3, 0], max_W: [3, 3, 6]}
+  obstacles:
+    - {name: wall, type: wall, pos_W: [0, 0, 0], length_m: 1.5, thickness_m: 0.3, height_m: 1}
+    - {name: s, type: slope, pos_W: [0, 2, 1], size_m: [2, 1, 0.2], pitch_rad: 2}
+start: {pos_W: [-2, 0, 1]}
+mission: {goal_W: [2, 0, 1]}
