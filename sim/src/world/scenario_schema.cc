@@ -230,6 +230,13 @@ void CheckSerialized(V& v, const T& value) {
   }
 }
 
+// Serialized, then (reading) CheckSerialized: a struct read with its ranges checked.
+template <class V, class T>
+void SerializedChecked(V& v, T* value) {
+  Serialized(v, value);
+  CheckSerialized(v, *value);
+}
+
 // A list whose elements are read and written by their Serialize.
 template <class V, class T>
 void SerializedList(V& v, const char* key, std::vector<T>* list) {
@@ -239,8 +246,7 @@ void SerializedList(V& v, const char* key, std::vector<T>* list) {
 // A static obstacle: its Serialize, then what a range cannot say.
 template <class V>
 void VisitObstacle(V& v, Obstacle& o) {
-  Serialized(v, &o);
-  CheckSerialized(v, o);
+  SerializedChecked(v, &o);
   v.Check(!o.name.empty(), "name", "must not be empty");
   using T = ObstacleType;
   if (o.type == T::kPipe) {
@@ -267,8 +273,7 @@ void VisitObstacle(V& v, Obstacle& o) {
 
 template <class V>
 void VisitMover(V& v, MovingObstacle& m) {
-  Serialized(v, &m);
-  CheckSerialized(v, m);
+  SerializedChecked(v, &m);
   v.Check(!m.name.empty(), "name", "must not be empty");
   v.Check(m.shape == ObstacleType::kBox || m.shape == ObstacleType::kCylinder ||
               m.shape == ObstacleType::kSphere,
@@ -315,8 +320,7 @@ void VisitLoopFaults(V& v, sensors::LoopFaults& f) {
 
 template <class V>
 void VisitCriteria(V& v, Criteria& c) {
-  Serialized(v, &c);
-  CheckSerialized(v, c);
+  SerializedChecked(v, &c);
   v.List("avoidance", &c.avoidance, [](V& a, ExpectedAvoidance& e) {
     Serialized(a, &e);
     a.Check(e.side != AvoidanceSide::kNone, "side", "must be over, under, beside or through");
@@ -378,13 +382,11 @@ void VisitScenario(V& v, Scenario& s) {
   v.Check(!s.name.empty(), "name", "must not be empty");
   v.Field("description", &s.description);
   v.Field("seed", &s.seed);
-  Serialized(v, &s);
-  CheckSerialized(v, s);
+  SerializedChecked(v, &s);
 
   v.Section("world", [&](V& w) {
     w.Section("arena", [&](V& a) {
-      Serialized(a, &s.world.arena);
-      CheckSerialized(a, s.world.arena);
+      SerializedChecked(a, &s.world.arena);
       a.Check((s.world.arena.max_W.array() > s.world.arena.min_W.array()).all(), "max_W",
               "must exceed min_W in x, y and z");
     });
@@ -403,8 +405,7 @@ void VisitScenario(V& v, Scenario& s) {
       }
     }
     w.List("cameras", &s.world.cameras, [](V& c, NamedCamera& e) {
-      Serialized(c, &e);
-      CheckSerialized(c, e);
+      SerializedChecked(c, &e);
       c.Check(!e.name.empty() && !render::IsBuiltInCamera(e.name) && e.name != "fpv", "name",
               "must be a new name (chase, top, side, forward and fpv are taken)");
       c.Check((e.lookat_W - e.pos_W).norm() > 1e-6, "lookat_W", "must differ from pos_W");
@@ -435,8 +436,7 @@ void VisitScenario(V& v, Scenario& s) {
   });
 
   v.Section("start", [&](V& st) {
-    Serialized(st, &s.start);
-    CheckSerialized(st, s.start);
+    SerializedChecked(st, &s.start);
     st.Check(Inside(s.world.arena, s.start.pos_W), "pos_W", "outside the arena");
     st.Check(s.start.ground_z_m < s.start.pos_W.z(), "ground_z_m", "must be below pos_W");
   });
@@ -483,10 +483,7 @@ void VisitScenario(V& v, Scenario& s) {
     se.Section("lidar", [&](V& l) { VisitLidar(l, s.sensors); });
     se.Section("rangefinder", [&](V& r) { Serialized(r, &s.sensors.rangefinder); });
   });
-  v.Section("vehicle", [&](V& ve) {
-    Serialized(ve, &s.vehicle);
-    CheckSerialized(ve, s.vehicle);
-  });
+  v.Section("vehicle", [&](V& ve) { SerializedChecked(ve, &s.vehicle); });
   v.Section("wind", [&](V& w) { VisitWind(w, s.wind); });
   v.Section("localization", [&](V& l) { Serialized(l, &s.localization); });
   v.Section("faults", [&](V& f) { VisitLoopFaults(f, s.faults); });

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -136,7 +137,7 @@ struct Obstacle {
       case T::kSlope:
         a->Visit(Required(Positive("size_m", "m", "length, width, thickness")), &size_m);
         a->Visit(Required({"pitch_rad", "rad", "about its local y (positive: the +x end goes down)",
-                           -kHalfPi, kHalfPi, true, true}),
+                           -std::numbers::pi / 2, std::numbers::pi / 2, true, true}),
                  &pitch_rad);
         break;
       case T::kRoom:
@@ -159,9 +160,6 @@ struct Obstacle {
         break;
     }
   }
-
- private:
-  static constexpr double kHalfPi = 1.5707963267948966;
 };
 
 using MoverStart = run::MoverStart;  // "time", "drone_moves"
