@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dwa3d/map/octree_access.h"
 #include "map/block_grid.h"
 #include "map/tree_key.h"
 
@@ -219,6 +220,10 @@ void OccupancyMap::RebuildGrid() {
       }
     }
   }
+}
+
+void internal::OcTreeAccess::SetDenseWalkLimit(OccupancyMap& map, std::size_t voxels) {
+  if (map.mirror_) map.mirror_->inserter.dense_limit_voxels = voxels;
 }
 
 bool OccupancyMap::KeyOf(const Eigen::Vector3d& p_W, octomap::OcTreeKey* key) const {

@@ -112,8 +112,13 @@ void ExpectSame(const Pair& m, const char* when) {
 TEST(MapInsertion, RandomScansGiveTheReferenceLogOddsBitForBit) {
   std::mt19937_64 rng(20261215);
   const double resolutions[] = {0.1, 0.05, 0.2, 0.13, 0.25};
-  for (int trial = 0; trial < 10; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
+  // The free walks on a bitmap of the scan's box (the default limit), on the grid's own bits
+  // (limit 0), or either, scan by scan (a limit some boxes pass).
+  const std::size_t dense_limits[] = {std::size_t{1} << 27, 0, 40000};
+  for (int trial = 0; trial < 15; ++trial) {
+    const std::size_t dense_limit = dense_limits[trial % 3];
+    SCOPED_TRACE("trial " + std::to_string(trial) + ", dense walk limit " +
+                 std::to_string(dense_limit));
     std::uniform_real_distribution<double> u01(0.0, 1.0);
     OccupancyMapParams p;
     p.resolution_m = resolutions[trial % 5];
@@ -126,6 +131,7 @@ TEST(MapInsertion, RandomScansGiveTheReferenceLogOddsBitForBit) {
       p.occupancy_threshold = 0.3 + 0.4 * u01(rng);
     }
     Pair m(p);
+    internal::OcTreeAccess::SetDenseWalkLimit(m.fast, dense_limit);
     // Scans from a few nearby origins (so voxels see many updates and reach the clamps), some
     // far apart and at negative coordinates.
     const double spread = trial % 2 == 0 ? 1.0 : 40.0;

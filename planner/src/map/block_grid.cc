@@ -5,9 +5,13 @@
 #include "map/block_grid.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "map/tree_key.h"
 
@@ -133,6 +137,91 @@ inline void RayWalk(const RayLane& start, Visit&& visit) {
     visit(k0, k1, k2);
   }
 }
+
+// RayWalk's loop with the voxel tracked as a bit index of DenseWalks' box: at += the chosen axis'
+// index step. The same t_max arithmetic and the same axis choice.
+struct DenseWalk {
+  double t_max[3], t_delta[3], length;
+  std::uint64_t step[3];  // index steps (two's complement)
+  std::uint64_t at, at_end;
+  // One step of computeRayKeys' loop; false where it ends (the end key, or past the length), else
+  // `at` is a key it adds.
+  bool Advance() {
+    const int dim =
+        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    at += step[dim];
+    t_max[dim] += t_delta[dim];
+    const double m01 = t_max[1] < t_max[0] ? t_max[1] : t_max[0];
+    return at != at_end && !((t_max[2] < m01 ? t_max[2] : m01) > length);
+  }
+};
+
+#if defined(__SSE2__)
+// Two DenseWalks, one per lane of each SSE2 register, stepped together. Lane by lane the same
+// operations as DenseWalk::Advance, with the axis choice as masks instead of a branch (it is as
+// unpredictable as the ray's direction): each t_max gets t_delta or +0.0 added (t_max is >= 0 or
+// DBL_MAX, which +0.0 leaves unchanged but for the sign of a zero, which no comparison sees), and
+// the minimum is min_pd's (equal to std::min's but for which of two equal values it returns).
+class DenseWalkPair {
+ public:
+  void Set(int lane, const DenseWalk& w) {
+    auto put = [lane](__m128d* v, double x) {
+      *v = lane == 0 ? _mm_move_sd(*v, _mm_set_sd(x)) : _mm_unpacklo_pd(*v, _mm_set_sd(x));
+    };
+    put(&t0_, w.t_max[0]);
+    put(&t1_, w.t_max[1]);
+    put(&t2_, w.t_max[2]);
+    put(&d0_, w.t_delta[0]);
+    put(&d1_, w.t_delta[1]);
+    put(&d2_, w.t_delta[2]);
+    put(&length_, w.length);
+    for (int i = 0; i < 3; ++i) step_[lane][i] = w.step[i];
+    at_[lane] = w.at;
+    at_end_[lane] = w.at_end;
+  }
+  DenseWalk Get(int lane) const {
+    auto get = [lane](__m128d v) { return _mm_cvtsd_f64(lane == 0 ? v : _mm_unpackhi_pd(v, v)); };
+    DenseWalk w;
+    w.t_max[0] = get(t0_);
+    w.t_max[1] = get(t1_);
+    w.t_max[2] = get(t2_);
+    w.t_delta[0] = get(d0_);
+    w.t_delta[1] = get(d1_);
+    w.t_delta[2] = get(d2_);
+    w.length = get(length_);
+    for (int i = 0; i < 3; ++i) w.step[i] = step_[lane][i];
+    w.at = at_[lane];
+    w.at_end = at_end_[lane];
+    return w;
+  }
+  // One step of both walks: bit i set where walk i goes on (at(i) is a key it adds).
+  int Advance() {
+    const __m128d c01 = _mm_cmplt_pd(t0_, t1_);
+    const __m128d m0 = _mm_and_pd(c01, _mm_cmplt_pd(t0_, t2_));
+    const __m128d m1 = _mm_andnot_pd(c01, _mm_cmplt_pd(t1_, t2_));
+    const __m128d m2 = _mm_andnot_pd(_mm_or_pd(m0, m1), _mm_castsi128_pd(_mm_set1_epi32(-1)));
+    const int x = _mm_movemask_pd(m0), y = _mm_movemask_pd(m1);
+    for (int i = 0; i < 2; ++i) {
+      const std::uint64_t xi = static_cast<std::uint64_t>((x >> i) & 1);
+      const std::uint64_t yi = static_cast<std::uint64_t>((y >> i) & 1);
+      at_[i] += (step_[i][0] & (0 - xi)) | (step_[i][1] & (0 - yi)) | (step_[i][2] & (xi + yi - 1));
+    }
+    t0_ = _mm_add_pd(t0_, _mm_and_pd(m0, d0_));
+    t1_ = _mm_add_pd(t1_, _mm_and_pd(m1, d1_));
+    t2_ = _mm_add_pd(t2_, _mm_and_pd(m2, d2_));
+    const int past = _mm_movemask_pd(_mm_cmpgt_pd(_mm_min_pd(_mm_min_pd(t0_, t1_), t2_), length_));
+    return ~past &
+           (static_cast<int>(at_[0] != at_end_[0]) | (static_cast<int>(at_[1] != at_end_[1]) << 1));
+  }
+  std::uint64_t at(int lane) const { return at_[lane]; }
+
+ private:
+  __m128d t0_ = _mm_setzero_pd(), t1_ = t0_, t2_ = t0_, d0_ = t0_, d1_ = t0_, d2_ = t0_,
+          length_ = t0_;
+  std::uint64_t step_[2][3] = {};
+  std::uint64_t at_[2] = {}, at_end_[2] = {};
+};
+#endif
 
 inline void SetBits(const TreeConstants& c, VoxelBlock* b, std::size_t row, std::uint64_t bit,
                     float v) {
@@ -479,7 +568,8 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
     }
   };
   octomap::OcTreeKey key_origin;
-  if (CoordToKeyChecked(c.resolution_factor, origin, &key_origin)) {
+  if (CoordToKeyChecked(c.resolution_factor, origin, &key_origin) &&
+      !DenseWalks(c, origin, key_origin, grid, &updated)) {
     RayLane lane;
     for (const Point3f& e : ray_ends_) {
       if (!RayStart(c, origin, key_origin, e, &lane)) continue;
@@ -496,6 +586,164 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
     }
   }
   return updated;
+}
+
+// The free walks of Insert on a bitmap of the scan's bounding box instead of the blocks' seen bits:
+// the same rays (RayStart), the same steps (RayWalk's arithmetic), the voxel tracked as its bit
+// index. Each walk's voxels lie on its segment from the origin to its end, which lies in the box
+// of the origin's and the ends' keys; two voxels of margin cover rounding. So the walk never
+// leaves the box, and the index equals the end key's exactly when the key does. The free voxels
+// are the union of the walks' voxels but the scan's occupied ones, whatever the order of the
+// walks; they are listed as first seen, then updated. False, with nothing done, when the box does
+// not fit (dense_limit_voxels, or the key range's edges, where the keys wrap).
+bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
+                              const octomap::OcTreeKey& key_origin, BlockGrid* grid,
+                              std::size_t* updated) {
+  float lo_W[3], hi_W[3];
+  for (int i = 0; i < 3; ++i) lo_W[i] = hi_W[i] = origin.x[i];
+  for (const Point3f& e : ray_ends_) {
+    for (int i = 0; i < 3; ++i) {
+      lo_W[i] = std::min(lo_W[i], e.x[i]);
+      hi_W[i] = std::max(hi_W[i], e.x[i]);
+    }
+  }
+  constexpr int kMargin = 2;
+  int lo[3], shift[3];
+  std::size_t voxels = 1;
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(lo_W[i]) || !std::isfinite(hi_W[i]) ||
+        !ScaledCoordinateFitsInt(c.resolution_factor, lo_W[i]) ||
+        !ScaledCoordinateFitsInt(c.resolution_factor, hi_W[i])) {
+      return false;
+    }
+    // coordToKey's floor is monotonic: every end's key lies in [key(lo), key(hi)].
+    const long a = static_cast<long>(std::floor(c.resolution_factor * lo_W[i])) + kTreeMaxVal;
+    const long b = static_cast<long>(std::floor(c.resolution_factor * hi_W[i])) + kTreeMaxVal;
+    const long first = std::min<long>(a, key_origin[i]) - kMargin;
+    const long last = std::max<long>(b, key_origin[i]) + kMargin;
+    if (first < 0 || last >= 2L * kTreeMaxVal) return false;
+    lo[i] = static_cast<int>(first);
+    shift[i] = 0;
+    while ((1L << shift[i]) < last - first + 1) ++shift[i];
+    voxels <<= shift[i];
+    if (voxels > dense_limit_voxels) return false;
+  }
+  const std::size_t words = std::max<std::size_t>(1, voxels / 64);
+  if (dense_seen_.size() < words) dense_seen_.resize(words, 0);
+  const int shift_y = shift[0], shift_z = shift[0] + shift[1];
+  auto index = [&](int k0, int k1, int k2) {
+    return static_cast<std::uint64_t>(k0 - lo[0]) |
+           (static_cast<std::uint64_t>(k1 - lo[1]) << shift_y) |
+           (static_cast<std::uint64_t>(k2 - lo[2]) << shift_z);
+  };
+  std::uint64_t* const seen = dense_seen_.data();
+  auto test_and_set = [seen](std::uint64_t at) {
+    std::uint64_t& word = seen[at >> 6];
+    const std::uint64_t bit = std::uint64_t{1} << (at & 63);
+    const bool was = (word & bit) != 0;
+    word |= bit;
+    return was;
+  };
+  // The scan's occupied voxels are never free (their keys are ends' keys: in the box).
+  for (const octomap::OcTreeKey& k : hits_) test_and_set(index(k[0], k[1], k[2]));
+
+  fresh_.clear();
+  const std::uint64_t at_origin = index(key_origin[0], key_origin[1], key_origin[2]);
+  std::size_t next = 0;
+  // Sets `w` up on the next ray that has a walk (its first voxel, the origin's, visited).
+  auto start = [&](DenseWalk* w) {
+    RayLane lane;
+    while (next < ray_ends_.size()) {
+      if (!RayStart(c, origin, key_origin, ray_ends_[next++], &lane)) continue;
+      if (!test_and_set(at_origin)) fresh_.push_back(at_origin);
+      for (int i = 0; i < 3; ++i) w->t_max[i] = lane.t_max[i];
+      for (int i = 0; i < 3; ++i) w->t_delta[i] = lane.t_delta[i];
+      w->length = lane.length;
+      w->step[0] = static_cast<std::uint64_t>(std::int64_t{lane.step[0]});
+      w->step[1] = static_cast<std::uint64_t>(std::int64_t{lane.step[1]}) << shift_y;
+      w->step[2] = static_cast<std::uint64_t>(std::int64_t{lane.step[2]}) << shift_z;
+      w->at = at_origin;
+      w->at_end = index(lane.key_end[0], lane.key_end[1], lane.key_end[2]);
+      return true;
+    }
+    return false;
+  };
+  auto visit = [&](std::uint64_t at) {
+    assert(at < voxels);  // no walk leaves the box; the mask keeps memory safe regardless
+    at &= voxels - 1;
+    if (!test_and_set(at)) fresh_.push_back(at);
+  };
+  DenseWalk w;
+#if defined(__SSE2__)
+  // Two walks at once, each refilled with the next ray when it ends, then the last alone. The
+  // voxels visited, hence the set of free voxels, do not depend on the order of the walks.
+  DenseWalkPair pair;  // a value whose address is never taken: its state stays in registers
+  int live = 0;
+  if (start(&w)) {
+    pair.Set(0, w);
+    live = 1;
+    if (start(&w)) {
+      pair.Set(1, w);
+      live = 3;
+    }
+  }
+  while (live == 3) {
+    const int more = pair.Advance();
+    if (more & 1) visit(pair.at(0));
+    if (more & 2) visit(pair.at(1));
+    if (more == 3) continue;
+    for (int i = 0; i < 2; ++i) {
+      if (more & (1 << i)) continue;
+      if (start(&w)) {
+        pair.Set(i, w);
+      } else {
+        live &= ~(1 << i);
+      }
+    }
+  }
+  if (live != 0) {
+    w = pair.Get(live == 1 ? 0 : 1);
+    while (w.Advance()) visit(w.at);
+  }
+#else
+  while (start(&w)) {
+    while (w.Advance()) visit(w.at);
+  }
+#endif
+
+  // The updates. Their order does not matter: each voxel is updated once, and the tree's sync
+  // sorts the dirty voxels (OccupancyMap::SyncTree). The box's blocks are looked up once each,
+  // through a table over the box; then the bitmap goes back to zero.
+  const std::uint64_t mask_x = (std::uint64_t{1} << shift[0]) - 1;
+  const std::uint64_t mask_y = (std::uint64_t{1} << shift[1]) - 1;
+  const int b_lo[3] = {lo[0] >> kBlockShiftX, lo[1] >> kBlockShiftYZ, lo[2] >> kBlockShiftYZ};
+  const int b_n[3] = {((lo[0] + (1 << shift[0]) - 1) >> kBlockShiftX) - b_lo[0] + 1,
+                      ((lo[1] + (1 << shift[1]) - 1) >> kBlockShiftYZ) - b_lo[1] + 1,
+                      ((lo[2] + (1 << shift[2]) - 1) >> kBlockShiftYZ) - b_lo[2] + 1};
+  box_blocks_.assign(static_cast<std::size_t>(b_n[0]) * b_n[1] * b_n[2], nullptr);
+  for (const std::uint64_t at : fresh_) {
+    const int k0 = lo[0] + static_cast<int>(at & mask_x);
+    const int k1 = lo[1] + static_cast<int>((at >> shift_y) & mask_y);
+    const int k2 = lo[2] + static_cast<int>(at >> shift_z);
+    VoxelBlock*& block =
+        box_blocks_[static_cast<std::size_t>((k0 >> kBlockShiftX) - b_lo[0]) +
+                    static_cast<std::size_t>(b_n[0]) *
+                        (static_cast<std::size_t>((k1 >> kBlockShiftYZ) - b_lo[1]) +
+                         static_cast<std::size_t>(b_n[1]) *
+                             static_cast<std::size_t>((k2 >> kBlockShiftYZ) - b_lo[2]))];
+    if (block == nullptr) {
+      block = grid->FindOrCreate(octomap::OcTreeKey(static_cast<octomap::key_type>(k0),
+                                                    static_cast<octomap::key_type>(k1),
+                                                    static_cast<octomap::key_type>(k2)));
+    }
+    if (UpdateVoxel(c, block, (k1 & 7) | ((k2 & 7) << 3), k0 & 63, c.miss_log)) {
+      grid->ListDirty(block);
+      ++*updated;
+    }
+    seen[at >> 6] = 0;
+  }
+  for (const octomap::OcTreeKey& k : hits_) seen[index(k[0], k[1], k[2]) >> 6] = 0;
+  return true;
 }
 
 }  // namespace dwa3d::map_internal

@@ -146,7 +146,9 @@ struct Point3f {
 };
 
 // Inserts scans into a BlockGrid exactly as OcTree::insertPointCloud(..., lazy_eval = false,
-// discretize = true) would into the tree the grid mirrors. Holds reusable scratch buffers.
+// discretize = true) would into the tree the grid mirrors. The free walks run on a bitmap of the
+// scan's bounding box, two rays at a time (DenseWalks), else on the blocks' seen bits: the same
+// set of free voxels, each updated once. Holds reusable scratch buffers.
 class ScanInserter {
  public:
   // cloud: end points in W (floats, as the octomap::Pointcloud would hold them); origin: the
@@ -155,7 +157,15 @@ class ScanInserter {
   std::size_t Insert(const TreeConstants& c, const std::vector<Point3f>& cloud,
                      const Point3f& origin, double maxrange, BlockGrid* grid);
 
+  // The free walks run on a dense bitmap of the scan's bounding box (DenseWalks) when it holds at
+  // most this many voxels, else on the blocks' seen bits. Both give the same updates in the same
+  // order; tests lower it to exercise the second.
+  std::size_t dense_limit_voxels = std::size_t{1} << 27;
+
  private:
+  bool DenseWalks(const TreeConstants& c, const Point3f& origin,
+                  const octomap::OcTreeKey& key_origin, BlockGrid* grid, std::size_t* updated);
+
   struct EndSlot {
     std::uint64_t key = 0;
     std::uint32_t gen = 0;
@@ -166,6 +176,9 @@ class ScanInserter {
   std::vector<Point3f> ray_ends_;         // where each ray's free walk ends
   std::vector<octomap::OcTreeKey> hits_;  // occupied voxels of this scan, each once
   std::uint32_t epoch_ = 0;
+  std::vector<std::uint64_t> dense_seen_;  // DenseWalks' bitmap: all zero between scans
+  std::vector<std::uint64_t> fresh_;       // DenseWalks: the free voxels, each once
+  std::vector<VoxelBlock*> box_blocks_;    // DenseWalks: the blocks of its box, as looked up
 };
 
 }  // namespace dwa3d::map_internal

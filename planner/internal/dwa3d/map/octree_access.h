@@ -5,6 +5,8 @@
 
 #include <octomap/OcTree.h>
 
+#include <cstddef>
+
 #include "dwa3d/map/occupancy_map.h"
 
 namespace dwa3d::internal {
@@ -18,6 +20,9 @@ struct OcTreeAccess {
   }
   // For key arithmetic only (coordToKey, keyToCoord, resolution, depth): its nodes may be stale.
   static const octomap::OcTree& KeySpace(const OccupancyMap& map) { return *map.tree_; }
+  // kFast: the free walks of a scan run on a bitmap of its box only where the box holds at most
+  // this many voxels, else on the grid's own bits (the tests exercise both); no-op for kOctomap.
+  static void SetDenseWalkLimit(OccupancyMap& map, std::size_t voxels);
 };
 
 inline const octomap::OcTree& SyncedTree(const OccupancyMap& map) {
