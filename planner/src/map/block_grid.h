@@ -158,8 +158,8 @@ class ScanInserter {
                      const Point3f& origin, double maxrange, BlockGrid* grid);
 
   // The free walks run on a dense bitmap of the scan's bounding box (DenseWalks) when it holds at
-  // most this many voxels, else on the blocks' seen bits. Both give the same updates in the same
-  // order; tests lower it to exercise the second.
+  // most this many voxels, else on the blocks' seen bits. Both find the same free voxels and
+  // update each once; tests lower the limit to exercise the second.
   std::size_t dense_limit_voxels = std::size_t{1} << 27;
 
  private:
