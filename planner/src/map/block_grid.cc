@@ -611,14 +611,12 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
   int lo[3], shift[3];
   std::size_t voxels = 1;
   for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(lo_W[i]) || !std::isfinite(hi_W[i]) ||
-        !ScaledCoordinateFitsInt(c.resolution_factor, lo_W[i]) ||
-        !ScaledCoordinateFitsInt(c.resolution_factor, hi_W[i])) {
+    // coordToKey's floor is monotonic: every end's key lies in [key(lo), key(hi)].
+    octomap::key_type a, b;
+    if (!CoordToKeyChecked(c.resolution_factor, lo_W[i], &a) ||
+        !CoordToKeyChecked(c.resolution_factor, hi_W[i], &b)) {
       return false;
     }
-    // coordToKey's floor is monotonic: every end's key lies in [key(lo), key(hi)].
-    const long a = static_cast<long>(std::floor(c.resolution_factor * lo_W[i])) + kTreeMaxVal;
-    const long b = static_cast<long>(std::floor(c.resolution_factor * hi_W[i])) + kTreeMaxVal;
     const long first = std::min<long>(a, key_origin[i]) - kMargin;
     const long last = std::max<long>(b, key_origin[i]) + kMargin;
     if (first < 0 || last >= 2L * kTreeMaxVal) return false;

@@ -583,8 +583,8 @@ void EmbreeScene::CastPacket(const Eigen::Vector3d& origin_W, const Eigen::Vecto
   count = std::clamp(count, 0, kPacketSize);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  context.flags =
-      RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // a column's rays: one origin, near directions
+  // A column's rays share one origin and fan out by a few degrees.
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   alignas(64) int valid[kPacketSize];
   alignas(64) RTCRayHit16 rh;
   for (int i = 0; i < kPacketSize; ++i) {
