@@ -271,12 +271,11 @@ InsertStats OccupancyMap::InsertScan(const std::vector<Eigen::Vector3f>& points_
   const octomap::point3d o = ToOcto(origin_W);
   if (fast) {
     if (mirror_->inserter.Insert(mirror_->consts, cloud_W, {{o.x(), o.y(), o.z()}},
-                                 params_.max_range_m, &mirror_->grid) > 0) {
+                                 params_.max_range_m, params_.discretize, &mirror_->grid) > 0) {
       mirror_->tree_stale.store(true, std::memory_order_release);
     }
   } else {
-    tree_->insertPointCloud(cloud, o, params_.max_range_m, /*lazy_eval=*/false,
-                            /*discretize=*/true);
+    tree_->insertPointCloud(cloud, o, params_.max_range_m, /*lazy_eval=*/false, params_.discretize);
   }
   return stats;
 }

@@ -115,12 +115,13 @@ TEST(MapInsertion, RandomScansGiveTheReferenceLogOddsBitForBit) {
   // The free walks on a bitmap of the scan's box (the default limit), on the grid's own bits
   // (limit 0), or either, scan by scan (a limit some boxes pass).
   const std::size_t dense_limits[] = {std::size_t{1} << 27, 0, 40000};
-  for (int trial = 0; trial < 15; ++trial) {
+  for (int trial = 0; trial < 20; ++trial) {
     const std::size_t dense_limit = dense_limits[trial % 3];
-    SCOPED_TRACE("trial " + std::to_string(trial) + ", dense walk limit " +
-                 std::to_string(dense_limit));
-    std::uniform_real_distribution<double> u01(0.0, 1.0);
     OccupancyMapParams p;
+    p.discretize = trial % 4 >= 2;  // each walk limit with and without, within 12 trials
+    SCOPED_TRACE("trial " + std::to_string(trial) + ", dense walk limit " +
+                 std::to_string(dense_limit) + (p.discretize ? ", discretized" : ""));
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
     p.resolution_m = resolutions[trial % 5];
     p.max_range_m = 0.5 + 4.0 * u01(rng);
     if (trial % 3 == 1) {  // other sensor models: fast clamping makes pruning common

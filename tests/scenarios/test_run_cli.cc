@@ -115,8 +115,9 @@ TEST(RunCli, ADivergingRunIsReportedWithItsPartialTrajectoryMarkedIncomplete) {
 }
 
 TEST(RunCli, SameScenarioAndSeedGiveByteIdenticalTrajectoriesInTwoProcesses) {
+  // 8 s: the seeds' noise first changes a command at t = 6.6 s (with a ray per return).
   const std::string args = "run " + (kScenarios / "wall_lateral.yaml").string() +
-                           " --set time_limit_s=5 --set sensors.lidar.faults.range_noise=true";
+                           " --set time_limit_s=8 --set sensors.lidar.faults.range_noise=true";
   const fs::path a = OutDir("det_a"), b = OutDir("det_b"), c = OutDir("det_c");
   ASSERT_EQ(RunCommand(kExe, args + " --out " + a.string()).exit_code, 1);
   ASSERT_EQ(RunCommand(kExe, args + " --out " + b.string()).exit_code, 1);

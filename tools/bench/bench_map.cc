@@ -4,7 +4,8 @@
 // scans into a fresh map, timing each InsertScan alone in thread CPU time (manual time: the
 // reported time is per 50 scans); the counters give the per-scan median, p90 and max over all
 // iterations, and the program ends with the median ratios. Also: the tree sync a reader pays after
-// each fast scan, and BlockedBits for DWA-3D's 84^3-voxel box against a per-voxel tree search. Run:
+// each fast scan, and BlockedBits for DWA-3D's 84^3-voxel box against a per-voxel tree search. The
+// scenario's map parameters (a ray per return); BM_SideBySide also discretized. Run:
 // build/bin/bench_map [--benchmark_min_time=2]
 #include <benchmark/benchmark.h>
 
@@ -121,7 +122,7 @@ void BM_OctomapInsertPointCloud(benchmark::State& state) {
       tree.insertPointCloud(cloud,
                             octomap::point3d(static_cast<float>(o.x()), static_cast<float>(o.y()),
                                              static_cast<float>(o.z())),
-                            p.max_range_m, false, true);
+                            p.max_range_m, false, p.discretize);
       const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
       per_scan_s.push_back(dt);
       total_s += dt;
@@ -145,7 +146,8 @@ BENCHMARK(BM_OctomapInsertPointCloud)
 void BM_SideBySide(benchmark::State& state) {
   const int scene = static_cast<int>(state.range(0));
   const testing::RealScans& scans = Scans(scene);
-  const OccupancyMapParams& p = scans.map;
+  OccupancyMapParams p = scans.map;
+  p.discretize = state.range(1) != 0;
   std::vector<double> fast_s, octo_s, ratio;
   for (auto _ : state) {
     OccupancyMap map(p);
@@ -172,7 +174,7 @@ void BM_SideBySide(benchmark::State& state) {
       tree.insertPointCloud(cloud,
                             octomap::point3d(static_cast<float>(o.x()), static_cast<float>(o.y()),
                                              static_cast<float>(o.z())),
-                            p.max_range_m, false, true);
+                            p.max_range_m, false, p.discretize);
       const auto t2 = Clock::now();
       fast_s.push_back(std::chrono::duration<double>(t1 - t0).count());
       octo_s.push_back(std::chrono::duration<double>(t2 - t1).count());
@@ -184,15 +186,17 @@ void BM_SideBySide(benchmark::State& state) {
   state.counters["fast_median_ms"] = 1e3 * Percentile(fast_s, 0.5);
   state.counters["octomap_median_ms"] = 1e3 * Percentile(octo_s, 0.5);
   state.counters["ratio_median"] = Percentile(ratio, 0.5);
-  state.SetLabel(std::string(SceneName(scene)) + " fast | OctoMap, scan by scan");
-  const std::string key = std::string(SceneName(scene)) + "/side_by_side_";
+  const std::string model = p.discretize ? "discretized" : "a ray per return";
+  state.SetLabel(std::string(SceneName(scene)) + " fast | OctoMap, scan by scan, " + model);
+  const std::string key =
+      std::string(SceneName(scene)) + (p.discretize ? "/discretized_" : "/") + "side_by_side_";
   Medians()[key + "fast"] = 1e3 * Percentile(fast_s, 0.5);
   Medians()[key + "octomap"] = 1e3 * Percentile(octo_s, 0.5);
   Medians()[key + "ratio"] = Percentile(ratio, 0.5);
 }
 BENCHMARK(BM_SideBySide)
-    ->ArgsProduct({{0, 1}})
-    ->ArgNames({"scene"})
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->ArgNames({"scene", "discretize"})
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 

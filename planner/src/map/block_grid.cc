@@ -442,7 +442,8 @@ void BlockGrid::BlockedBits(const octomap::OcTreeKey& lo, const std::array<int, 
 // ---- ScanInserter ------------------------------------------------------------------------------
 
 std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point3f>& cloud,
-                                 const Point3f& origin, double maxrange, BlockGrid* grid) {
+                                 const Point3f& origin, double maxrange, bool discretize,
+                                 BlockGrid* grid) {
   if (++epoch_ == 0) {  // wrapped: no block may think its stale marks are current
     for (const auto& b : grid->blocks()) b->mark_epoch = 0;
     epoch_ = 1;
@@ -468,12 +469,13 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
     return last_block;
   };
 
-  // computeDiscreteUpdate: each end point to its voxel centre (coordToKey, keyToCoord), each
-  // voxel once; then computeUpdate's classification of each centre: within maxrange, a free ray
-  // to it and its voxel occupied (occupied wins over free: marked before any free walk); beyond,
-  // a free ray to origin + direction * maxrange. Duplicates of an end point have its centre, hence
-  // its class: deduplicating within each class is deduplicating them all. In-range end points
-  // are deduplicated with the grid's end_seen bits, the others in a small hash set.
+  // computeDiscreteUpdate (discretize): each end point to its voxel centre (coordToKey,
+  // keyToCoord), each voxel once; then computeUpdate's classification of each end (the centre,
+  // or the point itself): within maxrange, a free ray to it and its voxel occupied (occupied
+  // wins over free: marked before any free walk); beyond, a free ray to origin + direction *
+  // maxrange. Discretized, duplicates of an end point have its centre, hence its class:
+  // deduplicating within each class is deduplicating them all. In-range end points are
+  // deduplicated with the grid's end_seen bits, the others in a small hash set.
   std::size_t cap = 1024;
   while (cap < 2 * cloud.size()) cap *= 2;
   if (end_table_.size() < cap) {
@@ -492,21 +494,23 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
                                CoordToKey(c.resolution_factor, p.x[1]),
                                CoordToKey(c.resolution_factor, p.x[2]));
     // keyToCoord(OcTreeKey): each coordinate rounded to float.
-    const Point3f centre{{static_cast<float>(KeyToCoord(c.resolution, k[0])),
-                          static_cast<float>(KeyToCoord(c.resolution, k[1])),
-                          static_cast<float>(KeyToCoord(c.resolution, k[2]))}};
-    const float d[3] = {centre.x[0] - origin.x[0], centre.x[1] - origin.x[1],
-                        centre.x[2] - origin.x[2]};
+    const Point3f end = discretize ? Point3f{{static_cast<float>(KeyToCoord(c.resolution, k[0])),
+                                              static_cast<float>(KeyToCoord(c.resolution, k[1])),
+                                              static_cast<float>(KeyToCoord(c.resolution, k[2]))}}
+                                   : p;
+    const float d[3] = {end.x[0] - origin.x[0], end.x[1] - origin.x[1], end.x[2] - origin.x[2]};
     const double norm = Norm(d);
     if (maxrange < 0.0 || norm <= maxrange) {
-      VoxelBlock* b = cached_block_for(k);
-      std::uint64_t& end_seen = b->end_seen[static_cast<std::size_t>(RowOf(k))];
-      const std::uint64_t end_bit = std::uint64_t{1} << LxOf(k);
-      if (end_seen & end_bit) continue;
-      end_seen |= end_bit;
-      ray_ends_.push_back(centre);
+      if (discretize) {
+        VoxelBlock* b = cached_block_for(k);
+        std::uint64_t& end_seen = b->end_seen[static_cast<std::size_t>(RowOf(k))];
+        const std::uint64_t end_bit = std::uint64_t{1} << LxOf(k);
+        if (end_seen & end_bit) continue;
+        end_seen |= end_bit;
+      }
+      ray_ends_.push_back(end);
       octomap::OcTreeKey ko;
-      if (CoordToKeyChecked(c.resolution_factor, centre, &ko)) {
+      if (CoordToKeyChecked(c.resolution_factor, end, &ko)) {
         VoxelBlock* bo = cached_block_for(ko);
         std::uint64_t& seen = bo->seen[static_cast<std::size_t>(RowOf(ko))];
         const std::uint64_t bit = std::uint64_t{1} << LxOf(ko);
@@ -520,7 +524,7 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
     const std::uint64_t packed =
         std::uint64_t{k[0]} | (std::uint64_t{k[1]} << 16) | (std::uint64_t{k[2]} << 32);
     bool fresh = true;
-    for (std::size_t s = Hash(packed) & table_mask;; s = (s + 1) & table_mask) {
+    for (std::size_t s = Hash(packed) & table_mask; discretize; s = (s + 1) & table_mask) {
       EndSlot& slot = end_table_[s];
       if (slot.gen != end_gen_) {
         slot.gen = end_gen_;

@@ -10,9 +10,9 @@
 // floats, 3.5 KiB of bits): 4.9 bytes a voxel.
 //
 // ScanInserter reproduces OcTree::insertPointCloud(cloud, origin, maxrange, lazy_eval = false,
-// discretize = true) voxel for voxel and bit for bit (OccupancyOcTreeBase.hxx:
-// computeDiscreteUpdate, computeUpdate, updateNode, updateNodeLogOdds; OcTreeBaseImpl.hxx:
-// computeRayKeys), with the grid in place of the tree.
+// discretize) voxel for voxel and bit for bit (OccupancyOcTreeBase.hxx: computeDiscreteUpdate,
+// computeUpdate, updateNode, updateNodeLogOdds; OcTreeBaseImpl.hxx: computeRayKeys), with the
+// grid in place of the tree.
 //
 // Not thread-safe for writing; const members may run concurrently.
 #pragma once
@@ -44,7 +44,7 @@ struct VoxelBlock {
   std::array<std::uint64_t, kBlockRows> at_max;
   std::array<std::uint64_t, kBlockRows> dirty;
   // Valid while mark_epoch is the scan's epoch: voxels the scan has updated or marked occupied,
-  // and voxels holding one of its (discretized, in-range) end points.
+  // and voxels holding one of its in-range end points (discretized: deduplicated by these).
   std::array<std::uint64_t, kBlockRows> seen;
   std::array<std::uint64_t, kBlockRows> end_seen;
   std::uint32_t mark_epoch = 0;
@@ -146,16 +146,17 @@ struct Point3f {
 };
 
 // Inserts scans into a BlockGrid exactly as OcTree::insertPointCloud(..., lazy_eval = false,
-// discretize = true) would into the tree the grid mirrors. The free walks run on a bitmap of the
+// discretize) would into the tree the grid mirrors. The free walks run on a bitmap of the
 // scan's bounding box, two rays at a time (DenseWalks), else on the blocks' seen bits: the same
 // set of free voxels, each updated once. Holds reusable scratch buffers.
 class ScanInserter {
  public:
   // cloud: end points in W (floats, as the octomap::Pointcloud would hold them); origin: the
-  // sensor origin in W (float); maxrange as insertPointCloud's (negative: no limit). Changed
-  // voxels are marked dirty in `grid`. Returns the number of voxels updated.
+  // sensor origin in W (float); maxrange and discretize as insertPointCloud's (maxrange
+  // negative: no limit; discretize: one ray per end voxel, to its centre, rather than one per
+  // point). Changed voxels are marked dirty in `grid`. Returns the number of voxels updated.
   std::size_t Insert(const TreeConstants& c, const std::vector<Point3f>& cloud,
-                     const Point3f& origin, double maxrange, BlockGrid* grid);
+                     const Point3f& origin, double maxrange, bool discretize, BlockGrid* grid);
 
   // The free walks run on a dense bitmap of the scan's bounding box (DenseWalks) when it holds at
   // most this many voxels, else on the blocks' seen bits. Both find the same free voxels and
@@ -172,7 +173,6 @@ class ScanInserter {
   };
   std::vector<EndSlot> end_table_;
   std::uint32_t end_gen_ = 0;
-  std::vector<Point3f> ends_;             // discretized end points (voxel centres), deduplicated
   std::vector<Point3f> ray_ends_;         // where each ray's free walk ends
   std::vector<octomap::OcTreeKey> hits_;  // occupied voxels of this scan, each once
   std::uint32_t epoch_ = 0;

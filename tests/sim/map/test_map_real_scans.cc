@@ -1,6 +1,7 @@
 // The fast map insertion against OctoMap's on real OS0-32 frames (Embree LiDAR emulator, the
-// scenario's noise and dust) in the wall arena and the tunnel: 50 scans each, every voxel's
-// log-odds compared bit for bit in the grid and in the synced tree, and the readers.
+// scenario's noise and dust) in the wall arena and the tunnel: 50 scans each, a ray per return and
+// discretized, every voxel's log-odds compared bit for bit in the grid and in the synced tree, and
+// the readers.
 #include <gtest/gtest.h>
 
 #include "dwa3d/map/octree_access.h"
@@ -10,9 +11,11 @@
 namespace dwa3d {
 namespace {
 
-void ExpectSameMaps(const testing::RealScans& scans) {
+void ExpectSameMaps(const testing::RealScans& scans, bool discretize) {
+  SCOPED_TRACE(discretize ? "discretized" : "a ray per return");
   ASSERT_EQ(scans.X_WS.size(), 50u);
   OccupancyMapParams p = scans.map;
+  p.discretize = discretize;
   p.insertion = MapInsertion::kFast;
   OccupancyMap fast(p);
   p.insertion = MapInsertion::kOctomap;
@@ -52,11 +55,13 @@ void ExpectSameMaps(const testing::RealScans& scans) {
 }
 
 TEST(MapRealScans, WallArenaFastEqualsOctomap) {
-  ExpectSameMaps(testing::WallArenaScans(DWA3D_SOURCE_DIR, 50));
+  const testing::RealScans scans = testing::WallArenaScans(DWA3D_SOURCE_DIR, 50);
+  for (bool discretize : {false, true}) ExpectSameMaps(scans, discretize);
 }
 
 TEST(MapRealScans, TunnelFastEqualsOctomap) {
-  ExpectSameMaps(testing::TunnelScans(DWA3D_SOURCE_DIR, 50));
+  const testing::RealScans scans = testing::TunnelScans(DWA3D_SOURCE_DIR, 50);
+  for (bool discretize : {false, true}) ExpectSameMaps(scans, discretize);
 }
 
 }  // namespace

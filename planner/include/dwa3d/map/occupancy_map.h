@@ -55,9 +55,15 @@ struct OccupancyMapParams {
   double max_range_m = 20.0;   // insertion range: longer rays clear free space up to here only
   double prob_hit = 0.7;       // OctoMap's sensor model
   double prob_miss = 0.4;
-  double clamp_min = 0.1192;  // OctoMap's default clamping thresholds
-  double clamp_max = 0.971;
+  double clamp_min = 0.1192;  // OctoMap's default
+  // Below OctoMap's 0.971: logit(0.88) < 5 |logit(prob_miss)|, so a voxel an obstacle has left
+  // reads free after at most 5 rays through it, 0.5 s at 10 Hz (docs/decisions.md, "Ghosts").
+  double clamp_max = 0.88;
   double occupancy_threshold = 0.5;
+  // false: one free ray per return, to the point itself (octomap_server's insertScan); true:
+  // OctoMap's discretized insertion, one ray per end voxel, to its centre. Discretized rays from
+  // a hovering sensor leave voxels between them that no ray ever clears (test_map_ghosts.cc).
+  bool discretize = false;
   MapInsertion insertion = MapInsertion::kFast;  // see the class comment
 
   // Empty when valid; otherwise one message per bad field, naming it.
@@ -107,7 +113,8 @@ struct OccupancyMapParams {
              &clamp_min);
     a->Visit({.name = "clamp_max",
               .unit = "",
-              .doc = "OctoMap's upper clamping threshold",
+              .doc = "OctoMap's upper clamping threshold (its default 0.971): how many "
+                     "misses an occupied voxel takes to read free",
               .min = 0.5,
               .max = 1,
               .min_exclusive = true,
@@ -122,6 +129,11 @@ struct OccupancyMapParams {
               .min_exclusive = true,
               .max_exclusive = true},
              &occupancy_threshold);
+    a->Visit({.name = "discretize",
+              .unit = "",
+              .doc = "one free ray per end voxel, to its centre (OctoMap's discretized "
+                     "insertion), rather than one per return"},
+             &discretize);
     a->Visit({.name = "insertion",
               .unit = "",
               .doc = "not in the paper: fast (the block grid) "
