@@ -112,6 +112,26 @@ TEST(GlobalPlanner, RrtStarAvoidsTheWall) {
   }
 }
 
+// A plan depends on its seed only, not on the plans made before it in the process: every RNG
+// the search and the simplifier draw from is seeded from the plan's seed (a batch of runs in one
+// process, bench_loop's two modes).
+TEST(GlobalPlanner, APlanDoesNotDependOnEarlierPlansInTheProcess) {
+  for (GlobalVariant v : {GlobalVariant::kRrtStar, GlobalVariant::kRrtStarSizeAware}) {
+    auto [c, map] = Load("wall.json", v);
+    c.planner.seed = 11;
+    const GlobalPath first = MakeGlobalPlanner(c.planner)->Plan(map, c.start_W, c.goal_W);
+    ASSERT_TRUE(first.ok()) << first.reason;
+    for (std::uint32_t other : {12u, 13u}) {
+      GlobalPlannerParams q = c.planner;
+      q.seed = other;
+      ASSERT_TRUE(MakeGlobalPlanner(q)->Plan(map, c.start_W, c.goal_W).ok());
+    }
+    const GlobalPath again = MakeGlobalPlanner(c.planner)->Plan(map, c.start_W, c.goal_W);
+    EXPECT_EQ(again.waypoints_W, first.waypoints_W) << ToString(v);
+    EXPECT_EQ(again.iterations, first.iterations) << ToString(v);
+  }
+}
+
 TEST(GlobalPlanner, SizeAwareKeepsSafetyDistanceAlongEverySegment) {
   for (const char* name : {"wall.json", "narrow_gap.json", "narrow_gaps.json"}) {
     for (std::uint32_t seed : {1u, 2u, 3u}) {

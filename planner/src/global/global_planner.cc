@@ -234,6 +234,34 @@ class LengthHeightObjective : public ob::OptimizationObjective {
   double k_length_, k_height_, z_goal_;
 };
 
+// RRT* (its goal bias) and the path simplifier each draw from an RNG that OMPL seeds from a
+// process-wide sequence; seeded from the plan's own seed instead, a plan does not depend on the
+// plans made before it in the process.
+// One stream per RNG (the sampler's is stream 0): the plan's seed mixed with the stream's index
+// (splitmix32), so that no two draw the same sequence.
+std::uint32_t StreamSeed(std::uint32_t seed, std::uint32_t stream) {
+  std::uint32_t z = seed + 0x9E3779B9u * (stream + 1);
+  z = (z ^ (z >> 16)) * 0x85EBCA6Bu;
+  z = (z ^ (z >> 13)) * 0xC2B2AE35u;
+  return z ^ (z >> 16);
+}
+
+class SeededRrtStar : public og::RRTstar {
+ public:
+  SeededRrtStar(const ob::SpaceInformationPtr& si, std::uint32_t seed) : og::RRTstar(si) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+class SeededPathSimplifier : public og::PathSimplifier {
+ public:
+  SeededPathSimplifier(const ob::SpaceInformationPtr& si, const ob::GoalPtr& goal,
+                       const ob::OptimizationObjectivePtr& objective, std::uint32_t seed)
+      : og::PathSimplifier(si, goal, objective) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
 // RRT*'s sampler, seeded from the plan's own seed so that a plan does not depend on earlier
 // OMPL use. With k_height > 0 the objective rewards waypoints at the goal's height, which uniform
 // 3D samples almost never hit: half the samples then lie on that plane (x, y still uniform).
@@ -362,7 +390,7 @@ class RrtStarPlanner final : public GlobalPlanner {
     pdef->setOptimizationObjective(std::make_shared<LengthHeightObjective>(
         si, params_.k_length, params_.k_height, goal_W.z()));
 
-    planner_ = std::make_shared<og::RRTstar>(si);
+    planner_ = std::make_shared<SeededRrtStar>(si, StreamSeed(seed, 1));
     if (params_.range_m > 0.0) planner_->setRange(params_.range_m);
     planner_->setProblemDefinition(pdef);
     planner_->setup();
@@ -406,7 +434,8 @@ class RrtStarPlanner final : public GlobalPlanner {
     auto* geometric = pdef->getSolutionPath()->as<og::PathGeometric>();
     if (params_.simplify) {
       // Step-bounded (so reproducible) shortcutting that keeps only cost-improving changes.
-      og::PathSimplifier simplifier(si, pdef->getGoal(), pdef->getOptimizationObjective());
+      SeededPathSimplifier simplifier(si, pdef->getGoal(), pdef->getOptimizationObjective(),
+                                      StreamSeed(seed, 2));
       simplifier.reduceVertices(*geometric);
       simplifier.shortcutPath(*geometric);
     }

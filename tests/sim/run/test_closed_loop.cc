@@ -135,6 +135,24 @@ TEST(ClosedLoop, SameSeedGivesTheSameTrajectory) {
       << "another seed, other noise and drift";
 }
 
+// Runs in one process do not depend on each other: each RRT* plan draws only on RNGs seeded
+// from the run's seed (bench_loop flies two modes in one process; a batch could fly many).
+TEST(ClosedLoop, RrtStarRunsInOneProcessDoNotDependOnEachOther) {
+  SimulationConfig c = WallConfig(Dwa3dParams::Lateral());
+  c.time_limit_s = 8.0;
+  c.navigator.global.variant = GlobalVariant::kRrtStarSizeAware;
+  c.navigator.global.max_iterations = 1500;
+  const RunResult a = Simulation(c).Run();
+  SimulationConfig other = c;
+  other.seed = 5;
+  Simulation(other).Run();
+  const RunResult b = Simulation(c).Run();
+  ASSERT_FALSE(a.paths.empty());
+  ASSERT_EQ(a.paths.size(), b.paths.size());
+  EXPECT_EQ(a.paths.front().waypoints_W, b.paths.front().waypoints_W);
+  EXPECT_TRUE(TrajectoryCsv(a) == TrajectoryCsv(b));
+}
+
 // Records every look: when, and which events.
 struct EventLog : RunObserver {
   double next = 0.0;
