@@ -72,7 +72,18 @@ Decision Select(const std::vector<Scored>& scored, double max_dz, const Eigen::V
   }
 
   if (best == nullptr) {
-    decision.emergency_brake = true;  // command: a stop
+    decision.emergency_brake = true;  // command: a stop (brake_to_stop)
+    if (!p.brake_to_stop && !scored.empty()) {
+      // The window's command nearest a stop: the candidates are a grid, so the component-wise
+      // nearest is one of them.
+      Twist near = scored.front().v;
+      for (const Scored& s : scored) {
+        if (std::abs(s.v.vx_mps) < std::abs(near.vx_mps)) near.vx_mps = s.v.vx_mps;
+        if (std::abs(s.v.vz_mps) < std::abs(near.vz_mps)) near.vz_mps = s.v.vz_mps;
+        if (std::abs(s.v.wz_radps) < std::abs(near.wz_radps)) near.wz_radps = s.v.wz_radps;
+      }
+      decision.command = near;
+    }
     return decision;
   }
   decision.command = best->v;

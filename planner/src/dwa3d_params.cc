@@ -38,6 +38,14 @@ Dwa3dParams Dwa3dParams::Vertical() {
   return p;
 }
 
+void Dwa3dParams::SetAsPublished() {
+  swept_check = false;
+  vs_nearest_edge = false;
+  brake_to_stop = false;
+  d_col_from_body = false;
+  window_horizon_s = prediction_dt_s;
+}
+
 namespace {
 
 std::string Num(double v) {

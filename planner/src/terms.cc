@@ -36,10 +36,12 @@ std::vector<double> GridValues(double lo, double hi, double step_size) {
 std::vector<Twist> CandidateVelocities(const Twist& c, const Dwa3dParams& p) {
   const double h = p.window_horizon_s;
   // V_d's bounds clamped into V_s: a vehicle pushed past V_s (a gust, an overshoot) gets V_s's
-  // nearest edge, not an empty window and an emergency brake.
-  const auto window = [h](double current, double acc, double lo, double hi, double step) {
-    return GridValues(std::clamp(current - acc * h, lo, hi), std::clamp(current + acc * h, lo, hi),
-                      step);
+  // nearest edge (vs_nearest_edge), not an empty window and an emergency brake.
+  const bool edge = p.vs_nearest_edge;
+  const auto window = [h, edge](double current, double acc, double lo, double hi, double step) {
+    const double a = current - acc * h, b = current + acc * h;
+    if (!edge && (a > hi || b < lo)) return std::vector<double>{};
+    return GridValues(std::clamp(a, lo, hi), std::clamp(b, lo, hi), step);
   };
   const auto vx = window(c.vx_mps, p.a_max_x_mps2, 0.0, p.v_max_x_mps, p.v_step_x_mps);
   const auto vz = window(c.vz_mps, p.a_max_z_mps2, -p.v_max_z_mps, p.v_max_z_mps, p.v_step_z_mps);
@@ -122,7 +124,7 @@ double DistanceTerm(double dist_min_m, const Dwa3dParams& p) {
 }
 
 bool Admissible(const Twist& v, double dist_min_m, const Dwa3dParams& p) {
-  const double d_col = std::max(0.0, dist_min_m - p.r_drone_m);
+  const double d_col = p.d_col_from_body ? std::max(0.0, dist_min_m - p.r_drone_m) : dist_min_m;
   const double a_max = std::min(p.a_max_x_mps2, p.a_max_z_mps2);
   return std::hypot(v.vx_mps, v.vz_mps) <= std::sqrt(2.0 * d_col * a_max);
 }

@@ -167,6 +167,22 @@ TEST(Dwa3dPlanner, EmergencyBrakeWhenNothingIsAdmissible) {
   EXPECT_EQ(d.command.wz_radps, 0.0);
 }
 
+TEST(Dwa3dPlanner, AsPrintedNothingAdmissibleGivesTheWindowsCommandNearestAStop) {
+  OccupancyMap unknown;
+  Dwa3dParams p;
+  p.brake_to_stop = false;
+  const Decision d = Dwa3dPlanner(p).Plan({{0, 0, 1}, 0.0}, {0.3, 0.2, 0.5}, {4, 0, 1}, unknown);
+  EXPECT_TRUE(d.emergency_brake);
+  EXPECT_EQ(d.admissible, 0u);
+  EXPECT_NEAR(d.command.vx_mps, 0.2, 1e-12);  // each component a_max T closer to 0
+  EXPECT_NEAR(d.command.vz_mps, 0.1, 1e-12);
+  double wz = 1e9;  // the window's yaw rate nearest 0, on the step grid
+  for (const Twist& v : CandidateVelocities({0.3, 0.2, 0.5}, p))
+    if (std::abs(v.wz_radps) < std::abs(wz)) wz = v.wz_radps;
+  EXPECT_EQ(d.command.wz_radps, wz);
+  EXPECT_NEAR(wz, 0.5 - 100 * kDegToRad * 0.1, p.w_step_z_radps);
+}
+
 TEST(Dwa3dPlanner, NonFiniteInputNeverGivesANonFiniteCommand) {
   const OccupancyMap map = OpenRoom();
   const Dwa3dPlanner planner(Dwa3dParams{});

@@ -68,6 +68,17 @@ TEST(CandidateVelocities, PushedPastTheLimitsGivesTheNearestEdge) {
   EXPECT_NEAR(c[0].wz_radps, 45 * kDeg, 1e-12);
 }
 
+TEST(CandidateVelocities, AsPrintedPushedPastTheLimitsGivesNoWindow) {
+  Dwa3dParams p;
+  p.vs_nearest_edge = false;  // V_d and V_s as printed: [0.35, 0.55] misses [0, 0.3]
+  EXPECT_TRUE(CandidateVelocities({0.45, -0.5, 60 * kDeg}, p).empty());
+  EXPECT_TRUE(CandidateVelocities({0.45, 0, 0}, p).empty());
+  const auto within = CandidateVelocities({0.35, 0, 0}, p);  // [0.25, 0.45]: reaches V_s
+  const auto edge = CandidateVelocities({0.35, 0, 0}, Dwa3dParams{});
+  ASSERT_EQ(within.size(), edge.size());
+  for (std::size_t i = 0; i < within.size(); ++i) EXPECT_EQ(within[i].vx_mps, edge[i].vx_mps);
+}
+
 TEST(CandidateVelocities, NeverBackwards) {
   Dwa3dParams p;
   for (const Twist& v : CandidateVelocities({0.02, 0, 0}, p)) EXPECT_GE(v.vx_mps, 0.0);
@@ -285,6 +296,27 @@ TEST(Admissible, BrakingDistance) {
   EXPECT_FALSE(Admissible({0.05, 0.0, 0}, 0.3, p));     // obstacle inside R_drone
   p.a_max_z_mps2 = 0.5;                                 // the smaller acceleration counts
   EXPECT_FALSE(Admissible({0.3, 0.0, 0}, 0.4451, p));
+}
+
+TEST(Admissible, AsPrintedDColIsTheDistanceFromThePredictedPosition) {
+  Dwa3dParams p;
+  p.d_col_from_body = false;  // d_col = dist_min: sqrt(2 * 0.045) = 0.3
+  EXPECT_TRUE(Admissible({0.3, 0.0, 0}, 0.0451, p));
+  EXPECT_FALSE(Admissible({0.3, 0.0, 0}, 0.0449, p));
+  EXPECT_TRUE(Admissible({0.05, 0.0, 0}, 0.3, p));  // inside R_drone, yet admissible as printed
+}
+
+TEST(AsPublished, EveryAdditionOffAndTheWindowOverDeltaT) {
+  Dwa3dParams p = Dwa3dParams::Vertical();
+  p.prediction_dt_s = 0.8;
+  p.SetAsPublished();
+  EXPECT_FALSE(p.swept_check);
+  EXPECT_FALSE(p.vs_nearest_edge);
+  EXPECT_FALSE(p.brake_to_stop);
+  EXPECT_FALSE(p.d_col_from_body);
+  EXPECT_EQ(p.window_horizon_s, 0.8);
+  EXPECT_EQ(p.k_psi, 0.8) << "the preset's weights stay";
+  EXPECT_TRUE(Validate(p).ok()) << Validate(p).Summary("as published");
 }
 
 TEST(VelocityTerm, DependsOnThePreset) {

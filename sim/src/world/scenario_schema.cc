@@ -469,6 +469,7 @@ void VisitScenario(V& v, Scenario& s) {
   v.Section("dwa", [&](V& d) {
     const DwaPreset before = s.planner.preset;
     d.Enum("preset", &s.planner.preset, kPresets);
+    d.Field("as_published", &s.planner.as_published);
     if constexpr (V::kReading) {
       // The preset first, then the listed overrides.
       if (d.Has("preset") || before != s.planner.preset) {
@@ -477,6 +478,14 @@ void VisitScenario(V& v, Scenario& s) {
       }
     }
     Serialized(d, &nav.dwa);
+    if constexpr (V::kReading) {
+      // Last, so that it holds whatever else is listed (and --set, which edits the effective
+      // document, where every key is listed).
+      if (s.planner.as_published) {
+        nav.dwa.SetAsPublished();
+        nav.goal_horizon = false;
+      }
+    }
   });
 
   v.Section("sensors", [&](V& se) {

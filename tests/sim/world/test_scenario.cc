@@ -128,6 +128,31 @@ TEST(Scenario, PresetThenOverrides) {
   EXPECT_EQ(s.planner.preset, DwaPreset::kVertical);
 }
 
+TEST(Scenario, AsPublishedHoldsOverTheListedKeysAndSurvivesTheEffectiveFile) {
+  Scenario s = ParseScenario(
+      "name: x\nmission: {goal_W: [1, 0, 1]}\nplanner: {goal_horizon: true}\n"
+      "dwa: {preset: vertical, as_published: true, swept_check: true, r_search_m: 1.0}\n",
+      "x.yaml", ".");
+  const auto expect_published = [](const Scenario& t) {
+    const Dwa3dParams& d = t.planner.navigator.dwa;
+    EXPECT_TRUE(t.planner.as_published);
+    EXPECT_FALSE(d.swept_check);
+    EXPECT_FALSE(d.vs_nearest_edge || d.brake_to_stop || d.d_col_from_body);
+    EXPECT_EQ(d.window_horizon_s, d.prediction_dt_s);
+    EXPECT_FALSE(t.planner.navigator.goal_horizon);
+    EXPECT_DOUBLE_EQ(d.k_psi, 0.8);
+    EXPECT_DOUBLE_EQ(d.r_search_m, 1.0);
+  };
+  expect_published(s);
+  expect_published(ParseScenario(EffectiveScenarioYaml(s), "x.yaml", "."));
+  Scenario t = ParseScenario(
+      "name: x\nmission: {goal_W: [1, 0, 1]}\ndwa: {r_search_m: 1.0, preset: vertical}\n", "x.yaml",
+      ".");
+  EXPECT_TRUE(t.planner.navigator.dwa.swept_check);
+  ApplyOverride(&t, "dwa.as_published=true");
+  expect_published(t);
+}
+
 TEST(Scenario, FullFileReadsEveryFeature) {
   const Scenario s = ParseScenario(kFull, "full.yaml", ".");
   EXPECT_EQ(s.seed, 12345678901u);

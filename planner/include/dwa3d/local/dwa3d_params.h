@@ -75,12 +75,28 @@ struct Dwa3dParams {
   bool swept_check = true;
   double swept_spacing_m = 0.1;  // ray lattice spacing; at most the map's voxel size
 
+  // Not in the paper: a velocity farther outside V_s than the window reaches (a gust, an
+  // overshoot) gets V_s's nearest edge; false: V_d and V_s as printed, whose intersection is
+  // then empty.
+  bool vs_nearest_edge = true;
+  // Not in the paper: with nothing admissible, the command is a stop and the vehicle's
+  // controller brakes; false: the window's command nearest a stop (each component).
+  bool brake_to_stop = true;
+  // Not in the paper: V_a's d_col is dist_min - r_drone, the clearance of the body; false: the
+  // paper's "euclidean distance from the predicted drone position to its closest obstacle",
+  // dist_min itself.
+  bool d_col_from_body = true;
+
   // Not in the paper: how rays are cast on an OccupancyMap (same results, different speed).
   CastBackend cast_backend = CastBackend::kDense;
 
   // The Table's two avoidance presets (all other values as the defaults).
   static Dwa3dParams Lateral();   // k_psi 0.2, k_z 0.8
   static Dwa3dParams Vertical();  // k_psi 0.8, k_z 0.2
+  // DWA-3D as printed: every addition above off (swept_check, vs_nearest_edge, brake_to_stop,
+  // d_col_from_body) and the dynamic window over the paper's Delta t (window_horizon_s =
+  // prediction_dt_s). The navigator's own addition is NavigatorParams::goal_horizon.
+  void SetAsPublished();
 
   // Every field once: its key, unit, range and meaning (param_info.h). Validate() checks the
   // ranges and limits given here, then what involves several fields.
@@ -294,6 +310,21 @@ struct Dwa3dParams {
               .min_exclusive = true,
               .limit = 10},
              &swept_spacing_m);
+    a->Visit({.name = "vs_nearest_edge",
+              .unit = "",
+              .doc = "not in the paper: a velocity past V_s gets V_s's nearest edge "
+                     "(false: the window is then empty)"},
+             &vs_nearest_edge);
+    a->Visit({.name = "brake_to_stop",
+              .unit = "",
+              .doc = "not in the paper: nothing admissible commands a stop (false: the "
+                     "window's command nearest a stop)"},
+             &brake_to_stop);
+    a->Visit({.name = "d_col_from_body",
+              .unit = "",
+              .doc = "not in the paper: V_a's d_col is dist_min - r_drone (false: dist_min, "
+                     "from the predicted position, as printed)"},
+             &d_col_from_body);
     a->Visit({.name = "cast_backend",
               .unit = "",
               .doc = "not in the paper: how rays are cast "

@@ -324,6 +324,9 @@ enum class DwaPreset { kLateral, kVertical };  // "lateral", "vertical" (Dwa3dPa
 // global.seed the scenario seed (low 32 bits); neither is a key.
 struct PlannerConfig {
   DwaPreset preset = DwaPreset::kLateral;
+  // `dwa.as_published`: DWA-3D as printed, applied after the `dwa:` and `planner:` keys, so it
+  // holds over them: Dwa3dParams::SetAsPublished() and navigator.goal_horizon false.
+  bool as_published = false;
   // navigator.dwa: the preset, then the `dwa:` overrides. The global search ends after an
   // iteration budget (reproducible in any process and under any load); the wall-clock limit is
   // only a safety net far above it, so that only simulated quantities decide a run.
