@@ -174,13 +174,18 @@ void Report(const char* what, const GhostStats& s) {
       what, s.tracked, s.seen, at(0.5), at(0.95), s.max_scans, s.uncleared);
 }
 
+// The bound: every ghost seen through reads free within 5 scans (0.5 s at 10 Hz).
+void ExpectClearedWithinFiveScans(const GhostStats& s) {
+  EXPECT_GT(s.seen, 20);
+  EXPECT_EQ(s.uncleared, 0);
+  EXPECT_LE(s.max_scans, 5);
+}
+
 TEST(MapGhosts, PaperRobotAt03ClearsWithinFiveScans) {
   const GhostStats s =
       MeasureGhosts("moving_obstacle_continue", 0.3, sim::world::ObstacleType::kCylinder);
   Report("cylinder 0.3 m/s", s);
-  EXPECT_GT(s.seen, 20);
-  EXPECT_EQ(s.uncleared, 0);
-  EXPECT_LE(s.max_scans, 5);
+  ExpectClearedWithinFiveScans(s);
 }
 
 // OctoMap's discretized insertion casts one ray per end voxel, to its centre: from a hovering
@@ -196,9 +201,7 @@ TEST(MapGhosts, BoxAt05ClearsWithinFiveScans) {
   const GhostStats s =
       MeasureGhosts("moving_obstacle_continue", 0.5, sim::world::ObstacleType::kBox);
   Report("box 0.5 m/s", s);
-  EXPECT_GT(s.seen, 20);
-  EXPECT_EQ(s.uncleared, 0);
-  EXPECT_LE(s.max_scans, 5);
+  ExpectClearedWithinFiveScans(s);
 }
 
 }  // namespace
