@@ -234,10 +234,7 @@ class LengthHeightObjective : public ob::OptimizationObjective {
   double k_length_, k_height_, z_goal_;
 };
 
-// RRT* (its goal bias) and the path simplifier each draw from an RNG that OMPL seeds from a
-// process-wide sequence; seeded from the plan's own seed instead, a plan does not depend on the
-// plans made before it in the process.
-// One stream per RNG (the sampler's is stream 0): the plan's seed mixed with the stream's index
+// One stream per RNG (the sampler takes the seed itself): the plan's seed mixed with the index
 // (splitmix32), so that no two draw the same sequence.
 std::uint32_t StreamSeed(std::uint32_t seed, std::uint32_t stream) {
   std::uint32_t z = seed + 0x9E3779B9u * (stream + 1);
@@ -246,6 +243,9 @@ std::uint32_t StreamSeed(std::uint32_t seed, std::uint32_t stream) {
   return z ^ (z >> 16);
 }
 
+// RRT* (its goal bias) and the path simplifier each draw from an RNG that OMPL seeds from a
+// process-wide sequence; seeded from the plan's own seed instead, a plan does not depend on the
+// plans made before it in the process.
 class SeededRrtStar : public og::RRTstar {
  public:
   SeededRrtStar(const ob::SpaceInformationPtr& si, std::uint32_t seed) : og::RRTstar(si) {
