@@ -521,22 +521,24 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
       }
       continue;
     }
-    const std::uint64_t packed =
-        std::uint64_t{k[0]} | (std::uint64_t{k[1]} << 16) | (std::uint64_t{k[2]} << 32);
-    bool fresh = true;
-    for (std::size_t s = Hash(packed) & table_mask; discretize; s = (s + 1) & table_mask) {
-      EndSlot& slot = end_table_[s];
-      if (slot.gen != end_gen_) {
-        slot.gen = end_gen_;
-        slot.key = packed;
-        break;
+    if (discretize) {  // each beyond-range end voxel once
+      const std::uint64_t packed =
+          std::uint64_t{k[0]} | (std::uint64_t{k[1]} << 16) | (std::uint64_t{k[2]} << 32);
+      bool fresh = true;
+      for (std::size_t s = Hash(packed) & table_mask;; s = (s + 1) & table_mask) {
+        EndSlot& slot = end_table_[s];
+        if (slot.gen != end_gen_) {
+          slot.gen = end_gen_;
+          slot.key = packed;
+          break;
+        }
+        if (slot.key == packed) {
+          fresh = false;
+          break;
+        }
       }
-      if (slot.key == packed) {
-        fresh = false;
-        break;
-      }
+      if (!fresh) continue;
     }
-    if (!fresh) continue;
     // (p - origin).normalized(), then origin + direction * (float) maxrange.
     float dir[3] = {d[0], d[1], d[2]};
     const double len = Norm(dir);
