@@ -72,6 +72,7 @@ void AddParametersCommand(CLI::App& app, int& exit_code) {
               << Table("`localization`", sensors::LocalizationConfig{}) << "\n"
               << Table("`faults.lidar_frozen[]`", sensors::LidarFrozen{}) << "\n"
               << Table("`faults.pose[]`", sensors::PoseFault{}) << "\n"
+              << Table("`faults.odometry_z_drift[]`", sensors::OdometryZDrift{}) << "\n"
               << Table("`faults.rangefinder_stuck[]`", sensors::TimeInterval{}) << "\n"
               << Table("`faults.planner_overruns[]`", sensors::PlannerOverrun{}) << "\n"
               << Table("`vehicle`", world::VehicleOptions{}) << "\n"

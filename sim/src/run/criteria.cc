@@ -48,10 +48,14 @@ Avoidance ObservedAvoidance(const RunResult& r, const Eigen::AlignedBox3d& box, 
 
 Verdict Judge(const PassCriteria& c, const RunResult& r) {
   Verdict v;
-  if (r.outcome != Outcome::kSuccess) {
-    v.failures.push_back(std::string("outcome ") + ToString(r.outcome) + ": " + r.reason);
+  if (r.outcome != c.outcome) {
+    v.failures.push_back(std::string("outcome ") + ToString(r.outcome) + ": " + r.reason +
+                         (c.outcome == Outcome::kSuccess
+                              ? std::string()
+                              : std::string(" (expected ") + ToString(c.outcome) + ")"));
   }
-  if (r.outcome == Outcome::kSuccess && c.last_goal_W && !r.trajectory.empty()) {
+  const bool success = r.outcome == Outcome::kSuccess && c.outcome == Outcome::kSuccess;
+  if (success && c.last_goal_W && !r.trajectory.empty()) {
     const double d = (r.trajectory.back().truth.p_W - *c.last_goal_W).norm();
     if (d > c.goal_radius_m) {
       v.failures.push_back("ended " + std::to_string(d) + " m from the goal (radius " +
@@ -63,7 +67,7 @@ Verdict Judge(const PassCriteria& c, const RunResult& r) {
     v.failures.push_back("minimum clearance " + std::to_string(r.min_clearance_m) + " m < " +
                          std::to_string(c.min_clearance_m) + " m");
   }
-  if (r.outcome == Outcome::kSuccess && r.time_to_goal_s > c.time_limit_s) {
+  if (success && r.time_to_goal_s > c.time_limit_s) {
     v.failures.push_back("time to goal " + std::to_string(r.time_to_goal_s) + " s > " +
                          std::to_string(c.time_limit_s) + " s");
   }

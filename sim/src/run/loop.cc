@@ -56,8 +56,11 @@ Eigen::Isometry3d PoseEstimate::Correct(const Eigen::Isometry3d& X_WS) const {
 
 Estimator::Estimator(const sensors::LocalizationConfig& localization,
                      const Eigen::Vector3d& rangefinder_direction_R,
-                     std::vector<sensors::PoseFault> faults, std::uint64_t seed)
-    : rangefinder_direction_R_(rangefinder_direction_R), faults_(std::move(faults)) {
+                     std::vector<sensors::PoseFault> faults, std::uint64_t seed,
+                     std::vector<sensors::OdometryZDrift> z_drift)
+    : rangefinder_direction_R_(rangefinder_direction_R),
+      faults_(std::move(faults)),
+      z_drift_(std::move(z_drift)) {
   if (localization.mode != sensors::LocalizationMode::kDrift) return;
   odometry_.emplace(localization, seed);
   if (localization.height_fusion) {
@@ -72,9 +75,13 @@ PoseEstimate Estimator::Estimate(double t_s, const Eigen::Isometry3d& X_WB,
                                  bool navigating) {
   PoseEstimate e;
   e.X_WB = X_WB;
-  if (odometry_) {
-    odometry_->AdvanceTo(t_s);
-    e.X_WB = odometry_->Estimate(X_WB);
+  if (drifts()) {
+    if (odometry_) {
+      odometry_->AdvanceTo(t_s);
+      e.X_WB = odometry_->Estimate(X_WB);
+    }
+    // Only when there is one: without, the estimate stays bit for bit the odometry's.
+    if (!z_drift_.empty()) e.X_WB.translation().z() += sensors::OdometryZDriftAt(z_drift_, t_s);
     if (height_fusion_) {
       std::optional<double> height_m;
       if (range_m && X_WR) {

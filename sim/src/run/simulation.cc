@@ -149,7 +149,7 @@ Simulation::Simulation(const SimulationConfig& config) : impl_(std::make_unique<
   Require(s.rangefinder_site >= 0, "rangefinder_site",
           "no site '" + config.rangefinder_site + "' in the world");
   s.estimator.emplace(config.localization, config.rangefinder.direction_R, config.faults.pose,
-                      config.seed);
+                      config.seed, config.faults.odometry_z_drift);
   SeedOmpl(static_cast<std::uint32_t>(config.seed));  // before any OMPL object exists
   NavigatorParams nav = config.navigator;
   nav.global.seed = static_cast<std::uint32_t>(config.seed);

@@ -1,5 +1,6 @@
 #include "dwa3d/sim/sensors/faults.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -62,9 +63,18 @@ ValidationReport LoopFaults::Validate() const {
       report.Error("pose." + std::to_string(i) + ".offset_W", "must be at most 100 m long");
     }
   }
+  CheckList(&report, "odometry_z_drift", odometry_z_drift);
   CheckList(&report, "rangefinder_stuck", rangefinder_stuck);
   CheckList(&report, "planner_overruns", planner_overruns);
   return report;
+}
+
+double OdometryZDriftAt(const std::vector<OdometryZDrift>& drifts, double t_s) {
+  double z_m = 0.0;
+  for (const OdometryZDrift& d : drifts) {
+    z_m += d.rate_mps * std::clamp(t_s - d.start_s, 0.0, d.end_s - d.start_s);
+  }
+  return z_m;
 }
 
 std::uint64_t StreamSeed(std::uint64_t seed, std::string_view name, double stamp_s) {

@@ -314,6 +314,7 @@ template <class V>
 void VisitLoopFaults(V& v, sensors::LoopFaults& f) {
   SerializedList(v, "lidar_frozen", &f.lidar_frozen);
   SerializedList(v, "pose", &f.pose);
+  SerializedList(v, "odometry_z_drift", &f.odometry_z_drift);
   SerializedList(v, "rangefinder_stuck", &f.rangefinder_stuck);
   SerializedList(v, "planner_overruns", &f.planner_overruns);
 }

@@ -411,6 +411,7 @@ run::SimulationConfig ToSimulationConfig(const Scenario& scenario,
 
 run::PassCriteria ToPassCriteria(const Scenario& scenario) {
   run::PassCriteria p;
+  p.outcome = scenario.criteria.outcome;
   p.goal_radius_m = scenario.criteria.goal_radius_m;
   if (!scenario.goals_W.empty()) p.last_goal_W = scenario.goals_W.back();
   p.no_collision = scenario.criteria.no_collision;

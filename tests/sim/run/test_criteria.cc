@@ -82,5 +82,29 @@ TEST(Judge, EachCriterionFailsOnItsOwn) {
   EXPECT_FALSE(Judge(missing, beside).pass);
 }
 
+// A scenario that reproduces a failure on purpose passes when the run ends so, and only then;
+// the goal radius and the time limit do not apply to it.
+TEST(Judge, AnExpectedFailureOutcomePassesOnlyWhenTheRunEndsSo) {
+  PassCriteria c;
+  c.outcome = Outcome::kStuck;
+  c.last_goal_W = Eigen::Vector3d(20, 0, 1);  // far from where the flight ends
+  c.time_limit_s = 1.0;
+  RunResult r = Flight([](double) { return 1.0; });
+  r.outcome = Outcome::kStuck;
+  r.time_to_goal_s = 5.0;
+  const Verdict v = Judge(c, r);
+  EXPECT_TRUE(v.pass) << (v.failures.empty() ? "" : v.failures.front());
+  r.contacts = 1;  // stuck, but after touching: still a failure
+  EXPECT_FALSE(Judge(c, r).pass);
+  r.contacts = 0;
+  for (Outcome other : {Outcome::kSuccess, Outcome::kCollision, Outcome::kTimeout}) {
+    r.outcome = other;
+    const Verdict w = Judge(c, r);
+    EXPECT_FALSE(w.pass);
+    ASSERT_FALSE(w.failures.empty());
+    EXPECT_NE(w.failures[0].find("(expected stuck)"), std::string::npos) << w.failures[0];
+  }
+}
+
 }  // namespace
 }  // namespace dwa3d::sim::run

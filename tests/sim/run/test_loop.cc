@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -123,6 +124,31 @@ TEST(Estimator, PoseFaultsWhileNavigatingOnly) {
   const PoseEstimate lost = e.Estimate(3.5, X_WB, std::nullopt, nullptr, true);
   EXPECT_TRUE(lost.X_WB.matrix().topRows<3>().array().isNaN().all());
   EXPECT_FALSE(e.Estimate(4.0, X_WB, std::nullopt, nullptr, true).corrects());  // over
+}
+
+// The odometry's z drift fault: rate times the time spent in its interval, kept after it; added
+// before the height fusion, which keeps only its weight's share of it.
+TEST(Estimator, OdometryZDriftAddsUpInItsIntervalAndTheFusionKeepsItsShare) {
+  const std::vector<sensors::OdometryZDrift> drift = {{2.0, 12.0, 0.1}};
+  const Eigen::Isometry3d X_WB = Pose(1, 2, 1.0, 0.4);
+  const Eigen::Isometry3d X_WR = Pose(1, 2, 0.95, 0.4);
+  sensors::LocalizationConfig fused;
+  fused.mode = sensors::LocalizationMode::kDrift;
+  fused.drift_xy_m_per_sqrt_s = fused.drift_z_m_per_sqrt_s = fused.drift_yaw_rad_per_sqrt_s = 0;
+  Estimator truth({}, Eigen::Vector3d(0, 0, -1), {}, 7, drift);
+  Estimator fusion(fused, Eigen::Vector3d(0, 0, -1), {}, 7, drift);
+  EXPECT_TRUE(truth.drifts());
+  for (int k = 0; k <= 200; ++k) {
+    const double t = 0.1 * k;
+    const double expected = 0.1 * std::clamp(t - 2.0, 0.0, 10.0);
+    const PoseEstimate a = truth.Estimate(t, X_WB, 0.95, &X_WR, true);
+    EXPECT_NEAR(a.X_WB.translation().z() - 1.0, expected, 1e-12) << t;
+    EXPECT_TRUE(a.X_WB.linear().isApprox(X_WB.linear()));
+    EXPECT_TRUE(a.Correct(X_WB).isApprox(a.X_WB, 1e-12));  // the sensors move with it
+    const PoseEstimate b = fusion.Estimate(t, X_WB, 0.95, &X_WR, true);
+    EXPECT_NEAR(b.X_WB.translation().z() - 1.0, fused.fusion_weight * expected, 1e-9) << t;
+  }
+  EXPECT_DOUBLE_EQ(sensors::OdometryZDriftAt({{0, 1, 0.5}, {0.5, 2, -1}}, 1.5), 0.5 - 1.0);
 }
 
 // The z error of the estimate over 60 s hovering at 1 m over a flat floor, with and without the

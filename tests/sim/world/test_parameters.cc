@@ -32,7 +32,7 @@ TEST(SimParameters, EachFieldOnceUnderANameThatCarriesItsUnit) {
   ExpectEachFieldOnceWithItsUnit(Scenario{}, 4, "Scenario");
   ExpectEachFieldOnceWithItsUnit(Arena{}, 5, "Arena");
   ExpectEachFieldOnceWithItsUnit(StartPose{}, 3, "StartPose");
-  ExpectEachFieldOnceWithItsUnit(Criteria{}, 4, "Criteria");
+  ExpectEachFieldOnceWithItsUnit(Criteria{}, 5, "Criteria");
   ExpectEachFieldOnceWithItsUnit(sensors::Os0Config{}, 5, "Os0Config");
   ExpectEachFieldOnceWithItsUnit(sensors::LidarFaults{}, 5, "LidarFaults");
   ExpectEachFieldOnceWithItsUnit(sensors::DustVolume{}, 3, "DustVolume");
@@ -42,6 +42,7 @@ TEST(SimParameters, EachFieldOnceUnderANameThatCarriesItsUnit) {
   ExpectEachFieldOnceWithItsUnit(sensors::LocalizationConfig{}, 6, "LocalizationConfig");
   ExpectEachFieldOnceWithItsUnit(sensors::LidarFrozen{}, 3, "LidarFrozen");
   ExpectEachFieldOnceWithItsUnit(sensors::PoseFault{}, 4, "PoseFault");
+  ExpectEachFieldOnceWithItsUnit(sensors::OdometryZDrift{}, 3, "OdometryZDrift");
   ExpectEachFieldOnceWithItsUnit(sensors::PlannerOverrun{}, 3, "PlannerOverrun");
   ExpectEachFieldOnceWithItsUnit(vehicle::WindConfig{}, 1, "WindConfig");
   ExpectEachFieldOnceWithItsUnit(vehicle::DiscreteGust{}, 4, "DiscreteGust");

@@ -71,7 +71,8 @@ wind:
   random: {enabled: true}
   region: {enabled: true, min_W: [-1, -2, 0], max_W: [1, 2, 3]}
 localization: {mode: drift, height_fusion: false, fusion_weight: 0.4}
-criteria: {goal_radius_m: 0.5, min_clearance_m: 0.1, time_limit_s: 80, avoidance: [{obstacle: p, side: under}]}
+faults: {odometry_z_drift: [{start_s: 3, end_s: 13, rate_mps: -0.1}]}
+criteria: {outcome: stuck, goal_radius_m: 0.5, min_clearance_m: 0.1, time_limit_s: 80, avoidance: [{obstacle: p, side: under}]}
 )";
 
 TEST(Scenario, WallScenariosMatchThePaper) {
@@ -182,6 +183,9 @@ TEST(Scenario, FullFileReadsEveryFeature) {
   EXPECT_DOUBLE_EQ(s.wind.region.max_W.z(), 3.0);
   EXPECT_EQ(s.localization.mode, LocalizationMode::kDrift);
   EXPECT_FALSE(s.localization.height_fusion);
+  ASSERT_EQ(s.faults.odometry_z_drift.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.faults.odometry_z_drift[0].rate_mps, -0.1);
+  EXPECT_EQ(s.criteria.outcome, run::Outcome::kStuck);
   ASSERT_EQ(s.criteria.avoidance.size(), 1u);
   EXPECT_EQ(s.criteria.avoidance[0].side, AvoidanceSide::kUnder);
   EXPECT_DOUBLE_EQ(s.initial_hover_s, 2.0);

@@ -17,7 +17,8 @@ enum class Avoidance { kNone, kOver, kUnder, kBeside, kThrough };
 const char* ToString(Avoidance a);
 
 struct PassCriteria {
-  double goal_radius_m = 0.3;  // the run must end this close to the last goal
+  Outcome outcome = Outcome::kSuccess;  // the run must end so; goal and time apply to a success
+  double goal_radius_m = 0.3;           // the run must end this close to the last goal
   std::optional<Eigen::Vector3d> last_goal_W;
   bool no_collision = true;
   double min_clearance_m = 0.0;

@@ -68,13 +68,15 @@ struct PoseEstimate {
 };
 
 // The estimator: ground truth, or the odometry emulator's drift with the paper's height fusion
-// from the downward rangefinder, and the pose faults of the scenario.
+// from the downward rangefinder, and the faults of the scenario: the odometry's z drift (added
+// before the fusion), then the pose faults.
 class Estimator {
  public:
   Estimator(const sensors::LocalizationConfig& localization,
             const Eigen::Vector3d& rangefinder_direction_R, std::vector<sensors::PoseFault> faults,
-            std::uint64_t seed);
-  bool drifts() const { return odometry_.has_value(); }
+            std::uint64_t seed, std::vector<sensors::OdometryZDrift> z_drift = {});
+  // The estimate may differ from the truth before navigating: odometry drift or a z drift fault.
+  bool drifts() const { return odometry_.has_value() || !z_drift_.empty(); }
   // The estimate at t_s (non-decreasing) for the true body pose X_WB. `range_m` is the
   // rangefinder's reading and X_WR its true pose (both unset before navigating); pose faults
   // apply only while navigating.
@@ -84,6 +86,7 @@ class Estimator {
  private:
   Eigen::Vector3d rangefinder_direction_R_;
   std::vector<sensors::PoseFault> faults_;
+  std::vector<sensors::OdometryZDrift> z_drift_;
   std::optional<sensors::OdometryEmulator> odometry_;
   std::optional<HeightFusion> height_fusion_;
 };

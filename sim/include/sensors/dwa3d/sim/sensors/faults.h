@@ -150,6 +150,24 @@ struct PoseFault {  // the navigator's pose estimate (and the sensor poses it se
         &offset_W);
   }
 };
+// The odometry's z (before the height fusion, when there is one) drifts at rate_mps during
+// [start_s, end_s), and keeps the error it reached after end_s: the paper's F-LOAM z drift
+// ("Localization": it read 2 m instead of 1 m). Several intervals add up.
+struct OdometryZDrift {
+  double start_s = 0.0;
+  double end_s = 0.0;
+  double rate_mps = 0.0;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    SerializeInterval(a, &start_s, &end_s);
+    a->Visit(
+        ParamInfo{"rate_mps", "m/s", "the z error's rate (positive: reads too high)", -1.0, 1.0},
+        &rate_mps);
+  }
+};
+// The z error (m) the intervals have accumulated by t_s: rate times the part of [start_s, end_s)
+// before t_s, summed in list order.
+double OdometryZDriftAt(const std::vector<OdometryZDrift>& drifts, double t_s);
 // A navigator cycle started inside overruns: its command reaches the drone late_cycles periods
 // late (the previous command is held meanwhile), and the late_cycles - 1 cycles between are
 // skipped (their LiDAR frames dropped); the next cycle starts when the late command arrives.
@@ -165,10 +183,11 @@ struct PlannerOverrun {
   }
 };
 // The lists are read element by element with their elements' Serialize, under the keys
-// lidar_frozen, pose, rangefinder_stuck and planner_overruns.
+// lidar_frozen, pose, odometry_z_drift, rangefinder_stuck and planner_overruns.
 struct LoopFaults {
   std::vector<LidarFrozen> lidar_frozen;
   std::vector<PoseFault> pose;
+  std::vector<OdometryZDrift> odometry_z_drift;
   std::vector<TimeInterval> rangefinder_stuck;  // each reading repeats the last one before
   std::vector<PlannerOverrun> planner_overruns;
 

@@ -371,6 +371,9 @@ struct ExpectedAvoidance {
 };
 
 struct Criteria {
+  // The outcome the run must end with: success, or a failure the scenario reproduces on purpose
+  // (stuck: a blocked door). The goal radius and the time limit apply to a success only.
+  run::Outcome outcome = run::Outcome::kSuccess;
   double goal_radius_m = 0.3;  // final goal reached within this distance
   bool no_collision = true;
   double min_clearance_m = 0.0;  // true clearance must stay >= this
@@ -380,6 +383,10 @@ struct Criteria {
   // The scalar fields once (param_info.h): `criteria`; the reader adds the avoidance list.
   template <class Archive>
   void Serialize(Archive* a) {
+    a->Visit(ParamInfo{"outcome", "",
+                       "the outcome the run must end with (not success: a failure reproduced "
+                       "on purpose)"},
+             &outcome);
     a->Visit(ParamInfo{"goal_radius_m", "m", "the last goal counts as reached within this", 0.0,
                        kInf, true},
              &goal_radius_m);
@@ -497,6 +504,11 @@ template <>
 struct EnumValues<sim::run::Avoidance> {
   using T = sim::run::Avoidance;
   static constexpr T kAll[] = {T::kNone, T::kOver, T::kUnder, T::kBeside, T::kThrough};
+};
+template <>
+struct EnumValues<sim::run::Outcome> {  // as an expected outcome: every one but error
+  using T = sim::run::Outcome;
+  static constexpr T kAll[] = {T::kSuccess, T::kCollision, T::kTimeout, T::kStuck, T::kDiverged};
 };
 template <>
 struct EnumValues<sim::world::DoorSide> {
