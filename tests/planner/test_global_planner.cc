@@ -132,6 +132,27 @@ TEST(GlobalPlanner, APlanDoesNotDependOnEarlierPlansInTheProcess) {
   }
 }
 
+// RRT* ends within goal_tolerance_m of the goal; the path ends at the goal itself, and that end
+// state is replaced, not kept as a waypoint a few centimetres before the goal. A drone flying at
+// 0.3 m/s turns on a 0.38 m circle and orbited such a waypoint (3.6 cm before the goal, seed 5 of
+// the moving-obstacle scenes) without ever coming within the navigator's 0.3 m of it.
+TEST(GlobalPlanner, NoWaypointWithinTheGoalToleranceBeforeTheGoal) {
+  for (GlobalVariant v : {GlobalVariant::kRrtStar, GlobalVariant::kRrtStarSizeAware}) {
+    for (std::uint32_t seed = 1; seed <= 10; ++seed) {  // size-aware seed 9 kept one
+      auto [c, map] = Load("wall.json", v);
+      c.planner.seed = seed;
+      const GlobalPath path = MakeGlobalPlanner(c.planner)->Plan(map, c.start_W, c.goal_W);
+      ASSERT_TRUE(path.ok()) << path.reason;
+      ExpectEndpoints(path, c);
+      const auto& w = path.waypoints_W;
+      for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+        EXPECT_GT((w[i] - c.goal_W).norm(), c.planner.goal_tolerance_m)
+            << ToString(v) << " seed " << seed << " waypoint " << i << " of " << w.size();
+      }
+    }
+  }
+}
+
 TEST(GlobalPlanner, SizeAwareKeepsSafetyDistanceAlongEverySegment) {
   for (const char* name : {"wall.json", "narrow_gap.json", "narrow_gaps.json"}) {
     for (std::uint32_t seed : {1u, 2u, 3u}) {

@@ -118,7 +118,7 @@ TEST(ScenarioResults, EveryRunHasItsFilesAndConsistentClearanceTimes) {
 
 // The faults family (scenarios/faults/*.yaml, docs/hardening.md "Faults"): trajectory.csv rows.
 struct Row {
-  double t, speed_xy, cmd_vx, cmd_vz, cmd_wz, est_x;
+  double t, speed_xy, cmd_vx, cmd_vz, cmd_wz, est_x, x, z, est_z;
   std::string state;
   bool Hover() const { return cmd_vx == 0.0 && cmd_vz == 0.0 && cmd_wz == 0.0; }
 };
@@ -135,7 +135,7 @@ std::vector<Row> Trajectory(const std::string& name) {
   };
   const std::size_t t = column("t"), vx = column("vx"), vy = column("vy"), cvx = column("cmd_vx"),
                     cvz = column("cmd_vz"), cwz = column("cmd_wz"), ex = column("est_x"),
-                    st = column("state");
+                    st = column("state"), x = column("x"), z = column("z"), ez = column("est_z");
   EXPECT_LT(st, header.size()) << name;
   std::vector<Row> rows;
   while (std::getline(in, line)) {
@@ -147,11 +147,13 @@ std::vector<Row> Trajectory(const std::string& name) {
     }
     rows.push_back({std::stod(f[t]), std::hypot(std::stod(f[vx]), std::stod(f[vy])),
                     std::stod(f[cvx]), std::stod(f[cvz]), std::stod(f[cwz]), std::stod(f[ex]),
-                    f[st]});
+                    std::stod(f[x]), std::stod(f[z]), std::stod(f[ez]), f[st]});
   }
   return rows;
 }
 
+// Every fault flight but door_drift_no_fusion, which reproduces the paper's drift failure on
+// purpose (criteria.outcome: stuck; its own test below).
 TEST(Faults, EveryFaultFlightReachesTheGoalUntouchedOnFiniteCommands) {
   int seen = 0;
   for (const auto& f :
@@ -160,7 +162,8 @@ TEST(Faults, EveryFaultFlightReachesTheGoalUntouchedOnFiniteCommands) {
     const std::string name = "faults/" + f.path().stem().string();
     SCOPED_TRACE(name);
     const nlohmann::json s = Summary(name);
-    EXPECT_EQ(s["outcome"], "success");
+    EXPECT_EQ(s["verdict"], "pass");
+    EXPECT_EQ(s["outcome"], name == "faults/door_drift_no_fusion" ? "stuck" : "success");
     EXPECT_EQ(s["contacts"], 0);
     EXPECT_EQ(s["plans_ended_by_time_limit"], 0);
     const std::vector<Row> rows = Trajectory(name);
@@ -171,7 +174,7 @@ TEST(Faults, EveryFaultFlightReachesTheGoalUntouchedOnFiniteCommands) {
     }
     ++seen;
   }
-  EXPECT_GE(seen, 7);
+  EXPECT_GE(seen, 9);
 }
 
 // Frames stop (outage) or repeat (frozen) over [8, 10) s, beside the wall: after the 0.5 s scan
@@ -243,6 +246,27 @@ TEST(Faults, OverrunningCyclesHoldEachCommandForTwoPeriods) {
   EXPECT_GE(inside, 25);
   EXPECT_GT(changes, 3);
   EXPECT_LE(changes, inside / 2 + 1);
+}
+
+// The paper's drift experiment (odometry z 1 m too high by t = 12 s; the door at x = 5 m).
+// Without the fusion the drone sinks with its estimate onto the floor it maps 1 m too high, passes
+// the door (it does not stay shut here: docs/decisions.md "The blocked door") and is stuck above
+// the goal; with the fusion only w = 0.3 of the drift stays and it arrives.
+TEST(Faults, DoorDriftWithoutTheFusionEndsOneMetreOffAndWithItAThirdOfThat) {
+  const std::vector<Row> off = Trajectory("faults/door_drift_no_fusion");
+  const std::vector<Row> on = Trajectory("faults/door_drift_fusion");
+  ASSERT_FALSE(off.empty());
+  ASSERT_FALSE(on.empty());
+  double max_x = 0.0, min_z = 10.0;
+  for (const Row& r : off) {
+    max_x = std::max(max_x, r.x);
+    if (r.t > 20.0) min_z = std::min(min_z, r.z);
+  }
+  EXPECT_GT(max_x, 6.0);  // through the door
+  EXPECT_GT(min_z, 0.5);  // held up by the floor it maps too high, not on the true floor
+  EXPECT_NEAR(off.back().est_z - off.back().z, 1.0, 0.15);
+  EXPECT_NEAR(on.back().est_z - on.back().z, 0.3, 0.1);
+  EXPECT_EQ(Summary("faults/door_drift_fusion")["outcome"], "success");
 }
 
 }  // namespace

@@ -442,9 +442,16 @@ class RrtStarPlanner final : public GlobalPlanner {
     for (std::size_t i = 0; i < geometric->getStateCount(); ++i) {
       path.waypoints_W.push_back(ToEigen(geometric->getState(i)));
     }
-    // RRT* ends within goal_tolerance_m of the goal; end exactly there when that step is valid.
-    if (path.waypoints_W.back() != goal_W && validity.motion(path.waypoints_W.back(), goal_W)) {
-      path.waypoints_W.push_back(goal_W);
+    // RRT* ends within goal_tolerance_m of the goal; end exactly there. The goal replaces that
+    // end state when the step to it from the vertex before is valid: a waypoint centimetres
+    // before the goal is one the drone can orbit without coming within acceptance_radius_m.
+    auto& w = path.waypoints_W;
+    if (w.back() != goal_W) {
+      if (w.size() >= 2 && validity.motion(w[w.size() - 2], goal_W)) {
+        w.back() = goal_W;
+      } else if (validity.motion(w.back(), goal_W)) {
+        w.push_back(goal_W);
+      }
     }
     Finish(std::move(path.waypoints_W), params_, &path);
     return path;
