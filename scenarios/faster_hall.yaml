@@ -5,6 +5,14 @@
 # F-LOAM. The paper's DWA-3D rows: 49 s, 12.5 m, 0.26 m/s and 50 s, 12.7 m, 0.25 m/s.
 # The hall: 14 x 5 x 4 m. Cylinders: radius 0.2 m, 2.5 m tall. Fallen pipe: radius 0.5 m on the
 # floor (its top at the flight height, 1 m). High pipe: radius 0.15 m, its bottom 1.35 m up.
+# The global plan is recomputed when the path ahead becomes invalid, as in
+# faster_six_cylinders.yaml (the paper's architecture, "frequent recomputations in partially
+# observed ... environments"): planned once from the start, the path crossed the fallen pipe at
+# 1.3-1.4 m, planned before its top was seen, and the drone wandered across the hall looking for
+# a way at that height, then halted 18 s under the high pipe (docs/decisions.md "The FASTER
+# scenes"). r_search is the Table's 1.5 m (1 m: 3 of 5 seeds arrive).
+# Seeds 1-5 at 3bbdcc8: 4 arrive in 54.0-64.4 s over 14.4-17.1 m at 0.23-0.26 m/s; seed 2 is
+# stuck (a local minimum before cyl_3 and cyl_4 on a straight path to the goal).
 name: faster_hall
 description: FASTER comparison scene 2, an 11 m hall with cylinders, a fallen pipe to fly over and a pipe to fly under (lateral preset, size-aware RRT*, drifting odometry with height fusion)
 seed: 1
@@ -23,7 +31,7 @@ start: {pos_W: [0, 0, 1], yaw_rad: 0}
 mission: {goal_W: [12, 0, 1]}
 planner:
   global: {variant: rrt_star_size_aware, max_iterations: 3000, k_height: 5.0}
-  replan: never
+  replan: when_invalid
 dwa: {preset: lateral}
 localization: {mode: drift, height_fusion: true}
 criteria:
