@@ -419,6 +419,12 @@ def cell(kind, values, paper):
     return ours, f"{ratio:.2f}", "within 20 %" if 0.8 <= ratio <= 1.2 else "off"
 
 
+def anchor(title):
+    """GitHub's anchor of a Markdown heading."""
+    keep = "".join(c for c in title.lower() if c.isalnum() or c in " -_")
+    return keep.replace(" ", "-")
+
+
 def report(runs, versions, command):
     lines = [
         "# Fidelity: the paper's experiments here",
@@ -437,6 +443,33 @@ def report(runs, versions, command):
     if versions:
         lines += ["Program version: " + ", ".join(versions) + ".", ""]
     tally = {"within 20 %": 0, "off": 0, "holds": 0, "partly": 0, "fails": 0}
+    lines += ["## Summary", "",
+              "| experiment | default: arrived | figures within 20 % | claims hold | as published: "
+              "arrived | figures within 20 % | claims hold |", "|---|---|---|---|---|---|---|"]
+    for e in EXPERIMENTS:
+        row = [f"[{e['title']}](#{anchor(e['title'])})"]
+        for published in (False, True):
+            sel = select(runs, e["scenario"], published, e.get("r_search"))
+            numbers = claims = within = hold = 0
+            for fig in e["figures"]:
+                fid, _, _, paper, measure, kind = fig[:6]
+                if kind not in ("number", "claim") or fid == "outcome":
+                    continue
+                verdict = cell(kind, [measure(r) for r in sel], paper)[2]
+                if kind == "number":
+                    numbers += 1
+                    within += verdict == "within 20 %"
+                else:
+                    claims += 1
+                    hold += verdict == "holds"
+            arrived = sum(1 for r in sel if r.outcome == "success")
+            if not sel:
+                row += ["not flown", "-", "-"]
+                continue
+            row += [f"{arrived} of {len(sel)}", f"{within} of {numbers}" if numbers else "-",
+                    f"{hold} of {claims}" if claims else "-"]
+        lines.append("| " + " | ".join(row) + " |")
+    lines.append("")
     for e in EXPERIMENTS:
         lines += [f"## {e['title']}", "", f"Paper: \"{e['section']}\". Scenario "
                   f"`scenarios/{e['scenario']}.yaml`" +
