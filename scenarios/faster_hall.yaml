@@ -11,8 +11,8 @@
 # 1.3-1.4 m, planned before its top was seen, and the drone wandered across the hall looking for
 # a way at that height, then halted 18 s under the high pipe (docs/decisions.md "The FASTER
 # scenes"). r_search is the Table's 1.5 m (1 m: 3 of 5 seeds arrive).
-# Seeds 1-5 at 3bbdcc8: 4 arrive in 54.0-64.4 s over 14.4-17.1 m at 0.23-0.26 m/s; seed 2 is
-# stuck (a local minimum before cyl_3 and cyl_4 on a straight path to the goal).
+# Seeds 1-5: all arrive in 54.9-68.0 s over 14.7-18.9 m at 0.23-0.26 m/s (seed 5 over the high
+# pipe, not under it).
 name: faster_hall
 description: FASTER comparison scene 2, an 11 m hall with cylinders, a fallen pipe to fly over and a pipe to fly under (lateral preset, size-aware RRT*, drifting odometry with height fusion)
 seed: 1

@@ -166,6 +166,29 @@ TEST(GlobalPlanner, SizeAwareKeepsSafetyDistanceAlongEverySegment) {
   }
 }
 
+// A start closer to an obstacle than the safety distance (a drone replanning mid-flight) is valid,
+// and a motion leaving it is relaxed to line of sight for its first safety_distance_m only: the
+// rest keeps the safety sphere, in plans and in validity checks (whose start is the path's first
+// waypoint). Relaxing the whole motion let faster_hall seed 2 fly a straight path 0.41 m from a
+// column with a 0.5 m safety distance.
+TEST(GlobalPlanner, OnlyTheFirstSafetyDistanceLeavingACloseStartIsRelaxed) {
+  auto [c, map] = Load("wall.json", GlobalVariant::kRrtStarSizeAware);  // safety 0.3 m
+  const Eigen::Vector3d close(-0.4, 0.0, 0.5);  // 0.2 m from the wall's face at x = -0.2
+  const auto planner = MakeGlobalPlanner(c.planner);
+  EXPECT_FALSE(planner->PathValid(map, {close, Eigen::Vector3d(-0.4, 1.5, 0.5)}))
+      << "along the wall at 0.2 m";
+  EXPECT_TRUE(planner->PathValid(map, {close, Eigen::Vector3d(-1.5, 0.0, 0.5)})) << "away from it";
+  const GlobalPath path = planner->Plan(map, close, c.goal_W);
+  ASSERT_TRUE(path.ok()) << path.reason;
+  const std::vector<Eigen::Vector3d> occupied = OccupiedCentres(map);
+  ForEachSample(path.waypoints_W, [&](const Eigen::Vector3d& p) {
+    if ((p - close).norm() < c.planner.safety_distance_m) return;
+    double clearance = 1e9;
+    for (const auto& o : occupied) clearance = std::min(clearance, (p - o).norm());
+    EXPECT_GE(clearance, c.planner.safety_distance_m) << p.transpose();
+  });
+}
+
 TEST(GlobalPlanner, SizeAwareNeverCrossesAGapNarrowerThanTwiceTheSafetyDistance) {
   // The slot at y in [-0.2, 0.2] is 0.4 m wide < 2 x 0.3 m; the other opening is 1.2 m wide.
   int not_aware_through_slot = 0;

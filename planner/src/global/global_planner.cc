@@ -152,8 +152,11 @@ void CheckEndpoint(const GlobalPlannerParams& p, const Eigen::Vector3d& x, const
 // The validity rules of both RRT* variants, on one grid.
 //
 // A drone replanning mid-flight may be closer to an obstacle than safety_distance_m (DWA-3D only
-// keeps R_drone). Such a start, when free, is valid, and motions leaving it need line of sight
-// only; every other state and motion keeps the full safety sphere.
+// keeps R_drone). Such a start, when free, is valid, and a motion leaving it needs line of sight
+// only for its first safety_distance_m; every other state and motion, and the rest of that one,
+// keep the full safety sphere. (Relaxing the whole motion let a replanned path run straight to
+// the goal 0.41 m from a column, and the validity checks that start from that path's first
+// waypoint kept it: faster_hall seed 2.)
 struct Validity {
   const internal::ClearanceGrid& grid;
   bool size_aware;
@@ -171,8 +174,14 @@ struct Validity {
     return grid.SphereClear(p, radius_m);
   }
   bool motion(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-    if (!size_aware || IsRelaxed(a) || IsRelaxed(b)) return grid.LineOfSight(a, b);
-    return grid.SweptSphereClear(a, b, radius_m);
+    if (!size_aware) return grid.LineOfSight(a, b);
+    if (!IsRelaxed(a) && !IsRelaxed(b)) return grid.SweptSphereClear(a, b, radius_m);
+    const Eigen::Vector3d& s = IsRelaxed(a) ? a : b;
+    const Eigen::Vector3d& o = IsRelaxed(a) ? b : a;
+    const double length_m = (o - s).norm();
+    if (length_m <= radius_m) return grid.LineOfSight(s, o);
+    const Eigen::Vector3d m = s + (o - s) * (radius_m / length_m);
+    return grid.LineOfSight(s, m) && grid.SweptSphereClear(m, o, radius_m);
   }
 };
 
