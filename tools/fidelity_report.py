@@ -23,8 +23,44 @@ import sys
 import tempfile
 
 # Why a figure is off, where the cause is known (measured; docs/decisions.md has the story).
-# Keyed by (experiment id, figure id, mode); mode is "default" or "as_published".
-REASONS = {}
+# Keyed by (experiment id, figure id, mode); mode is "default" or "as_published". Shown only
+# where the verdict is off, partly or fails.
+WINDOW = ("stuck before the wall (no progress for 30 s). The cause is the dynamic window over T = "
+          "0.1 s (ours; docs/decisions.md \"Dynamic window horizon\"): with the paper's Delta t, "
+          "`dwa3d-sim run scenarios/wall_lateral.yaml --set dwa.r_search_m=1.0 --set "
+          "dwa.window_horizon_s=1.0`, it passes beside the wall and arrives in 17.4 s, as it does "
+          "as published.")
+FINAL_APPROACH = ("it hovers about 0.5 m above the goal: as printed, the 1.5 m beam reaches the "
+                  "arena's wall 1 m behind the goal and the vertical preset climbs away from it. "
+                  "Our final approach (`planner.goal_horizon`, docs/decisions.md \"Final "
+                  "approach\") ends the beam at the goal; the default with `--set "
+                  "planner.goal_horizon=false` is stuck the same way.")
+ORBIT = ("it orbits the goal on its 0.38 m turning circle (0.3 m/s, 0.79 rad/s) without coming "
+         "within 0.3 m of it: nothing in G slows it near the goal. Our final approach "
+         "(`planner.goal_horizon`, docs/decisions.md \"Final approach\") does; the default with "
+         "`--set planner.goal_horizon=false` also orbits (`rings_pass_through`: 36.7 s after "
+         "orbiting; `moving_obstacle_stop`: stuck).")
+CLOCK = ("our scene puts the hidden column 2.35 m after the start, and the dodge comes 4 s into "
+         "navigation; in the paper's 6 x 6 m arena, at the speeds it plots (up to 0.4 m/s after "
+         "the dodge), 21 s of flight before it would be over 8 m, so the paper's clock "
+         "presumably starts before navigation (take-off). Not comparable as a time.")
+NARROW_AS_PUBLISHED = ("as printed, V_d spans V_s over Delta t and there is no swept body: the "
+                       "drone flies faster and turns its side into the columns (docs/decisions.md "
+                       "\"Over 50 seeds\": 41 of 50 collide).")
+REASONS = {
+    ("wall_lateral@1.0", "outcome", "default"): WINDOW,
+    ("wall_lateral@1.0", "side.wall", "default"): WINDOW,
+    ("narrow_gaps", "right_turn_t", "default"): CLOCK,
+    ("narrow_gaps", "right_turn_t", "as_published"): CLOCK,
+    ("narrow_gaps", "outcome", "as_published"): NARROW_AS_PUBLISHED,
+    ("narrow_gaps", "max_vx_after", "default"): (
+        "after the gaps ours accelerates to v_max_x (0.75 m/s) in the open; why the paper's stayed "
+        "at 0.4 m/s is not known (its plot is the velocity the vehicle flew)."),
+}
+for _wall in ("wall_vertical", "wall_vertical_rrt_star", "wall_vertical_rrt_star_size_aware"):
+    REASONS[(_wall + "@1.5", "outcome", "as_published")] = FINAL_APPROACH
+for _scene in ("rings_pass_through", "moving_obstacle_stop", "moving_obstacle_continue"):
+    REASONS[(_scene, "outcome", "as_published")] = ORBIT
 
 
 def read_json(path):
