@@ -40,8 +40,8 @@ ORBIT = ("it orbits the goal on its 0.38 m turning circle (0.3 m/s, 0.79 rad/s) 
          "(`planner.goal_horizon`, docs/decisions.md \"Final approach\") does; the default with "
          "`--set planner.goal_horizon=false` also orbits (`rings_pass_through`: 36.7 s after "
          "orbiting; `moving_obstacle_stop`: stuck).")
-CLOCK = ("our scene puts the hidden column 2.35 m after the start, and the dodge comes 4 s into "
-         "navigation; in the paper's 6 x 6 m arena, at the speeds it plots (up to 0.4 m/s after "
+CLOCK = ("our scene puts the hidden column 2.35 m after the start, and the dodge comes a few "
+         "seconds into navigation; in the paper's 6 x 6 m arena, at the speeds it plots (up to 0.4 m/s after "
          "the dodge), 21 s of flight before it would be over 8 m, so the paper's clock "
          "presumably starts before navigation (take-off). Not comparable as a time.")
 NARROW_AS_PUBLISHED = ("as printed, V_d spans V_s over Delta t and there is no swept body: the "
@@ -57,6 +57,11 @@ REASONS = {
         "after the gaps ours accelerates to v_max_x (0.75 m/s) in the open; why the paper's stayed "
         "at 0.4 m/s is not known (its plot is the velocity the vehicle flew)."),
 }
+REASONS[("warehouse", "outcome", "default")] = (
+    "two seeds stuck, measured at 0e2c7c2 and not yet explained: seed 4 hovers at x = 8.0 m "
+    "before the 1.3 m gap in the shelving (r_search 1.5 m; compare the six cylinders with 1.5 m); "
+    "seed 5 flies to and fro along the stack at 1.87 m, 0.57 m over its top, for 45 s without "
+    "crossing it.")
 for _wall in ("wall_vertical", "wall_vertical_rrt_star", "wall_vertical_rrt_star_size_aware"):
     REASONS[(_wall + "@1.5", "outcome", "as_published")] = FINAL_APPROACH
 for _scene in ("rings_pass_through", "moving_obstacle_stop", "moving_obstacle_continue"):
@@ -165,9 +170,17 @@ def onset_x(run):
     return None
 
 
+HIDDEN_X_M = -0.05  # narrow_gaps.yaml: the hidden column's x
+
+
+def near_hidden(rows):
+    return [r for r in rows if abs(r["x"] - HIDDEN_X_M) <= 1.0]
+
+
 def hardest_right_turn_t(run):
-    """Time of the strongest right rotation (most negative measured yaw rate)."""
-    rows = run.trajectory()
+    """Time of the strongest right rotation (most negative measured yaw rate) while within 1 m
+    (in x) of the hidden column: the dodge the paper describes."""
+    rows = near_hidden(run.trajectory())
     return min(rows, key=lambda r: r["wz"])["t"] if rows else None
 
 
@@ -330,7 +343,7 @@ EXPERIMENTS += [
     {"id": "narrow_gaps", "title": "Narrow gaps (v_max_x 0.75 m/s)", "scenario": "narrow_gaps",
      "section": NG, "figures": [
          outcome_figure(),
-         ("right_turn_t", "time of the strongest right rotation (s)",
+         ("right_turn_t", "time of the strongest right rotation near the hidden column (s)",
           "\"a strong right rotation coupled with a deceleration around t ~ 21s\"", 21.0,
           hardest_right_turn_t, "number"),
          ("right_turn_slows", "slows down at that rotation",

@@ -68,7 +68,7 @@ def make_sweep():
         for k in range(0, 400):
             t = 1.0 + 0.1 * k
             nav_t = t - 1.0
-            rows.append({"t": t, "x": 0.01 * k, "wz": -0.8 if abs(nav_t - 21.0) < 1e-9 else 0.0,
+            rows.append({"t": t, "x": -2.0 + 0.01 * k, "wz": -0.8 if abs(nav_t - 21.0) < 1e-9 else 0.0,
                          "vx": 0.2 if 21.0 <= nav_t <= 22.0 else (0.5 if nav_t < 21.0 else 0.42)})
         write_run(sweep, i, "narrow_gaps", seed, False,
                   {"outcome": "success", "time_to_goal_s": 39.0, "contacts": 0,
@@ -134,7 +134,8 @@ class FidelityReport(unittest.TestCase):
                                                                           "partly"])
         self.assertEqual(row(self.text, "Moving obstacle that keeps", "passes behind the robot")[2],
                          "4 of 5 runs")
-        r = row(self.text, "Narrow gaps", "time of the strongest right rotation (s)")
+        r = row(self.text, "Narrow gaps",
+                "time of the strongest right rotation near the hidden column (s)")
         self.assertEqual(r[2:5], ["21 [21, 21]", "1.00", "within 20 %"])
         self.assertEqual(row(self.text, "Narrow gaps", "slows down at that rotation")[4], "holds")
         self.assertEqual(row(self.text, "Narrow gaps", "highest v_x after it (m/s)")[2],
