@@ -4,7 +4,7 @@
 # RUNS_DIR (default runs/fidelity) and writes docs/fidelity.md with tools/fidelity_report.py.
 # Resumable: a second call finishes what a killed one left (dwa3d-sim sweep --resume).
 # DWA3D_SIM (default build/bin/dwa3d-sim) and JOBS (default 2) choose the program and the
-# parallelism. About 45 min with JOBS=2 on a 2-core machine.
+# parallelism. About 60 min with JOBS=2 on a 2-core machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs="${1:-runs/fidelity}"

@@ -62,6 +62,16 @@ REASONS[("warehouse", "outcome", "default")] = (
     "before the 1.3 m gap in the shelving (r_search 1.5 m; compare the six cylinders with 1.5 m); "
     "seed 5 flies to and fro along the stack at 1.87 m, 0.57 m over its top, for 45 s without "
     "crossing it.")
+REASONS[("gallery", "room_in_t", "default")] = REASONS[("gallery", "room_in_t", "as_published")] = (
+    "the paper's 50 s is when the inspection starts, not the entry: it turns at about 35 s and "
+    "\"accelerates to cross the door\"; ours enters 3 s after its turn, and leaves within 20 %.")
+REASONS[("faster_six_cylinders", "speed", "default")] = (
+    "ours flies at v_max_x (0.3 m/s) nearly throughout (its distance over its time); why the "
+    "paper's averaged 0.21-0.25 m/s with the same v_max_x is not known.")
+REASONS[("faster_hall", "time", "default")] = REASONS[("faster_hall", "distance", "default")] = (
+    "docs/decisions.md \"The FASTER scenes\" measures where the first version's 84 s went and "
+    "fixes what was ours; what is left over the paper's (longer paths round the cylinders, seed "
+    "4's 18.9 m) is not yet broken down.")
 for _wall in ("wall_vertical", "wall_vertical_rrt_star", "wall_vertical_rrt_star_size_aware"):
     REASONS[(_wall + "@1.5", "outcome", "as_published")] = FINAL_APPROACH
 for _scene in ("rings_pass_through", "moving_obstacle_stop", "moving_obstacle_continue"):
@@ -482,11 +492,12 @@ def report(runs, versions, command):
         "",
         "Each experiment flies 5 seeds in two modes: **default** (this testbed's DWA-3D) and **as "
         "published** (`dwa.as_published: true`, the paper's algorithm as printed; "
-        "docs/planner.md). Ours: the median over the seeds [least, greatest]; a number counts "
+        "docs/decisions.md \"DWA-3D as printed\"). Ours: the median over the seeds [least, greatest]; a number counts "
         "the successful runs only where it needs the goal reached. Ratio: our median over the "
         "paper's figure; within 20 % or off. Claims: in how many runs the paper's statement "
         "holds. Times are from the start of navigation. Where a figure is off, the reason "
-        "follows the table when it is known; otherwise it is not yet explained.",
+        "follows the table when it is known; otherwise it is not yet explained. The wall scenes "
+        "have no sensor noise: with the naive planner their 5 seeds fly one flight.",
         "",
     ]
     if versions:
@@ -560,6 +571,11 @@ def report(runs, versions, command):
     return "\n".join(lines)
 
 
+def order(a, b):
+    """Whether a lies past b by more than a voxel's tenth (1 cm): yes, the same, or no."""
+    return "yes" if a > b + 0.01 else ("the same" if abs(a - b) <= 0.01 else "no")
+
+
 def wall_orderings(runs):
     """The paper's two orderings of where the avoidance starts, checked per mode on medians."""
     out = []
@@ -575,13 +591,13 @@ def wall_orderings(runs):
             naive = f"wall_{side}"
             a, b = med(naive, "1.0", published), med(naive, "1.5", published)
             if a is not None and b is not None:
-                later.append(f"{naive} {fmt(a)} vs {fmt(b)}: {'yes' if a > b else 'no'}")
+                later.append(f"{naive} {fmt(a)} vs {fmt(b)}: {order(a, b)}")
             for planner in ("rrt_star", "rrt_star_size_aware"):
                 for rs in ("1.0", "1.5"):
                     p, n = med(f"{naive}_{planner}", rs, published), med(naive, rs, published)
                     if p is not None and n is not None:
                         earlier.append(f"{naive}_{planner} r {rs}: {fmt(p)} vs {fmt(n)}: "
-                                       f"{'yes' if p < n else 'no'}")
+                                       f"{order(n, p)}")
         out += [f"- {mode}: with r_search 1 m the naive flight reacts later (larger x) than with "
                 "1.5 m: " + ("; ".join(later) or "not flown") + ".",
                 f"- {mode}: with a global planner the avoidance starts earlier (smaller x) than "
