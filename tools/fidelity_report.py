@@ -41,9 +41,9 @@ ORBIT = ("it orbits the goal on its 0.38 m turning circle (0.3 m/s, 0.79 rad/s) 
          "`--set planner.goal_horizon=false` also orbits (`rings_pass_through`: 36.7 s after "
          "orbiting; `moving_obstacle_stop`: stuck).")
 CLOCK = ("our scene puts the hidden column 2.35 m after the start, and the dodge comes a few "
-         "seconds into navigation; in the paper's 6 x 6 m arena, at the speeds it plots (up to 0.4 m/s after "
-         "the dodge), 21 s of flight before it would be over 8 m, so the paper's clock "
-         "presumably starts before navigation (take-off). Not comparable as a time.")
+         "seconds into navigation; in the paper's 6 x 6 m arena, at the speeds it plots "
+         "(up to 0.4 m/s after the dodge), 21 s of flight before it would be over 8 m, so the "
+         "paper's clock presumably starts before navigation (take-off). Not comparable as a time.")
 NARROW_AS_PUBLISHED = ("as printed, V_d spans V_s over Delta t and there is no swept body: the "
                        "drone flies faster and turns its side into the columns (docs/decisions.md "
                        "\"Over 50 seeds\": 41 of 50 collide).")
@@ -492,42 +492,52 @@ def report(runs, versions, command):
         "",
         "Each experiment flies 5 seeds in two modes: **default** (this testbed's DWA-3D) and **as "
         "published** (`dwa.as_published: true`, the paper's algorithm as printed; "
-        "docs/decisions.md \"DWA-3D as printed\"). Ours: the median over the seeds [least, greatest]; a number counts "
-        "the successful runs only where it needs the goal reached. Ratio: our median over the "
-        "paper's figure; within 20 % or off. Claims: in how many runs the paper's statement "
-        "holds. Times are from the start of navigation. Where a figure is off, the reason "
-        "follows the table when it is known; otherwise it is not yet explained. The wall scenes "
+        "docs/decisions.md \"DWA-3D as printed\"). Ours: the median over the seeds [least, "
+        "greatest]; a number counts the successful runs only where it needs the goal reached. "
+        "Ratio: our median over the paper's figure; within 20 % or off. Claims: in how many "
+        "runs the paper's statement holds. Times are from the start of navigation. Where a "
+        "figure is off, the reason follows the table when it is known; otherwise it is not yet "
+        "explained. The wall scenes "
         "have no sensor noise: with the naive planner their 5 seeds fly one flight.",
         "",
     ]
     if versions:
         lines += ["Program version: " + ", ".join(versions) + ".", ""]
+    modes = (("default", False), ("as_published", True))
+    # Every cell once, (experiment, figure, mode) -> (kind, (ours, ratio, verdict)); and the runs
+    # of each experiment and mode.
+    cells, chosen = {}, {}
+    for e in EXPERIMENTS:
+        for mode, published in modes:
+            sel = select(runs, e["scenario"], published, e.get("r_search"))
+            chosen[(e["id"], mode)] = sel
+            for fig in e["figures"]:
+                fid, _, _, paper, measure, kind = fig[:6]
+                cells[(e["id"], fid, mode)] = (kind, cell(kind, [measure(r) for r in sel], paper))
     tally = {"within 20 %": 0, "off": 0, "holds": 0, "partly": 0, "fails": 0}
+    for _, (_, _, verdict) in cells.values():
+        if verdict in tally:
+            tally[verdict] += 1
     lines += ["## Summary", "",
               "| experiment | default: arrived | figures within 20 % | claims hold | as published: "
               "arrived | figures within 20 % | claims hold |", "|---|---|---|---|---|---|---|"]
     for e in EXPERIMENTS:
         row = [f"[{e['title']}](#{anchor(e['title'])})"]
-        for published in (False, True):
-            sel = select(runs, e["scenario"], published, e.get("r_search"))
-            numbers = claims = within = hold = 0
-            for fig in e["figures"]:
-                fid, _, _, paper, measure, kind = fig[:6]
-                if kind not in ("number", "claim") or fid == "outcome":
-                    continue
-                verdict = cell(kind, [measure(r) for r in sel], paper)[2]
-                if kind == "number":
-                    numbers += 1
-                    within += verdict == "within 20 %"
-                else:
-                    claims += 1
-                    hold += verdict == "holds"
-            arrived = sum(1 for r in sel if r.outcome == "success")
+        for mode, _ in modes:
+            sel = chosen[(e["id"], mode)]
             if not sel:
                 row += ["not flown", "-", "-"]
                 continue
-            row += [f"{arrived} of {len(sel)}", f"{within} of {numbers}" if numbers else "-",
-                    f"{hold} of {claims}" if claims else "-"]
+            verdicts = {"number": [], "claim": []}
+            for fig in e["figures"]:
+                kind, (_, _, verdict) = cells[(e["id"], fig[0], mode)]
+                if kind in verdicts and fig[0] != "outcome":
+                    verdicts[kind].append(verdict)
+            numbers, claims = verdicts["number"], verdicts["claim"]
+            arrived = sum(1 for r in sel if r.outcome == "success")
+            row += [f"{arrived} of {len(sel)}",
+                    f"{numbers.count('within 20 %')} of {len(numbers)}" if numbers else "-",
+                    f"{claims.count('holds')} of {len(claims)}" if claims else "-"]
         lines.append("| " + " | ".join(row) + " |")
     lines.append("")
     for e in EXPERIMENTS:
@@ -538,22 +548,17 @@ def report(runs, versions, command):
                   "|---|---|---|---|---|---|---|---|"]
         notes = []
         for fig in e["figures"]:
-            fid, what, words, paper, measure, kind = fig[:6]
+            fid, what, words = fig[:3]
             row = [what, words.replace("|", "\\|")]
-            for mode, published in (("default", False), ("as_published", True)):
-                sel = select(runs, e["scenario"], published, e.get("r_search"))
-                ours, ratio, verdict = cell(kind, [measure(r) for r in sel], paper)
-                if verdict in tally:
-                    tally[verdict] += 1
+            for mode, _ in modes:
+                _, (ours, ratio, verdict) = cells[(e["id"], fid, mode)]
                 reason = REASONS.get((e["id"], fid, mode))
                 if verdict in ("off", "partly", "fails") and reason:
                     notes.append(f"- {what}, {mode.replace('_', ' ')}: {reason}")
                 row += [ours, ratio, verdict]
             lines.append("| " + " | ".join(row) + " |")
         lines += [""] + notes + ([""] if notes else [])
-        failed = [r for r in select(runs, e["scenario"], False, e.get("r_search")) +
-                  select(runs, e["scenario"], True, e.get("r_search"))
-                  if r.outcome != "success"]
+        failed = [r for mode, _ in modes for r in chosen[(e["id"], mode)] if r.outcome != "success"]
         if failed:
             lines += ["Runs that did not succeed: " + ", ".join(
                 f"`{os.path.basename(r.folder)}` ({r.outcome})" for r in failed) + ".", ""]
@@ -572,7 +577,7 @@ def report(runs, versions, command):
 
 
 def order(a, b):
-    """Whether a lies past b by more than a voxel's tenth (1 cm): yes, the same, or no."""
+    """Whether a lies past b by more than 1 cm (a tenth of a voxel): yes, the same, or no."""
     return "yes" if a > b + 0.01 else ("the same" if abs(a - b) <= 0.01 else "no")
 
 
