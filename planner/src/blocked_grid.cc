@@ -106,6 +106,22 @@ class Lane {
 };
 #endif
 
+// dst's bit j |= src's bit j + k (src's bits outside it read 0).
+void OrShifted(const std::vector<std::uint64_t>& src, std::ptrdiff_t k,
+               std::vector<std::uint64_t>* dst) {
+  const auto n = static_cast<std::ptrdiff_t>(src.size());
+  const std::ptrdiff_t q = k >= 0 ? k / 64 : -((-k + 63) / 64);  // floor(k / 64)
+  const auto r = static_cast<unsigned>(k - 64 * q);              // in [0, 64)
+  auto word = [&](std::ptrdiff_t i) {
+    return i >= 0 && i < n ? src[static_cast<std::size_t>(i)] : 0;
+  };
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    std::uint64_t w = word(i + q) >> r;
+    if (r != 0) w |= word(i + q + 1) << (64 - r);
+    (*dst)[static_cast<std::size_t>(i)] |= w;
+  }
+}
+
 }  // namespace
 
 void BlockedGrid::Refresh(const OccupancyMap& map, const Eigen::Vector3d& lo_W,
@@ -129,6 +145,52 @@ void BlockedGrid::Refresh(const OccupancyMap& map, const Eigen::Vector3d& lo_W,
     }
   }
   map.BlockedBits(lo_, size_, unknown_is_obstacle, &bits_);
+  for (int i = 0; i < 3; ++i) {
+    lo_corner_W_[i] = tree_->keyToCoord(lo_[i]) - 0.5 * res;
+  }
+  // near_: bits_ dilated by the 3 x 3 x 3 cube, axis by axis (ProvenClear). On the flat index an
+  // offset (dx, dy, dz) is dx + sx (dy + sy dz) wherever both voxels lie in the box; where a row
+  // or plane wraps, the shifts only set more bits, which keeps the test conservative.
+  const std::ptrdiff_t sx = size_[0], sxy = static_cast<std::ptrdiff_t>(size_[0]) * size_[1];
+  near_ = bits_;
+  std::vector<std::uint64_t> pass;
+  for (const std::ptrdiff_t axis : {std::ptrdiff_t{1}, sx, sxy}) {
+    pass = near_;
+    OrShifted(pass, axis, &near_);
+    OrShifted(pass, -axis, &near_);
+  }
+}
+
+bool BlockedGrid::ProvenClear(const Origin& origin, const Eigen::Vector3d& dir,
+                              double t_limit_m) const {
+  // A voxel u the walk enters holds (up to rounding) a point p of the segment [0, t_limit]. From p,
+  // the line stays in the cube of voxels within 1 of u on every axis for a length >= 1 / |d_i|
+  // each way along the axis i it leaves by: >= 3 in all when it leaves by one axis both ways,
+  // >= 1 / |d_i| + 1 / |d_j| >= 2 sqrt(2) = 2.83 by two. Samples less than that apart, t = 0
+  // and t_limit among them, put one inside that cube: near_ has its voxel's bit when u is
+  // blocked. The samples lie within t_limit of the origin, hence in the box (the walk is
+  // unchecked).
+  constexpr double kStep = 2.7;  // voxels: 0.13 short of 2.83, far above the rounding
+  const double t_vox = t_limit_m * inv_res_;
+  if (!(t_vox >= 0.0) || t_vox > 1e4) return false;
+  const std::uint64_t sx = static_cast<std::uint64_t>(size_[0]);
+  const std::uint64_t sxy = sx * static_cast<std::uint64_t>(size_[1]);
+  const std::uint64_t n_bits = sxy * static_cast<std::uint64_t>(size_[2]);
+  const double* f = origin.at_vox.data();
+  auto near = [&](double t) {
+    // Truncation is the floor here (in the box the coordinates are >= 0); the bound is for safety.
+    const auto at = static_cast<std::uint64_t>(
+        static_cast<std::int64_t>(f[0] + t * dir[0]) +
+        static_cast<std::int64_t>(sx) * static_cast<std::int64_t>(f[1] + t * dir[1]) +
+        static_cast<std::int64_t>(sxy) * static_cast<std::int64_t>(f[2] + t * dir[2]));
+    return at >= n_bits || ((near_[at >> 6] >> (at & 63)) & 1u) != 0;
+  };
+  if (near(t_vox)) return false;  // the far end first: that is where obstacles lie
+  // k kStep <= t_vox up to rounding, which the 0.1 voxel of slack in kStep absorbs.
+  for (int k = static_cast<int>(t_vox * (1.0 / kStep)); k >= 0; --k) {
+    if (near(k * kStep)) return false;
+  }
+  return true;
 }
 
 bool BlockedGrid::fallback(const octomap::OcTreeKey& key) const {
@@ -184,6 +246,15 @@ BlockedGrid::Origin BlockedGrid::origin(const Eigen::Vector3d& p_W, double clear
   o.p_W = p_W;
   o.in_tree = map_internal::TreeKeyChecked(*tree_, p_W, &o.key);
   o.clear_m = std::isfinite(clear_m) ? clear_m : 0.0;
+  if (o.in_tree) {
+    const long key_max = (1L << tree_->getTreeDepth()) - 1;
+    o.max_reach = std::numeric_limits<long>::max();
+    for (int i = 0; i < 3; ++i) o.at_vox[i] = (p_W[i] - lo_corner_W_[i]) * inv_res_;
+    for (int i = 0; i < 3; ++i) {
+      const long k = o.key[i], l = k - lo_[i];
+      o.max_reach = std::min({o.max_reach, l, size_[i] - 1 - l, k, key_max - 1 - k});
+    }
+  }
   return o;
 }
 
@@ -236,6 +307,17 @@ bool BlockedGrid::SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, doub
     *result = -1.0;
     return false;
   }
+  // Every voxel the walk reads is entered at t <= t_limit, so it holds a point within t_limit of
+  // the origin: at most `reach` voxels from the origin's on each axis. When that neighbourhood
+  // lies in the box and off the tree's edges (Origin::max_reach), no read falls back and the edge
+  // test never fires.
+  const long reach = static_cast<long>(std::min(w->t_limit * inv_res_, 1e6)) + 2;
+  w->unchecked = reach <= origin.max_reach;
+  // Walks that stay in the box and provably meet no blocked voxel return what the walk would.
+  if (w->unchecked && ProvenClear(origin, dir_W * (1.0 / dir_norm), w->t_limit)) {
+    *result = -1.0;
+    return false;
+  }
   const Eigen::Vector3d dir = dir_W / dir_norm;
   w->key = origin.key;
   for (int i = 0; i < 3; ++i) {
@@ -256,17 +338,6 @@ bool BlockedGrid::SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, doub
   }
   w->origin_W = &origin_W;
   w->max_length_m = max_length_m;
-  // Every voxel the walk reads is entered at t <= t_limit, so it holds a point within t_limit of
-  // the origin: at most `reach` voxels from the origin's on each axis. When that neighbourhood
-  // lies in the box and off the tree's edges, no read falls back and the edge test never fires.
-  const long reach = static_cast<long>(std::min(w->t_limit * inv_res_, 1e6)) + 2;
-  const long key_max = (1L << tree.getTreeDepth()) - 1;
-  w->unchecked = true;
-  for (int i = 0; i < 3; ++i) {
-    const long k = w->key[i], l = k - lo_[i];
-    w->unchecked =
-        w->unchecked && l >= reach && l + reach < size_[i] && k >= reach && k + reach < key_max;
-  }
   return true;
 }
 
@@ -310,7 +381,12 @@ double BlockedGrid::CastRayBelow(const Origin& origin, const Eigen::Vector3d& di
   Walk w;
   double result = -1.0;
   if (!SetUp(origin, dir_W, max_length_m, cut_m, &w, &result)) return result;
+  return WalkOne(w);
+}
+
+double BlockedGrid::WalkOne(Walk& w) const {
   if (!w.unchecked) return WalkChecked(w);
+  double result = -1.0;
   Lane lane(w.t_max, w.t_delta, BitSteps(w).data(), BitIndex(w.key), w.t_limit);
   do {
     if (bit(lane.at()) && (result = HitAt(w, lane.at())) >= 0.0) return result;
@@ -326,8 +402,8 @@ void BlockedGrid::CastRayPairBelow(const Origin& origin, const Eigen::Vector3d& 
   const bool walk_a = SetUp(origin, dir_a, length_a, cut_m, &wa, result_a);
   const bool walk_b = SetUp(origin, dir_b, length_b, cut_m, &wb, result_b);
   if (!walk_a || !wa.unchecked || !walk_b || !wb.unchecked) {
-    if (walk_a) *result_a = CastRayBelow(origin, dir_a, length_a, cut_m);
-    if (walk_b) *result_b = CastRayBelow(origin, dir_b, length_b, cut_m);
+    if (walk_a) *result_a = WalkOne(wa);
+    if (walk_b) *result_b = WalkOne(wb);
     return;
   }
   Lane a(wa.t_max, wa.t_delta, BitSteps(wa).data(), BitIndex(wa.key), wa.t_limit);

@@ -215,6 +215,56 @@ TEST(DenseCast, SingleRaysMatchCastRayBitForBit) {
   EXPECT_LT(hits, rays - rays / 10);
 }
 
+// Rays that stay in the box are first tested against the blocked voxels dilated around points
+// sampled along them (BlockedGrid::ProvenClear), and only walked where that cannot rule a hit
+// out. Rays aimed within 1.5 voxels of one or two isolated blocked voxels graze their faces,
+// edges and corners, between the samples too: wherever the dilation or the sampling were short
+// of the bound, a grazing ray would be said to miss a voxel that its walk enters.
+TEST(DenseCast, RaysGrazingIsolatedVoxelsMatchCastRayBitForBit) {
+  std::mt19937_64 rng(20261223);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int hits = 0, rays = 0;
+  for (int m = 0; m < 24; ++m) {
+    const double res = m % 3 == 0 ? 0.05 : (m % 3 == 1 ? 0.1 : 0.2);
+    OccupancyMapParams mp;
+    mp.resolution_m = res;
+    OccupancyMap map(mp);
+    const Eigen::Vector3d centre(10.0 * (u01(rng) - 0.5), 10.0 * (u01(rng) - 0.5), u01(rng));
+    const octomap::OcTree& tree = internal::SyncedTree(map);
+    std::vector<Eigen::Vector3d> blocked;
+    const int n_blocked = 1 + static_cast<int>(rng() % 2);
+    for (int b = 0; b < n_blocked; ++b) {
+      const Eigen::Vector3d p = centre + 3.0 * res * Eigen::Vector3d(u01(rng), u01(rng), u01(rng));
+      const octomap::OcTreeKey k = tree.coordToKey(p.x(), p.y(), p.z());
+      blocked.emplace_back(tree.keyToCoord(k[0]), tree.keyToCoord(k[1]), tree.keyToCoord(k[2]));
+      map.SetOccupied(blocked.back());
+    }
+    BlockedGrid grid;
+    const double half = 40 * res;  // every walk below stays in the box
+    grid.Refresh(map, centre.array() - half, centre.array() + half, /*unknown_is_obstacle=*/false);
+    for (int i = 0; i < 4000; ++i) {
+      const Eigen::Vector3d& target_voxel = blocked[rng() % blocked.size()];
+      const Eigen::Vector3d target =
+          target_voxel +
+          1.5 * res *
+              Eigen::Vector3d(2.0 * u01(rng) - 1.0, 2.0 * u01(rng) - 1.0, 2.0 * u01(rng) - 1.0);
+      Eigen::Vector3d o = target + (3.0 + 12.0 * u01(rng)) * res * RandomDir(rng).normalized();
+      for (int k = 0; k < 3; ++k) o[k] = Snap(rng, o[k], res);
+      const Eigen::Vector3d d = target - o;
+      if (!(d.norm() > 0.0)) continue;
+      // Ends before, in and past the voxel.
+      const double len = std::max(0.0, d.norm() + (4.0 * u01(rng) - 1.5) * res);
+      const double ref = RefCast(map, o, d, len, false);
+      ASSERT_EQ(grid.CastRay(o, d, len), ref)
+          << "res " << res << " o " << o.transpose() << " d " << d.transpose() << " len " << len;
+      ++rays;
+      hits += ref >= 0.0;
+    }
+  }
+  EXPECT_GT(hits, rays / 10);
+  EXPECT_LT(hits, rays - rays / 10);
+}
+
 TEST(DenseCast, ClearanceIsALowerBoundOnTheDistanceToEveryBlockedVoxel) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u01(0.0, 1.0);

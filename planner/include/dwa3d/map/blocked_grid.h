@@ -3,7 +3,9 @@
 //
 // CastRay() here walks the same voxels in the same order with the same double arithmetic as
 // OccupancyMap::CastRay and returns the same distance, bit for bit: only the per-voxel lookup
-// differs (one bit instead of an OcTree search). Voxels outside the box are read from the map
+// differs (one bit instead of an OcTree search). A ray whose walk stays in the box is first
+// checked at points sampled along it against the blocked voxels dilated by one (near_); where
+// that proves the walk would meet nothing, it returns -1 without walking. Voxels outside the box are read from the map
 // (OccupancyMap::OccupancyAt), so results never depend on the box, only the speed does.
 //
 // Frames: W. Units: metres. Ownership: Refresh() keeps a pointer to the map, which must outlive
@@ -52,6 +54,10 @@ class BlockedGrid {
     bool in_tree = false;  // finite and inside the tree's key range
     octomap::OcTreeKey key;
     double clear_m = 0.0;  // no blocked voxel's centre is nearer to p_W than this
+    // The largest number of voxels a walk may reach from key on every axis and still stay in the
+    // box and off the tree's edges (-1: none).
+    long max_reach = -1;
+    std::array<double, 3> at_vox{0, 0, 0};  // p_W in voxels from the box's lowest corner
   };
   // clear_m: a lower bound on the distance from p_W to every blocked voxel's centre (from
   // clearance(), less how far p_W lies from the point it was measured at); rays that cannot
@@ -103,6 +109,8 @@ class BlockedGrid {
   // Returns false with *result set when CastRay returns before walking.
   bool SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m, double cut_m,
              Walk* w, double* result) const;
+  // The walk set up in `w`: WalkChecked, or the lane walk on the bits where it is unchecked.
+  double WalkOne(Walk& w) const;
   // The general walk: reads outside the box from the map, stops at the tree's edges.
   double WalkChecked(Walk& w) const;
   // Distance of the blocked voxel at bit index `at` when within reach; -1 otherwise.
@@ -119,6 +127,10 @@ class BlockedGrid {
     return {w.step[0], w.step[1] * static_cast<std::ptrdiff_t>(size_[0]),
             w.step[2] * static_cast<std::ptrdiff_t>(size_[0]) * size_[1]};
   }
+  // True only when the walk of this ray (unit direction dir, entering voxels up to t_limit_m, all
+  // of them in the box) cannot meet a blocked voxel: points sampled along it all lie in voxels
+  // with no blocked voxel within the ball that `near_` dilates by (see Refresh).
+  bool ProvenClear(const Origin& origin, const Eigen::Vector3d& dir, double t_limit_m) const;
   // Whether any bit of the box-relative key box [a, b] (inclusive, inside the box) is set.
   bool AnyBit(const int a[3], const int b[3]) const;
   bool bit(std::uint64_t at) const { return ((bits_[at >> 6] >> (at & 63)) & 1u) != 0; }
@@ -129,6 +141,8 @@ class BlockedGrid {
   octomap::OcTreeKey lo_{0, 0, 0};
   std::array<int, 3> size_{0, 0, 0};
   std::vector<std::uint64_t> bits_;
+  std::vector<std::uint64_t> near_;       // bits_ dilated by one voxel on every axis (27 voxels)
+  Eigen::Vector3d lo_corner_W_{0, 0, 0};  // the box's lowest corner (of voxel lo_)
   // A voxel's centre is within this of any point of it (half its diagonal), plus a margin far
   // above the walk's rounding: CastRayBelow's stopping distance past the cut.
   double cut_slack_m_ = 0.0;
