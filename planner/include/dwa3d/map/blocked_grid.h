@@ -5,8 +5,9 @@
 // OccupancyMap::CastRay and returns the same distance, bit for bit: only the per-voxel lookup
 // differs (one bit instead of an OcTree search). A ray whose walk stays in the box is first
 // checked at points sampled along it against the blocked voxels dilated by one (near_); where
-// that proves the walk would meet nothing, it returns -1 without walking. Voxels outside the box are read from the map
-// (OccupancyMap::OccupancyAt), so results never depend on the box, only the speed does.
+// that proves the walk would meet nothing, it returns -1 without walking. Voxels outside the box
+// are read from the map (OccupancyMap::OccupancyAt), so results never depend on the box, only the
+// speed does.
 //
 // Frames: W. Units: metres. Ownership: Refresh() keeps a pointer to the map, which must outlive
 // the grid and must not change while the grid is read (refresh again after it changes).
