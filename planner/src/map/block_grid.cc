@@ -675,7 +675,14 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
   auto visit = [&](std::uint64_t at) {
     assert(at < voxels);  // no walk leaves the box; the mask keeps memory safe regardless
     at &= voxels - 1;
-    if (!test_and_set(at)) fresh_.push_back(at);
+    // Written only when new: most visits find their bit set, and a store on every visit would
+    // chain each load to the store before it (consecutive voxels share words).
+    std::uint64_t& word = seen[at >> 6];
+    const std::uint64_t bit = std::uint64_t{1} << (at & 63);
+    if ((word & bit) == 0) {
+      word |= bit;
+      fresh_.push_back(at);
+    }
   };
   DenseWalk w;
 #if defined(__SSE2__)
