@@ -46,7 +46,9 @@ endif()
 include(${CMAKE_CURRENT_LIST_DIR}/cmake/Dwa3dInstall.cmake)
 # The OcTree behind the map, for the planner's tests and benchmarks only (never installed).
 add_library(dwa3d_planner_internal INTERFACE)
-target_include_directories(dwa3d_planner_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/internal)
+# (and the library's private headers, src/, for the tests of its internals).
+target_include_directories(dwa3d_planner_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/internal
+  ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(dwa3d_planner_internal INTERFACE dwa3d_planner)
 
 # The command-line tools parse JSON; they are built when nlohmann-json and CLI11 are present

@@ -64,17 +64,37 @@ ClearanceGrid::ClearanceGrid(const OccupancyMap& map, const Eigen::AlignedBox3d&
                             static_cast<std::size_t>(n_.z());
   blocked_.assign(total, 0);
   std::vector<double> sq(total, kFar);
-  for (int z = 0; z < n_.z(); ++z) {
-    for (int y = 0; y < n_.y(); ++y) {
-      for (int x = 0; x < n_.x(); ++x) {
-        const Eigen::Vector3d c =
-            origin_W_ + (Eigen::Vector3d(x, y, z).array() + 0.5).matrix() * res_;
-        const Occupancy o = map.occupancy(c);
-        const bool b =
-            o == Occupancy::kOccupied || (unknown_is_obstacle && o == Occupancy::kUnknown);
-        const std::size_t i = index({x, y, z});
-        blocked_[i] = b ? 1 : 0;
-        if (b) sq[i] = 0.0;
+  // Cell (x, y, z) is OctoMap's voxel key0 + (x, y, z): its centre lies half a cell inside it, far
+  // from rounding. Where the corners confirm that, the blocked voxels come as one bitset from the
+  // map (OccupancyMap::BlockedBits, x fastest, as index()); else, at the tree's edges, cell by
+  // cell.
+  const auto centre = [&](const Eigen::Vector3i& c) -> Eigen::Vector3d {
+    return origin_W_ + (c.cast<double>().array() + 0.5).matrix() * res_;
+  };
+  octomap::OcTreeKey key0, key1;
+  bool keyed = map.KeyOf(centre(Eigen::Vector3i::Zero()), &key0) &&
+               map.KeyOf(centre(n_ - Eigen::Vector3i::Ones()), &key1);
+  for (int i = 0; i < 3 && keyed; ++i) keyed = key1[i] - key0[i] == n_[i] - 1;
+  if (keyed) {
+    std::vector<std::uint64_t> bits;
+    map.BlockedBits(key0, {n_.x(), n_.y(), n_.z()}, unknown_is_obstacle, &bits);
+    for (std::size_t i = 0; i < total; ++i) {
+      if ((bits[i >> 6] >> (i & 63)) & 1u) {
+        blocked_[i] = 1;
+        sq[i] = 0.0;
+      }
+    }
+  } else {
+    for (int z = 0; z < n_.z(); ++z) {
+      for (int y = 0; y < n_.y(); ++y) {
+        for (int x = 0; x < n_.x(); ++x) {
+          const Occupancy o = map.occupancy(centre({x, y, z}));
+          const bool b =
+              o == Occupancy::kOccupied || (unknown_is_obstacle && o == Occupancy::kUnknown);
+          const std::size_t i = index({x, y, z});
+          blocked_[i] = b ? 1 : 0;
+          if (b) sq[i] = 0.0;
+        }
       }
     }
   }
@@ -87,21 +107,27 @@ ClearanceGrid::ClearanceGrid(const OccupancyMap& map, const Eigen::AlignedBox3d&
     const int len = n_[axis];
     f.resize(static_cast<size_t>(len));
     d.resize(static_cast<size_t>(len));
-    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    // The lines in memory order (the inner loop on the lower of the other two axes), so that
+    // neighbouring lines share cache lines; each line's transform is independent of the order.
+    const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
+    const std::size_t stride[3] = {1, static_cast<std::size_t>(n_.x()),
+                                   static_cast<std::size_t>(n_.x()) * n_.y()};
     for (int j = 0; j < n_[a2]; ++j) {
       for (int i = 0; i < n_[a1]; ++i) {
-        Eigen::Vector3i c;
-        c[a1] = i;
-        c[a2] = j;
+        double* line = sq.data() + static_cast<std::size_t>(i) * stride[a1] +
+                       static_cast<std::size_t>(j) * stride[a2];
+        const std::size_t step = stride[axis];
+        // A line of one value, all obstacle (0) or none (kFar), transforms to itself: skipped.
+        bool uniform = line[0] == 0.0 || line[0] == kFar;
         for (int q = 0; q < len; ++q) {
-          c[axis] = q;
-          f[static_cast<size_t>(q)] = sq[index(c)];
+          const double value = line[static_cast<std::size_t>(q) * step];
+          f[static_cast<size_t>(q)] = value;
+          uniform = uniform && value == line[0];
         }
+        if (uniform) continue;
         Edt1d(f, d, v, z);
-        for (int q = 0; q < len; ++q) {
-          c[axis] = q;
-          sq[index(c)] = f[static_cast<size_t>(q)];
-        }
+        for (int q = 0; q < len; ++q)
+          line[static_cast<std::size_t>(q) * step] = f[static_cast<size_t>(q)];
       }
     }
   }

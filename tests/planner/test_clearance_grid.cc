@@ -1,0 +1,84 @@
+// The global planner's ClearanceGrid against a brute force: every cell's obstacle state read
+// voxel by voxel from the map, and its clearance as the least distance to any obstacle cell,
+// on random maps (inside the tree's key range, where the grid copies the map's bitset, and at
+// its edge, where it reads cell by cell).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "global/clearance_grid.h"
+
+namespace dwa3d::internal {
+namespace {
+
+TEST(ClearanceGrid, EveryCellMatchesABruteForceOnRandomMaps) {
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int obstacles = 0, finite = 0;
+  for (int m = 0; m < 12; ++m) {
+    const double res = m % 2 ? 0.1 : 0.2;
+    OccupancyMapParams mp;
+    mp.resolution_m = res;
+    OccupancyMap map(mp);
+    // At m % 4 == 3 the bounds reach past the tree's lowest key (-3276.8 m at 0.1 m).
+    const Eigen::Vector3d lo = m % 4 == 3 ? Eigen::Vector3d(-32768.0 * res + res, -1.0, 0.0)
+                                          : Eigen::Vector3d(10.0 * u01(rng) - 5.0, -1.0, 0.0);
+    const Eigen::Vector3d size(14 * res, 11 * res, 9 * res);
+    const double p_occ = 0.01 + 0.05 * u01(rng), p_free = 0.5 + 0.4 * u01(rng);
+    for (double z = lo.z() - 3 * res; z < lo.z() + size.z() + 3 * res; z += res) {
+      for (double y = lo.y() - 3 * res; y < lo.y() + size.y() + 3 * res; y += res) {
+        for (double x = lo.x() - 3 * res; x < lo.x() + size.x() + 3 * res; x += res) {
+          const Eigen::Vector3d p(x + 0.5 * res, y + 0.5 * res, z + 0.5 * res);
+          const double r = u01(rng);
+          if (r < p_occ) {
+            map.SetOccupied(p);
+          } else if (r < p_free) {
+            map.SetFree(p);
+          }
+        }
+      }
+    }
+    for (const bool unknown_is_obstacle : {false, true}) {
+      const Eigen::AlignedBox3d bounds(lo, lo + size);
+      const double pad = 2 * res;
+      const ClearanceGrid grid(map, bounds, pad, unknown_is_obstacle);
+      // The cells: the padded bounds on the voxel lattice, as the grid lays them out.
+      const Eigen::Vector3d g0 = ((lo.array() - pad) / res).floor() * res;
+      const Eigen::Vector3d g1 = ((lo + size).array() + pad) / res;
+      const Eigen::Vector3i n = ((g1.array().ceil() * res - g0.array()) / res).round().cast<int>();
+      std::vector<Eigen::Vector3d> centres, blocked;
+      for (int z = 0; z < n.z(); ++z) {
+        for (int y = 0; y < n.y(); ++y) {
+          for (int x = 0; x < n.x(); ++x) {
+            const Eigen::Vector3d c = g0 + (Eigen::Vector3d(x, y, z).array() + 0.5).matrix() * res;
+            const Occupancy o = map.occupancy(c);
+            centres.push_back(c);
+            if (o == Occupancy::kOccupied || (unknown_is_obstacle && o == Occupancy::kUnknown)) {
+              blocked.push_back(c);
+            }
+          }
+        }
+      }
+      for (const Eigen::Vector3d& c : centres) {
+        double best = std::numeric_limits<double>::infinity();
+        for (const Eigen::Vector3d& b : blocked) {
+          const Eigen::Vector3d d = ((c - b) / res).array().round();
+          best = std::min(best, d.squaredNorm());
+        }
+        const double want = std::isinf(best) ? best : static_cast<float>(std::sqrt(best) * res);
+        ASSERT_TRUE(grid.inside(c));
+        ASSERT_EQ(grid.blocked(c), best == 0.0) << "map " << m << " at " << c.transpose();
+        ASSERT_EQ(grid.clearance(c), want) << "map " << m << " at " << c.transpose();
+        finite += std::isfinite(want) && want > 0.0;
+      }
+      obstacles += static_cast<int>(blocked.size());
+    }
+  }
+  EXPECT_GT(obstacles, 100);
+  EXPECT_GT(finite, 1000);
+}
+
+}  // namespace
+}  // namespace dwa3d::internal
