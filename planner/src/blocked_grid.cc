@@ -285,9 +285,9 @@ double BlockedGrid::clearance(const Eigen::Vector3d& p_W, double max_m) const {
 bool BlockedGrid::SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m,
                         double cut_m, Walk* w, double* result) const {
   const Eigen::Vector3d& origin_W = origin.p_W;
-  const double dir_norm = dir_W.norm();
+  const double dir_norm2 = dir_W.squaredNorm();  // norm() is its square root: the same test
   if (!origin_W.allFinite() || !dir_W.allFinite() || !std::isfinite(max_length_m) ||
-      max_length_m < 0.0 || !(dir_norm > 0.0)) {
+      max_length_m < 0.0 || !(dir_norm2 > 0.0)) {
     *result = -1.0;
     return false;
   }
@@ -314,11 +314,16 @@ bool BlockedGrid::SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, doub
   const long reach = static_cast<long>(std::min(w->t_limit * inv_res_, 1e6)) + 2;
   w->unchecked = reach <= origin.max_reach;
   // Walks that stay in the box and provably meet no blocked voxel return what the walk would.
-  if (w->unchecked && ProvenClear(origin, dir_W * (1.0 / dir_norm), w->t_limit)) {
+  // The proof needs the direction only to far below its slack: a beam's is unit already.
+  if (w->unchecked &&
+      ProvenClear(
+          origin,
+          std::abs(dir_norm2 - 1.0) < 1e-12 ? dir_W : Eigen::Vector3d(dir_W / std::sqrt(dir_norm2)),
+          w->t_limit)) {
     *result = -1.0;
     return false;
   }
-  const Eigen::Vector3d dir = dir_W / dir_norm;
+  const Eigen::Vector3d dir = dir_W / dir_W.norm();
   w->key = origin.key;
   for (int i = 0; i < 3; ++i) {
     const double centre = tree.keyToCoord(w->key[i]);

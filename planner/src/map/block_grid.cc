@@ -77,13 +77,14 @@ struct RayLane {
 // The initialization phase. Returns false when computeRayKeys would add no key (end out of range,
 // or in the origin's voxel); otherwise the ray's first key is key_origin (the caller visits it).
 inline bool RayStart(const TreeConstants& c, const Point3f& origin,
-                     const octomap::OcTreeKey& key_origin, const Point3f& end, RayLane* lane) {
-  octomap::OcTreeKey key_end;
-  if (!CoordToKeyChecked(c.resolution_factor, end, &key_end)) return false;
+                     const octomap::OcTreeKey& key_origin, const RayEnd& ray, RayLane* lane) {
+  if (!ray.keyed) return false;
+  const octomap::OcTreeKey& key_end = ray.key;
   if (SameKey(key_origin, key_end)) return false;
 
+  const Point3f& end = ray.end;
   float direction[3] = {end.x[0] - origin.x[0], end.x[1] - origin.x[1], end.x[2] - origin.x[2]};
-  const float length = static_cast<float>(Norm(direction));
+  const float length = ray.length;
   for (float& d : direction) d /= length;
   lane->length = length;  // float, compared as double (as `dist_from_origin > length`)
   for (unsigned i = 0; i < 3; ++i) {
@@ -508,9 +509,12 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
         if (end_seen & end_bit) continue;
         end_seen |= end_bit;
       }
-      ray_ends_.push_back(end);
-      octomap::OcTreeKey ko;
-      if (CoordToKeyChecked(c.resolution_factor, end, &ko)) {
+      RayEnd& ray = ray_ends_.emplace_back();
+      ray.end = end;
+      ray.length = static_cast<float>(norm);
+      octomap::OcTreeKey& ko = ray.key;
+      ray.keyed = CoordToKeyChecked(c.resolution_factor, end, &ko);
+      if (ray.keyed) {
         VoxelBlock* bo = cached_block_for(ko);
         std::uint64_t& seen = bo->seen[static_cast<std::size_t>(RowOf(ko))];
         const std::uint64_t bit = std::uint64_t{1} << LxOf(ko);
@@ -546,8 +550,13 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
       for (float& v : dir) v /= static_cast<float>(len);
     }
     const float range = static_cast<float>(maxrange);
-    ray_ends_.push_back(Point3f{{origin.x[0] + dir[0] * range, origin.x[1] + dir[1] * range,
-                                 origin.x[2] + dir[2] * range}});
+    RayEnd& ray = ray_ends_.emplace_back();
+    ray.end = Point3f{
+        {origin.x[0] + dir[0] * range, origin.x[1] + dir[1] * range, origin.x[2] + dir[2] * range}};
+    ray.keyed = CoordToKeyChecked(c.resolution_factor, ray.end, &ray.key);
+    const float to_end[3] = {ray.end.x[0] - origin.x[0], ray.end.x[1] - origin.x[1],
+                             ray.end.x[2] - origin.x[2]};
+    ray.length = static_cast<float>(Norm(to_end));
   }
 
   std::size_t updated = 0;
@@ -577,7 +586,7 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
   if (CoordToKeyChecked(c.resolution_factor, origin, &key_origin) &&
       !DenseWalks(c, origin, key_origin, grid, &updated)) {
     RayLane lane;
-    for (const Point3f& e : ray_ends_) {
+    for (const RayEnd& e : ray_ends_) {
       if (!RayStart(c, origin, key_origin, e, &lane)) continue;
       lane.block_packed = kEmpty;
       visit_free(&lane, key_origin[0], key_origin[1], key_origin[2]);
@@ -607,10 +616,10 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
                               std::size_t* updated) {
   float lo_W[3], hi_W[3];
   for (int i = 0; i < 3; ++i) lo_W[i] = hi_W[i] = origin.x[i];
-  for (const Point3f& e : ray_ends_) {
+  for (const RayEnd& e : ray_ends_) {
     for (int i = 0; i < 3; ++i) {
-      lo_W[i] = std::min(lo_W[i], e.x[i]);
-      hi_W[i] = std::max(hi_W[i], e.x[i]);
+      lo_W[i] = std::min(lo_W[i], e.end.x[i]);
+      hi_W[i] = std::max(hi_W[i], e.end.x[i]);
     }
   }
   constexpr int kMargin = 2;

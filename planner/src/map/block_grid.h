@@ -145,6 +145,15 @@ struct Point3f {
   float x[3];
 };
 
+// A ray of a scan: its end, and what computeRayKeys derives from it first (the end's key, false
+// where out of range; the length from the origin as a float), found once as the scan is read.
+struct RayEnd {
+  Point3f end;
+  octomap::OcTreeKey key;
+  bool keyed = false;
+  float length = 0.0f;
+};
+
 // Inserts scans into a BlockGrid exactly as OcTree::insertPointCloud(..., lazy_eval = false,
 // discretize) would into the tree the grid mirrors. The free walks run on a bitmap of the
 // scan's bounding box, two rays at a time (DenseWalks), else on the blocks' seen bits: the same
@@ -173,7 +182,7 @@ class ScanInserter {
   };
   std::vector<EndSlot> end_table_;
   std::uint32_t end_gen_ = 0;
-  std::vector<Point3f> ray_ends_;         // where each ray's free walk ends
+  std::vector<RayEnd> ray_ends_;          // where each ray's free walk ends
   std::vector<octomap::OcTreeKey> hits_;  // occupied voxels of this scan, each once
   std::uint32_t epoch_ = 0;
   std::vector<std::uint64_t> dense_seen_;  // DenseWalks' bitmap: all zero between scans
