@@ -70,8 +70,9 @@ REASONS[("faster_six_cylinders", "speed", "default")] = (
     "paper's averaged 0.21-0.25 m/s with the same v_max_x is not known.")
 REASONS[("faster_hall", "time", "default")] = REASONS[("faster_hall", "distance", "default")] = (
     "docs/decisions.md \"The FASTER scenes\" measures where the first version's 84 s went and "
-    "fixes what was ours; what is left over the paper's (longer paths round the cylinders, seed "
-    "4's 18.9 m) is not yet broken down.")
+    "fixes what was ours; what is left over the paper's is distance, not waiting (ours flies at "
+    "the paper's speed): the first RRT* path is 13.0-13.2 m, and 16-22 fresh replans a flight, "
+    "often on the other side, add the rest.")
 for _wall in ("wall_vertical", "wall_vertical_rrt_star", "wall_vertical_rrt_star_size_aware"):
     REASONS[(_wall + "@1.5", "outcome", "as_published")] = FINAL_APPROACH
 for _scene in ("rings_pass_through", "moving_obstacle_stop", "moving_obstacle_continue"):

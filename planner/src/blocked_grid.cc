@@ -323,7 +323,7 @@ bool BlockedGrid::SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, doub
     *result = -1.0;
     return false;
   }
-  const Eigen::Vector3d dir = dir_W / dir_W.norm();
+  const Eigen::Vector3d dir = dir_W / std::sqrt(dir_norm2);  // dir_W.norm(), as Eigen takes it
   w->key = origin.key;
   for (int i = 0; i < 3; ++i) {
     const double centre = tree.keyToCoord(w->key[i]);

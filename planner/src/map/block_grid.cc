@@ -489,6 +489,14 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
   }
   const std::size_t table_mask = end_table_.size() - 1;
   ray_ends_.clear();
+  // A ray to `end`, `norm` from the origin (Norm of end - origin): its key and length, once.
+  auto add_ray = [&](const Point3f& end, double norm) -> const RayEnd& {
+    RayEnd& ray = ray_ends_.emplace_back();
+    ray.end = end;
+    ray.length = static_cast<float>(norm);
+    ray.keyed = CoordToKeyChecked(c.resolution_factor, end, &ray.key);
+    return ray;
+  };
   hits_.clear();
   for (const Point3f& p : cloud) {
     const octomap::OcTreeKey k(CoordToKey(c.resolution_factor, p.x[0]),
@@ -509,11 +517,8 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
         if (end_seen & end_bit) continue;
         end_seen |= end_bit;
       }
-      RayEnd& ray = ray_ends_.emplace_back();
-      ray.end = end;
-      ray.length = static_cast<float>(norm);
-      octomap::OcTreeKey& ko = ray.key;
-      ray.keyed = CoordToKeyChecked(c.resolution_factor, end, &ko);
+      const RayEnd& ray = add_ray(end, norm);
+      const octomap::OcTreeKey& ko = ray.key;
       if (ray.keyed) {
         VoxelBlock* bo = cached_block_for(ko);
         std::uint64_t& seen = bo->seen[static_cast<std::size_t>(RowOf(ko))];
@@ -550,13 +555,11 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
       for (float& v : dir) v /= static_cast<float>(len);
     }
     const float range = static_cast<float>(maxrange);
-    RayEnd& ray = ray_ends_.emplace_back();
-    ray.end = Point3f{
+    const Point3f far{
         {origin.x[0] + dir[0] * range, origin.x[1] + dir[1] * range, origin.x[2] + dir[2] * range}};
-    ray.keyed = CoordToKeyChecked(c.resolution_factor, ray.end, &ray.key);
-    const float to_end[3] = {ray.end.x[0] - origin.x[0], ray.end.x[1] - origin.x[1],
-                             ray.end.x[2] - origin.x[2]};
-    ray.length = static_cast<float>(Norm(to_end));
+    const float to_far[3] = {far.x[0] - origin.x[0], far.x[1] - origin.x[1],
+                             far.x[2] - origin.x[2]};
+    add_ray(far, Norm(to_far));
   }
 
   std::size_t updated = 0;
