@@ -7,8 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <vector>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "dwa3d/local/terms.h"
 
@@ -56,43 +60,61 @@ inline void ForEachBeamRay(const Pose& predicted, const Twist& v, const BeamLayo
   }
 }
 
-// Where the line q + t d leaves the upright cylinder (radius R, half-height hh) centred at the
-// origin; false when the line misses it.
-inline bool LineLeavesCylinder(const Eigen::Vector3d& q, const Eigen::Vector3d& d, double R,
-                               double hh, double* t_out) {
+// Two lanes of doubles (GCC vector extensions: SSE2 on x86-64, NEON on ARM), and the mask type of
+// their comparisons.
+typedef double Lanes2 __attribute__((vector_size(16)));
+typedef std::int64_t Mask2 __attribute__((vector_size(16)));
+
+// For the two lines (qx, qy, qz)[k] + t d, k = 0, 1: where each leaves the upright cylinder
+// (radius R, half-height hh) centred at the origin, in t_out[k], and bit k of the result set
+// where line k meets it. Per lane the same IEEE operations, in the same order, as the scalar
+// test it replaced (kept in tests/planner/test_sweep_lines.cc): two lines for the price of one in
+// its divisions and square root.
+inline unsigned LinesLeaveCylinder(const Lanes2& qx, const Lanes2& qy, const Lanes2& qz,
+                                   const Eigen::Vector3d& d, double R, double hh, Lanes2* t_out) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  double lo = -kInf, hi = kInf;
+  const Lanes2 zero{};
+  Lanes2 lo = zero - kInf, hi = zero + kInf;
+  Mask2 out{};  // lanes that miss
   const double A = d.x() * d.x() + d.y() * d.y();
-  const double B = q.x() * d.x() + q.y() * d.y();
-  const double C = q.x() * q.x() + q.y() * q.y() - R * R;
+  const Lanes2 B = qx * d.x() + qy * d.y();
+  const Lanes2 C = qx * qx + qy * qy - R * R;
   if (A < 1e-12) {
-    if (C > 1e-12) return false;
+    out |= C > 1e-12;
   } else {
-    const double disc = B * B - A * C;
-    if (disc < -1e-12) return false;
-    const double r = std::sqrt(std::max(0.0, disc));
+    const Lanes2 disc = B * B - A * C;
+    out |= disc < -1e-12;
+    const Lanes2 pos = 0.0 < disc ? disc : zero;  // std::max(0.0, disc)
+#if defined(__SSE2__)
+    const Lanes2 r = _mm_sqrt_pd(pos);  // correctly rounded, as std::sqrt: no errno branch
+#else
+    const Lanes2 r = {std::sqrt(pos[0]), std::sqrt(pos[1])};
+#endif
     lo = (-B - r) / A;
     hi = (-B + r) / A;
   }
   if (std::abs(d.z()) < 1e-12) {
-    if (std::abs(q.z()) > hh + 1e-12) return false;
+    const Lanes2 abs_qz = qz < 0.0 ? -qz : qz;
+    out |= abs_qz > hh + 1e-12;
   } else {
-    const double a = (-hh - q.z()) / d.z(), b = (hh - q.z()) / d.z();
-    lo = std::max(lo, std::min(a, b));
-    hi = std::min(hi, std::max(a, b));
+    const Lanes2 a = (-hh - qz) / d.z(), b = (hh - qz) / d.z();
+    const Lanes2 mn = b < a ? b : a, mx = a < b ? b : a;  // std::min, std::max
+    lo = lo < mn ? mn : lo;
+    hi = mx < hi ? mx : hi;
   }
-  if (lo > hi + 1e-12) return false;
+  out |= lo > hi + 1e-12;
   *t_out = hi;
-  return true;
+  return (out[0] == 0 ? 1u : 0u) | (out[1] == 0 ? 2u : 0u);
 }
 
 // One chord of the sweep, the body translated from a_W to b_W. The swept volume is the union of
 // the body's lines parallel to the motion: each line, from where it leaves the body at a_W, is
-// cast for the chord's length. The lines come from a lattice over the body's silhouette.
-// hits(origin, dir, length) -> bool: whether the ray meets anything.
-template <class Hits>
-inline bool SweepChord(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double yaw_rad,
-                       const Dwa3dParams& p, Hits& hits, std::size_t* rays_cast) {
+// cast for the chord's length. The lines come from a lattice over the body's silhouette, taken
+// two at a time along w. line(origin_W, dir_W, length_m) -> bool is called for each line in order
+// (u outer, w inner); false stops the chord. Returns false where a call did.
+template <class Line>
+inline bool ForEachSweepLine(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double yaw_rad,
+                             const Dwa3dParams& p, Line&& line) {
   const Eigen::Vector3d delta = b_W - a_W;
   const double length = delta.norm();
   if (!(length > 0.0)) return true;
@@ -110,17 +132,33 @@ inline bool SweepChord(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, d
   const int n_w = static_cast<int>(std::ceil(2.0 * half_w / p.swept_spacing_m)) + 1;
   for (int i = 0; i < n_u; ++i) {
     const double x = -R + 2.0 * R * i / (n_u - 1);
-    for (int j = 0; j < n_w; ++j) {
-      const double y = n_w > 1 ? -half_w + 2.0 * half_w * j / (n_w - 1) : 0.0;
-      const Eigen::Vector3d q = x * u + y * w;
-      double t_out = 0.0;
-      if (!LineLeavesCylinder(q, d, R, hh, &t_out)) continue;  // outside the silhouette
-      ++*rays_cast;
-      const Eigen::Vector3d origin = a_W + q + t_out * d;
-      if (hits(origin, d, length)) return false;
+    const Eigen::Vector3d xu = x * u;
+    for (int j = 0; j < n_w; j += 2) {
+      const Lanes2 jj = {static_cast<double>(j), static_cast<double>(j + 1)};
+      const Lanes2 y = n_w > 1 ? -half_w + 2.0 * half_w * jj / (n_w - 1) : Lanes2{};
+      const Lanes2 qx = xu.x() + y * w.x(), qy = xu.y() + y * w.y(), qz = xu.z() + y * w.z();
+      Lanes2 t_out;
+      unsigned inside = LinesLeaveCylinder(qx, qy, qz, d, R, hh, &t_out);
+      if (j + 1 == n_w) inside &= 1u;  // an odd count: the second lane is past the lattice
+      for (int k = 0; k < 2; ++k) {
+        if (!(inside & (1u << k))) continue;  // outside the silhouette
+        const Eigen::Vector3d q(qx[k], qy[k], qz[k]);
+        if (!line(a_W + q + t_out[k] * d, d, length)) return false;
+      }
     }
   }
   return true;
+}
+
+// The chord's lines cast: hits(origin, dir, length) -> bool, whether the ray meets anything.
+template <class Hits>
+inline bool SweepChord(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double yaw_rad,
+                       const Dwa3dParams& p, Hits& hits, std::size_t* rays_cast) {
+  return ForEachSweepLine(a_W, b_W, yaw_rad, p,
+                          [&](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double len) {
+                            ++*rays_cast;
+                            return !hits(o, d, len);
+                          });
 }
 
 // CastSweep over any hit query (see CastSweep in terms.h). `maybe_blocked(lo_W, hi_W)`: false

@@ -220,7 +220,8 @@ bool BlockedGrid::AnyBit(const int lo[3], const int hi[3]) const {
   return false;
 }
 
-bool BlockedGrid::AnyBlocked(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) const {
+bool BlockedGrid::AnyBlocked(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W,
+                             const ClearCube& known) const {
   if (!lo_W.allFinite() || !hi_W.allFinite()) return true;
   octomap::OcTreeKey klo, khi;
   if (!map_internal::TreeKeyChecked(*tree_, lo_W, &klo) ||
@@ -228,12 +229,15 @@ bool BlockedGrid::AnyBlocked(const Eigen::Vector3d& lo_W, const Eigen::Vector3d&
     return true;
   }
   int a[3], b[3];
+  bool within_known = known.radius >= 0;
   for (int i = 0; i < 3; ++i) {
     a[i] = std::min(klo[i], khi[i]) - lo_[i] - 1;  // one voxel more: points on a voxel's face
     b[i] = std::max(klo[i], khi[i]) - lo_[i] + 1;
     if (a[i] < 0 || b[i] >= size_[i]) return true;  // not all mirrored
+    within_known = within_known && a[i] >= known.centre[i] - known.radius &&
+                   b[i] <= known.centre[i] + known.radius;
   }
-  return AnyBit(a, b);
+  return !within_known && AnyBit(a, b);
 }
 
 bool BlockedGrid::blocked(const octomap::OcTreeKey& key) const {
@@ -258,12 +262,12 @@ BlockedGrid::Origin BlockedGrid::origin(const Eigen::Vector3d& p_W, double clear
   return o;
 }
 
-double BlockedGrid::clearance(const Eigen::Vector3d& p_W, double max_m) const {
+BlockedGrid::ClearCube BlockedGrid::ClearCubeAround(const Eigen::Vector3d& p_W,
+                                                    double max_m) const {
+  ClearCube cube;
   octomap::OcTreeKey key;
-  if (!map_internal::TreeKeyChecked(*tree_, p_W, &key) || !InBox(key)) {
-    return 0.0;
-  }
-  const int c[3] = {key[0] - lo_[0], key[1] - lo_[1], key[2] - lo_[2]};
+  if (!map_internal::TreeKeyChecked(*tree_, p_W, &key) || !InBox(key)) return cube;
+  const std::array<int, 3> c = {key[0] - lo_[0], key[1] - lo_[1], key[2] - lo_[2]};
   const int k_max = static_cast<int>(std::min(std::max(0.0, max_m) * inv_res_, 1e4)) + 1;
   // The cube of L-infinity radius k around the voxel, row by row (x runs are masked words).
   const auto cube_clear = [&](int k) {
@@ -275,9 +279,16 @@ double BlockedGrid::clearance(const Eigen::Vector3d& p_W, double max_m) const {
   };
   int k = 0;
   while (k < k_max && cube_clear(k)) ++k;
-  // Cubes of radius < k are clear: every blocked voxel is >= k voxels away on some axis, so its
-  // centre is >= k res from this voxel's centre, which is within half a diagonal of p_W.
-  return std::max(0.0, k * tree_->getResolution() - 0.5 * std::sqrt(3.0) * tree_->getResolution());
+  cube.centre = c;
+  cube.radius = k - 1;  // cubes of radius < k are clear
+  return cube;
+}
+
+double BlockedGrid::clearance(const ClearCube& cube) const {
+  // Every blocked voxel is >= radius + 1 voxels away on some axis, so its centre is >= (radius
+  // + 1) res from the cube's centre voxel's, which is within half a diagonal of the point.
+  const double res = tree_->getResolution();
+  return std::max(0.0, (cube.radius + 1) * res - 0.5 * std::sqrt(3.0) * res);
 }
 
 // OccupancyMap::CastRay (planner/src/occupancy_map.cc) up to its loop, statement for statement

@@ -192,7 +192,8 @@ Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
   std::vector<Eigen::Vector3d> dirs(n_rays);
   std::size_t first = n_rays / 2;  // straight ahead
   // Free space around the pose: rays too short to leave it need no walk (BlockedGrid::Origin).
-  const double clear_m = grid.clearance(pose.p_W, p.r_search_m + 1.0);
+  const BlockedGrid::ClearCube clear_cube = grid.ClearCubeAround(pose.p_W, p.r_search_m + 1.0);
+  const double clear_m = grid.clearance(clear_cube);
   double max_dz = 0.0;
   for (Scored& s : scored) {
     const Eigen::Vector3d& o = s.predicted.p_W;
@@ -244,8 +245,8 @@ Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
             return grid.CastRayBelow(from, d, Limited(horizon, ro, len),
                                      std::numeric_limits<double>::infinity()) >= 0.0;
           },
-          [&grid](const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) {
-            return grid.AnyBlocked(lo_W, hi_W);
+          [&grid, &clear_cube](const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) {
+            return grid.AnyBlocked(lo_W, hi_W, clear_cube);
           },
           map.resolution());
       decision.rays_cast += sweep.rays_cast;

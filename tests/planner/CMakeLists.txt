@@ -9,6 +9,8 @@ dwa3d_add_gtest(test_dense_cast LABEL unit SOURCES test_dense_cast.cc
   LIBS dwa3d_test_support_planner)
 dwa3d_add_gtest(test_clearance_grid LABEL unit SOURCES test_clearance_grid.cc
   LIBS dwa3d_planner_internal)
+dwa3d_add_gtest(test_sweep_lines LABEL unit SOURCES test_sweep_lines.cc
+  LIBS dwa3d_planner_internal)
 dwa3d_add_gtest(test_navigator LABEL integration SOURCES test_navigator.cc
   LIBS dwa3d_test_support_planner)
 dwa3d_add_gtest(test_height_fusion LABEL unit SOURCES test_height_fusion.cc LIBS dwa3d_planner)

@@ -302,6 +302,61 @@ TEST(DenseCast, ClearanceIsALowerBoundOnTheDistanceToEveryBlockedVoxel) {
   EXPECT_GT(positive, 50);
 }
 
+// AnyBlocked given a cube ClearCubeAround verified (the sweep's chords near the pose) answers as
+// without it; the cube itself holds no blocked voxel.
+TEST(DenseCast, AnyBlockedWithAClearCubeAsWithout) {
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int skipped = 0, blocked = 0;
+  for (int m = 0; m < 30; ++m) {
+    const double res = m % 3 ? 0.1 : 0.2;
+    const Eigen::Vector3d centre(4.0 * u01(rng), -4.0 * u01(rng), u01(rng));
+    const RandomMap rm = MakeRandomMap(rng, res, centre, 7);
+    const bool unknown_blocks = m % 2;
+    BlockedGrid grid;
+    grid.Refresh(*rm.map, centre.array() - 9 * res, centre.array() + 10 * res, unknown_blocks);
+    const octomap::OcTree& tree = internal::SyncedTree(*rm.map);
+    for (int i = 0; i < 20; ++i) {
+      const Eigen::Vector3d p =
+          centre + 8 * res * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
+      const double max_m = 6.0 * res * u01(rng);
+      const BlockedGrid::ClearCube cube = grid.ClearCubeAround(p, max_m);
+      EXPECT_EQ(grid.clearance(cube), grid.clearance(p, max_m)) << "radius " << cube.radius;
+      for (int dz = -cube.radius; dz <= cube.radius; ++dz) {
+        for (int dy = -cube.radius; dy <= cube.radius; ++dy) {
+          for (int dx = -cube.radius; dx <= cube.radius; ++dx) {
+            const octomap::OcTreeKey k(
+                static_cast<octomap::key_type>(grid.lo()[0] + cube.centre[0] + dx),
+                static_cast<octomap::key_type>(grid.lo()[1] + cube.centre[1] + dy),
+                static_cast<octomap::key_type>(grid.lo()[2] + cube.centre[2] + dz));
+            ASSERT_FALSE(grid.blocked(k)) << rm.kind;
+          }
+        }
+      }
+      for (int b = 0; b < 30; ++b) {
+        const Eigen::Vector3d a =
+            p + 4 * res * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
+        const Eigen::Vector3d c = a + 3 * res * Eigen::Vector3d(u01(rng), u01(rng), u01(rng));
+        const bool want = grid.AnyBlocked(a, c);
+        ASSERT_EQ(grid.AnyBlocked(a, c, cube), want) << rm.kind << " " << a.transpose();
+        blocked += want;
+        // Within the cube: the box's keys, one voxel more each way, inside it.
+        const octomap::OcTreeKey ka = tree.coordToKey(a.x(), a.y(), a.z());
+        const octomap::OcTreeKey kc = tree.coordToKey(c.x(), c.y(), c.z());
+        bool within = cube.radius >= 0;
+        for (int ax = 0; ax < 3; ++ax) {
+          const int lo = ka[ax] - grid.lo()[ax] - 1, hi = kc[ax] - grid.lo()[ax] + 1;
+          within =
+              within && lo >= cube.centre[ax] - cube.radius && hi <= cube.centre[ax] + cube.radius;
+        }
+        skipped += within;
+      }
+    }
+  }
+  EXPECT_GT(skipped, 300);
+  EXPECT_GT(blocked, 300);
+}
+
 TEST(DenseCast, RaysLeavingTheBoxFallBackToTheMap) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u01(0.0, 1.0);

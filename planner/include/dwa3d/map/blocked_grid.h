@@ -65,10 +65,20 @@ class BlockedGrid {
   // reach that far return -1 without walking, exactly as their walk would.
   Origin origin(const Eigen::Vector3d& p_W, double clear_m = 0.0) const;
 
-  // A lower bound on the distance from p_W to the centre of every blocked voxel, in the box or
-  // not, up to about max_m: cubes of voxels around p_W's voxel verified empty in the box.
-  // 0 when p_W's voxel is blocked or outside the box.
-  double clearance(const Eigen::Vector3d& p_W, double max_m) const;
+  // The largest cube of voxels around p_W's voxel verified empty in the box, up to a radius of
+  // about max_m: its centre (voxels from the box's lowest corner) and L-infinity radius in voxels
+  // (-1: none, p_W's voxel blocked or outside the box).
+  struct ClearCube {
+    std::array<int, 3> centre{0, 0, 0};
+    int radius = -1;
+  };
+  ClearCube ClearCubeAround(const Eigen::Vector3d& p_W, double max_m) const;
+  // A lower bound on the distance from the cube's point to the centre of every blocked voxel, in
+  // the box or not (0 for no cube).
+  double clearance(const ClearCube& cube) const;
+  double clearance(const Eigen::Vector3d& p_W, double max_m) const {
+    return clearance(ClearCubeAround(p_W, max_m));
+  }
   double CastRayBelow(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m,
                       double cut_m) const;
 
@@ -79,8 +89,13 @@ class BlockedGrid {
                         double* result_a, double* result_b) const;
 
   // False only when no voxel meeting the world box [lo_W, hi_W] (one voxel added around it) is
-  // blocked: that key box lies in the mirror and none of its bits is set.
-  bool AnyBlocked(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) const;
+  // blocked: that key box lies in the mirror and none of its bits is set. A key box within
+  // `known` (a cube this grid verified clear) is not read again.
+  bool AnyBlocked(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W,
+                  const ClearCube& known) const;
+  bool AnyBlocked(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) const {
+    return AnyBlocked(lo_W, hi_W, ClearCube());
+  }
 
   // Whether the voxel with this key is blocked (the box, or the map outside it).
   bool blocked(const octomap::OcTreeKey& key) const;
