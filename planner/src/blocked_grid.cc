@@ -161,8 +161,9 @@ void BlockedGrid::Refresh(const OccupancyMap& map, const Eigen::Vector3d& lo_W,
   }
 }
 
-bool BlockedGrid::ProvenClear(const Origin& origin, const Eigen::Vector3d& dir,
-                              double t_limit_m) const {
+[[gnu::always_inline]] inline bool BlockedGrid::ProvenClear(const Origin& origin,
+                                                            const Eigen::Vector3d& dir,
+                                                            double t_limit_m) const {
   // A voxel u the walk enters holds (up to rounding) a point p of the segment [0, t_limit]. From p,
   // the line stays in the cube of voxels within 1 of u on every axis for a length >= 1 / |d_i|
   // each way along the axis i it leaves by: >= 3 in all when it leaves by one axis both ways,
@@ -177,20 +178,30 @@ bool BlockedGrid::ProvenClear(const Origin& origin, const Eigen::Vector3d& dir,
   const std::uint64_t sxy = sx * static_cast<std::uint64_t>(size_[1]);
   const std::uint64_t n_bits = sxy * static_cast<std::uint64_t>(size_[2]);
   const double* f = origin.at_vox.data();
-  auto near = [&](double t) {
+  auto near = [&](double x, double y, double z) {
     // Truncation is the floor here (in the box the coordinates are >= 0); the bound is for safety.
-    const auto at = static_cast<std::uint64_t>(
-        static_cast<std::int64_t>(f[0] + t * dir[0]) +
-        static_cast<std::int64_t>(sx) * static_cast<std::int64_t>(f[1] + t * dir[1]) +
-        static_cast<std::int64_t>(sxy) * static_cast<std::int64_t>(f[2] + t * dir[2]));
+    const auto at =
+        static_cast<std::uint64_t>(static_cast<std::int64_t>(x) +
+                                   static_cast<std::int64_t>(sx) * static_cast<std::int64_t>(y) +
+                                   static_cast<std::int64_t>(sxy) * static_cast<std::int64_t>(z));
     return at >= n_bits || ((near_[at >> 6] >> (at & 63)) & 1u) != 0;
   };
-  if (near(t_vox)) return false;  // the far end first: that is where obstacles lie
-  // k kStep <= t_vox up to rounding, which the 0.1 voxel of slack in kStep absorbs.
-  for (int k = static_cast<int>(t_vox * (1.0 / kStep)); k >= 0; --k) {
-    if (near(k * kStep)) return false;
+  // The far end first: that is where obstacles lie.
+  if (near(f[0] + t_vox * dir[0], f[1] + t_vox * dir[1], f[2] + t_vox * dir[2])) return false;
+  // Then t = k kStep from k = K down to 1, by steps (their rounding, under 1e-9 voxels, is far
+  // inside the slack), and t = 0, the origin's voxel, found once per origin. K kStep <= t_vox up
+  // to rounding, which the 0.13 voxel of slack in kStep absorbs.
+  const int k_far = static_cast<int>(t_vox * (1.0 / kStep));
+  const double t_far = k_far * kStep;
+  double x = f[0] + t_far * dir[0], y = f[1] + t_far * dir[1], z = f[2] + t_far * dir[2];
+  const double step[3] = {kStep * dir[0], kStep * dir[1], kStep * dir[2]};
+  for (int k = k_far; k >= 1; --k) {
+    if (near(x, y, z)) return false;
+    x -= step[0];
+    y -= step[1];
+    z -= step[2];
   }
-  return true;
+  return !origin.near_blocked;
 }
 
 bool BlockedGrid::fallback(const octomap::OcTreeKey& key) const {
@@ -248,15 +259,21 @@ bool BlockedGrid::blocked(const octomap::OcTreeKey& key) const {
 BlockedGrid::Origin BlockedGrid::origin(const Eigen::Vector3d& p_W, double clear_m) const {
   Origin o;
   o.p_W = p_W;
+  o.finite = p_W.allFinite();
   o.in_tree = map_internal::TreeKeyChecked(*tree_, p_W, &o.key);
   o.clear_m = std::isfinite(clear_m) ? clear_m : 0.0;
   if (o.in_tree) {
     const long key_max = (1L << tree_->getTreeDepth()) - 1;
     o.max_reach = std::numeric_limits<long>::max();
     for (int i = 0; i < 3; ++i) o.at_vox[i] = (p_W[i] - lo_corner_W_[i]) * inv_res_;
+    o.near_blocked = true;
     for (int i = 0; i < 3; ++i) {
       const long k = o.key[i], l = k - lo_[i];
       o.max_reach = std::min({o.max_reach, l, size_[i] - 1 - l, k, key_max - 1 - k});
+    }
+    if (o.max_reach >= 0) {
+      const std::uint64_t at = BitIndex(o.key);
+      o.near_blocked = ((near_[at >> 6] >> (at & 63)) & 1u) != 0;
     }
   }
   return o;
@@ -297,8 +314,8 @@ bool BlockedGrid::SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, doub
                         double cut_m, Walk* w, double* result) const {
   const Eigen::Vector3d& origin_W = origin.p_W;
   const double dir_norm2 = dir_W.squaredNorm();  // norm() is its square root: the same test
-  if (!origin_W.allFinite() || !dir_W.allFinite() || !std::isfinite(max_length_m) ||
-      max_length_m < 0.0 || !(dir_norm2 > 0.0)) {
+  if (!origin.finite || !dir_W.allFinite() || !std::isfinite(max_length_m) || max_length_m < 0.0 ||
+      !(dir_norm2 > 0.0)) {
     *result = -1.0;
     return false;
   }

@@ -52,6 +52,7 @@ class BlockedGrid {
   // A ray origin with its voxel looked up once, for many rays from it (a beam).
   struct Origin {
     Eigen::Vector3d p_W;
+    bool finite = false;
     bool in_tree = false;  // finite and inside the tree's key range
     octomap::OcTreeKey key;
     double clear_m = 0.0;  // no blocked voxel's centre is nearer to p_W than this
@@ -59,6 +60,7 @@ class BlockedGrid {
     // box and off the tree's edges (-1: none).
     long max_reach = -1;
     std::array<double, 3> at_vox{0, 0, 0};  // p_W in voxels from the box's lowest corner
+    bool near_blocked = true;  // p_W's voxel is within one of a blocked voxel (or not in the box)
   };
   // clear_m: a lower bound on the distance from p_W to every blocked voxel's centre (from
   // clearance(), less how far p_W lies from the point it was measured at); rays that cannot
