@@ -266,7 +266,6 @@ BlockedGrid::Origin BlockedGrid::origin(const Eigen::Vector3d& p_W, double clear
     const long key_max = (1L << tree_->getTreeDepth()) - 1;
     o.max_reach = std::numeric_limits<long>::max();
     for (int i = 0; i < 3; ++i) o.at_vox[i] = (p_W[i] - lo_corner_W_[i]) * inv_res_;
-    o.near_blocked = true;
     for (int i = 0; i < 3; ++i) {
       const long k = o.key[i], l = k - lo_[i];
       o.max_reach = std::min({o.max_reach, l, size_[i] - 1 - l, k, key_max - 1 - k});

@@ -265,17 +265,33 @@ TEST(DenseCast, RaysGrazingIsolatedVoxelsMatchCastRayBitForBit) {
   EXPECT_LT(hits, rays - rays / 10);
 }
 
+// Map m of a series of random grids: its resolution (0.2 m one in three, else 0.1 m), a random
+// centre, unknown space blocking in odd maps, the map around the centre, and a grid over
+// [centre - lo res, centre + hi res].
+struct GridCase {
+  double res;
+  Eigen::Vector3d centre;
+  bool unknown_blocks;
+  RandomMap rm;
+  BlockedGrid grid;
+};
+
+GridCase MakeGridCase(std::mt19937_64& rng, int m, int lo, int hi) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double res = m % 3 ? 0.1 : 0.2;
+  const Eigen::Vector3d centre(4.0 * u01(rng), -4.0 * u01(rng), u01(rng));
+  GridCase g{res, centre, m % 2 == 1, MakeRandomMap(rng, res, centre, 7), BlockedGrid()};
+  g.grid.Refresh(*g.rm.map, centre.array() - lo * res, centre.array() + hi * res, g.unknown_blocks);
+  return g;
+}
+
 TEST(DenseCast, ClearanceIsALowerBoundOnTheDistanceToEveryBlockedVoxel) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   int positive = 0;
   for (int m = 0; m < 30; ++m) {
-    const double res = m % 3 ? 0.1 : 0.2;
-    const Eigen::Vector3d centre(4.0 * u01(rng), -4.0 * u01(rng), u01(rng));
-    const RandomMap rm = MakeRandomMap(rng, res, centre, 7);
-    const bool unknown_blocks = m % 2;
-    BlockedGrid grid;
-    grid.Refresh(*rm.map, centre.array() - 5 * res, centre.array() + 6 * res, unknown_blocks);
+    const GridCase g = MakeGridCase(rng, m, 5, 6);
+    const auto& [res, centre, unknown_blocks, rm, grid] = g;
     const octomap::OcTree& tree = internal::SyncedTree(*rm.map);
     for (int i = 0; i < 20; ++i) {
       const Eigen::Vector3d p =
@@ -309,12 +325,8 @@ TEST(DenseCast, AnyBlockedWithAClearCubeAsWithout) {
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   int skipped = 0, blocked = 0;
   for (int m = 0; m < 30; ++m) {
-    const double res = m % 3 ? 0.1 : 0.2;
-    const Eigen::Vector3d centre(4.0 * u01(rng), -4.0 * u01(rng), u01(rng));
-    const RandomMap rm = MakeRandomMap(rng, res, centre, 7);
-    const bool unknown_blocks = m % 2;
-    BlockedGrid grid;
-    grid.Refresh(*rm.map, centre.array() - 9 * res, centre.array() + 10 * res, unknown_blocks);
+    const GridCase g = MakeGridCase(rng, m, 9, 10);
+    const auto& [res, centre, unknown_blocks, rm, grid] = g;
     const octomap::OcTree& tree = internal::SyncedTree(*rm.map);
     for (int i = 0; i < 20; ++i) {
       const Eigen::Vector3d p =
