@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # tools/sanitize.sh [--ci] [-j N] [ctest args...]: AddressSanitizer + UndefinedBehaviorSanitizer
 # (with float-cast-overflow) and LeakSanitizer over the project (docs/hardening.md, "Sanitizers").
-# Builds build-asan/ (-DDWA3D_SANITIZE=address,undefined, -O1 -g1; DWA3D_SANITIZE_BUILD names
-# another folder), then runs, sanitized:
+# Builds build-asan/ (-DDWA3D_SANITIZE=address,undefined, -O1 -g1, unity units as tools/build.sh;
+# DWA3D_SANITIZE_BUILD names another folder), then runs, sanitized:
 #   (default) every test program but the render ones: ctest -L 'unit|integration', the fuzz
 #             replays and the bad-input corpus among them (about 37 CPU minutes from cold);
 #   --ci      the subset CI runs within its budget: the three programs and the fuzz replays only,
@@ -31,7 +31,7 @@ start=$SECONDS
 echo "== sanitized build ($build: address,undefined, -O1 -g1)"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" -DDWA3D_SANITIZE=address,undefined \
-  -DDWA3D_WERROR="$werror" >/dev/null
+  -DDWA3D_WERROR="$werror" -DCMAKE_UNITY_BUILD="${DWA3D_UNITY_BUILD:-ON}" >/dev/null
 # The test programs: the fuzz replays, and unless --ci every other one that the unit and
 # integration labels need (the render tests need EGL: see the docs).
 pattern='fuzz'

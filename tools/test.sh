@@ -28,8 +28,10 @@ bash tools/build.sh
 
 status=0
 werror=ON
+# File by file (no unity units), so that a planner source that leans on another's includes fails.
 echo "== standalone planner build (planner/ alone)"
-cmake -S planner -B build/planner-standalone -DCMAKE_BUILD_TYPE=Release -DDWA3D_WERROR="$werror" >/dev/null
+cmake -S planner -B build/planner-standalone -DCMAKE_BUILD_TYPE=Release -DDWA3D_WERROR="$werror" \
+  -DCMAKE_UNITY_BUILD=OFF >/dev/null
 cmake --build build/planner-standalone -j2 || status=1
 echo "== ctest"
 ctest --test-dir build --output-on-failure -j2 "$@" || status=1

@@ -35,7 +35,7 @@ struct LidarOptions {
   std::string exclude_body = "hexarotor";
 };
 
-class InputError : public std::runtime_error {
+class LidarInputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -45,7 +45,7 @@ void WriteAtomically(const std::filesystem::path& path, const std::string& text)
   try {
     WriteFileAtomically(path, text);
   } catch (const std::runtime_error& e) {
-    throw InputError(e.what());
+    throw LidarInputError(e.what());
   }
 }
 
@@ -78,25 +78,26 @@ std::string RangeImageCsv(const sensors::LidarFrame& frame) {
 }
 
 int RunLidar(const LidarOptions& opt) {
-  if (opt.pose.size() != 6) throw InputError("--pose needs 6 numbers: x y z roll pitch yaw");
+  if (opt.pose.size() != 6) throw LidarInputError("--pose needs 6 numbers: x y z roll pitch yaw");
   for (double v : opt.pose) {
-    if (!std::isfinite(v)) throw InputError("--pose: every value must be finite");
+    if (!std::isfinite(v)) throw LidarInputError("--pose: every value must be finite");
   }
   // Embree works in floats: positions past the coordinate limit (docs/hardening.md) are refused.
   for (int i = 0; i < 3; ++i) {
-    if (std::abs(opt.pose[i]) > 1e4) throw InputError("--pose: x, y and z must be within +-1e4 m");
+    if (std::abs(opt.pose[i]) > 1e4)
+      throw LidarInputError("--pose: x, y and z must be within +-1e4 m");
     if (std::abs(opt.pose[i + 3]) > 100.0) {
-      throw InputError("--pose: roll, pitch and yaw must be within +-100 rad");
+      throw LidarInputError("--pose: roll, pitch and yaw must be within +-100 rad");
     }
   }
-  if (std::abs(opt.stamp_s) > 1e6) throw InputError("--stamp: must be within +-1e6 s");
+  if (std::abs(opt.stamp_s) > 1e6) throw LidarInputError("--stamp: must be within +-1e6 s");
   // Both outputs' folders before any work, so that a refusal writes neither.
   for (const std::string& f : {opt.out, opt.range_image}) {
     const std::filesystem::path p(f);
     std::error_code ec;
     if (!f.empty() && !std::filesystem::is_directory(
                           p.has_parent_path() ? p.parent_path() : std::filesystem::path("."), ec)) {
-      throw InputError(f + ": the output folder does not exist");
+      throw LidarInputError(f + ": the output folder does not exist");
     }
   }
   sensors::Os0Config config =
@@ -117,7 +118,7 @@ int RunLidar(const LidarOptions& opt) {
   try {
     built.emplace(*model, scene_config);
   } catch (const sensors::SceneError& e) {
-    throw InputError(opt.model + ": the LiDAR cannot see the world: " + e.what());
+    throw LidarInputError(opt.model + ": the LiDAR cannot see the world: " + e.what());
   }
   sensors::EmbreeScene& scene = *built;
   scene.Update(*data);
@@ -131,8 +132,8 @@ int RunLidar(const LidarOptions& opt) {
                              .toRotationMatrix();
   const std::optional<sensors::LidarFrame> frame = lidar.Scan(scene, motion, opt.stamp_s);
   if (!frame) {
-    throw InputError("the configured faults deliver no frame at stamp " +
-                     std::to_string(opt.stamp_s) + " s");
+    throw LidarInputError("the configured faults deliver no frame at stamp " +
+                          std::to_string(opt.stamp_s) + " s");
   }
   // Render both before writing either, so that an error leaves no partial output.
   const std::string cloud = CloudCsv(*frame);

@@ -18,11 +18,11 @@ namespace fs = std::filesystem;
 
 constexpr const char* kManifestFormat = "dwa3d-sweep-manifest/1";
 
-struct Context {
+struct ManifestSource {
   std::string source;
 };
 
-[[noreturn]] void Fail(const Context& ctx, int line, const std::string& key,
+[[noreturn]] void Fail(const ManifestSource& ctx, int line, const std::string& key,
                        const std::string& reason) {
   throw SweepError(OneLine(ctx.source + ":" + std::to_string(line) + ": " + key + ": " + reason));
 }
@@ -36,7 +36,7 @@ struct Located {
 }  // namespace
 
 Manifest BuildManifest(const SweepFile& sweep, const std::string& program_version) {
-  const Context ctx{sweep.file.string()};
+  const ManifestSource ctx{sweep.file.string()};
   Manifest m;
   m.sweep_name = sweep.name;
   m.sweep_file = sweep.file.string();

@@ -6,4 +6,7 @@ target_link_libraries(dwa3d_sim_render PUBLIC dwa3d_sim_core dwa3d_sim_run dwa3d
   dwa3d::planner nlohmann_json::nlohmann_json
   PRIVATE OpenGL::EGL OpenGL::OpenGL PNG::PNG)
 target_include_directories(dwa3d_sim_render PUBLIC ${DWA3D_SIM_INCLUDE}/render)
+# Its Impl holds anonymous-namespace types, which GCC's subobject-linkage check misreads once the
+# file is included into a unity source.
+set_source_files_properties(run_renderer.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 dwa3d_target_options(dwa3d_sim_render)

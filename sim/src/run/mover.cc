@@ -7,21 +7,21 @@
 namespace dwa3d::sim::run {
 namespace {
 
-void Require(bool ok, const std::string& field, const std::string& reason) {
+void RequireScript(bool ok, const std::string& field, const std::string& reason) {
   if (!ok) throw std::invalid_argument("MoverScript." + field + ": " + reason);
 }
 
 }  // namespace
 
 void MoverScript::Validate() const {
-  Require(waypoints_W.size() >= 2, "waypoints_W", "needs at least 2 waypoints");
-  for (const auto& w : waypoints_W) Require(w.allFinite(), "waypoints_W", "must be finite");
-  Require(std::isfinite(speed_mps) && speed_mps > 0, "speed_mps", "must be finite and > 0");
-  Require(std::isfinite(start_time_s) && start_time_s >= 0, "start_time_s", "must be >= 0");
-  Require(std::isfinite(drone_moving_speed_mps) && drone_moving_speed_mps > 0,
-          "drone_moving_speed_mps", "must be finite and > 0");
-  Require(std::isfinite(blocking_distance_m) && blocking_distance_m > 0, "blocking_distance_m",
-          "must be finite and > 0");
+  RequireScript(waypoints_W.size() >= 2, "waypoints_W", "needs at least 2 waypoints");
+  for (const auto& w : waypoints_W) RequireScript(w.allFinite(), "waypoints_W", "must be finite");
+  RequireScript(std::isfinite(speed_mps) && speed_mps > 0, "speed_mps", "must be finite and > 0");
+  RequireScript(std::isfinite(start_time_s) && start_time_s >= 0, "start_time_s", "must be >= 0");
+  RequireScript(std::isfinite(drone_moving_speed_mps) && drone_moving_speed_mps > 0,
+                "drone_moving_speed_mps", "must be finite and > 0");
+  RequireScript(std::isfinite(blocking_distance_m) && blocking_distance_m > 0,
+                "blocking_distance_m", "must be finite and > 0");
 }
 
 Mover::Mover(MoverScript script) : script_(std::move(script)) {

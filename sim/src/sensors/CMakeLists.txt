@@ -11,4 +11,7 @@ add_library(dwa3d_sim_sensors
 target_link_libraries(dwa3d_sim_sensors PUBLIC dwa3d_sim_core dwa3d::planner embree
   nlohmann_json::nlohmann_json)
 target_include_directories(dwa3d_sim_sensors PUBLIC ${DWA3D_SIM_INCLUDE}/sensors)
+# Its scene types live in an anonymous namespace, which GCC's subobject-linkage check misreads
+# once the file is included into a unity source.
+set_source_files_properties(embree_scene.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 dwa3d_target_options(dwa3d_sim_sensors)
