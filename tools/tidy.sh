@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # tools/tidy.sh [-p BUILD] [-j N] [FILE...]: clang-tidy (.clang-tidy at the root) over the
 # planner's sources, planner/src and planner/tools (or the FILEs given), with the
-# compile_commands.json of BUILD. Without -p it configures the standalone planner into
-# build/tidy (configure only, a few seconds; nothing is compiled). Any finding fails (exit 1).
+# compile_commands.json of BUILD, which must compile file by file (-DCMAKE_UNITY_BUILD=OFF: the
+# build/ of tools/build.sh has unity units instead). Without -p it configures the standalone
+# planner into build/tidy (configure only, a few seconds; nothing is compiled). Any finding fails
+# (exit 1).
 # About 2.5 minutes on 2 cores (docs/packaging.md, "clang-tidy"), so not run by the tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,7 +25,7 @@ if [ -z "$build" ]; then
   build=build/tidy
   [ -f "$build/compile_commands.json" ] ||
     cmake -S planner -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON \
-      >/dev/null
+      -DCMAKE_UNITY_BUILD=OFF >/dev/null
 fi
 if [ ! -f "$build/compile_commands.json" ]; then
   echo "tidy.sh: no $build/compile_commands.json (configure with -DCMAKE_EXPORT_COMPILE_COMMANDS=ON)" >&2
