@@ -84,8 +84,9 @@ int RunLidar(const LidarOptions& opt) {
   }
   // Embree works in floats: positions past the coordinate limit (docs/hardening.md) are refused.
   for (int i = 0; i < 3; ++i) {
-    if (std::abs(opt.pose[i]) > 1e4)
+    if (std::abs(opt.pose[i]) > 1e4) {
       throw LidarInputError("--pose: x, y and z must be within +-1e4 m");
+    }
     if (std::abs(opt.pose[i + 3]) > 100.0) {
       throw LidarInputError("--pose: roll, pitch and yaw must be within +-100 rad");
     }
