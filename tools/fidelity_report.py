@@ -57,11 +57,6 @@ REASONS = {
         "after the gaps ours accelerates to v_max_x (0.75 m/s) in the open; why the paper's stayed "
         "at 0.4 m/s is not known (its plot is the velocity the vehicle flew)."),
 }
-REASONS[("warehouse", "outcome", "default")] = (
-    "two seeds stuck, measured at 0e2c7c2 and not yet explained: seed 4 hovers at x = 8.0 m "
-    "before the 1.3 m gap in the shelving (r_search 1.5 m; compare the six cylinders with 1.5 m); "
-    "seed 5 flies to and fro along the stack at 1.87 m, 0.57 m over its top, for 45 s without "
-    "crossing it.")
 REASONS[("gallery", "room_in_t", "default")] = REASONS[("gallery", "room_in_t", "as_published")] = (
     "the paper's 50 s is when the inspection starts, not the entry: it turns at about 35 s and "
     "\"accelerates to cross the door\"; ours enters 3 s after its turn, and leaves within 20 %.")
