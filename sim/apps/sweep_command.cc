@@ -133,6 +133,7 @@ class ProgressListener : public batch::DriverListener {
     }
     std::fflush(stdout);
     progress_ = std::make_unique<Progress>(before.planned, done, o_.progress_every_s);
+    last_ = before;  // what End reports when nothing is left to run
   }
   void Ended(const batch::PlannedRun& run, const batch::RunRecord& rec,
              const batch::Accounting&) override {

@@ -203,6 +203,11 @@ TEST(SweepCli, SigkillOfTheDriverThenResumeLosesNothingAndRepeatsNothing) {
   const CommandResult idle = RunCommand(kExe, Sweep(file, out, "--resume"));
   EXPECT_EQ(idle.exit_code, 0);
   EXPECT_NE(idle.out.find("6 finished before, 0 to run"), std::string::npos) << idle.out;
+  // Its progress line counts the six, at no rate.
+  EXPECT_NE(idle.out.find("progress: 6/6  pass 0  fail 6  crash 0  timeout 0  error 0  "
+                          "0.0 runs/min  ETA 0m00s"),
+            std::string::npos)
+      << idle.out;
   fs::remove_all(dir);
 }
 
