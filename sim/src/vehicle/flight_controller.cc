@@ -9,13 +9,13 @@
 namespace dwa3d::sim::vehicle {
 namespace {
 
-void RequireGainPositive(double value, const char* name) {
+void RequireControllerPositive(double value, const char* name) {
   if (!std::isfinite(value) || value <= 0.0) {
     throw std::invalid_argument(std::string("controller.") + name + " must be finite and > 0");
   }
 }
 
-void RequireGainNonNegative(double value, const char* name) {
+void RequireControllerNonNegative(double value, const char* name) {
   if (!std::isfinite(value) || value < 0.0) {
     throw std::invalid_argument(std::string("controller.") + name + " must be finite and >= 0");
   }
@@ -51,35 +51,35 @@ double YawOf(const Eigen::Quaterniond& q_WB) {
 }
 
 void FlightControllerConfig::Validate() const {
-  RequireGainPositive(rate_hz, "rate_hz");
-  RequireGainPositive(vel_xy_p, "vel_xy_p");
-  RequireGainNonNegative(vel_xy_i, "vel_xy_i");
-  RequireGainNonNegative(vel_xy_i_limit_mps2, "vel_xy_i_limit_mps2");
-  RequireGainPositive(vel_z_p, "vel_z_p");
-  RequireGainNonNegative(vel_z_i, "vel_z_i");
-  RequireGainNonNegative(vel_z_i_limit_mps2, "vel_z_i_limit_mps2");
-  RequireGainNonNegative(vel_xy_setpoint_tau_s, "vel_xy_setpoint_tau_s");
+  RequireControllerPositive(rate_hz, "rate_hz");
+  RequireControllerPositive(vel_xy_p, "vel_xy_p");
+  RequireControllerNonNegative(vel_xy_i, "vel_xy_i");
+  RequireControllerNonNegative(vel_xy_i_limit_mps2, "vel_xy_i_limit_mps2");
+  RequireControllerPositive(vel_z_p, "vel_z_p");
+  RequireControllerNonNegative(vel_z_i, "vel_z_i");
+  RequireControllerNonNegative(vel_z_i_limit_mps2, "vel_z_i_limit_mps2");
+  RequireControllerNonNegative(vel_xy_setpoint_tau_s, "vel_xy_setpoint_tau_s");
   if (!(vel_z_setpoint_weight >= 0.0 && vel_z_setpoint_weight <= 1.0)) {
     throw std::invalid_argument("controller.vel_z_setpoint_weight must be in [0, 1]");
   }
-  RequireGainPositive(accel_xy_max_mps2, "accel_xy_max_mps2");
-  RequireGainPositive(accel_up_max_mps2, "accel_up_max_mps2");
-  RequireGainPositive(accel_down_max_mps2, "accel_down_max_mps2");
-  RequireGainPositive(max_tilt_rad, "max_tilt_rad");
+  RequireControllerPositive(accel_xy_max_mps2, "accel_xy_max_mps2");
+  RequireControllerPositive(accel_up_max_mps2, "accel_up_max_mps2");
+  RequireControllerPositive(accel_down_max_mps2, "accel_down_max_mps2");
+  RequireControllerPositive(max_tilt_rad, "max_tilt_rad");
   if (max_tilt_rad >= std::numbers::pi / 2.0) {
     throw std::invalid_argument("controller.max_tilt_rad must be below 90 deg");
   }
-  RequireGainPositive(att_roll_pitch_p, "att_roll_pitch_p");
-  RequireGainPositive(att_yaw_p, "att_yaw_p");
-  RequireGainPositive(max_yaw_error_rad, "max_yaw_error_rad");
-  RequireGainPositive(rate_roll_pitch_p, "rate_roll_pitch_p");
-  RequireGainNonNegative(rate_roll_pitch_i, "rate_roll_pitch_i");
-  RequireGainNonNegative(rate_roll_pitch_d, "rate_roll_pitch_d");
-  RequireGainPositive(rate_yaw_p, "rate_yaw_p");
-  RequireGainNonNegative(rate_yaw_i, "rate_yaw_i");
-  RequireGainNonNegative(rate_i_limit_radps2, "rate_i_limit_radps2");
-  RequireGainPositive(max_rate_roll_pitch_radps, "max_rate_roll_pitch_radps");
-  RequireGainPositive(max_rate_yaw_radps, "max_rate_yaw_radps");
+  RequireControllerPositive(att_roll_pitch_p, "att_roll_pitch_p");
+  RequireControllerPositive(att_yaw_p, "att_yaw_p");
+  RequireControllerPositive(max_yaw_error_rad, "max_yaw_error_rad");
+  RequireControllerPositive(rate_roll_pitch_p, "rate_roll_pitch_p");
+  RequireControllerNonNegative(rate_roll_pitch_i, "rate_roll_pitch_i");
+  RequireControllerNonNegative(rate_roll_pitch_d, "rate_roll_pitch_d");
+  RequireControllerPositive(rate_yaw_p, "rate_yaw_p");
+  RequireControllerNonNegative(rate_yaw_i, "rate_yaw_i");
+  RequireControllerNonNegative(rate_i_limit_radps2, "rate_i_limit_radps2");
+  RequireControllerPositive(max_rate_roll_pitch_radps, "max_rate_roll_pitch_radps");
+  RequireControllerPositive(max_rate_yaw_radps, "max_rate_yaw_radps");
 }
 
 void AirframeInfo::Validate() const {
