@@ -23,6 +23,10 @@ struct Primitive {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // geom frame in the space's frame
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   int geom_id = -1;
+  // A plane at the space's origin, unturned (a ground), takes IntersectGround: the normal its hits
+  // report (R times the local +z, as IntersectPrim finds it).
+  bool ground = false;
+  Eigen::Vector3d ground_normal = Eigen::Vector3d::UnitZ();
 };
 
 bool AllFinite(const double* v, int n) {
@@ -199,6 +203,7 @@ void ThrowOnDeviceError(RTCDevice device, const std::string& what) {
 
 // Geoms expressed in one frame: the world (static geoms) or a moving body's frame.
 struct EmbreeScene::Space {
+  bool plane_fast_path = true;  // SceneConfig::plane_fast_path
   ScenePtr scene;
   std::vector<Primitive> prims;
   unsigned prims_geometry = RTC_INVALID_GEOMETRY_ID;
@@ -233,6 +238,33 @@ bool IntersectPrim(const EmbreeScene::Space& space, unsigned prim_id, const RTCR
   return true;
 }
 
+// IntersectPrim on a ground (Primitive::ground): with R the identity and p zero, the ray in the
+// plane's frame is the ray itself (R^T (o - p) differs from o at most in the sign of a zero, which
+// no step below can see), so the same steps give the same t without the two products. Half of a
+// LiDAR frame's rays end on the ground. Tested against IntersectPrim
+// (SceneConfig::plane_fast_path).
+bool IntersectGround(const Primitive& g, RTCRayN* rays, unsigned N, unsigned i, double& t) {
+  const double dz = RTCRayN_dir_z(rays, N, i);
+  if (dz > -mjMINVAL) return false;
+  const double ox = RTCRayN_org_x(rays, N, i), oy = RTCRayN_org_y(rays, N, i);
+  const double oz = RTCRayN_org_z(rays, N, i);
+  const double dx = RTCRayN_dir_x(rays, N, i), dy = RTCRayN_dir_y(rays, N, i);
+  const double candidate = -oz / dz;
+  const double qx = ox + candidate * dx, qy = oy + candidate * dy;
+  const Eigen::Vector3d& s = g.size;
+  if (!((s.x() <= 0 || std::abs(qx) <= s.x()) && (s.y() <= 0 || std::abs(qy) <= s.y()))) {
+    return false;
+  }
+  // Nearest::Consider, from no hit.
+  const double tnear = RTCRayN_tnear(rays, N, i), tfar = RTCRayN_tfar(rays, N, i);
+  if (!(candidate >= tnear && candidate <= tfar &&
+        candidate < std::numeric_limits<double>::infinity())) {
+    return false;
+  }
+  t = candidate;
+  return true;
+}
+
 // Embree calls these with N = 1 (rtcIntersect1) or N = 16 (rtcIntersect16); each valid lane is
 // intersected exactly as a single ray.
 void IntersectFn(const RTCIntersectFunctionNArguments* args) {
@@ -240,12 +272,17 @@ void IntersectFn(const RTCIntersectFunctionNArguments* args) {
   RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, N);
   RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, N);
   const auto* space = static_cast<const EmbreeScene::Space*>(args->geometryUserPtr);
+  const Primitive& prim = space->prims[args->primID];
   for (unsigned i = 0; i < N; ++i) {
     if (args->valid[i] == 0) continue;
-    const RTCRay ray = rtcGetRayFromRayN(rays, N, i);
     double t = 0;
     Eigen::Vector3d n;
-    if (!IntersectPrim(*space, args->primID, ray, t, n)) continue;
+    if (prim.ground) {
+      if (!IntersectGround(prim, rays, N, i, t)) continue;
+      n = prim.ground_normal;
+    } else if (!IntersectPrim(*space, args->primID, rtcGetRayFromRayN(rays, N, i), t, n)) {
+      continue;
+    }
     RTCRayN_tfar(rays, N, i) = static_cast<float>(t);
     RTCHitN_Ng_x(hits, N, i) = static_cast<float>(n.x());
     RTCHitN_Ng_y(hits, N, i) = static_cast<float>(n.y());
@@ -325,7 +362,14 @@ void AddGeom(const mjModel& model, int g, const Eigen::Matrix3d& R, const Eigen:
     return;
   }
   if (type != mjGEOM_MESH) {
-    space.prims.push_back({type, Eigen::Vector3d(size[0], size[1], size[2]), R, p, g});
+    Primitive& prim =
+        space.prims.emplace_back(type, Eigen::Vector3d(size[0], size[1], size[2]), R, p, g);
+    if (type == mjGEOM_PLANE && space.plane_fast_path && R == Eigen::Matrix3d::Identity() &&
+        p.isZero(0.0)) {
+      prim.ground = true;
+      const Eigen::Vector3d local_z = Eigen::Vector3d::UnitZ();
+      prim.ground_normal = R * local_z;
+    }
     return;
   }
   const int mesh = model.geom_dataid[g];
@@ -452,6 +496,7 @@ EmbreeScene::EmbreeScene(const mjModel& model, const SceneConfig& config) {
   mj_kinematics(&model, data.get());
 
   static_space_ = std::make_unique<Space>();
+  static_space_->plane_fast_path = config.plane_fast_path;
   std::vector<int> body_slot(static_cast<size_t>(model.nbody), -1);
   for (int g = 0; g < model.ngeom; ++g) {
     const int body = model.geom_bodyid[g];
@@ -468,6 +513,7 @@ EmbreeScene::EmbreeScene(const mjModel& model, const SceneConfig& config) {
     if (slot < 0) {
       slot = static_cast<int>(bodies_.size());
       bodies_.push_back({body, std::make_unique<Space>(), nullptr, RTC_INVALID_GEOMETRY_ID});
+      bodies_.back().space->plane_fast_path = config.plane_fast_path;
     }
     AddGeom(model, g, QuatToMatrix(model.geom_quat + 4 * g),
             Eigen::Map<const Eigen::Vector3d>(model.geom_pos + 3 * g),
@@ -558,27 +604,31 @@ std::optional<SceneHit> EmbreeScene::Cast(const Eigen::Vector3d& origin_W,
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(top_.get(), &context, &rh);
-  return ToHit(rh.hit.instID[0], rh.hit.geomID, rh.hit.primID, rh.ray.tfar,
-               Eigen::Vector3d(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+  std::optional<SceneHit> hit = ToHit(rh.hit.instID[0], rh.hit.geomID, rh.hit.primID, rh.ray.tfar);
+  if (hit) hit->normal_W = NormalW(rh.hit.instID[0], {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z});
+  return hit;
 }
 
-std::optional<SceneHit> EmbreeScene::ToHit(unsigned inst, unsigned geom, unsigned prim, float tfar,
-                                           const Eigen::Vector3d& Ng) const {
+std::optional<SceneHit> EmbreeScene::ToHit(unsigned inst, unsigned geom, unsigned prim,
+                                           float tfar) const {
   if (geom == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  // Every geometry sits in an instance; Embree reports the normal in the instance's frame.
   if (inst >= instances_.size() || instances_[inst].space == nullptr) return std::nullopt;
-  const Space* space = instances_[inst].space;
-  const Eigen::Vector3d n = instances_[inst].R_W * Ng;
   SceneHit hit;
   hit.range_m = tfar;
-  hit.normal_W = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitZ();
-  hit.geom_id = space->GeomOf(geom, prim);
+  hit.normal_W.setZero();
+  hit.geom_id = instances_[inst].space->GeomOf(geom, prim);
   return hit;
+}
+
+Eigen::Vector3d EmbreeScene::NormalW(unsigned inst, const Eigen::Vector3d& Ng) const {
+  // Every geometry sits in an instance; Embree reports the normal in the instance's frame.
+  const Eigen::Vector3d n = instances_[inst].R_W * Ng;
+  return n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitZ();
 }
 
 void EmbreeScene::CastPacket(const Eigen::Vector3d& origin_W, const Eigen::Vector3d* dirs_W,
                              int count, double tnear_m, double tfar_m,
-                             std::optional<SceneHit>* hits) const {
+                             std::optional<SceneHit>* hits, bool normals) const {
   static_assert(kPacketSize == 16);
   count = std::clamp(count, 0, kPacketSize);
   RTCIntersectContext context;
@@ -608,8 +658,14 @@ void EmbreeScene::CastPacket(const Eigen::Vector3d& origin_W, const Eigen::Vecto
   }
   rtcIntersect16(valid, top_.get(), &context, &rh);
   for (int i = 0; i < count; ++i) {
-    hits[i] = ToHit(rh.hit.instID[0][i], rh.hit.geomID[i], rh.hit.primID[i], rh.ray.tfar[i],
-                    Eigen::Vector3d(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]));
+    hits[i] = ToHit(rh.hit.instID[0][i], rh.hit.geomID[i], rh.hit.primID[i], rh.ray.tfar[i]);
+  }
+  if (!normals) return;
+  for (int i = 0; i < count; ++i) {
+    if (hits[i]) {
+      hits[i]->normal_W =
+          NormalW(rh.hit.instID[0][i], {rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]});
+    }
   }
 }
 

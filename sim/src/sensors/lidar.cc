@@ -208,6 +208,7 @@ std::optional<LidarFrame> LidarEmulator::Scan(const EmbreeScene& scene, const Se
   std::mt19937_64 grazing_rng(StreamSeed(seed_, "lidar/grazing", stamp_s));
   std::mt19937_64 dust_rng(StreamSeed(seed_, "lidar/dust", stamp_s));
   const double cos_grazing = std::cos(faults.grazing_angle_rad);
+  const bool grazing = faults.grazing_dropout_probability > 0.0;  // the only reader of normals
   const double n = config_.beams.origin_to_beam_origin_m;
   const double tfar_m = config_.max_range_m - n;
 
@@ -231,7 +232,7 @@ std::optional<LidarFrame> LidarEmulator::Scan(const EmbreeScene& scene, const Se
     for (int r0 = 0; r0 < rings; r0 += EmbreeScene::kPacketSize) {
       scene.CastPacket(o_W, &dirs_W[static_cast<size_t>(r0)],
                        std::min(EmbreeScene::kPacketSize, rings - r0), 0.0, tfar_m,
-                       &hits[static_cast<size_t>(r0)]);
+                       &hits[static_cast<size_t>(r0)], grazing);
     }
     for (int r = 0; r < rings; ++r) {
       const Eigen::Vector3d& d_S = BeamDirection_S(r, c);
@@ -251,7 +252,7 @@ std::optional<LidarFrame> LidarEmulator::Scan(const EmbreeScene& scene, const Se
       if (faults.dropout_probability > 0.0) {
         lost |= Uniform01(dropout_rng) < faults.dropout_probability;
       }
-      if (faults.grazing_dropout_probability > 0.0) {
+      if (grazing) {
         const bool draw = Uniform01(grazing_rng) < faults.grazing_dropout_probability;
         lost |= draw && hit && !from_dust && std::abs(d_W.dot(hit->normal_W)) < cos_grazing;
       }

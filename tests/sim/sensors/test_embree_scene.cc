@@ -373,5 +373,90 @@ TEST(EmbreeScene, PacketsGiveExactlyTheSingleRayHits) {
   ExpectNoMujocoWarnings();
 }
 
+// The two shortcuts against their references, bit for bit: a ground (an unturned plane at its
+// frame's origin, here the world's infinite one and a finite one on a mocap body) hit without the
+// general primitive's transforms (SceneConfig::plane_fast_path false is the reference), and packets
+// cast without normals (the same ranges and geoms, normal_W zero). Rays from above, below and on
+// the ground, level ones among them (a direction's z of +0 and -0), near and far limits.
+TEST(EmbreeScene, GroundShortcutAndPacketsWithoutNormalsGiveTheReferenceHitsBitForBit) {
+  const ModelPtr model = LoadModelString(testing::Mjcf(
+      R"(<geom name="floor" type="plane" size="0 0 1"/>
+         <geom name="tilted" type="plane" pos="3 0 0.5" size="1 1 1" euler="0 0.3 0"/>
+         <geom name="wall" type="box" pos="4 0 1" size="0.2 3 1"/>
+         <geom name="post" type="cylinder" pos="0 -3 1" size="0.3 1"/>
+         <body name="deck" mocap="true" pos="-2 2 1.5">
+           <geom name="deck_plane" type="plane" size="1 0.5 1" contype="0" conaffinity="0"/>
+         </body>)"));
+  const DataPtr data = MakeData(*model);
+  SceneConfig reference_config;
+  reference_config.plane_fast_path = false;
+  EmbreeScene fast(*model), reference(*model, reference_config);
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int compared = 0, floor_hits = 0, deck_hits = 0;
+  const int floor = mj_name2id(model.get(), mjOBJ_GEOM, "floor");
+  const int deck = mj_name2id(model.get(), mjOBJ_GEOM, "deck_plane");
+  for (int trial = 0; trial < 3000; ++trial) {
+    if (trial % 100 == 0) {  // move and turn the deck
+      data->mocap_pos[0] = -2.0 + 0.5 * u(rng);
+      data->mocap_pos[2] = 1.5 + 0.3 * u(rng);
+      const double a = 0.3 * u(rng);
+      data->mocap_quat[0] = std::cos(a);
+      data->mocap_quat[1] = std::sin(a);
+      mj_kinematics(model.get(), data.get());  // poses only
+      fast.Update(*data);
+      reference.Update(*data);
+    }
+    const double z = trial % 7 == 0 ? 0.0 : (trial % 7 == 1 ? -0.5 : 2.0 * u(rng) + 1.0);
+    const Eigen::Vector3d o(3.0 * u(rng), 3.0 * u(rng), z);
+    const int count = 1 + trial % EmbreeScene::kPacketSize;
+    std::vector<Eigen::Vector3d> dirs;
+    for (int i = 0; i < count; ++i) {
+      Eigen::Vector3d d = RandomUnit(rng);
+      if (i % 5 == 1) d.z() = 0.0;
+      if (i % 5 == 2) d.z() = -0.0;
+      if (i % 5 == 3) d = Eigen::Vector3d(0.0, 0.0, -1.0);
+      dirs.push_back(d.normalized());
+    }
+    const double tnear = trial % 3 == 0 ? 0.3 : 0.0, tfar = trial % 5 == 0 ? 2.0 : 50.0;
+    std::vector<std::optional<SceneHit>> a(static_cast<size_t>(count)), b = a, c = a;
+    fast.CastPacket(o, dirs.data(), count, tnear, tfar, a.data());
+    reference.CastPacket(o, dirs.data(), count, tnear, tfar, b.data());
+    fast.CastPacket(o, dirs.data(), count, tnear, tfar, c.data(), /*normals=*/false);
+    for (int i = 0; i < count; ++i) {
+      const auto& f = a[static_cast<size_t>(i)];
+      const auto& r = b[static_cast<size_t>(i)];
+      const auto& n = c[static_cast<size_t>(i)];
+      // Single rays against single rays: where two surfaces tie (the post's foot on the floor)
+      // a packet and a single ray may pick different ones, but the fast path and its reference
+      // traverse alike.
+      const auto single = fast.Cast(o, dirs[static_cast<size_t>(i)], tnear, tfar);
+      const auto single_r = reference.Cast(o, dirs[static_cast<size_t>(i)], tnear, tfar);
+      ASSERT_EQ(f.has_value(), r.has_value()) << trial << " " << i;
+      ASSERT_EQ(n.has_value(), r.has_value()) << trial << " " << i;
+      ASSERT_EQ(single.has_value(), single_r.has_value()) << trial << " " << i;
+      ++compared;
+      if (single) {
+        EXPECT_EQ(single->range_m, single_r->range_m) << trial << " " << i;
+        EXPECT_EQ(single->geom_id, single_r->geom_id) << trial << " " << i;
+        EXPECT_EQ(single->normal_W, single_r->normal_W) << trial << " " << i;
+      }
+      if (!r) continue;
+      floor_hits += r->geom_id == floor;
+      deck_hits += r->geom_id == deck;
+      for (const SceneHit* h : {&*f, &*n}) {
+        EXPECT_EQ(h->range_m, r->range_m) << trial << " " << i;
+        EXPECT_EQ(h->geom_id, r->geom_id) << trial << " " << i;
+      }
+      EXPECT_EQ(f->normal_W, r->normal_W) << trial << " " << i;
+      EXPECT_EQ(n->normal_W, Eigen::Vector3d::Zero()) << trial << " " << i;
+    }
+  }
+  EXPECT_GT(compared, 20000);
+  EXPECT_GT(floor_hits, compared / 10);
+  EXPECT_GT(deck_hits, 100);
+  ExpectNoMujocoWarnings();
+}
+
 }  // namespace
 }  // namespace dwa3d::sim::sensors

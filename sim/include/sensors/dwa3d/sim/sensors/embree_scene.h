@@ -39,6 +39,10 @@ struct SceneConfig {
   // Geoms of this body and of all its descendants are excluded. "" excludes nothing; a name that is
   // not in the model also excludes nothing (see EmbreeScene::excluded_body_found()).
   std::string excluded_root_body = "hexarotor";
+  // An unturned plane at its frame's origin (a ground) is intersected without the general
+  // primitive's transforms; false sends it through them (the reference: the same hits, bit for
+  // bit, tests/sim/sensors/test_embree_scene.cc).
+  bool plane_fast_path = true;
   void Validate() const {}
 };
 
@@ -81,10 +85,13 @@ class EmbreeScene {
                                double tnear_m, double tfar_m) const;
 
   // Up to kPacketSize rays from one origin in one Embree packet: hits[i] for dirs_W[i], the same
-  // as Cast() gives for that ray (tests/sim/sensors/test_embree_scene.cc compares them).
+  // as Cast() gives for that ray (tests/sim/sensors/test_embree_scene.cc compares them). With
+  // `normals` false the hits' normal_W is left zero: the normal is a tenth of a LiDAR frame's
+  // time, and only the grazing-angle dropout reads it.
   static constexpr int kPacketSize = 16;
   void CastPacket(const Eigen::Vector3d& origin_W, const Eigen::Vector3d* dirs_W, int count,
-                  double tnear_m, double tfar_m, std::optional<SceneHit>* hits) const;
+                  double tnear_m, double tfar_m, std::optional<SceneHit>* hits,
+                  bool normals = true) const;
 
   const std::vector<std::string>& warnings() const { return warnings_; }
   bool excluded_body_found() const { return excluded_body_found_; }
@@ -98,8 +105,9 @@ class EmbreeScene {
   struct Space;
 
  private:
-  std::optional<SceneHit> ToHit(unsigned inst, unsigned geom, unsigned prim, float tfar,
-                                const Eigen::Vector3d& Ng) const;
+  // A hit's range and geom (normal_W zero); NormalW: its normal from Embree's Ng.
+  std::optional<SceneHit> ToHit(unsigned inst, unsigned geom, unsigned prim, float tfar) const;
+  Eigen::Vector3d NormalW(unsigned inst, const Eigen::Vector3d& Ng) const;
 
   struct MovingBody {
     int body_id;
