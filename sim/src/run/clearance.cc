@@ -3,12 +3,15 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace dwa3d::sim::run {
 namespace {
 
 constexpr double kSpacing = 0.01;  // probe spacing on the drone's surfaces (m)
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 Eigen::Vector3d V(const mjtNum* p) { return {p[0], p[1], p[2]}; }
 Eigen::Matrix3d M(const mjtNum* m) {
@@ -138,17 +141,20 @@ ClearanceProbe::ClearanceProbe(const mjModel& model, int drone_body)
     bound_radius_m_ = std::max(bound_radius_m_, p.p_B.norm() + p.radius_m);
 }
 
-double ClearanceProbe::Distance(const mjData& d, int g, const Eigen::Vector3d& p_W) const {
-  const Eigen::Vector3d c = V(d.geom_xpos + 3 * g);
-  const Eigen::Matrix3d R = M(d.geom_xmat + 9 * g);
+double ClearanceProbe::Distance(int g, const Eigen::Vector3d& c, const Eigen::Matrix3d& R,
+                                const Eigen::Vector3d& p_W) const {
   const Eigen::Vector3d p = R.transpose() * (p_W - c);  // in the geom's frame
   const mjtNum* s = model_.geom_size + 3 * g;
   switch (model_.geom_type[g]) {
     case mjGEOM_PLANE: {
-      // One-sided (as MuJoCo collides with it); a zero size is infinite.
-      const double dx = s[0] > 0 ? std::max(0.0, std::abs(p.x()) - s[0]) : 0.0;
-      const double dy = s[1] > 0 ? std::max(0.0, std::abs(p.y()) - s[1]) : 0.0;
-      return p.z() < 0 ? p.z() : std::sqrt(dx * dx + dy * dy + p.z() * p.z());
+      // One-sided (as MuJoCo collides with it): the solid is everything below the plane's
+      // rectangle (a zero size is infinite), and this is its signed distance, 1-Lipschitz as
+      // Clearance's culls need.
+      const double ex = s[0] > 0 ? std::abs(p.x()) - s[0] : -kInfinity;
+      const double ey = s[1] > 0 ? std::abs(p.y()) - s[1] : -kInfinity;
+      if (p.z() < 0 && ex <= 0 && ey <= 0) return std::max({p.z(), ex, ey});
+      const double dx = std::max(0.0, ex), dy = std::max(0.0, ey), dz = std::max(0.0, p.z());
+      return std::sqrt(dx * dx + dy * dy + dz * dz);
     }
     case mjGEOM_SPHERE:
       return p.norm() - s[0];
@@ -186,16 +192,50 @@ double ClearanceProbe::Distance(const mjData& d, int g, const Eigen::Vector3d& p
 double ClearanceProbe::Clearance(const mjData& d, double range_m) const {
   const Eigen::Vector3d o = V(d.xpos + 3 * drone_body_);
   const Eigen::Matrix3d R = M(d.xmat + 9 * drone_body_);
+  // The minimum over every probe and obstacle, with culls that only skip values that cannot be
+  // below it (distances are 1-Lipschitz; kCullSlack_m covers rounding), so any order gives the
+  // same minimum: the obstacles nearest the body origin first, where the minimum falls fastest.
+  order_.clear();
+  for (int g : obstacles_) {
+    const Eigen::Vector3d c_W = V(d.geom_xpos + 3 * g);
+    const Eigen::Matrix3d R_W = M(d.geom_xmat + 9 * g);
+    const double lower = Distance(g, c_W, R_W, o) - bound_radius_m_ - kCullSlack_m;
+    if (lower < range_m) order_.push_back({lower, g});
+  }
+  std::sort(order_.begin(), order_.end());
+  // The probes in W, each found once and shared by the obstacles: a cluster's when an obstacle
+  // first needs it.
+  probes_W_.resize(probes_B_.size());
+  cluster_W_.assign(clusters_.size(), false);
+  double best = range_m;
+  for (const auto& [lower, g] : order_) {
+    if (lower >= best) break;  // and every later one
+    const Eigen::Vector3d c_W = V(d.geom_xpos + 3 * g);
+    const Eigen::Matrix3d R_W = M(d.geom_xmat + 9 * g);
+    for (std::size_t k = 0; k < clusters_.size(); ++k) {
+      const Cluster& c = clusters_[k];
+      if (Distance(g, c_W, R_W, o + R * c.centre_B) - c.radius_m - kCullSlack_m >= best) continue;
+      if (!cluster_W_[k]) {
+        for (std::size_t i = c.begin; i < c.end; ++i) probes_W_[i] = o + R * probes_B_[i].p_B;
+        cluster_W_[k] = true;
+      }
+      for (std::size_t i = c.begin; i < c.end; ++i) {
+        best = std::min(best, Distance(g, c_W, R_W, probes_W_[i]) - probes_B_[i].radius_m);
+      }
+    }
+  }
+  return best;
+}
+
+double ClearanceProbe::ClearanceByEveryProbe(const mjData& d, double range_m) const {
+  const Eigen::Vector3d o = V(d.xpos + 3 * drone_body_);
+  const Eigen::Matrix3d R = M(d.xmat + 9 * drone_body_);
   double best = range_m;
   for (int g : obstacles_) {
-    // Cull: no probe can be nearer than the body origin's distance minus the bound radius.
-    if (Distance(d, g, o) - bound_radius_m_ >= best) continue;
-    for (const Cluster& c : clusters_) {
-      if (Distance(d, g, o + R * c.centre_B) - c.radius_m >= best) continue;
-      for (std::size_t i = c.begin; i < c.end; ++i) {
-        const Probe& probe = probes_B_[i];
-        best = std::min(best, Distance(d, g, o + R * probe.p_B) - probe.radius_m);
-      }
+    const Eigen::Vector3d c_W = V(d.geom_xpos + 3 * g);
+    const Eigen::Matrix3d R_W = M(d.geom_xmat + 9 * g);
+    for (const Probe& probe : probes_B_) {
+      best = std::min(best, Distance(g, c_W, R_W, o + R * probe.p_B) - probe.radius_m);
     }
   }
   return best;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
+#include <sstream>
 
 #include "dwa3d/sim/mujoco_handle.h"
 #include "dwa3d/sim/run/clearance.h"
@@ -21,15 +23,15 @@ struct World {
   int body = -1;
 };
 
-// The hexarotor at (0, 0, 1), level, with `obstacles` (MJCF geoms).
-World Make(const std::string& obstacles, double yaw = 0.0) {
+// The hexarotor at (0, 0, 1), level, with `obstacles` (MJCF geoms) and `assets`.
+World Make(const std::string& obstacles, double yaw = 0.0, const std::string& assets = "") {
   const fs::path model = fs::path(DWA3D_SOURCE_DIR) / "models" / "hexarotor_f550.xml";
   // One file per process: ctest runs these test cases in parallel.
   const fs::path file =
       fs::temp_directory_path() / ("dwa3d_clearance_world_" + std::to_string(::getpid()) + ".xml");
   std::ofstream(file) << "<mujoco><include file=\""
-                      << fs::relative(model, file.parent_path()).string() << "\"/><worldbody>"
-                      << obstacles << "</worldbody></mujoco>";
+                      << fs::relative(model, file.parent_path()).string() << "\"/><asset>" << assets
+                      << "</asset><worldbody>" << obstacles << "</worldbody></mujoco>";
   World w;
   w.model = LoadModelFile(file);
   w.data = MakeData(*w.model);
@@ -77,6 +79,62 @@ TEST(ClearanceProbe, FollowsTheDronesYaw) {
   // 0.275 + 0.125 = 0.4 m.
   World w = Make("<geom type='box' pos='1.5 0 1' size='0.5 2 2'/>", 30.0 * M_PI / 180.0);
   EXPECT_NEAR(ClearanceProbe(*w.model, w.body).Clearance(*w.data, 5.0), 1.0 - 0.4, 0.01);
+}
+
+// Clearance culls obstacles and probe clusters and visits the obstacles nearest first; that must
+// not change its value. Against every probe and every obstacle, bit for bit, over random worlds
+// (every geom type, turned at random) and random poses of the drone, near and far.
+TEST(ClearanceProbe, CullsAndOrderGiveTheMinimumOverEveryProbeBitForBit) {
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), size(0.05, 0.6);
+  auto quat = [&] {
+    std::normal_distribution<double> n;
+    double q[4] = {n(rng), n(rng), n(rng), n(rng)};
+    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    std::ostringstream s;
+    s << q[0] / norm << ' ' << q[1] / norm << ' ' << q[2] / norm << ' ' << q[3] / norm;
+    return s.str();
+  };
+  int compared = 0, below_range = 0;
+  for (int world = 0; world < 8; ++world) {
+    std::ostringstream geoms;
+    const char* types[] = {"box", "sphere", "capsule", "cylinder", "ellipsoid", "mesh"};
+    for (int k = 0; k < 14; ++k) {
+      const std::string type = types[k % 6];
+      geoms << "<geom type='" << type << "' pos='" << 2.0 * u(rng) << ' ' << 2.0 * u(rng) << ' '
+            << 1.0 + u(rng) << "' quat='" << quat() << "'";
+      if (type == "mesh") {
+        geoms << " mesh='tet'/>";
+      } else {
+        geoms << " size='" << size(rng) << ' ' << size(rng) << ' ' << size(rng) << "'/>";
+      }
+    }
+    // A finite plane, turned, besides the model's infinite ground.
+    geoms << "<geom type='plane' pos='0 0 2.5' size='1 1 0.1' quat='" << quat() << "'/>";
+    World w =
+        Make(geoms.str(), 0.0, "<mesh name='tet' vertex='0 0 0  0.4 0 0  0 0.3 0  0 0 0.5'/>");
+    const ClearanceProbe probe(*w.model, w.body);
+    const int q = w.model->jnt_qposadr[w.model->body_jntadr[w.body]];
+    for (int pose = 0; pose < 40; ++pose) {
+      w.data->qpos[q + 0] = 2.0 * u(rng);
+      w.data->qpos[q + 1] = 2.0 * u(rng);
+      w.data->qpos[q + 2] = 1.0 + u(rng);
+      std::normal_distribution<double> n;
+      double r[4] = {n(rng), n(rng), n(rng), n(rng)};
+      const double norm = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+      for (int i = 0; i < 4; ++i) w.data->qpos[q + 3 + i] = r[i] / norm;
+      mj_forward(w.model.get(), w.data.get());
+      for (const double range : {0.05, 0.3, 1.0, 5.0}) {
+        const double fast = probe.Clearance(*w.data, range);
+        ASSERT_EQ(fast, probe.ClearanceByEveryProbe(*w.data, range))
+            << "world " << world << " pose " << pose << " range " << range;
+        ++compared;
+        below_range += fast < range;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 8 * 40 * 4);
+  EXPECT_GT(below_range, compared / 2);  // most comparisons are of a real minimum, not the cap
 }
 
 // The monitor against the exact probe at every step of a flight past a static box, a cylinder and

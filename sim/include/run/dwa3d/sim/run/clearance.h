@@ -6,9 +6,9 @@
 // (also the bounding boxes of the drone's ellipsoids and meshes), capsules as spheres along their
 // axis, cylinders as spheres of radius min(r, h/2) filling their core (rims rounded by that
 // radius: 4 mm for a prop disc, 2 cm for the LiDAR). Each obstacle geom has an exact point
-// distance: plane (one-sided, finite or not), sphere, capsule, box, cylinder, mesh (per
-// triangle); ellipsoids use the lower bound (|p/s| - 1) min(s). The result is within about 2 cm
-// of the true distance. Negative values mean penetration.
+// distance: plane (one-sided: the solid below its rectangle, finite or not), sphere, capsule, box,
+// cylinder, mesh (per triangle); ellipsoids use the lower bound (|p/s| - 1) min(s). The result is
+// within about 2 cm of the true distance. Negative values mean penetration.
 //
 // Reads mjData's geom poses (after mj_step / mj_forward); no MuJoCo state is changed.
 // Not thread-safe.
@@ -26,6 +26,7 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <utility>
 #include <vector>
 
 namespace dwa3d::sim::run {
@@ -38,6 +39,9 @@ class ClearanceProbe {
   // Minimum distance (m) from the drone to any other geom, at most `range_m` (returned when
   // everything is farther).
   double Clearance(const mjData& data, double range_m) const;
+  // The same minimum without culls: every probe against every obstacle (the reference that
+  // tests/sim/run/test_clearance.cc compares Clearance with, bit for bit).
+  double ClearanceByEveryProbe(const mjData& data, double range_m) const;
 
   std::size_t probe_count() const { return probes_B_.size(); }
   const mjModel& model() const { return model_; }
@@ -57,7 +61,9 @@ class ClearanceProbe {
     Eigen::Vector3d centre_B = Eigen::Vector3d::Zero();
     double radius_m = 0.0;
   };
-  double Distance(const mjData& data, int geom, const Eigen::Vector3d& p_W) const;
+  // Distance from p_W to geom `geom` posed at (c_W, R_W).
+  double Distance(int geom, const Eigen::Vector3d& c_W, const Eigen::Matrix3d& R_W,
+                  const Eigen::Vector3d& p_W) const;
 
   const mjModel& model_;
   int drone_body_;
@@ -65,6 +71,13 @@ class ClearanceProbe {
   std::vector<Cluster> clusters_;
   double bound_radius_m_ = 0.0;  // every probe lies within this of the body origin
   std::vector<int> obstacles_;   // geoms that are not the drone's
+  // A cull's allowance for rounding: far above it, far below a probe's 1 cm.
+  static constexpr double kCullSlack_m = 1e-9;
+  // Clearance's scratch: the obstacles by their lower bound, the probes in W, and which clusters'
+  // are there.
+  mutable std::vector<std::pair<double, int>> order_;
+  mutable std::vector<Eigen::Vector3d> probes_W_;
+  mutable std::vector<bool> cluster_W_;
 };
 
 class ClearanceMonitor {
