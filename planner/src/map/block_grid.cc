@@ -666,12 +666,17 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
   fresh_.clear();
   const std::uint64_t at_origin = index(key_origin[0], key_origin[1], key_origin[2]);
   std::size_t next = 0;
-  // Sets `w` up on the next ray that has a walk (its first voxel, the origin's, visited).
-  auto start = [&](DenseWalk* w) {
+  // The walks' starts, set up a batch at a time ahead of the walks: their divisions then overlap
+  // one another instead of waiting on each walk's end.
+  constexpr std::size_t kBatch = 128;
+  DenseWalk batch[kBatch];
+  std::size_t batch_size = 0, batch_next = 0;
+  auto refill = [&] {
+    batch_size = batch_next = 0;
     RayLane lane;
-    while (next < ray_ends_.size()) {
+    while (batch_size < kBatch && next < ray_ends_.size()) {
       if (!RayStart(c, origin, key_origin, ray_ends_[next++], &lane)) continue;
-      if (!test_and_set(at_origin)) fresh_.push_back(at_origin);
+      DenseWalk* w = &batch[batch_size++];
       for (int i = 0; i < 3; ++i) w->t_max[i] = lane.t_max[i];
       for (int i = 0; i < 3; ++i) w->t_delta[i] = lane.t_delta[i];
       w->length = lane.length;
@@ -680,9 +685,15 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
       w->step[2] = static_cast<std::uint64_t>(std::int64_t{lane.step[2]}) << shift_z;
       w->at = at_origin;
       w->at_end = index(lane.key_end[0], lane.key_end[1], lane.key_end[2]);
-      return true;
     }
-    return false;
+  };
+  // Sets `w` up on the next ray that has a walk (its first voxel, the origin's, visited).
+  auto start = [&](DenseWalk* w) {
+    if (batch_next == batch_size) refill();
+    if (batch_next == batch_size) return false;
+    *w = batch[batch_next++];
+    if (!test_and_set(at_origin)) fresh_.push_back(at_origin);
+    return true;
   };
   auto visit = [&](std::uint64_t at) {
     assert(at < voxels);  // no walk leaves the box; the mask keeps memory safe regardless
