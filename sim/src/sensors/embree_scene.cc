@@ -23,10 +23,10 @@ struct Primitive {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // geom frame in the space's frame
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   int geom_id = -1;
-  // A plane at the space's origin, unturned (a ground), takes IntersectGround: the normal its hits
+  // An unturned plane (R the identity: a floor) takes IntersectUnturnedPlane; the normal its hits
   // report (R times the local +z, as IntersectPrim finds it).
-  bool ground = false;
-  Eigen::Vector3d ground_normal = Eigen::Vector3d::UnitZ();
+  bool unturned_plane = false;
+  Eigen::Vector3d plane_normal = Eigen::Vector3d::UnitZ();
 };
 
 bool AllFinite(const double* v, int n) {
@@ -238,16 +238,15 @@ bool IntersectPrim(const EmbreeScene::Space& space, unsigned prim_id, const RTCR
   return true;
 }
 
-// IntersectPrim on a ground (Primitive::ground): with R the identity and p zero, the ray in the
-// plane's frame is the ray itself (R^T (o - p) differs from o at most in the sign of a zero, which
-// no step below can see), so the same steps give the same t without the two products. Half of a
-// LiDAR frame's rays end on the ground. Tested against IntersectPrim
-// (SceneConfig::plane_fast_path).
-bool IntersectGround(const Primitive& g, RTCRayN* rays, unsigned N, unsigned i, double& t) {
+// IntersectPrim on an unturned plane (Primitive::unturned_plane): with R the identity, R^T (o - p)
+// is o - p and R^T d is d but for the sign of a zero, which no step below can see, so the same
+// steps give the same t without the two products. Half of a LiDAR frame's rays end on the floor.
+// Tested against IntersectPrim (SceneConfig::plane_fast_path).
+bool IntersectUnturnedPlane(const Primitive& g, RTCRayN* rays, unsigned N, unsigned i, double& t) {
   const double dz = RTCRayN_dir_z(rays, N, i);
   if (dz > -mjMINVAL) return false;
-  const double ox = RTCRayN_org_x(rays, N, i), oy = RTCRayN_org_y(rays, N, i);
-  const double oz = RTCRayN_org_z(rays, N, i);
+  const double ox = RTCRayN_org_x(rays, N, i) - g.p.x(), oy = RTCRayN_org_y(rays, N, i) - g.p.y();
+  const double oz = RTCRayN_org_z(rays, N, i) - g.p.z();
   const double dx = RTCRayN_dir_x(rays, N, i), dy = RTCRayN_dir_y(rays, N, i);
   const double candidate = -oz / dz;
   const double qx = ox + candidate * dx, qy = oy + candidate * dy;
@@ -277,9 +276,9 @@ void IntersectFn(const RTCIntersectFunctionNArguments* args) {
     if (args->valid[i] == 0) continue;
     double t = 0;
     Eigen::Vector3d n;
-    if (prim.ground) {
-      if (!IntersectGround(prim, rays, N, i, t)) continue;
-      n = prim.ground_normal;
+    if (prim.unturned_plane) {
+      if (!IntersectUnturnedPlane(prim, rays, N, i, t)) continue;
+      n = prim.plane_normal;
     } else if (!IntersectPrim(*space, args->primID, rtcGetRayFromRayN(rays, N, i), t, n)) {
       continue;
     }
@@ -364,11 +363,10 @@ void AddGeom(const mjModel& model, int g, const Eigen::Matrix3d& R, const Eigen:
   if (type != mjGEOM_MESH) {
     Primitive& prim =
         space.prims.emplace_back(type, Eigen::Vector3d(size[0], size[1], size[2]), R, p, g);
-    if (type == mjGEOM_PLANE && space.plane_fast_path && R == Eigen::Matrix3d::Identity() &&
-        p.isZero(0.0)) {
-      prim.ground = true;
+    if (type == mjGEOM_PLANE && space.plane_fast_path && R == Eigen::Matrix3d::Identity()) {
+      prim.unturned_plane = true;
       const Eigen::Vector3d local_z = Eigen::Vector3d::UnitZ();
-      prim.ground_normal = R * local_z;
+      prim.plane_normal = R * local_z;
     }
     return;
   }

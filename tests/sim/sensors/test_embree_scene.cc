@@ -373,15 +373,16 @@ TEST(EmbreeScene, PacketsGiveExactlyTheSingleRayHits) {
   ExpectNoMujocoWarnings();
 }
 
-// The two shortcuts against their references, bit for bit: a ground (an unturned plane at its
-// frame's origin, here the world's infinite one and a finite one on a mocap body) hit without the
+// The two shortcuts against their references, bit for bit: an unturned plane (here the world's
+// infinite floor, a finite shelf off the origin and a finite deck on a mocap body) hit without the
 // general primitive's transforms (SceneConfig::plane_fast_path false is the reference), and packets
 // cast without normals (the same ranges and geoms, normal_W zero). Rays from above, below and on
-// the ground, level ones among them (a direction's z of +0 and -0), near and far limits.
-TEST(EmbreeScene, GroundShortcutAndPacketsWithoutNormalsGiveTheReferenceHitsBitForBit) {
+// the planes, level ones among them (a direction's z of +0 and -0), near and far limits.
+TEST(EmbreeScene, UnturnedPlaneShortcutAndPacketsWithoutNormalsGiveTheReferenceHitsBitForBit) {
   const ModelPtr model = LoadModelString(testing::Mjcf(
       R"(<geom name="floor" type="plane" size="0 0 1"/>
          <geom name="tilted" type="plane" pos="3 0 0.5" size="1 1 1" euler="0 0.3 0"/>
+         <geom name="shelf" type="plane" pos="1.5 -1 0.8" size="0.7 0.5 1"/>
          <geom name="wall" type="box" pos="4 0 1" size="0.2 3 1"/>
          <geom name="post" type="cylinder" pos="0 -3 1" size="0.3 1"/>
          <body name="deck" mocap="true" pos="-2 2 1.5">
@@ -393,9 +394,10 @@ TEST(EmbreeScene, GroundShortcutAndPacketsWithoutNormalsGiveTheReferenceHitsBitF
   EmbreeScene fast(*model), reference(*model, reference_config);
   std::mt19937_64 rng(20261224);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  int compared = 0, floor_hits = 0, deck_hits = 0;
+  int compared = 0, floor_hits = 0, deck_hits = 0, shelf_hits = 0;
   const int floor = mj_name2id(model.get(), mjOBJ_GEOM, "floor");
   const int deck = mj_name2id(model.get(), mjOBJ_GEOM, "deck_plane");
+  const int shelf = mj_name2id(model.get(), mjOBJ_GEOM, "shelf");
   for (int trial = 0; trial < 3000; ++trial) {
     if (trial % 100 == 0) {  // move and turn the deck
       data->mocap_pos[0] = -2.0 + 0.5 * u(rng);
@@ -444,6 +446,7 @@ TEST(EmbreeScene, GroundShortcutAndPacketsWithoutNormalsGiveTheReferenceHitsBitF
       if (!r) continue;
       floor_hits += r->geom_id == floor;
       deck_hits += r->geom_id == deck;
+      shelf_hits += r->geom_id == shelf;
       for (const SceneHit* h : {&*f, &*n}) {
         EXPECT_EQ(h->range_m, r->range_m) << trial << " " << i;
         EXPECT_EQ(h->geom_id, r->geom_id) << trial << " " << i;
@@ -455,6 +458,7 @@ TEST(EmbreeScene, GroundShortcutAndPacketsWithoutNormalsGiveTheReferenceHitsBitF
   EXPECT_GT(compared, 20000);
   EXPECT_GT(floor_hits, compared / 10);
   EXPECT_GT(deck_hits, 100);
+  EXPECT_GT(shelf_hits, 100);
   ExpectNoMujocoWarnings();
 }
 

@@ -39,9 +39,9 @@ struct SceneConfig {
   // Geoms of this body and of all its descendants are excluded. "" excludes nothing; a name that is
   // not in the model also excludes nothing (see EmbreeScene::excluded_body_found()).
   std::string excluded_root_body = "hexarotor";
-  // An unturned plane at its frame's origin (a ground) is intersected without the general
-  // primitive's transforms; false sends it through them (the reference: the same hits, bit for
-  // bit, tests/sim/sensors/test_embree_scene.cc).
+  // An unturned plane (a floor) is intersected without the general primitive's transforms; false
+  // sends it through them (the reference: the same hits, bit for bit,
+  // tests/sim/sensors/test_embree_scene.cc).
   bool plane_fast_path = true;
   void Validate() const {}
 };
