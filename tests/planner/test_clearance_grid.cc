@@ -80,5 +80,47 @@ TEST(ClearanceGrid, EveryCellMatchesABruteForceOnRandomMaps) {
   EXPECT_GT(finite, 1000);
 }
 
+// Long lines with few obstacles (long lower envelopes, intersections far from the cells, equal
+// distances from several obstacles on the symmetric lattice), and a grid with none at all.
+TEST(ClearanceGrid, LongSparseLinesAndAnEmptyGridMatchABruteForce) {
+  std::mt19937_64 rng(7);
+  const double res = 0.1;
+  for (int m = 0; m < 6; ++m) {
+    OccupancyMapParams mp;
+    mp.resolution_m = res;
+    OccupancyMap map(mp);
+    const Eigen::Vector3d lo(-3.0, -1.0, 0.0);
+    const Eigen::Vector3i n(90 - 10 * m, 12 + m, 6 + m);  // before the padding
+    const int obstacles = m == 5 ? 0 : 1 + 3 * m;
+    std::uniform_int_distribution<int> ux(0, n.x() - 1), uy(0, n.y() - 1), uz(0, n.z() - 1);
+    std::vector<Eigen::Vector3i> cells;
+    for (int i = 0; i < obstacles; ++i) {
+      // Pairs mirrored about a cell centre give equal distances (ties) between them.
+      const Eigen::Vector3i c(ux(rng), uy(rng), uz(rng));
+      cells.push_back(c);
+      if (i % 2 == 1) cells.push_back(Eigen::Vector3i(n.x() - 1 - c.x(), c.y(), c.z()));
+    }
+    for (const Eigen::Vector3i& c : cells) {
+      map.SetOccupied(lo + (c.cast<double>().array() + 0.5).matrix() * res);
+    }
+    const Eigen::AlignedBox3d bounds(lo, lo + n.cast<double>() * res);
+    const ClearanceGrid grid(map, bounds, 0.0, /*unknown_is_obstacle=*/false);
+    for (int z = 0; z < n.z(); ++z) {
+      for (int y = 0; y < n.y(); ++y) {
+        for (int x = 0; x < n.x(); ++x) {
+          double best = std::numeric_limits<double>::infinity();
+          for (const Eigen::Vector3i& c : cells) {
+            best = std::min(best, (Eigen::Vector3i(x, y, z) - c).cast<double>().squaredNorm());
+          }
+          const double want = std::isinf(best) ? best : static_cast<float>(std::sqrt(best) * res);
+          const Eigen::Vector3d p = lo + (Eigen::Vector3d(x, y, z).array() + 0.5).matrix() * res;
+          ASSERT_EQ(grid.clearance(p), want)
+              << "map " << m << " cell " << x << " " << y << " " << z;
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dwa3d::internal

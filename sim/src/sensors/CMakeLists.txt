@@ -13,5 +13,8 @@ target_link_libraries(dwa3d_sim_sensors PUBLIC dwa3d_sim_core dwa3d::planner emb
 target_include_directories(dwa3d_sim_sensors PUBLIC ${DWA3D_SIM_INCLUDE}/sensors)
 # Its scene types live in an anonymous namespace, which GCC's subobject-linkage check misreads
 # once the file is included into a unity source.
-set_source_files_properties(embree_scene.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# -ffp-contract=off: the unturned-plane shortcut repeats the general primitive's arithmetic, and a
+# fused multiply-add in one of them only (a build for a CPU with FMA) would round differently.
+set_source_files_properties(embree_scene.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
+  COMPILE_OPTIONS -ffp-contract=off)
 dwa3d_target_options(dwa3d_sim_sensors)
