@@ -122,5 +122,72 @@ TEST(ClearanceGrid, LongSparseLinesAndAnEmptyGridMatchABruteForce) {
   }
 }
 
+// A window of the grid answers every check of a motion as the whole grid does when it reaches the
+// checks' radius plus 4 cells past the motion (GlobalPlanner::PathValid's windows): random maps at
+// two resolutions, random segments (short and long, level and steep, some leaving the grid),
+// random radii; and each clearance the same wherever it is below the radius plus a cell.
+TEST(ClearanceGrid, AWindowAnswersAMotionsChecksAsTheWholeGrid) {
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int compared = 0, clear = 0, not_clear = 0;
+  for (int m = 0; m < 8; ++m) {
+    const double res = m % 2 ? 0.1 : 0.2;
+    OccupancyMapParams mp;
+    mp.resolution_m = res;
+    OccupancyMap map(mp);
+    const Eigen::Vector3d lo(-2.0, -1.5, 0.0), size(4.0, 3.0, 2.0);
+    for (int i = 0; i < 60; ++i) {
+      const Eigen::Vector3d p =
+          lo + size.cwiseProduct(Eigen::Vector3d(u01(rng), u01(rng), u01(rng)));
+      map.SetOccupied(p);
+    }
+    for (double z = lo.z(); z < lo.z() + size.z(); z += res) {
+      for (double y = lo.y(); y < lo.y() + size.y(); y += res) {
+        for (double x = lo.x(); x < lo.x() + size.x(); x += res) {
+          if (u01(rng) < 0.7)
+            map.SetFree(Eigen::Vector3d(x, y, z) + Eigen::Vector3d::Constant(0.5 * res));
+        }
+      }
+    }
+    const Eigen::AlignedBox3d bounds(lo, lo + size);
+    for (const bool unknown_is_obstacle : {false, true}) {
+      const ClearanceGrid whole(map, bounds, 0.3, unknown_is_obstacle);
+      for (int k = 0; k < 150; ++k) {
+        const double r = 0.1 + 0.5 * u01(rng);
+        auto point = [&] {  // a little past the bounds now and then
+          return Eigen::Vector3d(lo +
+                                 (size + Eigen::Vector3d::Constant(0.6))
+                                     .cwiseProduct(Eigen::Vector3d(u01(rng), u01(rng), u01(rng))) -
+                                 Eigen::Vector3d::Constant(0.3));
+        };
+        const Eigen::Vector3d a = point();
+        const Eigen::Vector3d b = k % 3 == 0 ? a + 0.3 * (point() - a) : point();
+        Eigen::AlignedBox3d window(a.cwiseMin(b), a.cwiseMax(b));
+        window.min().array() -= r + 4.0 * res;
+        window.max().array() += r + 4.0 * res;
+        const ClearanceGrid part(map, bounds, 0.3, unknown_is_obstacle, &window);
+        const bool swept = whole.SweptSphereClear(a, b, r);
+        ASSERT_EQ(part.SweptSphereClear(a, b, r), swept) << m << " " << k;
+        ASSERT_EQ(part.LineOfSight(a, b), whole.LineOfSight(a, b)) << m << " " << k;
+        ASSERT_EQ(part.SphereClear(a, r), whole.SphereClear(a, r)) << m << " " << k;
+        ASSERT_EQ(part.SphereClear(b, r), whole.SphereClear(b, r)) << m << " " << k;
+        ASSERT_EQ(part.blocked(a), whole.blocked(a)) << m << " " << k;
+        ASSERT_EQ(part.inside(b), whole.inside(b)) << m << " " << k;
+        for (int i = 0; i <= 20; ++i) {
+          const Eigen::Vector3d p = a + (b - a) * (i / 20.0);
+          if (whole.clearance(p) < r + res) {
+            ASSERT_EQ(part.clearance(p), whole.clearance(p));
+          }
+        }
+        ++compared;
+        (swept ? clear : not_clear) += 1;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 8 * 2 * 150);
+  EXPECT_GT(clear, 200);
+  EXPECT_GT(not_clear, 200);
+}
+
 }  // namespace
 }  // namespace dwa3d::internal

@@ -48,7 +48,8 @@ void Edt1d(std::vector<double>& f, std::vector<double>& d, std::vector<int>& v,
 }  // namespace
 
 ClearanceGrid::ClearanceGrid(const OccupancyMap& map, const Eigen::AlignedBox3d& bounds_W,
-                             double pad_m, bool unknown_is_obstacle)
+                             double pad_m, bool unknown_is_obstacle,
+                             const Eigen::AlignedBox3d* window_W)
     : res_(map.resolution()) {
   // Align cells with OctoMap's voxels: voxel k spans [k res, (k + 1) res).
   const Eigen::Vector3d lo = ((bounds_W.min().array() - pad_m) / res_).floor() * res_;
@@ -60,8 +61,22 @@ ClearanceGrid::ClearanceGrid(const OccupancyMap& map, const Eigen::AlignedBox3d&
     throw std::invalid_argument("the planning bounds span too many grid cells at this resolution");
   }
   n_ = cells.cast<int>();
-  const std::size_t total = static_cast<std::size_t>(n_.x()) * static_cast<std::size_t>(n_.y()) *
-                            static_cast<std::size_t>(n_.z());
+  wn_ = n_;
+  if (window_W != nullptr) {
+    // The window's cells on this lattice, one more on each side, within the grid.
+    const Eigen::Array3d a = ((window_W->min() - origin_W_) / res_).array().floor() - 1.0;
+    const Eigen::Array3d b = ((window_W->max() - origin_W_) / res_).array().floor() + 1.0;
+    const Eigen::Array3d lo_c = a.max(0.0), hi_c = b.min(n_.cast<double>().array() - 1.0);
+    if (!lo_c.allFinite() || !hi_c.allFinite() || (hi_c < lo_c).any()) {
+      wn_.setZero();
+    } else {
+      w0_ = lo_c.cast<int>();
+      wn_ = (hi_c - lo_c + 1.0).cast<int>();
+    }
+  }
+  const std::size_t total = static_cast<std::size_t>(wn_.x()) * static_cast<std::size_t>(wn_.y()) *
+                            static_cast<std::size_t>(wn_.z());
+  if (total == 0) return;
   blocked_.assign(total, 0);
   std::vector<double> sq(total, kFar);
   // Cell (x, y, z) is OctoMap's voxel key0 + (x, y, z): its centre lies half a cell inside it, far
@@ -72,12 +87,12 @@ ClearanceGrid::ClearanceGrid(const OccupancyMap& map, const Eigen::AlignedBox3d&
     return origin_W_ + (c.cast<double>().array() + 0.5).matrix() * res_;
   };
   octomap::OcTreeKey key0, key1;
-  bool keyed = map.KeyOf(centre(Eigen::Vector3i::Zero()), &key0) &&
-               map.KeyOf(centre(n_ - Eigen::Vector3i::Ones()), &key1);
-  for (int i = 0; i < 3 && keyed; ++i) keyed = key1[i] - key0[i] == n_[i] - 1;
+  bool keyed = map.KeyOf(centre(w0_), &key0) &&
+               map.KeyOf(centre(w0_ + wn_ - Eigen::Vector3i::Ones()), &key1);
+  for (int i = 0; i < 3 && keyed; ++i) keyed = key1[i] - key0[i] == wn_[i] - 1;
   if (keyed) {
     std::vector<std::uint64_t> bits;
-    map.BlockedBits(key0, {n_.x(), n_.y(), n_.z()}, unknown_is_obstacle, &bits);
+    map.BlockedBits(key0, {wn_.x(), wn_.y(), wn_.z()}, unknown_is_obstacle, &bits);
     for (std::size_t i = 0; i < total; ++i) {
       if ((bits[i >> 6] >> (i & 63)) & 1u) {
         blocked_[i] = 1;
@@ -85,9 +100,9 @@ ClearanceGrid::ClearanceGrid(const OccupancyMap& map, const Eigen::AlignedBox3d&
       }
     }
   } else {
-    for (int z = 0; z < n_.z(); ++z) {
-      for (int y = 0; y < n_.y(); ++y) {
-        for (int x = 0; x < n_.x(); ++x) {
+    for (int z = w0_.z(); z < w0_.z() + wn_.z(); ++z) {
+      for (int y = w0_.y(); y < w0_.y() + wn_.y(); ++y) {
+        for (int x = w0_.x(); x < w0_.x() + wn_.x(); ++x) {
           const Occupancy o = map.occupancy(centre({x, y, z}));
           const bool b =
               o == Occupancy::kOccupied || (unknown_is_obstacle && o == Occupancy::kUnknown);
@@ -99,21 +114,21 @@ ClearanceGrid::ClearanceGrid(const OccupancyMap& map, const Eigen::AlignedBox3d&
     }
   }
   // Separable transform along x, then y, then z.
-  const int longest = n_.maxCoeff();
+  const int longest = wn_.maxCoeff();
   std::vector<double> f(static_cast<size_t>(longest)), d(static_cast<size_t>(longest)),
       z(static_cast<size_t>(longest) + 1);
   std::vector<int> v(static_cast<size_t>(longest));
   for (int axis = 0; axis < 3; ++axis) {
-    const int len = n_[axis];
+    const int len = wn_[axis];
     f.resize(static_cast<size_t>(len));
     d.resize(static_cast<size_t>(len));
     // The lines in memory order (the inner loop on the lower of the other two axes), so that
     // neighbouring lines share cache lines; each line's transform is independent of the order.
     const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
-    const std::size_t stride[3] = {1, static_cast<std::size_t>(n_.x()),
-                                   static_cast<std::size_t>(n_.x()) * n_.y()};
-    for (int j = 0; j < n_[a2]; ++j) {
-      for (int i = 0; i < n_[a1]; ++i) {
+    const std::size_t stride[3] = {1, static_cast<std::size_t>(wn_.x()),
+                                   static_cast<std::size_t>(wn_.x()) * wn_.y()};
+    for (int j = 0; j < wn_[a2]; ++j) {
+      for (int i = 0; i < wn_[a1]; ++i) {
         double* line = sq.data() + static_cast<std::size_t>(i) * stride[a1] +
                        static_cast<std::size_t>(j) * stride[a2];
         const std::size_t step = stride[axis];
@@ -143,7 +158,7 @@ bool ClearanceGrid::CellOf(const Eigen::Vector3d& p_W, Eigen::Vector3i* c) const
   const Eigen::Vector3d f = ((p_W - origin_W_) / res_).array().floor();
   if ((f.array() < 0).any() || (f.array() >= n_.cast<double>().array()).any()) return false;
   *c = f.cast<int>();
-  return true;
+  return (c->array() >= w0_.array()).all() && (c->array() < (w0_ + wn_).array()).all();
 }
 
 bool ClearanceGrid::inside(const Eigen::Vector3d& p_W) const {
@@ -209,7 +224,7 @@ bool ClearanceGrid::LineOfSight(const Eigen::Vector3d& a_W, const Eigen::Vector3
         t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
     if (t_max[dim] > 1.0) return true;
     c[dim] += step[dim];
-    if (c[dim] < 0 || c[dim] >= n_[dim]) return false;
+    if (c[dim] < w0_[dim] || c[dim] >= w0_[dim] + wn_[dim]) return false;  // the grid's edge
     t_max[dim] += t_delta[dim];
   }
   return true;

@@ -15,9 +15,13 @@ namespace dwa3d::internal {
 class ClearanceGrid {
  public:
   // Covers `bounds_W` padded by `pad_m` (so obstacles just outside the bounds still count).
-  // Obstacles: occupied voxels, and unknown ones when unknown_is_obstacle.
+  // Obstacles: occupied voxels, and unknown ones when unknown_is_obstacle. With `window_W`, only
+  // the cells of the same lattice within it (and one more around it) are filled: a query there
+  // answers as on the whole grid when every obstacle that could change its answer lies in the
+  // window too (a clearance compared with m is the same when the window reaches m + res past the
+  // point); a point outside the window answers as outside the grid.
   ClearanceGrid(const OccupancyMap& map, const Eigen::AlignedBox3d& bounds_W, double pad_m,
-                bool unknown_is_obstacle);
+                bool unknown_is_obstacle, const Eigen::AlignedBox3d* window_W = nullptr);
 
   bool inside(const Eigen::Vector3d& p_W) const;
   // Cells outside the grid count as obstacles.
@@ -39,16 +43,19 @@ class ClearanceGrid {
 
  private:
   bool CellOf(const Eigen::Vector3d& p_W, Eigen::Vector3i* c) const;
+  // Of a cell of the window (coordinates on the whole grid).
   std::size_t index(const Eigen::Vector3i& c) const {
-    return (static_cast<std::size_t>(c.z()) * static_cast<std::size_t>(n_.y()) +
-            static_cast<std::size_t>(c.y())) *
-               static_cast<std::size_t>(n_.x()) +
-           static_cast<std::size_t>(c.x());
+    const Eigen::Vector3i w = c - w0_;
+    return (static_cast<std::size_t>(w.z()) * static_cast<std::size_t>(wn_.y()) +
+            static_cast<std::size_t>(w.y())) *
+               static_cast<std::size_t>(wn_.x()) +
+           static_cast<std::size_t>(w.x());
   }
 
   double res_;
   Eigen::Vector3d origin_W_;  // corner of cell (0, 0, 0)
   Eigen::Vector3i n_;
+  Eigen::Vector3i w0_ = Eigen::Vector3i::Zero(), wn_ = Eigen::Vector3i::Zero();  // the window
   std::vector<std::uint8_t> blocked_;
   std::vector<float> clearance_m_;
 };

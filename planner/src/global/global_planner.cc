@@ -466,11 +466,24 @@ class RrtStarPlanner final : public GlobalPlanner {
     return path;
   }
 
+  // Each motion on the grid's cells around it only (ClearanceGrid's window): every obstacle within
+  // reach of the motion's checks, so each answers as on the whole grid, at a fraction of its
+  // distance transform. The start's relaxation is decided on the first motion's window.
   bool PathValid(const OccupancyMap& map, const std::vector<Eigen::Vector3d>& w) const override {
     if (w.empty()) return false;
-    const internal::ClearanceGrid grid = MakeGrid(map);
-    const Validity validity(grid, SizeAware(), params_.safety_distance_m, w.front());
+    const double reach = (SizeAware() ? params_.safety_distance_m : 0.0) + 4.0 * map.resolution();
+    bool relax_start = false;
     for (std::size_t i = 1; i < w.size(); ++i) {
+      Eigen::AlignedBox3d window(w[i - 1].cwiseMin(w[i]), w[i - 1].cwiseMax(w[i]));
+      window.min().array() -= reach;
+      window.max().array() += reach;
+      const internal::ClearanceGrid grid = MakeGrid(map, &window);
+      Validity validity(grid, SizeAware(), params_.safety_distance_m, w.front());
+      if (i == 1) {
+        relax_start = validity.relax_start;
+      } else {
+        validity.relax_start = relax_start;
+      }
       if (!validity.motion(w[i - 1], w[i])) return false;
     }
     return true;
@@ -483,9 +496,11 @@ class RrtStarPlanner final : public GlobalPlanner {
 
  private:
   bool SizeAware() const { return params_.variant == GlobalVariant::kRrtStarSizeAware; }
-  internal::ClearanceGrid MakeGrid(const OccupancyMap& map) const {
+  internal::ClearanceGrid MakeGrid(const OccupancyMap& map,
+                                   const Eigen::AlignedBox3d* window_W = nullptr) const {
     const double pad = (SizeAware() ? params_.safety_distance_m : 0.0) + 2.0 * map.resolution();
-    return internal::ClearanceGrid(map, params_.bounds_W, pad, !params_.unknown_traversable);
+    return internal::ClearanceGrid(map, params_.bounds_W, pad, !params_.unknown_traversable,
+                                   window_W);
   }
 
   std::shared_ptr<og::RRTstar> planner_;
