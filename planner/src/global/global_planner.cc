@@ -165,9 +165,11 @@ struct Validity {
   bool relax_start = false;
 
   Validity(const internal::ClearanceGrid& g, bool aware, double r, const Eigen::Vector3d& s)
-      : grid(g), size_aware(aware), radius_m(r), start(s) {
-    relax_start = size_aware && !grid.blocked(s) && !grid.SphereClear(s, r);
-  }
+      : Validity(g, aware, r, s, aware && !g.blocked(s) && !g.SphereClear(s, r)) {}
+  // With the start's relaxation decided already (on another grid that holds the start).
+  Validity(const internal::ClearanceGrid& g, bool aware, double r, const Eigen::Vector3d& s,
+           bool relax)
+      : grid(g), size_aware(aware), radius_m(r), start(s), relax_start(relax) {}
   bool IsRelaxed(const Eigen::Vector3d& p) const { return relax_start && p == start; }
   bool state(const Eigen::Vector3d& p) const {
     if (!size_aware || IsRelaxed(p)) return !grid.blocked(p);
@@ -478,12 +480,10 @@ class RrtStarPlanner final : public GlobalPlanner {
       window.min().array() -= reach;
       window.max().array() += reach;
       const internal::ClearanceGrid grid = MakeGrid(map, &window);
-      Validity validity(grid, SizeAware(), params_.safety_distance_m, w.front());
-      if (i == 1) {
-        relax_start = validity.relax_start;
-      } else {
-        validity.relax_start = relax_start;
-      }
+      const Validity validity =
+          i == 1 ? Validity(grid, SizeAware(), params_.safety_distance_m, w.front())
+                 : Validity(grid, SizeAware(), params_.safety_distance_m, w.front(), relax_start);
+      relax_start = validity.relax_start;
       if (!validity.motion(w[i - 1], w[i])) return false;
     }
     return true;

@@ -88,6 +88,21 @@ bool Roots(double a, double b, double c, double& t0, double& t1) {
   return true;
 }
 
+// A plane's hit in its own frame (ray origin o, direction d there), as mj_ray: only the front face
+// (+z), within the half-sizes that are positive. The general primitive and the unturned-plane
+// shortcut both take it.
+inline bool PlaneHit(const Eigen::Vector3d& s, double ox, double oy, double oz, double dx,
+                     double dy, double dz, double* t) {
+  if (dz > -mjMINVAL) return false;
+  const double candidate = -oz / dz;
+  const double qx = ox + candidate * dx, qy = oy + candidate * dy;
+  if (!((s.x() <= 0 || std::abs(qx) <= s.x()) && (s.y() <= 0 || std::abs(qy) <= s.y()))) {
+    return false;
+  }
+  *t = candidate;
+  return true;
+}
+
 // Analytic intersection in the primitive's own frame (o, d: ray origin and direction there).
 void IntersectLocal(const Primitive& g, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                     Nearest& best) {
@@ -95,11 +110,8 @@ void IntersectLocal(const Primitive& g, const Eigen::Vector3d& o, const Eigen::V
   double t0 = 0, t1 = 0;
   switch (g.type) {
     case mjGEOM_PLANE: {
-      // As mj_ray: only the front face (+z), within the half-sizes that are positive.
-      if (d.z() > -mjMINVAL) return;
-      const double t = -o.z() / d.z();
-      const Eigen::Vector3d q = o + t * d;
-      if ((s.x() <= 0 || std::abs(q.x()) <= s.x()) && (s.y() <= 0 || std::abs(q.y()) <= s.y())) {
+      double t = 0;
+      if (PlaneHit(s, o.x(), o.y(), o.z(), d.x(), d.y(), d.z(), &t)) {
         best.Consider(t, Eigen::Vector3d::UnitZ());
       }
       return;
@@ -243,15 +255,12 @@ bool IntersectPrim(const EmbreeScene::Space& space, unsigned prim_id, const RTCR
 // steps give the same t without the two products. Half of a LiDAR frame's rays end on the floor.
 // Tested against IntersectPrim (SceneConfig::plane_fast_path).
 bool IntersectUnturnedPlane(const Primitive& g, RTCRayN* rays, unsigned N, unsigned i, double& t) {
-  const double dz = RTCRayN_dir_z(rays, N, i);
-  if (dz > -mjMINVAL) return false;
-  const double ox = RTCRayN_org_x(rays, N, i) - g.p.x(), oy = RTCRayN_org_y(rays, N, i) - g.p.y();
-  const double oz = RTCRayN_org_z(rays, N, i) - g.p.z();
-  const double dx = RTCRayN_dir_x(rays, N, i), dy = RTCRayN_dir_y(rays, N, i);
-  const double candidate = -oz / dz;
-  const double qx = ox + candidate * dx, qy = oy + candidate * dy;
-  const Eigen::Vector3d& s = g.size;
-  if (!((s.x() <= 0 || std::abs(qx) <= s.x()) && (s.y() <= 0 || std::abs(qy) <= s.y()))) {
+  // A ray from behind ends here, before the ray's other fields are read (PlaneHit tests it again).
+  if (RTCRayN_dir_z(rays, N, i) > -mjMINVAL) return false;
+  double candidate = 0;
+  if (!PlaneHit(g.size, RTCRayN_org_x(rays, N, i) - g.p.x(), RTCRayN_org_y(rays, N, i) - g.p.y(),
+                RTCRayN_org_z(rays, N, i) - g.p.z(), RTCRayN_dir_x(rays, N, i),
+                RTCRayN_dir_y(rays, N, i), RTCRayN_dir_z(rays, N, i), &candidate)) {
     return false;
   }
   // Nearest::Consider, from no hit.
