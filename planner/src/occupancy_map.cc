@@ -226,6 +226,12 @@ void internal::OcTreeAccess::SetDenseWalkLimit(OccupancyMap& map, std::size_t vo
   if (map.mirror_) map.mirror_->inserter.dense_limit_voxels = voxels;
 }
 
+void internal::OcTreeAccess::SetWideWalks(OccupancyMap& map, bool on) {
+  if (map.mirror_) map.mirror_->inserter.wide_walks = on;
+}
+
+bool internal::OcTreeAccess::WideWalksSupported() { return map_internal::WideWalksSupported(); }
+
 bool OccupancyMap::KeyOf(const Eigen::Vector3d& p_W, octomap::OcTreeKey* key) const {
   return map_internal::TreeKeyChecked(*tree_, p_W, key);
 }
@@ -254,8 +260,7 @@ InsertStats OccupancyMap::InsertScan(const std::vector<Eigen::Vector3f>& points_
       continue;
     }
     const Eigen::Vector3d p_W = X_WS * p_S.cast<double>();
-    octomap::OcTreeKey key;
-    if (!KeyOf(p_W, &key)) {
+    if (!map_internal::TreeKeyInRange(*tree_, p_W)) {
       ++stats.dropped_out_of_key_range;
       continue;
     }

@@ -3,7 +3,7 @@ dwa3d_add_gtest(test_dwa3d_params LABEL unit SOURCES test_params.cc LIBS dwa3d_p
   dwa3d_test_support)
 dwa3d_add_gtest(test_occupancy_map LABEL unit SOURCES test_occupancy_map.cc LIBS dwa3d_planner)
 dwa3d_add_gtest(test_map_insertion LABEL unit SOURCES test_map_insertion.cc
-  LIBS dwa3d_test_support_planner)
+  LIBS dwa3d_test_support_planner dwa3d_planner_internal)
 dwa3d_add_gtest(test_dwa3d_planner LABEL unit SOURCES test_dwa3d_planner.cc LIBS dwa3d_planner)
 dwa3d_add_gtest(test_dense_cast LABEL unit SOURCES test_dense_cast.cc
   LIBS dwa3d_test_support_planner)

@@ -13,6 +13,7 @@
 #include "dwa3d/map/occupancy_map.h"
 #include "dwa3d/map/octree_access.h"
 #include "dwa3d/test/map_compare.h"
+#include "map/tree_key.h"
 
 namespace dwa3d {
 namespace {
@@ -114,13 +115,16 @@ TEST(MapInsertion, RandomScansGiveTheReferenceLogOddsBitForBit) {
   const double resolutions[] = {0.1, 0.05, 0.2, 0.13, 0.25};
   // The free walks on a bitmap of the scan's box (the default limit), on the grid's own bits
   // (limit 0), or either, scan by scan (a limit some boxes pass).
+  // On the bitmap, eight walks at a time in AVX-512 registers (where the CPU has them) or two.
   const std::size_t dense_limits[] = {std::size_t{1} << 27, 0, 40000};
-  for (int trial = 0; trial < 20; ++trial) {
+  for (int trial = 0; trial < 24; ++trial) {
     const std::size_t dense_limit = dense_limits[trial % 3];
+    const bool wide = (trial / 3) % 2 == 0;
     OccupancyMapParams p;
     p.discretize = trial % 4 >= 2;  // each walk limit with and without, within 12 trials
     SCOPED_TRACE("trial " + std::to_string(trial) + ", dense walk limit " +
-                 std::to_string(dense_limit) + (p.discretize ? ", discretized" : ""));
+                 std::to_string(dense_limit) + (wide ? ", wide" : ", two at a time") +
+                 (p.discretize ? ", discretized" : ""));
     std::uniform_real_distribution<double> u01(0.0, 1.0);
     p.resolution_m = resolutions[trial % 5];
     p.max_range_m = 0.5 + 4.0 * u01(rng);
@@ -133,6 +137,7 @@ TEST(MapInsertion, RandomScansGiveTheReferenceLogOddsBitForBit) {
     }
     Pair m(p);
     internal::OcTreeAccess::SetDenseWalkLimit(m.fast, dense_limit);
+    internal::OcTreeAccess::SetWideWalks(m.fast, wide);
     // Scans from a few nearby origins (so voxels see many updates and reach the clamps), some
     // far apart and at negative coordinates.
     const double spread = trial % 2 == 0 ? 1.0 : 40.0;
@@ -173,6 +178,44 @@ TEST(MapInsertion, RandomScansGiveTheReferenceLogOddsBitForBit) {
     for (int q = 0; q < 2000; ++q) {
       const Eigen::Vector3d p_W = RandomPose(rng, spread + 3.0).translation();
       ASSERT_EQ(m.fast.occupancy(p_W), m.ref.occupancy(p_W));
+    }
+  }
+}
+
+// The scan's range check (TreeKeyInRange, which skips the key) against OctoMap's
+// coordToKeyChecked: coordinates on and around the key range's edges, at several resolutions.
+TEST(MapInsertion, KeyRangeCheckIsOctomapsCoordToKeyChecked) {
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const double res : {0.1, 0.05, 0.13, 0.25, 1.0 / 3.0}) {
+    const octomap::OcTree tree(res);
+    const double edge = 32768.0 * res;
+    for (int i = 0; i < 20000; ++i) {
+      Eigen::Vector3d p_W;
+      for (int a = 0; a < 3; ++a) {
+        const double e = (i + a) % 2 == 0 ? edge : -edge;
+        switch ((i / 2 + a) % 4) {
+          case 0:  // on an edge, or the next double either side
+            p_W[a] = i % 3 == 0 ? e : std::nextafter(e, i % 3 == 1 ? 0.0 : 2 * e);
+            break;
+          case 1:  // within a voxel of an edge
+            p_W[a] = e + res * u(rng);
+            break;
+          case 2:
+            p_W[a] = 2.0 * edge * u(rng);
+            break;
+          default:
+            p_W[a] = 1e-3 * u(rng);
+        }
+      }
+      octomap::OcTreeKey key;
+      ASSERT_EQ(map_internal::TreeKeyInRange(tree, p_W),
+                tree.coordToKeyChecked(p_W.x(), p_W.y(), p_W.z(), key))
+          << "resolution " << res << ", point " << p_W.transpose();
+    }
+    for (const double bad : {std::numeric_limits<double>::quiet_NaN(),
+                             std::numeric_limits<double>::infinity(), -1e300}) {
+      EXPECT_FALSE(map_internal::TreeKeyInRange(tree, {0.0, bad, 0.0}));
     }
   }
 }

@@ -12,6 +12,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "map/tree_key.h"
 
@@ -19,23 +22,12 @@ namespace dwa3d::map_internal {
 namespace {
 
 constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
-constexpr int kTreeMaxVal = 32768;  // OcTree's tree_max_val (depth 16)
 
 std::size_t Hash(std::uint64_t packed) {
   return static_cast<std::size_t>((packed * 0x9E3779B97F4A7C15ull) >> 20);
 }
 
-// OcTreeBaseImpl::coordToKeyChecked(double, key_type&).
-// The magnitude checked first: OctoMap's int cast is undefined past 2^31 (tree_key.h).
-inline bool CoordToKeyChecked(double resolution_factor, double coordinate, octomap::key_type* key) {
-  if (!ScaledCoordinateFitsInt(resolution_factor, coordinate)) return false;
-  const int scaled = static_cast<int>(std::floor(resolution_factor * coordinate)) + kTreeMaxVal;
-  if (scaled >= 0 && static_cast<unsigned>(scaled) < 2u * kTreeMaxVal) {
-    *key = static_cast<octomap::key_type>(scaled);
-    return true;
-  }
-  return false;
-}
+using map_internal::CoordToKeyChecked;  // the double overload (tree_key.h)
 // OcTreeBaseImpl::coordToKeyChecked(const point3d&, OcTreeKey&).
 inline bool CoordToKeyChecked(double resolution_factor, const Point3f& p, octomap::OcTreeKey* key) {
   for (unsigned i = 0; i < 3; ++i) {
@@ -224,6 +216,138 @@ class DenseWalkPair {
 };
 #endif
 
+#if defined(__x86_64__)
+// Eight DenseWalks, one per lane of AVX-512 registers, for CPUs that have it (WideWalksSupported):
+// lane by lane the same operations as DenseWalk::Advance, the axis choice as masks (each t_max
+// gets t_delta added where its axis is chosen, else is left as it is), and the visits' bit tests
+// gathered. A lane whose walk ends takes the next walk. Between calls the lanes wait here.
+struct WideLanes {
+  static constexpr int kGroups = 2;  // two registers' worth: one group's steps hide the other's
+  alignas(64) double t[kGroups][3][8], d[kGroups][3][8], length[kGroups][8];
+  alignas(64) std::uint64_t step[kGroups][3][8], at[kGroups][8], at_end[kGroups][8];
+  unsigned live[kGroups] = {};  // bit i: lane i holds a walk
+};
+
+// Runs the walks [walks, walks + n) and those waiting in `lanes`, setting their voxels' bits in
+// `seen` (and each changed word's bit in `marked`), until every walk given has started and,
+// unless `last`, a lane is free for the next; with `last`, until every walk has ended.
+__attribute__((target("avx512f"))) void WalkWide(WideLanes* lanes, const DenseWalk* walks,
+                                                 std::size_t n, bool last, std::uint64_t* seen,
+                                                 std::uint64_t* marked, std::uint64_t voxel_mask) {
+  constexpr int G = WideLanes::kGroups;
+  __m512d t0[G], t1[G], t2[G], d0[G], d1[G], d2[G], length[G];
+  __m512i s0[G], s1[G], s2[G], at[G], at_end[G];
+  unsigned live[G];
+#pragma GCC unroll 2
+  for (int g = 0; g < G; ++g) {
+    t0[g] = _mm512_load_pd(lanes->t[g][0]);
+    t1[g] = _mm512_load_pd(lanes->t[g][1]);
+    t2[g] = _mm512_load_pd(lanes->t[g][2]);
+    d0[g] = _mm512_load_pd(lanes->d[g][0]);
+    d1[g] = _mm512_load_pd(lanes->d[g][1]);
+    d2[g] = _mm512_load_pd(lanes->d[g][2]);
+    length[g] = _mm512_load_pd(lanes->length[g]);
+    s0[g] = _mm512_load_si512(lanes->step[g][0]);
+    s1[g] = _mm512_load_si512(lanes->step[g][1]);
+    s2[g] = _mm512_load_si512(lanes->step[g][2]);
+    at[g] = _mm512_load_si512(lanes->at[g]);
+    at_end[g] = _mm512_load_si512(lanes->at_end[g]);
+    live[g] = lanes->live[g];
+  }
+  const __m512i mask = _mm512_set1_epi64(static_cast<long long>(voxel_mask));
+  const __m512i low6 = _mm512_set1_epi64(63), one = _mm512_set1_epi64(1);
+  std::size_t next = 0;
+  constexpr unsigned kQueueFlush = 64;
+  std::uint64_t queue[kQueueFlush + 8 * G];
+  unsigned queued = 0;
+  auto flush = [&] {
+    for (unsigned q = 0; q < queued; ++q) {
+      const std::uint64_t a = queue[q];
+      seen[a >> 6] |= std::uint64_t{1} << (a & 63);
+      marked[a >> 12] |= std::uint64_t{1} << ((a >> 6) & 63);
+    }
+    queued = 0;
+  };
+  while (true) {
+    bool starved = false;  // a lane free and no walk left to give it
+#pragma GCC unroll 2
+    for (int g = 0; g < G; ++g) {
+      unsigned empty = ~live[g] & 0xFFu;
+      while (empty != 0 && next < n) {
+        const DenseWalk& w = walks[next++];
+        const auto k = static_cast<__mmask8>(empty & (0u - empty));
+        empty &= empty - 1;
+        t0[g] = _mm512_mask_mov_pd(t0[g], k, _mm512_set1_pd(w.t_max[0]));
+        t1[g] = _mm512_mask_mov_pd(t1[g], k, _mm512_set1_pd(w.t_max[1]));
+        t2[g] = _mm512_mask_mov_pd(t2[g], k, _mm512_set1_pd(w.t_max[2]));
+        d0[g] = _mm512_mask_mov_pd(d0[g], k, _mm512_set1_pd(w.t_delta[0]));
+        d1[g] = _mm512_mask_mov_pd(d1[g], k, _mm512_set1_pd(w.t_delta[1]));
+        d2[g] = _mm512_mask_mov_pd(d2[g], k, _mm512_set1_pd(w.t_delta[2]));
+        length[g] = _mm512_mask_mov_pd(length[g], k, _mm512_set1_pd(w.length));
+        s0[g] = _mm512_mask_set1_epi64(s0[g], k, static_cast<long long>(w.step[0]));
+        s1[g] = _mm512_mask_set1_epi64(s1[g], k, static_cast<long long>(w.step[1]));
+        s2[g] = _mm512_mask_set1_epi64(s2[g], k, static_cast<long long>(w.step[2]));
+        at[g] = _mm512_mask_set1_epi64(at[g], k, static_cast<long long>(w.at));
+        at_end[g] = _mm512_mask_set1_epi64(at_end[g], k, static_cast<long long>(w.at_end));
+        live[g] |= k;
+      }
+      starved |= empty != 0;
+    }
+    if (starved && (!last || (live[0] | live[1]) == 0)) break;
+#pragma GCC unroll 2
+    for (int g = 0; g < G; ++g) {
+      // DenseWalk::Advance in every lane (the free lanes' results are masked off).
+      const __mmask8 c01 = _mm512_cmp_pd_mask(t0[g], t1[g], _CMP_LT_OQ);
+      const __mmask8 m0 = c01 & _mm512_cmp_pd_mask(t0[g], t2[g], _CMP_LT_OQ);
+      const __mmask8 m1 =
+          static_cast<__mmask8>(~c01) & _mm512_cmp_pd_mask(t1[g], t2[g], _CMP_LT_OQ);
+      const auto m2 = static_cast<__mmask8>(~(m0 | m1));
+      at[g] = _mm512_add_epi64(
+          at[g], _mm512_mask_mov_epi64(_mm512_mask_mov_epi64(s2[g], m1, s1[g]), m0, s0[g]));
+      t0[g] = _mm512_mask_add_pd(t0[g], m0, t0[g], d0[g]);
+      t1[g] = _mm512_mask_add_pd(t1[g], m1, t1[g], d1[g]);
+      t2[g] = _mm512_mask_add_pd(t2[g], m2, t2[g], d2[g]);
+      // (maskz with all lanes: GCC 12's unmasked forms start from an "undefined" register, which
+      // -Wmaybe-uninitialized reports.)
+      const __m512d nearest =
+          _mm512_maskz_min_pd(0xFF, _mm512_maskz_min_pd(0xFF, t0[g], t1[g]), t2[g]);
+      const __mmask8 go =
+          static_cast<__mmask8>(live[g]) &
+          static_cast<__mmask8>(~(_mm512_cmp_pd_mask(nearest, length[g], _CMP_GT_OQ) |
+                                  _mm512_cmpeq_epi64_mask(at[g], at_end[g])));
+      // The visits: a bit test per lane. The unset ones are queued without a branch (whether a
+      // step finds one is as unpredictable as the rays), then set a queue at a time.
+      const __m512i index = _mm512_and_si512(at[g], mask);
+      const __m512i words = _mm512_mask_i64gather_epi64(
+          _mm512_setzero_si512(), go, _mm512_maskz_srli_epi64(0xFF, index, 6), seen, 8);
+      const __m512i bits = _mm512_maskz_sllv_epi64(0xFF, one, _mm512_and_si512(index, low6));
+      const __mmask8 unseen = _mm512_mask_testn_epi64_mask(go, words, bits);
+      _mm512_storeu_si512(queue + queued, _mm512_maskz_compress_epi64(unseen, index));
+      queued += static_cast<unsigned>(__builtin_popcount(unseen));
+      live[g] = go;  // the lanes whose walks ended are free
+    }
+    if (queued >= kQueueFlush) flush();
+  }
+  flush();
+#pragma GCC unroll 2
+  for (int g = 0; g < G; ++g) {
+    _mm512_store_pd(lanes->t[g][0], t0[g]);
+    _mm512_store_pd(lanes->t[g][1], t1[g]);
+    _mm512_store_pd(lanes->t[g][2], t2[g]);
+    _mm512_store_pd(lanes->d[g][0], d0[g]);
+    _mm512_store_pd(lanes->d[g][1], d1[g]);
+    _mm512_store_pd(lanes->d[g][2], d2[g]);
+    _mm512_store_pd(lanes->length[g], length[g]);
+    _mm512_store_si512(lanes->step[g][0], s0[g]);
+    _mm512_store_si512(lanes->step[g][1], s1[g]);
+    _mm512_store_si512(lanes->step[g][2], s2[g]);
+    _mm512_store_si512(lanes->at[g], at[g]);
+    _mm512_store_si512(lanes->at_end[g], at_end[g]);
+    lanes->live[g] = live[g];
+  }
+}
+#endif
+
 inline void SetBits(const TreeConstants& c, VoxelBlock* b, std::size_t row, std::uint64_t bit,
                     float v) {
   auto put = [bit](std::uint64_t& word, bool on) { word = on ? (word | bit) : (word & ~bit); };
@@ -263,6 +387,15 @@ inline bool UpdateVoxel(const TreeConstants& c, VoxelBlock* b, int row, int lx, 
 }
 
 }  // namespace
+
+bool WideWalksSupported() {
+#if defined(__x86_64__)
+  static const bool supported = __builtin_cpu_supports("avx512f");
+  return supported;
+#else
+  return false;
+#endif
+}
 
 // ---- BlockGrid ---------------------------------------------------------------------------------
 
@@ -635,17 +768,21 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
         !CoordToKeyChecked(c.resolution_factor, hi_W[i], &b)) {
       return false;
     }
-    const long first = std::min<long>(a, key_origin[i]) - kMargin;
+    long first = std::min<long>(a, key_origin[i]) - kMargin;
     const long last = std::max<long>(b, key_origin[i]) + kMargin;
     if (first < 0 || last >= 2L * kTreeMaxVal) return false;
+    // x from a block's first voxel, and at least 64 wide: each word of the bitmap is then one row
+    // of one block.
+    if (i == 0) first &= ~long{63};
     lo[i] = static_cast<int>(first);
-    shift[i] = 0;
+    shift[i] = i == 0 ? kBlockShiftX : 0;
     while ((1L << shift[i]) < last - first + 1) ++shift[i];
     voxels <<= shift[i];
     if (voxels > dense_limit_voxels) return false;
   }
-  const std::size_t words = std::max<std::size_t>(1, voxels / 64);
+  const std::size_t words = voxels / 64;
   if (dense_seen_.size() < words) dense_seen_.resize(words, 0);
+  if (dense_marked_.size() < (words + 63) / 64) dense_marked_.resize((words + 63) / 64, 0);
   const int shift_y = shift[0], shift_z = shift[0] + shift[1];
   auto index = [&](int k0, int k1, int k2) {
     return static_cast<std::uint64_t>(k0 - lo[0]) |
@@ -653,17 +790,15 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
            (static_cast<std::uint64_t>(k2 - lo[2]) << shift_z);
   };
   std::uint64_t* const seen = dense_seen_.data();
-  auto test_and_set = [seen](std::uint64_t at) {
-    std::uint64_t& word = seen[at >> 6];
-    const std::uint64_t bit = std::uint64_t{1} << (at & 63);
-    const bool was = (word & bit) != 0;
-    word |= bit;
-    return was;
+  std::uint64_t* const marked = dense_marked_.data();
+  auto set = [seen, marked](std::uint64_t at) {
+    seen[at >> 6] |= std::uint64_t{1} << (at & 63);
+    marked[at >> 12] |= std::uint64_t{1} << ((at >> 6) & 63);
   };
-  // The scan's occupied voxels are never free (their keys are ends' keys: in the box).
-  for (const octomap::OcTreeKey& k : hits_) test_and_set(index(k[0], k[1], k[2]));
+  // The scan's occupied voxels are never free (their keys are ends' keys: in the box): set during
+  // the walks, so that they are not taken for free ones, and cleared after.
+  for (const octomap::OcTreeKey& k : hits_) set(index(k[0], k[1], k[2]));
 
-  fresh_.clear();
   const std::uint64_t at_origin = index(key_origin[0], key_origin[1], key_origin[2]);
   std::size_t next = 0;
   // The walks' starts, set up a batch at a time ahead of the walks: their divisions then overlap
@@ -692,7 +827,7 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
     if (batch_next == batch_size) refill();
     if (batch_next == batch_size) return false;
     *w = batch[batch_next++];
-    if (!test_and_set(at_origin)) fresh_.push_back(at_origin);
+    set(at_origin);
     return true;
   };
   auto visit = [&](std::uint64_t at) {
@@ -704,79 +839,118 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
     const std::uint64_t bit = std::uint64_t{1} << (at & 63);
     if ((word & bit) == 0) {
       word |= bit;
-      fresh_.push_back(at);
+      marked[at >> 12] |= std::uint64_t{1} << ((at >> 6) & 63);
     }
   };
   DenseWalk w;
-#if defined(__SSE2__)
-  // Two walks at once, each refilled with the next ray when it ends, then the last alone. The
-  // voxels visited, hence the set of free voxels, do not depend on the order of the walks.
-  DenseWalkPair pair;  // a value whose address is never taken: its state stays in registers
-  int live = 0;
-  if (start(&w)) {
-    pair.Set(0, w);
-    live = 1;
-    if (start(&w)) {
-      pair.Set(1, w);
-      live = 3;
+#if defined(__x86_64__)
+  if (wide_walks && WideWalksSupported()) {
+    WideLanes lanes;
+    bool origin_seen = false;
+    while (true) {
+      refill();
+      if (batch_size > 0 && !origin_seen) {  // every walk's first voxel
+        origin_seen = true;
+        set(at_origin);
+      }
+      const bool last = next == ray_ends_.size();
+      WalkWide(&lanes, batch, batch_size, last, seen, marked, voxels - 1);
+      if (last) break;
     }
-  }
-  while (live == 3) {
-    const int more = pair.Advance();
-    if (more & 1) visit(pair.at(0));
-    if (more & 2) visit(pair.at(1));
-    if (more == 3) continue;
-    for (int i = 0; i < 2; ++i) {
-      if (more & (1 << i)) continue;
+  } else
+#endif
+  {
+#if defined(__SSE2__)
+    // Two walks at once, each refilled with the next ray when it ends, then the last alone. The
+    // voxels visited, hence the set of free voxels, do not depend on the order of the walks.
+    DenseWalkPair pair;  // a value whose address is never taken: its state stays in registers
+    int live = 0;
+    if (start(&w)) {
+      pair.Set(0, w);
+      live = 1;
       if (start(&w)) {
-        pair.Set(i, w);
-      } else {
-        live &= ~(1 << i);
+        pair.Set(1, w);
+        live = 3;
       }
     }
-  }
-  if (live != 0) {
-    w = pair.Get(live == 1 ? 0 : 1);
-    while (w.Advance()) visit(w.at);
-  }
+    while (live == 3) {
+      const int more = pair.Advance();
+      if (more & 1) visit(pair.at(0));
+      if (more & 2) visit(pair.at(1));
+      if (more == 3) continue;
+      for (int i = 0; i < 2; ++i) {
+        if (more & (1 << i)) continue;
+        if (start(&w)) {
+          pair.Set(i, w);
+        } else {
+          live &= ~(1 << i);
+        }
+      }
+    }
+    if (live != 0) {
+      w = pair.Get(live == 1 ? 0 : 1);
+      while (w.Advance()) visit(w.at);
+    }
 #else
-  while (start(&w)) {
-    while (w.Advance()) visit(w.at);
-  }
+    while (start(&w)) {
+      while (w.Advance()) visit(w.at);
+    }
 #endif
+  }
 
-  // The updates. Their order does not matter: each voxel is updated once, and the tree's sync
-  // sorts the dirty voxels (OccupancyMap::SyncTree). The box's blocks are looked up once each,
-  // through a table over the box; then the bitmap goes back to zero.
-  const std::uint64_t mask_x = (std::uint64_t{1} << shift[0]) - 1;
-  const std::uint64_t mask_y = (std::uint64_t{1} << shift[1]) - 1;
+  // The updates, word by word through the marked ones (a word is one row of one block). Their
+  // order does not matter: each voxel is updated once, and the tree's sync sorts the dirty voxels
+  // (OccupancyMap::SyncTree). The box's blocks are looked up once each, through a table over the
+  // box; the bitmap goes back to zero as it is read.
+  for (const octomap::OcTreeKey& k : hits_) {
+    const std::uint64_t at = index(k[0], k[1], k[2]);
+    seen[at >> 6] &= ~(std::uint64_t{1} << (at & 63));
+  }
   const int b_lo[3] = {lo[0] >> kBlockShiftX, lo[1] >> kBlockShiftYZ, lo[2] >> kBlockShiftYZ};
-  const int b_n[3] = {((lo[0] + (1 << shift[0]) - 1) >> kBlockShiftX) - b_lo[0] + 1,
+  const int b_n[3] = {1 << (shift[0] - kBlockShiftX),
                       ((lo[1] + (1 << shift[1]) - 1) >> kBlockShiftYZ) - b_lo[1] + 1,
                       ((lo[2] + (1 << shift[2]) - 1) >> kBlockShiftYZ) - b_lo[2] + 1};
   box_blocks_.assign(static_cast<std::size_t>(b_n[0]) * b_n[1] * b_n[2], nullptr);
-  for (const std::uint64_t at : fresh_) {
-    const int k0 = lo[0] + static_cast<int>(at & mask_x);
-    const int k1 = lo[1] + static_cast<int>((at >> shift_y) & mask_y);
-    const int k2 = lo[2] + static_cast<int>(at >> shift_z);
-    VoxelBlock*& block =
-        box_blocks_[static_cast<std::size_t>((k0 >> kBlockShiftX) - b_lo[0]) +
-                    static_cast<std::size_t>(b_n[0]) *
-                        (static_cast<std::size_t>((k1 >> kBlockShiftYZ) - b_lo[1]) +
-                         static_cast<std::size_t>(b_n[1]) *
-                             static_cast<std::size_t>((k2 >> kBlockShiftYZ) - b_lo[2]))];
-    if (block == nullptr) {
-      block = grid->FindOrCreate(octomap::OcTreeKey(static_cast<octomap::key_type>(k0),
-                                                    static_cast<octomap::key_type>(k1),
-                                                    static_cast<octomap::key_type>(k2)));
+  const int word_shift_z = shift[1] + shift[0] - kBlockShiftX;
+  const std::uint64_t mask_wx = (std::uint64_t{1} << (shift[0] - kBlockShiftX)) - 1;
+  const std::uint64_t mask_y = (std::uint64_t{1} << shift[1]) - 1;
+  const float update = c.miss_log;
+  for (std::size_t m = 0; m < (words + 63) / 64; ++m) {
+    for (std::uint64_t mw = marked[m]; mw != 0; mw &= mw - 1) {
+      const std::size_t wi = 64 * m + static_cast<std::size_t>(__builtin_ctzll(mw));
+      std::uint64_t bits = seen[wi];
+      seen[wi] = 0;
+      if (bits == 0) continue;
+      const int bx = b_lo[0] + static_cast<int>(wi & mask_wx);
+      const int k1 = lo[1] + static_cast<int>((wi >> (shift[0] - kBlockShiftX)) & mask_y);
+      const int k2 = lo[2] + static_cast<int>(wi >> word_shift_z);
+      VoxelBlock*& block =
+          box_blocks_[static_cast<std::size_t>(bx - b_lo[0]) +
+                      static_cast<std::size_t>(b_n[0]) *
+                          (static_cast<std::size_t>((k1 >> kBlockShiftYZ) - b_lo[1]) +
+                           static_cast<std::size_t>(b_n[1]) *
+                               static_cast<std::size_t>((k2 >> kBlockShiftYZ) - b_lo[2]))];
+      if (block == nullptr) {
+        block = grid->FindOrCreate(octomap::OcTreeKey(
+            static_cast<octomap::key_type>(bx << kBlockShiftX), static_cast<octomap::key_type>(k1),
+            static_cast<octomap::key_type>(k2)));
+      }
+      const int row = (k1 & 7) | ((k2 & 7) << 3);
+      const auto r = static_cast<std::size_t>(row);
+      // updateNode's early abort at the clamp, for the whole row at once (UpdateVoxel's own).
+      bits &= ~(block->known[r] &
+                ((update >= 0 ? block->at_max[r] : 0) | (update <= 0 ? block->at_min[r] : 0)));
+      bool changed = false;
+      for (; bits != 0; bits &= bits - 1) {
+        if (UpdateVoxel(c, block, row, __builtin_ctzll(bits), update)) {
+          changed = true;
+          ++*updated;
+        }
+      }
+      if (changed) grid->ListDirty(block);
     }
-    if (UpdateVoxel(c, block, (k1 & 7) | ((k2 & 7) << 3), k0 & 63, c.miss_log)) {
-      grid->ListDirty(block);
-      ++*updated;
-    }
-    seen[at >> 6] = 0;
+    marked[m] = 0;
   }
-  for (const octomap::OcTreeKey& k : hits_) seen[index(k[0], k[1], k[2]) >> 6] = 0;
   return true;
 }
 

@@ -141,6 +141,9 @@ class BlockGrid {
   std::vector<VoxelBlock*> dirty_blocks_;
 };
 
+// Whether this CPU runs ScanInserter's walks eight at a time (AVX-512F).
+bool WideWalksSupported();
+
 struct Point3f {
   float x[3];
 };
@@ -171,6 +174,9 @@ class ScanInserter {
   // most this many voxels, else on the blocks' seen bits. Both find the same free voxels and
   // update each once; tests lower the limit to exercise the second.
   std::size_t dense_limit_voxels = std::size_t{1} << 27;
+  // DenseWalks' walks eight at a time in AVX-512 registers where the CPU has them, else two at a
+  // time (SSE2): the same voxels. Tests turn it off to compare the two.
+  bool wide_walks = true;
 
  private:
   bool DenseWalks(const TreeConstants& c, const Point3f& origin,
@@ -185,9 +191,9 @@ class ScanInserter {
   std::vector<RayEnd> ray_ends_;          // where each ray's free walk ends
   std::vector<octomap::OcTreeKey> hits_;  // occupied voxels of this scan, each once
   std::uint32_t epoch_ = 0;
-  std::vector<std::uint64_t> dense_seen_;  // DenseWalks' bitmap: all zero between scans
-  std::vector<std::uint64_t> fresh_;       // DenseWalks: the free voxels, each once
-  std::vector<VoxelBlock*> box_blocks_;    // DenseWalks: the blocks of its box, as looked up
+  std::vector<std::uint64_t> dense_seen_;    // DenseWalks' bitmap: all zero between scans
+  std::vector<std::uint64_t> dense_marked_;  // a bit per word of it set since: zero between scans
+  std::vector<VoxelBlock*> box_blocks_;      // DenseWalks: the blocks of its box, as looked up
 };
 
 }  // namespace dwa3d::map_internal

@@ -16,13 +16,40 @@ inline bool ScaledCoordinateFitsInt(double resolution_factor, double coordinate)
   return std::abs(resolution_factor * coordinate) < 1e9;
 }
 
+inline constexpr int kTreeMaxVal = 32768;  // OcTree's tree_max_val (its depth is always 16)
+
+// OcTreeBaseImpl::coordToKeyChecked(double, key_type&), inline, the magnitude checked first.
+inline bool CoordToKeyChecked(double resolution_factor, double coordinate, octomap::key_type* key) {
+  if (!ScaledCoordinateFitsInt(resolution_factor, coordinate)) return false;
+  const int scaled = static_cast<int>(std::floor(resolution_factor * coordinate)) + kTreeMaxVal;
+  if (scaled >= 0 && static_cast<unsigned>(scaled) < 2u * kTreeMaxVal) {
+    *key = static_cast<octomap::key_type>(scaled);
+    return true;
+  }
+  return false;
+}
+
+// Whether coordToKeyChecked(x, y, z, key) succeeds, without the key: floor(f c) lies in
+// [-tree_max_val, tree_max_val) exactly when f c does (NaN fails).
+inline bool TreeKeyInRange(const octomap::OcTree& tree, const Eigen::Vector3d& p_W) {
+  const double factor = 1.0 / tree.getResolution();
+  bool in = true;
+  for (int i = 0; i < 3; ++i) {
+    const double scaled = factor * p_W[i];
+    in &= scaled >= -kTreeMaxVal && scaled < kTreeMaxVal;
+  }
+  return in;
+}
+
+// OcTreeBaseImpl::coordToKeyChecked(x, y, z, key); resolution_factor is 1. / resolution, as
+// OcTreeBaseImpl::setResolution computes it.
 inline bool TreeKeyChecked(const octomap::OcTree& tree, const Eigen::Vector3d& p_W,
                            octomap::OcTreeKey* key) {
   const double factor = 1.0 / tree.getResolution();
   for (int i = 0; i < 3; ++i) {
-    if (!ScaledCoordinateFitsInt(factor, p_W[i])) return false;
+    if (!CoordToKeyChecked(factor, p_W[i], &(*key)[i])) return false;
   }
-  return tree.coordToKeyChecked(p_W.x(), p_W.y(), p_W.z(), *key);
+  return true;
 }
 
 }  // namespace dwa3d::map_internal

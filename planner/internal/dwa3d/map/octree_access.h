@@ -23,6 +23,11 @@ struct OcTreeAccess {
   // kFast: the free walks of a scan run on a bitmap of its box only where the box holds at most
   // this many voxels, else on the grid's own bits (the tests exercise both); no-op for kOctomap.
   static void SetDenseWalkLimit(OccupancyMap& map, std::size_t voxels);
+  // kFast: the bitmap's walks eight at a time in AVX-512 registers where the CPU has them (on, the
+  // default), or two at a time in SSE2 registers (off); the same voxels. No-op for kOctomap.
+  static void SetWideWalks(OccupancyMap& map, bool on);
+  // Whether this CPU runs the eight-at-a-time walks.
+  static bool WideWalksSupported();
 };
 
 inline const octomap::OcTree& SyncedTree(const OccupancyMap& map) {
