@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -13,6 +15,7 @@
 #include "dwa3d/map/occupancy_map.h"
 #include "dwa3d/map/octree_access.h"
 #include "dwa3d/test/map_compare.h"
+#include "map/block_grid.h"
 #include "map/tree_key.h"
 
 namespace dwa3d {
@@ -218,6 +221,66 @@ TEST(MapInsertion, KeyRangeCheckIsOctomapsCoordToKeyChecked) {
       EXPECT_FALSE(map_internal::TreeKeyInRange(tree, {0.0, bad, 0.0}));
     }
   }
+}
+
+// The walks' start states, set up eight at a time in AVX-512 registers, against RayStart's one at a
+// time, field by field and bit for bit: random rays from random origins (some on voxel borders,
+// some along axes, some ending in the origin's voxel or out of the key range).
+TEST(MapInsertion, WideWalkStartsAreRayStartsBitForBit) {
+  if (!map_internal::WideWalksSupported()) GTEST_SKIP() << "this CPU has no AVX-512F";
+  std::mt19937_64 rng(24122026);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::size_t walks_compared = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double res = std::array{0.1, 0.05, 0.13, 0.25}[trial % 4];
+    map_internal::TreeConstants c;
+    c.resolution = res;
+    c.resolution_factor = 1. / res;
+    const double spread = trial % 2 == 0 ? 2.0 : 300.0;
+    auto point = [&](const map_internal::Point3f& near, double reach) {
+      map_internal::Point3f p;
+      for (int i = 0; i < 3; ++i) {
+        double x = near.x[i] + reach * u(rng);
+        if (trial % 3 == 0 && u(rng) > 0.5) x = std::round(x / res) * res;  // on a border
+        p.x[i] = static_cast<float>(x);
+      }
+      return p;
+    };
+    const map_internal::Point3f origin = point({{0, 0, 0}}, spread);
+    octomap::OcTreeKey key_origin;
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_TRUE(
+          map_internal::CoordToKeyChecked(c.resolution_factor, origin.x[i], &key_origin[i]));
+    }
+    std::vector<map_internal::RayEnd> rays(std::uniform_int_distribution<int>(1, 40)(rng));
+    for (map_internal::RayEnd& r : rays) {
+      r.end = point(
+          origin, std::array{0.02, 0.3, 5.0, 40.0}[std::uniform_int_distribution<int>(0, 3)(rng)]);
+      if (u(rng) > 0.8) r.end.x[std::uniform_int_distribution<int>(0, 2)(rng)] = origin.x[0];
+      const float d[3] = {r.end.x[0] - origin.x[0], r.end.x[1] - origin.x[1],
+                          r.end.x[2] - origin.x[2]};
+      const float sq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      r.length = static_cast<float>(std::sqrt(double{sq}));
+      r.keyed = u(rng) > -0.9;
+      for (int i = 0; i < 3; ++i) {
+        r.keyed &= map_internal::CoordToKeyChecked(c.resolution_factor, r.end.x[i], &r.key[i]);
+      }
+    }
+    const int lo[3] = {100, 200, 300}, shift[3] = {12, 11, 10};
+    const map_internal::WalkFrame frame(c, origin, key_origin, lo, shift);
+    std::vector<map_internal::DenseWalk> one(rays.size()), eight(rays.size());
+    const std::size_t n1 =
+        map_internal::StartWalks(c, frame, rays.data(), rays.size(), false, one.data());
+    const std::size_t n8 =
+        map_internal::StartWalks(c, frame, rays.data(), rays.size(), true, eight.data());
+    ASSERT_EQ(n1, n8) << "trial " << trial;
+    for (std::size_t w = 0; w < n1; ++w) {
+      ASSERT_EQ(std::memcmp(&one[w], &eight[w], sizeof(map_internal::DenseWalk)), 0)
+          << "trial " << trial << ", walk " << w;
+    }
+    walks_compared += n1;
+  }
+  EXPECT_GT(walks_compared, 2000u);
 }
 
 TEST(MapInsertion, BlockedBitsAtTheEdgesOfTheKeyRange) {

@@ -37,8 +37,7 @@ inline bool CoordToKeyChecked(double resolution_factor, const Point3f& p, octoma
 }
 // OcTreeBaseImpl::coordToKey(double): unchecked, the int wraps into key_type.
 inline octomap::key_type CoordToKey(double resolution_factor, double coordinate) {
-  return static_cast<octomap::key_type>(
-      static_cast<int>(std::floor(resolution_factor * coordinate)) + kTreeMaxVal);
+  return static_cast<octomap::key_type>(FloorToInt(resolution_factor * coordinate) + kTreeMaxVal);
 }
 // OcTreeBaseImpl::keyToCoord(key_type).
 inline double KeyToCoord(double resolution, octomap::key_type key) {
@@ -130,24 +129,6 @@ inline void RayWalk(const RayLane& start, Visit&& visit) {
     visit(k0, k1, k2);
   }
 }
-
-// RayWalk's loop with the voxel tracked as a bit index of DenseWalks' box: at += the chosen axis'
-// index step. The same t_max arithmetic and the same axis choice.
-struct DenseWalk {
-  double t_max[3], t_delta[3], length;
-  std::uint64_t step[3];  // index steps (two's complement)
-  std::uint64_t at, at_end;
-  // One step of computeRayKeys' loop; false where it ends (the end key, or past the length), else
-  // `at` is a key it adds.
-  bool Advance() {
-    const int dim =
-        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
-    at += step[dim];
-    t_max[dim] += t_delta[dim];
-    const double m01 = t_max[1] < t_max[0] ? t_max[1] : t_max[0];
-    return at != at_end && !((t_max[2] < m01 ? t_max[2] : m01) > length);
-  }
-};
 
 #if defined(__SSE2__)
 // Two DenseWalks, one per lane of each SSE2 register, stepped together. Lane by lane the same
@@ -346,6 +327,65 @@ __attribute__((target("avx512f"))) void WalkWide(WideLanes* lanes, const DenseWa
     lanes->live[g] = live[g];
   }
 }
+
+// RayStart for eight rays at a time, then DenseWalks' DenseWalk from each: the same float and
+// double operations lane by lane (IEEE division and conversions are exact in every lane). Writes
+// the walks of the rays [rays, rays + n) that have one to `out`, in order; returns their number.
+__attribute__((target("avx512f"))) std::size_t StartWalksWide(const WalkFrame& f,
+                                                              const RayEnd* rays, std::size_t n,
+                                                              DenseWalk* out) {
+  std::size_t walks = 0;
+  for (std::size_t first = 0; first < n; first += 8) {
+    const std::size_t m = std::min<std::size_t>(8, n - first);
+    alignas(32) float end[3][8], length[8];
+    unsigned has_walk = 0;
+    for (std::size_t j = 0; j < 8; ++j) {
+      const RayEnd& r = rays[first + std::min(j, m - 1)];  // lanes past n repeat the last ray
+      for (int i = 0; i < 3; ++i) end[i][j] = r.end.x[i];
+      length[j] = r.length;
+      has_walk |= static_cast<unsigned>(j < m && r.keyed && !SameKey(r.key, f.key_origin)) << j;
+    }
+    if (has_walk == 0) continue;
+    const __m256 len = _mm256_load_ps(length);
+    alignas(64) double t_max[3][8], t_delta[3][8];
+    alignas(64) std::uint64_t step[3][8];
+    for (int i = 0; i < 3; ++i) {
+      // direction[i] = (end - origin) / length, in float; its sign gives the step.
+      const __m256 d_f =
+          _mm256_div_ps(_mm256_sub_ps(_mm256_load_ps(end[i]), _mm256_set1_ps(f.origin.x[i])), len);
+      const __m512d d = _mm512_maskz_cvtps_pd(0xFF, d_f);  // (maskz: see WalkWide)
+      const __mmask8 up = _mm512_cmp_pd_mask(d, _mm512_setzero_pd(), _CMP_GT_OQ);
+      const __mmask8 down = _mm512_cmp_pd_mask(d, _mm512_setzero_pd(), _CMP_LT_OQ);
+      const __m512d border = _mm512_mask_mov_pd(_mm512_set1_pd(f.border_minus_origin[0][i]), up,
+                                                _mm512_set1_pd(f.border_minus_origin[1][i]));
+      const __m512d none = _mm512_set1_pd(std::numeric_limits<double>::max());
+      const auto moves = static_cast<__mmask8>(up | down);
+      _mm512_store_pd(t_max[i], _mm512_mask_div_pd(none, moves, border, d));
+      _mm512_store_pd(t_delta[i], _mm512_mask_div_pd(none, moves, _mm512_set1_pd(f.resolution),
+                                                     _mm512_abs_pd(d)));
+      const int shift = f.StepShift(i);
+      // +1, -1 or 0, times the axis' index stride (two's complement).
+      const __m512i plus = _mm512_set1_epi64(static_cast<long long>(std::uint64_t{1} << shift));
+      const __m512i minus = _mm512_set1_epi64(static_cast<long long>(~std::uint64_t{0} << shift));
+      _mm512_store_si512(step[i],
+                         _mm512_mask_mov_epi64(_mm512_maskz_mov_epi64(down, minus), up, plus));
+    }
+    for (unsigned h = has_walk; h != 0; h &= h - 1) {
+      const int j = __builtin_ctz(h);
+      const RayEnd& r = rays[first + static_cast<std::size_t>(j)];
+      DenseWalk& w = out[walks++];
+      for (int i = 0; i < 3; ++i) {
+        w.t_max[i] = t_max[i][j];
+        w.t_delta[i] = t_delta[i][j];
+        w.step[i] = step[i][j];
+      }
+      w.length = r.length;
+      w.at = f.Index(f.key_origin[0], f.key_origin[1], f.key_origin[2]);
+      w.at_end = f.Index(r.key[0], r.key[1], r.key[2]);
+    }
+  }
+  return walks;
+}
 #endif
 
 inline void SetBits(const TreeConstants& c, VoxelBlock* b, std::size_t row, std::uint64_t bit,
@@ -387,6 +427,44 @@ inline bool UpdateVoxel(const TreeConstants& c, VoxelBlock* b, int row, int lx, 
 }
 
 }  // namespace
+
+WalkFrame::WalkFrame(const TreeConstants& c, const Point3f& o, const octomap::OcTreeKey& ko,
+                     const int box_lo[3], const int box_shift[3])
+    : origin(o), key_origin(ko), resolution(c.resolution) {
+  for (int i = 0; i < 3; ++i) {
+    lo[i] = box_lo[i];
+    shift[i] = box_shift[i];
+    for (int up = 0; up < 2; ++up) {  // as RayStart computes them
+      double voxel_border = KeyToCoord(c.resolution, key_origin[i]);
+      voxel_border += static_cast<float>((up ? 1 : -1) * c.resolution * 0.5);
+      border_minus_origin[up][i] = voxel_border - origin.x[i];
+    }
+  }
+}
+
+std::size_t StartWalks(const TreeConstants& c, const WalkFrame& f, const RayEnd* rays,
+                       std::size_t n, bool wide, DenseWalk* out) {
+#if defined(__x86_64__)
+  if (wide && WideWalksSupported()) return StartWalksWide(f, rays, n, out);
+#else
+  (void)wide;
+#endif
+  std::size_t walks = 0;
+  RayLane lane;
+  for (std::size_t r = 0; r < n; ++r) {
+    if (!RayStart(c, f.origin, f.key_origin, rays[r], &lane)) continue;
+    DenseWalk* w = &out[walks++];
+    for (int i = 0; i < 3; ++i) {
+      w->t_max[i] = lane.t_max[i];
+      w->t_delta[i] = lane.t_delta[i];
+      w->step[i] = static_cast<std::uint64_t>(std::int64_t{lane.step[i]}) << f.StepShift(i);
+    }
+    w->length = lane.length;
+    w->at = f.Index(f.key_origin[0], f.key_origin[1], f.key_origin[2]);
+    w->at_end = f.Index(lane.key_end[0], lane.key_end[1], lane.key_end[2]);
+  }
+  return walks;
+}
 
 bool WideWalksSupported() {
 #if defined(__x86_64__)
@@ -623,18 +701,20 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
   const std::size_t table_mask = end_table_.size() - 1;
   ray_ends_.clear();
   // A ray to `end`, `norm` from the origin (Norm of end - origin): its key and length, once.
-  auto add_ray = [&](const Point3f& end, double norm) -> const RayEnd& {
+  auto add_ray = [&](const Point3f& end, double norm, bool in_range) {
     RayEnd& ray = ray_ends_.emplace_back();
     ray.end = end;
     ray.length = static_cast<float>(norm);
     ray.keyed = CoordToKeyChecked(c.resolution_factor, end, &ray.key);
-    return ray;
+    ray.hit = in_range && ray.keyed;
   };
-  hits_.clear();
   for (const Point3f& p : cloud) {
-    const octomap::OcTreeKey k(CoordToKey(c.resolution_factor, p.x[0]),
-                               CoordToKey(c.resolution_factor, p.x[1]),
-                               CoordToKey(c.resolution_factor, p.x[2]));
+    // The point's key, read only when discretized (each coordinate within the key range: the
+    // caller's check).
+    octomap::OcTreeKey k;
+    if (discretize) {
+      for (int i = 0; i < 3; ++i) k[i] = CoordToKey(c.resolution_factor, p.x[i]);
+    }
     // keyToCoord(OcTreeKey): each coordinate rounded to float.
     const Point3f end = discretize ? Point3f{{static_cast<float>(KeyToCoord(c.resolution, k[0])),
                                               static_cast<float>(KeyToCoord(c.resolution, k[1])),
@@ -650,17 +730,7 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
         if (end_seen & end_bit) continue;
         end_seen |= end_bit;
       }
-      const RayEnd& ray = add_ray(end, norm);
-      const octomap::OcTreeKey& ko = ray.key;
-      if (ray.keyed) {
-        VoxelBlock* bo = cached_block_for(ko);
-        std::uint64_t& seen = bo->seen[static_cast<std::size_t>(RowOf(ko))];
-        const std::uint64_t bit = std::uint64_t{1} << LxOf(ko);
-        if (!(seen & bit)) {  // before any free walk, seen means occupied
-          seen |= bit;
-          hits_.push_back(ko);
-        }
-      }
+      add_ray(end, norm, true);
       continue;
     }
     if (discretize) {  // each beyond-range end voxel once
@@ -692,7 +762,7 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
         {origin.x[0] + dir[0] * range, origin.x[1] + dir[1] * range, origin.x[2] + dir[2] * range}};
     const float to_far[3] = {far.x[0] - origin.x[0], far.x[1] - origin.x[1],
                              far.x[2] - origin.x[2]};
-    add_ray(far, Norm(to_far));
+    add_ray(far, Norm(to_far), false);
   }
 
   std::size_t updated = 0;
@@ -719,8 +789,21 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
     }
   };
   octomap::OcTreeKey key_origin;
-  if (CoordToKeyChecked(c.resolution_factor, origin, &key_origin) &&
-      !DenseWalks(c, origin, key_origin, grid, &updated)) {
+  const bool origin_keyed = CoordToKeyChecked(c.resolution_factor, origin, &key_origin);
+  if (origin_keyed && DenseWalks(c, origin, key_origin, grid, &updated)) return updated;
+  // The occupied voxels, each once, marked before any free walk (until then seen means occupied).
+  hits_.clear();
+  for (const RayEnd& e : ray_ends_) {
+    if (!e.hit) continue;
+    VoxelBlock* bo = cached_block_for(e.key);
+    std::uint64_t& seen = bo->seen[static_cast<std::size_t>(RowOf(e.key))];
+    const std::uint64_t bit = std::uint64_t{1} << LxOf(e.key);
+    if (!(seen & bit)) {
+      seen |= bit;
+      hits_.push_back(e.key);
+    }
+  }
+  if (origin_keyed) {
     RayLane lane;
     for (const RayEnd& e : ray_ends_) {
       if (!RayStart(c, origin, key_origin, e, &lane)) continue;
@@ -783,48 +866,43 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
   const std::size_t words = voxels / 64;
   if (dense_seen_.size() < words) dense_seen_.resize(words, 0);
   if (dense_marked_.size() < (words + 63) / 64) dense_marked_.resize((words + 63) / 64, 0);
-  const int shift_y = shift[0], shift_z = shift[0] + shift[1];
-  auto index = [&](int k0, int k1, int k2) {
-    return static_cast<std::uint64_t>(k0 - lo[0]) |
-           (static_cast<std::uint64_t>(k1 - lo[1]) << shift_y) |
-           (static_cast<std::uint64_t>(k2 - lo[2]) << shift_z);
-  };
+  const WalkFrame frame(c, origin, key_origin, lo, shift);
+  auto index = [&frame](const octomap::OcTreeKey& k) { return frame.Index(k[0], k[1], k[2]); };
   std::uint64_t* const seen = dense_seen_.data();
   std::uint64_t* const marked = dense_marked_.data();
   auto set = [seen, marked](std::uint64_t at) {
     seen[at >> 6] |= std::uint64_t{1} << (at & 63);
     marked[at >> 12] |= std::uint64_t{1} << ((at >> 6) & 63);
   };
-  // The scan's occupied voxels are never free (their keys are ends' keys: in the box): set during
-  // the walks, so that they are not taken for free ones, and cleared after.
-  for (const octomap::OcTreeKey& k : hits_) set(index(k[0], k[1], k[2]));
+  // The scan's occupied voxels, each once: never free (their keys are ends' keys: in the box), so
+  // set during the walks, so that they are not taken for free ones, and cleared after.
+  hits_.clear();
+  for (const RayEnd& e : ray_ends_) {
+    if (!e.hit) continue;
+    const std::uint64_t at = index(e.key);
+    if ((seen[at >> 6] & (std::uint64_t{1} << (at & 63))) == 0) {
+      set(at);
+      hits_.push_back(e.key);
+    }
+  }
 
-  const std::uint64_t at_origin = index(key_origin[0], key_origin[1], key_origin[2]);
+  const std::uint64_t at_origin = index(key_origin);
   std::size_t next = 0;
   // The walks' starts, set up a batch at a time ahead of the walks: their divisions then overlap
   // one another instead of waiting on each walk's end.
   constexpr std::size_t kBatch = 128;
   DenseWalk batch[kBatch];
   std::size_t batch_size = 0, batch_next = 0;
+  const bool wide = wide_walks && WideWalksSupported();
   auto refill = [&] {
-    batch_size = batch_next = 0;
-    RayLane lane;
-    while (batch_size < kBatch && next < ray_ends_.size()) {
-      if (!RayStart(c, origin, key_origin, ray_ends_[next++], &lane)) continue;
-      DenseWalk* w = &batch[batch_size++];
-      for (int i = 0; i < 3; ++i) w->t_max[i] = lane.t_max[i];
-      for (int i = 0; i < 3; ++i) w->t_delta[i] = lane.t_delta[i];
-      w->length = lane.length;
-      w->step[0] = static_cast<std::uint64_t>(std::int64_t{lane.step[0]});
-      w->step[1] = static_cast<std::uint64_t>(std::int64_t{lane.step[1]}) << shift_y;
-      w->step[2] = static_cast<std::uint64_t>(std::int64_t{lane.step[2]}) << shift_z;
-      w->at = at_origin;
-      w->at_end = index(lane.key_end[0], lane.key_end[1], lane.key_end[2]);
-    }
+    const std::size_t rays = std::min(kBatch, ray_ends_.size() - next);
+    batch_size = StartWalks(c, frame, ray_ends_.data() + next, rays, wide, batch);
+    batch_next = 0;
+    next += rays;
   };
   // Sets `w` up on the next ray that has a walk (its first voxel, the origin's, visited).
   auto start = [&](DenseWalk* w) {
-    if (batch_next == batch_size) refill();
+    while (batch_next == batch_size && next < ray_ends_.size()) refill();
     if (batch_next == batch_size) return false;
     *w = batch[batch_next++];
     set(at_origin);
@@ -844,7 +922,7 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
   };
   DenseWalk w;
 #if defined(__x86_64__)
-  if (wide_walks && WideWalksSupported()) {
+  if (wide) {
     WideLanes lanes;
     bool origin_seen = false;
     while (true) {
@@ -903,7 +981,7 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
   // (OccupancyMap::SyncTree). The box's blocks are looked up once each, through a table over the
   // box; the bitmap goes back to zero as it is read.
   for (const octomap::OcTreeKey& k : hits_) {
-    const std::uint64_t at = index(k[0], k[1], k[2]);
+    const std::uint64_t at = index(k);
     seen[at >> 6] &= ~(std::uint64_t{1} << (at & 63));
   }
   const int b_lo[3] = {lo[0] >> kBlockShiftX, lo[1] >> kBlockShiftYZ, lo[2] >> kBlockShiftYZ};
@@ -911,6 +989,20 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
                       ((lo[1] + (1 << shift[1]) - 1) >> kBlockShiftYZ) - b_lo[1] + 1,
                       ((lo[2] + (1 << shift[2]) - 1) >> kBlockShiftYZ) - b_lo[2] + 1};
   box_blocks_.assign(static_cast<std::size_t>(b_n[0]) * b_n[1] * b_n[2], nullptr);
+  auto box_block = [&](int k0, int k1, int k2) {
+    VoxelBlock*& block =
+        box_blocks_[static_cast<std::size_t>((k0 >> kBlockShiftX) - b_lo[0]) +
+                    static_cast<std::size_t>(b_n[0]) *
+                        (static_cast<std::size_t>((k1 >> kBlockShiftYZ) - b_lo[1]) +
+                         static_cast<std::size_t>(b_n[1]) *
+                             static_cast<std::size_t>((k2 >> kBlockShiftYZ) - b_lo[2]))];
+    if (block == nullptr) {
+      block = grid->FindOrCreate(octomap::OcTreeKey(static_cast<octomap::key_type>(k0),
+                                                    static_cast<octomap::key_type>(k1),
+                                                    static_cast<octomap::key_type>(k2)));
+    }
+    return block;
+  };
   const int word_shift_z = shift[1] + shift[0] - kBlockShiftX;
   const std::uint64_t mask_wx = (std::uint64_t{1} << (shift[0] - kBlockShiftX)) - 1;
   const std::uint64_t mask_y = (std::uint64_t{1} << shift[1]) - 1;
@@ -924,17 +1016,7 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
       const int bx = b_lo[0] + static_cast<int>(wi & mask_wx);
       const int k1 = lo[1] + static_cast<int>((wi >> (shift[0] - kBlockShiftX)) & mask_y);
       const int k2 = lo[2] + static_cast<int>(wi >> word_shift_z);
-      VoxelBlock*& block =
-          box_blocks_[static_cast<std::size_t>(bx - b_lo[0]) +
-                      static_cast<std::size_t>(b_n[0]) *
-                          (static_cast<std::size_t>((k1 >> kBlockShiftYZ) - b_lo[1]) +
-                           static_cast<std::size_t>(b_n[1]) *
-                               static_cast<std::size_t>((k2 >> kBlockShiftYZ) - b_lo[2]))];
-      if (block == nullptr) {
-        block = grid->FindOrCreate(octomap::OcTreeKey(
-            static_cast<octomap::key_type>(bx << kBlockShiftX), static_cast<octomap::key_type>(k1),
-            static_cast<octomap::key_type>(k2)));
-      }
+      VoxelBlock* const block = box_block(bx << kBlockShiftX, k1, k2);
       const int row = (k1 & 7) | ((k2 & 7) << 3);
       const auto r = static_cast<std::size_t>(row);
       // updateNode's early abort at the clamp, for the whole row at once (UpdateVoxel's own).
@@ -950,6 +1032,13 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
       if (changed) grid->ListDirty(block);
     }
     marked[m] = 0;
+  }
+  for (const octomap::OcTreeKey& k : hits_) {
+    VoxelBlock* const block = box_block(k[0], k[1], k[2]);
+    if (UpdateVoxel(c, block, RowOf(k), LxOf(k), c.hit_log)) {
+      grid->ListDirty(block);
+      ++*updated;
+    }
   }
   return true;
 }

@@ -154,8 +154,55 @@ struct RayEnd {
   Point3f end;
   octomap::OcTreeKey key;
   bool keyed = false;
+  bool hit = false;  // keyed and within the max range: its end voxel is occupied
   float length = 0.0f;
 };
+
+// A free walk of ScanInserter's bitmap: computeRayKeys' state as RayStart sets it up, with the
+// voxel tracked as its bit index in the scan's box (at += the chosen axis' index step). The same
+// t_max arithmetic and the same axis choice as OctoMap's loop.
+struct DenseWalk {
+  double t_max[3], t_delta[3], length;
+  std::uint64_t step[3];  // index steps (two's complement)
+  std::uint64_t at, at_end;
+  // One step of computeRayKeys' loop; false where it ends (the end key, or past the length), else
+  // `at` is a key it adds.
+  bool Advance() {
+    const int dim =
+        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    at += step[dim];
+    t_max[dim] += t_delta[dim];
+    const double m01 = t_max[1] < t_max[0] ? t_max[1] : t_max[0];
+    return at != at_end && !((t_max[2] < m01 ? t_max[2] : m01) > length);
+  }
+};
+
+// The scan's box (its first key and log2 size per axis; voxel index x + (y << shift[0]) +
+// (z << (shift[0] + shift[1])) from lo) and what RayStart derives from the origin alone.
+struct WalkFrame {
+  WalkFrame(const TreeConstants& c, const Point3f& origin, const octomap::OcTreeKey& key_origin,
+            const int lo[3], const int shift[3]);
+  std::uint64_t Index(int k0, int k1, int k2) const {
+    return static_cast<std::uint64_t>(k0 - lo[0]) |
+           (static_cast<std::uint64_t>(k1 - lo[1]) << StepShift(1)) |
+           (static_cast<std::uint64_t>(k2 - lo[2]) << StepShift(2));
+  }
+  int StepShift(int axis) const {
+    return axis == 0 ? 0 : (axis == 1 ? shift[0] : shift[0] + shift[1]);
+  }
+
+  Point3f origin;
+  octomap::OcTreeKey key_origin;
+  double resolution;
+  double border_minus_origin[2][3];  // RayStart's (voxel_border - origin) for step -1, +1
+  int lo[3], shift[3];
+};
+
+// The walks of rays [rays, rays + n) that have one (computeRayKeys adds a key after the origin's),
+// in order, written to `out`; returns their number. One ray at a time (RayStart), or eight at a
+// time in AVX-512 registers when `wide` and the CPU has them: the same walks, bit for bit.
+std::size_t StartWalks(const TreeConstants& c, const WalkFrame& f, const RayEnd* rays,
+                       std::size_t n, bool wide, DenseWalk* out);
 
 // Inserts scans into a BlockGrid exactly as OcTree::insertPointCloud(..., lazy_eval = false,
 // discretize) would into the tree the grid mirrors. The free walks run on a bitmap of the

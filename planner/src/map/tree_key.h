@@ -18,10 +18,17 @@ inline bool ScaledCoordinateFitsInt(double resolution_factor, double coordinate)
 
 inline constexpr int kTreeMaxVal = 32768;  // OcTree's tree_max_val (its depth is always 16)
 
+// (int) floor(x) for |x| < 2^31: the truncation, one less where it rounded up. Equal to the
+// library's floor, without its emulation on CPUs before SSE4.1 (the build's baseline).
+inline int FloorToInt(double x) {
+  const int t = static_cast<int>(x);
+  return t - static_cast<int>(static_cast<double>(t) > x);
+}
+
 // OcTreeBaseImpl::coordToKeyChecked(double, key_type&), inline, the magnitude checked first.
 inline bool CoordToKeyChecked(double resolution_factor, double coordinate, octomap::key_type* key) {
   if (!ScaledCoordinateFitsInt(resolution_factor, coordinate)) return false;
-  const int scaled = static_cast<int>(std::floor(resolution_factor * coordinate)) + kTreeMaxVal;
+  const int scaled = FloorToInt(resolution_factor * coordinate) + kTreeMaxVal;
   if (scaled >= 0 && static_cast<unsigned>(scaled) < 2u * kTreeMaxVal) {
     *key = static_cast<octomap::key_type>(scaled);
     return true;
