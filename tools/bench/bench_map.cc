@@ -63,10 +63,12 @@ void Report(benchmark::State& state, int scene, const char* variant,
   Medians()[std::string(SceneName(scene)) + "/" + variant] = median_ms;
 }
 
-// OccupancyMap::InsertScan with either backend (kOctomap also mirrors the grid's bits).
+// OccupancyMap::InsertScan with either backend (kOctomap also mirrors the grid's bits); the fast
+// one with its walks eight at a time (wide:1, where the CPU has AVX-512F) or two at a time.
 void BM_InsertScan(benchmark::State& state) {
   const int scene = static_cast<int>(state.range(0));
   const bool fast = state.range(1) == 0;
+  const bool wide = state.range(2) != 0;
   const testing::RealScans& scans = Scans(scene);
   OccupancyMapParams p = scans.map;
   p.insertion = fast ? MapInsertion::kFast : MapInsertion::kOctomap;
@@ -74,6 +76,7 @@ void BM_InsertScan(benchmark::State& state) {
   std::size_t voxels = 0;
   for (auto _ : state) {
     OccupancyMap map(p);
+    internal::OcTreeAccess::SetWideWalks(map, wide);
     double total_s = 0.0;
     for (std::size_t i = 0; i < scans.X_WS.size(); ++i) {
       const auto t0 = Clock::now();
@@ -85,11 +88,18 @@ void BM_InsertScan(benchmark::State& state) {
     voxels = map.KnownVoxelCount();
     state.SetIterationTime(total_s);
   }
-  Report(state, scene, fast ? "fast" : "octomap_backend", per_scan_s, voxels);
+  // (Without AVX-512F both fast variants walk two at a time.)
+  Report(state, scene, !fast ? "octomap_backend" : (wide ? "fast" : "fast_two_at_a_time"),
+         per_scan_s, voxels);
 }
 BENCHMARK(BM_InsertScan)
-    ->ArgsProduct({{0, 1}, {0, 1}})
-    ->ArgNames({"scene", "octomap"})
+    ->Args({0, 0, 1})
+    ->Args({1, 0, 1})
+    ->Args({0, 0, 0})
+    ->Args({1, 0, 0})
+    ->Args({0, 1, 1})
+    ->Args({1, 1, 1})
+    ->ArgNames({"scene", "octomap", "wide"})
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
@@ -298,6 +308,10 @@ int main(int argc, char** argv) {
     if (m.count(s + "/octomap_backend")) {
       std::printf(", kOctomap backend %.3f ms (x%.1f)", m[s + "/octomap_backend"],
                   m[s + "/octomap_backend"] / m[s + "/fast"]);
+    }
+    if (m.count(s + "/fast_two_at_a_time")) {
+      std::printf(", walks two at a time %.3f ms (x%.2f)", m[s + "/fast_two_at_a_time"],
+                  m[s + "/fast_two_at_a_time"] / m[s + "/fast"]);
     }
     std::printf("\n");
   }
