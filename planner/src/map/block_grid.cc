@@ -198,10 +198,11 @@ class DenseWalkPair {
 #endif
 
 #if defined(__x86_64__)
-// Eight DenseWalks, one per lane of AVX-512 registers, for CPUs that have it (WideWalksSupported):
-// lane by lane the same operations as DenseWalk::Advance, the axis choice as masks (each t_max
-// gets t_delta added where its axis is chosen, else is left as it is), and the visits' bit tests
-// gathered. A lane whose walk ends takes the next walk. Between calls the lanes wait here.
+// DenseWalks in the lanes of AVX-512 registers, eight a register, for CPUs that have it
+// (WideWalksSupported): lane by lane the same operations as DenseWalk::Advance, the axis choice as
+// masks (each t_max gets t_delta added where its axis is chosen, else is left as it is), and the
+// visits' bit tests gathered. A lane whose walk ends takes the next walk. Between calls the lanes
+// wait here.
 struct WideLanes {
   static constexpr int kGroups = 2;  // two registers' worth: one group's steps hide the other's
   alignas(64) double t[kGroups][3][8], d[kGroups][3][8], length[kGroups][8];
@@ -274,7 +275,9 @@ __attribute__((target("avx512f"))) void WalkWide(WideLanes* lanes, const DenseWa
       }
       starved |= empty != 0;
     }
-    if (starved && (!last || (live[0] | live[1]) == 0)) break;
+    unsigned any_live = 0;
+    for (int g = 0; g < G; ++g) any_live |= live[g];
+    if (starved && (!last || any_live == 0)) break;
 #pragma GCC unroll 2
     for (int g = 0; g < G; ++g) {
       // DenseWalk::Advance in every lane (the free lanes' results are masked off).

@@ -206,8 +206,9 @@ std::size_t StartWalks(const TreeConstants& c, const WalkFrame& f, const RayEnd*
 
 // Inserts scans into a BlockGrid exactly as OcTree::insertPointCloud(..., lazy_eval = false,
 // discretize) would into the tree the grid mirrors. The free walks run on a bitmap of the
-// scan's bounding box, two rays at a time (DenseWalks), else on the blocks' seen bits: the same
-// set of free voxels, each updated once. Holds reusable scratch buffers.
+// scan's bounding box (DenseWalks: sixteen rays at a time in AVX-512 registers where the CPU has
+// them, else two in SSE2 registers), else on the blocks' seen bits: the same set of free voxels,
+// each updated once. Holds reusable scratch buffers.
 class ScanInserter {
  public:
   // cloud: end points in W (floats, as the octomap::Pointcloud would hold them); origin: the
@@ -221,8 +222,8 @@ class ScanInserter {
   // most this many voxels, else on the blocks' seen bits. Both find the same free voxels and
   // update each once; tests lower the limit to exercise the second.
   std::size_t dense_limit_voxels = std::size_t{1} << 27;
-  // DenseWalks' walks eight at a time in AVX-512 registers where the CPU has them, else two at a
-  // time (SSE2): the same voxels. Tests turn it off to compare the two.
+  // DenseWalks' walks in AVX-512 registers (eight rays a register) where the CPU has them, else
+  // two at a time (SSE2): the same voxels. Tests turn it off to compare the two.
   bool wide_walks = true;
 
  private:
