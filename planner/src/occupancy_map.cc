@@ -254,13 +254,14 @@ InsertStats OccupancyMap::InsertScan(const std::vector<Eigen::Vector3f>& points_
   } else {
     cloud.reserve(points_S.size());
   }
+  const double key_factor = 1.0 / tree_->getResolution();  // as TreeKeyChecked's
   for (const Eigen::Vector3f& p_S : points_S) {
     if (!p_S.allFinite()) {
       ++stats.dropped_nonfinite;
       continue;
     }
     const Eigen::Vector3d p_W = X_WS * p_S.cast<double>();
-    if (!map_internal::TreeKeyInRange(*tree_, p_W)) {
+    if (!map_internal::TreeKeyInRange(key_factor, p_W)) {
       ++stats.dropped_out_of_key_range;
       continue;
     }

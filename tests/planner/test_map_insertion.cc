@@ -212,13 +212,13 @@ TEST(MapInsertion, KeyRangeCheckIsOctomapsCoordToKeyChecked) {
         }
       }
       octomap::OcTreeKey key;
-      ASSERT_EQ(map_internal::TreeKeyInRange(tree, p_W),
+      ASSERT_EQ(map_internal::TreeKeyInRange(1.0 / tree.getResolution(), p_W),
                 tree.coordToKeyChecked(p_W.x(), p_W.y(), p_W.z(), key))
           << "resolution " << res << ", point " << p_W.transpose();
     }
     for (const double bad : {std::numeric_limits<double>::quiet_NaN(),
                              std::numeric_limits<double>::infinity(), -1e300}) {
-      EXPECT_FALSE(map_internal::TreeKeyInRange(tree, {0.0, bad, 0.0}));
+      EXPECT_FALSE(map_internal::TreeKeyInRange(1.0 / res, {0.0, bad, 0.0}));
     }
   }
 }

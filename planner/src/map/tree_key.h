@@ -37,9 +37,9 @@ inline bool CoordToKeyChecked(double resolution_factor, double coordinate, octom
 }
 
 // Whether coordToKeyChecked(x, y, z, key) succeeds, without the key: floor(f c) lies in
-// [-tree_max_val, tree_max_val) exactly when f c does (NaN fails).
-inline bool TreeKeyInRange(const octomap::OcTree& tree, const Eigen::Vector3d& p_W) {
-  const double factor = 1.0 / tree.getResolution();
+// [-tree_max_val, tree_max_val) exactly when f c does (NaN fails). `factor` is the tree's
+// 1. / resolution.
+inline bool TreeKeyInRange(double factor, const Eigen::Vector3d& p_W) {
   bool in = true;
   for (int i = 0; i < 3; ++i) {
     const double scaled = factor * p_W[i];
