@@ -383,7 +383,7 @@ __attribute__((target("avx512f"))) std::size_t StartWalksWide(const WalkFrame& f
         w.step[i] = step[i][j];
       }
       w.length = r.length;
-      w.at = f.Index(f.key_origin[0], f.key_origin[1], f.key_origin[2]);
+      w.at = f.at_origin;
       w.at_end = f.Index(r.key[0], r.key[1], r.key[2]);
     }
   }
@@ -443,6 +443,7 @@ WalkFrame::WalkFrame(const TreeConstants& c, const Point3f& o, const octomap::Oc
       border_minus_origin[up][i] = voxel_border - origin.x[i];
     }
   }
+  at_origin = Index(key_origin[0], key_origin[1], key_origin[2]);
 }
 
 std::size_t StartWalks(const TreeConstants& c, const WalkFrame& f, const RayEnd* rays,
@@ -463,7 +464,7 @@ std::size_t StartWalks(const TreeConstants& c, const WalkFrame& f, const RayEnd*
       w->step[i] = static_cast<std::uint64_t>(std::int64_t{lane.step[i]}) << f.StepShift(i);
     }
     w->length = lane.length;
-    w->at = f.Index(f.key_origin[0], f.key_origin[1], f.key_origin[2]);
+    w->at = f.at_origin;
     w->at_end = f.Index(lane.key_end[0], lane.key_end[1], lane.key_end[2]);
   }
   return walks;
@@ -889,7 +890,7 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
     }
   }
 
-  const std::uint64_t at_origin = index(key_origin);
+  const std::uint64_t at_origin = frame.at_origin;
   std::size_t next = 0;
   // The walks' starts, set up a batch at a time ahead of the walks: their divisions then overlap
   // one another instead of waiting on each walk's end.

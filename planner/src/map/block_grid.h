@@ -196,6 +196,7 @@ struct WalkFrame {
   double resolution;
   double border_minus_origin[2][3];  // RayStart's (voxel_border - origin) for step -1, +1
   int lo[3], shift[3];
+  std::uint64_t at_origin = 0;  // the origin's voxel, every walk's first
 };
 
 // The walks of rays [rays, rays + n) that have one (computeRayKeys adds a key after the origin's),

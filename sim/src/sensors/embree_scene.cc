@@ -23,10 +23,8 @@ struct Primitive {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // geom frame in the space's frame
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   int geom_id = -1;
-  // An unturned plane (R the identity: a floor) takes IntersectUnturnedPlane; the normal its hits
-  // report (R times the local +z, as IntersectPrim finds it).
+  // An unturned plane (R the identity: a floor) takes IntersectUnturnedPlane.
   bool unturned_plane = false;
-  Eigen::Vector3d plane_normal = Eigen::Vector3d::UnitZ();
 };
 
 bool AllFinite(const double* v, int n) {
@@ -287,7 +285,7 @@ void IntersectFn(const RTCIntersectFunctionNArguments* args) {
     Eigen::Vector3d n;
     if (prim.unturned_plane) {
       if (!IntersectUnturnedPlane(prim, rays, N, i, t)) continue;
-      n = prim.plane_normal;
+      n = Eigen::Vector3d::UnitZ();  // R times the local +z, as IntersectPrim finds it: R is I
     } else if (!IntersectPrim(*space, args->primID, rtcGetRayFromRayN(rays, N, i), t, n)) {
       continue;
     }
@@ -374,8 +372,6 @@ void AddGeom(const mjModel& model, int g, const Eigen::Matrix3d& R, const Eigen:
         space.prims.emplace_back(type, Eigen::Vector3d(size[0], size[1], size[2]), R, p, g);
     if (type == mjGEOM_PLANE && space.plane_fast_path && R == Eigen::Matrix3d::Identity()) {
       prim.unturned_plane = true;
-      const Eigen::Vector3d local_z = Eigen::Vector3d::UnitZ();
-      prim.plane_normal = R * local_z;
     }
     return;
   }
