@@ -1,17 +1,21 @@
 // Global planners on small maps: wall, narrow gap, ring, unreachable goal, bounds, safety, the
 // height term, and OMPL-style conformance (solve, clear, solve again; time budget).
 #include <gtest/gtest.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <thread>
 
 #include "case_io.h"
 #include "dwa3d/global/global_planner.h"
 #include "dwa3d/map/octree_access.h"
 #include "dwa3d/navigator.h"
+#include "global/grid_nearest.h"
 
 namespace dwa3d {
 namespace {
@@ -459,6 +463,155 @@ TEST(GlobalPlanner, UnknownSpaceSwitch) {
   EXPECT_FALSE(MakeGlobalPlanner(p)->Plan(map, {-2, 0, 1}, {2, 2, 1}).ok());  // goal unknown
   p.unknown_traversable = true;
   EXPECT_TRUE(MakeGlobalPlanner(p)->Plan(map, {-2, 0, 1}, {2, 2, 1}).ok());
+}
+
+// What GridNearestNeighbors needs of RRT*'s Motion: a `state`.
+struct Item {
+  ompl::base::State* state = nullptr;
+};
+
+// The grid's answers against OMPL's GNAT, the structure RRT* uses by default, on random point
+// sets: uniform in the bounds, on a plane (RRT*'s height samples), clustered, a few outside the
+// bounds; queries anywhere, members included; k from 1 past the set's size.
+TEST(GridNearestNeighbors, AnswersAreGnatsOnRandomSets) {
+  namespace ob = ompl::base;
+  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
+  auto dist = [&space](Item* const& a, Item* const& b) {
+    return space->distance(a->state, b->state);
+  };
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::vector<ob::State*> states;
+  auto make = [&](const Eigen::Vector3d& p) {
+    ob::State* s = space->allocState();
+    for (int i = 0; i < 3; ++i) s->as<ob::RealVectorStateSpace::StateType>()->values[i] = p[i];
+    states.push_back(s);
+    return Item{s};
+  };
+  long compared = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Eigen::Vector3d lo(-10 * u01(rng), -5 * u01(rng), -u01(rng));
+    const Eigen::Vector3d size(0.5 + 20 * u01(rng), 0.5 + 10 * u01(rng), 0.2 + 4 * u01(rng));
+    const Eigen::AlignedBox3d bounds(lo, lo + size);
+    auto in_bounds = [&] {
+      return Eigen::Vector3d(lo + size.cwiseProduct(Eigen::Vector3d(u01(rng), u01(rng), u01(rng))));
+    };
+    const int n = 1 + static_cast<int>(u01(rng) * (trial % 3 == 0 ? 40 : 3000));
+    const double plane_z = lo.z() + size.z() * u01(rng);
+    std::vector<Item> items;
+    items.reserve(static_cast<std::size_t>(n) + 200);
+    for (int i = 0; i < n; ++i) {
+      Eigen::Vector3d p = in_bounds();
+      const double kind = u01(rng);
+      if (kind < 0.4) p.z() = plane_z;
+      if (kind > 0.95) p += (u01(rng) - 0.5) * 4.0 * size;  // some outside the bounds
+      if (kind > 0.8 && kind <= 0.95 && !items.empty()) {   // near an earlier point
+        const double* q = items[static_cast<std::size_t>(u01(rng) * items.size())]
+                              .state->as<ob::RealVectorStateSpace::StateType>()
+                              ->values;
+        p = Eigen::Vector3d(q[0], q[1], q[2]) + 1e-3 * Eigen::Vector3d(u01(rng), u01(rng), 0);
+      }
+      items.push_back(make(p));
+    }
+    internal::GridNearestNeighbors<Item*> grid(bounds);
+    ompl::NearestNeighborsGNATNoThreadSafety<Item*> gnat;
+    grid.setDistanceFunction(dist);
+    gnat.setDistanceFunction(dist);
+    std::vector<Item*> a, b;
+    for (int i = 0; i < n; ++i) {
+      grid.add(&items[static_cast<std::size_t>(i)]);
+      gnat.add(&items[static_cast<std::size_t>(i)]);
+      if (i % 7 != 0 && i + 1 != n) continue;  // query as the set grows, as RRT* does
+      for (int q = 0; q < 4; ++q) {
+        Item query = q == 0 ? items[static_cast<std::size_t>(u01(rng) * (i + 1))]
+                            : make(q == 3 ? Eigen::Vector3d(in_bounds() + (u01(rng) - 0.5) * size)
+                                          : in_bounds());
+        const std::size_t k = 1 + static_cast<std::size_t>(u01(rng) * (q == 2 ? i + 3 : 40));
+        grid.nearestK(&query, k, a);
+        gnat.nearestK(&query, k, b);
+        ASSERT_EQ(a, b) << "trial " << trial << " size " << i + 1 << " k " << k;
+        ASSERT_EQ(grid.nearest(&query), gnat.nearest(&query)) << "trial " << trial;
+        const double r = u01(rng) * 0.3 * size.norm();
+        grid.nearestR(&query, r, a);
+        gnat.nearestR(&query, r, b);
+        ASSERT_EQ(a, b) << "trial " << trial << " radius " << r;
+        ++compared;
+      }
+    }
+    ASSERT_EQ(grid.size(), gnat.size());
+    // Removal, as RRT*'s tree pruning does it.
+    for (int i = 0; i < n; i += 5) {
+      ASSERT_EQ(grid.remove(&items[static_cast<std::size_t>(i)]),
+                gnat.remove(&items[static_cast<std::size_t>(i)]));
+    }
+    Item query = make(in_bounds());
+    grid.nearestK(&query, 10, a);
+    gnat.nearestK(&query, 10, b);
+    ASSERT_EQ(a, b) << "trial " << trial << " after removals";
+    grid.list(a);
+    gnat.list(b);
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    EXPECT_EQ(a, b);
+  }
+  EXPECT_GT(compared, 10000);
+  for (ob::State* s : states) space->freeState(s);
+}
+
+// The whole plan with the grid against the plan with OMPL's GNAT: the same waypoints, bit for bit,
+// and the same iterations, on random maps (boxes of voxels in random bounds), random endpoints,
+// seeds, objectives and both RRT* variants.
+TEST(GridNearestNeighbors, PlansAreTheSameAsWithGnatOnRandomMaps) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int solved = 0;
+  for (int trial = 0; trial < 16; ++trial) {
+    GlobalPlannerParams p;
+    p.variant = trial % 2 ? GlobalVariant::kRrtStarSizeAware : GlobalVariant::kRrtStar;
+    p.seed = static_cast<std::uint32_t>(trial + 1);
+    p.max_iterations = 400 + static_cast<int>(u01(rng) * 1200);
+    p.time_limit_s = 30.0;
+    p.safety_distance_m = 0.2 + 0.3 * u01(rng);
+    p.k_height = trial % 3 == 0 ? 0.0 : 5.0 * u01(rng);
+    p.range_m = trial % 4 == 0 ? 0.0 : 0.3 + u01(rng);
+    const Eigen::Vector3d size(3 + 6 * u01(rng), 2 + 4 * u01(rng), 1.5 + 2 * u01(rng));
+    p.bounds_W = Eigen::AlignedBox3d(-0.5 * size.cwiseProduct(Eigen::Vector3d(1, 1, 0)),
+                                     0.5 * size.cwiseProduct(Eigen::Vector3d(1, 1, 2)));
+    io::CaseMap m;
+    for (int box = 0; box < 1 + trial % 4; ++box) {
+      const Eigen::Vector3d c(size.x() * (u01(rng) - 0.5) * 0.5, size.y() * (u01(rng) - 0.5),
+                              size.z() * u01(rng));
+      const Eigen::Vector3d half(0.05 + 0.3 * u01(rng), 0.2 + 0.8 * u01(rng), 0.2 + u01(rng));
+      for (double x = c.x() - half.x(); x <= c.x() + half.x(); x += 0.1) {
+        for (double y = c.y() - half.y(); y <= c.y() + half.y(); y += 0.1) {
+          for (double z = std::max(0.05, c.z() - half.z()); z <= c.z() + half.z(); z += 0.1) {
+            m.occupied_W.emplace_back(x, y, z);
+          }
+        }
+      }
+    }
+    const OccupancyMap map = io::BuildCaseMap(m);
+    const Eigen::Vector3d start(-0.42 * size.x(), size.y() * (u01(rng) - 0.5) * 0.6,
+                                0.3 + size.z() * 0.5 * u01(rng));
+    const Eigen::Vector3d goal(0.42 * size.x(), size.y() * (u01(rng) - 0.5) * 0.6,
+                               0.3 + size.z() * 0.5 * u01(rng));
+    p.nearest_neighbors = NearestNeighbors::kGrid;
+    const GlobalPath grid = MakeGlobalPlanner(p)->Plan(map, start, goal);
+    p.nearest_neighbors = NearestNeighbors::kGnat;
+    const GlobalPath gnat = MakeGlobalPlanner(p)->Plan(map, start, goal);
+    ASSERT_EQ(grid.status, gnat.status) << "trial " << trial << ": " << grid.reason;
+    EXPECT_EQ(grid.waypoints_W, gnat.waypoints_W) << "trial " << trial;
+    EXPECT_EQ(grid.iterations, gnat.iterations) << "trial " << trial;
+    EXPECT_EQ(grid.cost, gnat.cost) << "trial " << trial;
+    solved += grid.ok();
+  }
+  EXPECT_GE(solved, 12);
+}
+
+TEST(GridNearestNeighbors, BackendNames) {
+  EXPECT_STREQ(ToString(NearestNeighbors::kGrid), "grid");
+  EXPECT_STREQ(ToString(NearestNeighbors::kGnat), "gnat");
+  EXPECT_EQ(GlobalPlannerParams().nearest_neighbors, NearestNeighbors::kGrid);
 }
 
 }  // namespace

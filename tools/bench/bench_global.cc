@@ -1,5 +1,8 @@
 // Global planning: time to a first solution and path cost after 1 s, for the wall and the narrow
 // gaps maps (tests/data/global), each RRT* variant. Seeds 1, 2, ... across iterations.
+// BM_Plan3000: one plan of 3000 RRT* iterations (the scenarios' budget) with each nearest-
+// neighbour structure (third argument: 0 the grid, the fast path; 1 OMPL's GNAT, the reference),
+// the same plans side by side in one run.
 //
 //   build/bin/bench_global
 #include <benchmark/benchmark.h>
@@ -42,9 +45,37 @@ void Run(benchmark::State& state, bool first_solution) {
   state.SetLabel(std::string(kMaps[state.range(0)]) + " " + dwa3d::ToString(c.planner.variant));
 }
 
+void BM_Plan3000(benchmark::State& state) {
+  dwa3d::io::GlobalCase c = dwa3d::io::LoadGlobalCase(kCases / kMaps[state.range(0)]);
+  const dwa3d::OccupancyMap map = dwa3d::io::BuildCaseMap(c.map);
+  c.planner.variant = kVariants[state.range(1)];
+  c.planner.nearest_neighbors =
+      state.range(2) ? dwa3d::NearestNeighbors::kGnat : dwa3d::NearestNeighbors::kGrid;
+  c.planner.max_iterations = 3000;
+  c.planner.time_limit_s = 30.0;
+  c.planner.k_height = 5.0;
+  std::uint32_t seed = 0;
+  double cost = 0;
+  for (auto _ : state) {
+    c.planner.seed = ++seed;
+    const dwa3d::GlobalPath path =
+        dwa3d::MakeGlobalPlanner(c.planner)->Plan(map, c.start_W, c.goal_W);
+    state.SetIterationTime(path.planning_time_s);
+    cost += path.cost;
+  }
+  state.counters["cost"] = cost / static_cast<double>(state.iterations());
+  state.SetLabel(std::string(kMaps[state.range(0)]) + " " + dwa3d::ToString(c.planner.variant) +
+                 " " + dwa3d::ToString(c.planner.nearest_neighbors));
+}
+
 void BM_TimeToFirstSolution(benchmark::State& s) { Run(s, true); }
 void BM_CostAfter1s(benchmark::State& s) { Run(s, false); }
 
+BENCHMARK(BM_Plan3000)
+    ->ArgsProduct({{0, 1}, {0, 1}, {0, 1}})
+    ->UseManualTime()
+    ->Iterations(10)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeToFirstSolution)
     ->ArgsProduct({{0, 1}, {0, 1}})
     ->UseManualTime()

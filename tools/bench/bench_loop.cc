@@ -31,7 +31,8 @@ using dwa3d::sim::run::TrajectorySample;
 
 // The --set keys that select every reference path.
 const std::vector<std::string> kReferencePaths = {
-    "planner.map.insertion=octomap", "dwa.cast_backend=octomap", "clearance_tolerance_m=0"};
+    "planner.map.insertion=octomap", "dwa.cast_backend=octomap",
+    "planner.global.nearest_neighbors=gnat", "clearance_tolerance_m=0"};
 
 double Median(std::vector<double> v) {
   if (v.empty()) return 0.0;

@@ -21,6 +21,7 @@
 #include <stdexcept>
 
 #include "clearance_grid.h"
+#include "grid_nearest.h"
 
 namespace dwa3d {
 namespace ob = ompl::base;
@@ -47,6 +48,16 @@ bool ParseGlobalVariant(const std::string& text, GlobalVariant* out) {
     }
   }
   return false;
+}
+
+const char* ToString(NearestNeighbors n) {
+  switch (n) {
+    case NearestNeighbors::kGrid:
+      return "grid";
+    case NearestNeighbors::kGnat:
+      return "gnat";
+  }
+  return "?";
 }
 
 const char* ToString(Termination t) {
@@ -257,10 +268,17 @@ std::uint32_t StreamSeed(std::uint32_t seed, std::uint32_t stream) {
 // RRT* (its goal bias) and the path simplifier each draw from an RNG that OMPL seeds from a
 // process-wide sequence; seeded from the plan's own seed instead, a plan does not depend on the
 // plans made before it in the process.
+// With the grid, its nearest-neighbour structure replaces OMPL's default before setup() would
+// make that.
 class SeededRrtStar : public og::RRTstar {
  public:
-  SeededRrtStar(const ob::SpaceInformationPtr& si, std::uint32_t seed) : og::RRTstar(si) {
+  SeededRrtStar(const ob::SpaceInformationPtr& si, std::uint32_t seed, NearestNeighbors nn,
+                const Eigen::AlignedBox3d& bounds_W)
+      : og::RRTstar(si) {
     rng_.setLocalSeed(seed);
+    if (nn == NearestNeighbors::kGrid) {
+      nn_ = std::make_shared<internal::GridNearestNeighbors<Motion*>>(bounds_W);
+    }
   }
 };
 
@@ -401,7 +419,8 @@ class RrtStarPlanner final : public GlobalPlanner {
     pdef->setOptimizationObjective(std::make_shared<LengthHeightObjective>(
         si, params_.k_length, params_.k_height, goal_W.z()));
 
-    planner_ = std::make_shared<SeededRrtStar>(si, StreamSeed(seed, 1));
+    planner_ = std::make_shared<SeededRrtStar>(si, StreamSeed(seed, 1), params_.nearest_neighbors,
+                                               params_.bounds_W);
     if (params_.range_m > 0.0) planner_->setRange(params_.range_m);
     planner_->setProblemDefinition(pdef);
     planner_->setup();

@@ -27,6 +27,14 @@ enum class GlobalVariant { kNaive, kRrtStar, kRrtStarSizeAware };
 const char* ToString(GlobalVariant v);
 bool ParseGlobalVariant(const std::string& text, GlobalVariant* out);
 
+// Not in the paper: how RRT* finds a state's nearest tree vertices (the same answers, different
+// speed; tests/planner/test_global_planner.cc).
+enum class NearestNeighbors {
+  kGrid,  // exact, on a uniform grid of buckets over bounds_W: the fast path
+  kGnat,  // OMPL's default for RRT* (NearestNeighborsGNATNoThreadSafety): the reference
+};
+const char* ToString(NearestNeighbors n);  // "grid", "gnat"
+
 struct GlobalPlannerParams {
   GlobalVariant variant = GlobalVariant::kRrtStarSizeAware;
   std::uint32_t seed = 1;
@@ -53,6 +61,7 @@ struct GlobalPlannerParams {
   // Shortcut RRT*'s path afterwards (OMPL's PathSimplifier, objective-aware, step-bounded): fewer
   // and better-placed waypoints, never a worse cost. Off gives RRT*'s own tree path.
   bool simplify = true;
+  NearestNeighbors nearest_neighbors = NearestNeighbors::kGrid;
 
   ValidationReport Validate() const;
 
@@ -130,7 +139,18 @@ struct GlobalPlannerParams {
               .doc = "shortcut RRT*'s path (OMPL's "
                      "PathSimplifier, never a worse cost)"},
              &simplify);
+    a->Visit(
+        {.name = "nearest_neighbors",
+         .unit = "",
+         .doc = "not in the paper: how RRT* finds near "
+                "vertices (grid: the fast path; gnat: OMPL's, the reference; the same results)"},
+        &nearest_neighbors);
   }
+};
+
+template <>
+struct EnumValues<NearestNeighbors> {
+  static constexpr NearestNeighbors kAll[] = {NearestNeighbors::kGrid, NearestNeighbors::kGnat};
 };
 
 template <>

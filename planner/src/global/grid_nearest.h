@@ -1,0 +1,236 @@
+// Exact nearest neighbours of points in R^3 on a uniform grid of buckets: the answers of OMPL's
+// default for RRT* (NearestNeighborsGNATNoThreadSafety), found by visiting only the buckets that
+// can hold them. Private to the planner (global_planner.cc).
+//
+// T is a pointer to anything with a `state` member that is an ompl::base::State* of a
+// RealVectorStateSpace of dimension 3 (RRT*'s Motion*). Distances are computed as
+// RealVectorStateSpace::distance computes them, term by term, so every comparison is the one
+// GNAT makes. Results are sorted by distance; equal distances (which GNAT orders by the
+// address of its own storage) by the order of insertion.
+//
+// Thread safety: none (queries reuse scratch space), as GNATNoThreadSafety.
+#pragma once
+
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/datastructures/NearestNeighbors.h>
+#include <ompl/util/Exception.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <utility>
+#include <vector>
+
+namespace dwa3d::internal {
+
+template <typename T>
+class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
+ public:
+  // Buckets cover `bounds_W` (points outside it go to the nearest edge bucket, still exact).
+  explicit GridNearestNeighbors(const Eigen::AlignedBox3d& bounds_W)
+      : lo_(bounds_W.min()), extent_((bounds_W.max() - bounds_W.min()).cwiseMax(1e-9)) {
+    Rebuild(kMinCapacity);
+  }
+
+  bool reportsSortedResults() const override { return true; }
+  void clear() override {
+    points_.clear();
+    Rebuild(kMinCapacity);
+  }
+  void add(const T& data) override {
+    Point p;
+    const double* v = Coords(data);
+    p.x = {v[0], v[1], v[2]};
+    p.data = data;
+    points_.push_back(p);
+    if (points_.size() > capacity_) {
+      Rebuild(2 * capacity_);
+    } else {
+      Link(static_cast<int>(points_.size()) - 1);
+    }
+  }
+  bool remove(const T& data) override {
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      if (points_[i].data != data) continue;
+      points_.erase(points_.begin() + static_cast<std::ptrdiff_t>(i));
+      Rebuild(capacity_);
+      return true;
+    }
+    return false;
+  }
+  T nearest(const T& data) const override {
+    if (points_.empty()) {
+      throw ompl::Exception("No elements found in nearest neighbors data structure");
+    }
+    SearchK(Coords(data), 1);
+    return points_[near_.front().second].data;
+  }
+  void nearestK(const T& data, std::size_t k, std::vector<T>& nbh) const override {
+    nbh.clear();
+    if (k == 0 || points_.empty()) return;
+    SearchK(Coords(data), k);
+    Sorted(nbh);
+  }
+  void nearestR(const T& data, double radius, std::vector<T>& nbh) const override {
+    nbh.clear();
+    if (points_.empty()) return;
+    const double* q = Coords(data);
+    near_.clear();
+    // Every bucket that holds a point within radius (cells taken as below, with the margin).
+    std::array<int, 3> lo, hi;
+    for (int i = 0; i < 3; ++i) {
+      lo[i] = CellOf(q[i] - radius - kMargin, i);
+      hi[i] = CellOf(q[i] + radius + kMargin, i);
+    }
+    for (int x = lo[0]; x <= hi[0]; ++x) {
+      for (int y = lo[1]; y <= hi[1]; ++y) {
+        for (int z = lo[2]; z <= hi[2]; ++z) {
+          for (int i = head_[Cell(x, y, z)]; i >= 0; i = points_[i].next) {
+            const double d = Distance(q, points_[i].x.data());
+            if (d <= radius) near_.emplace_back(d, i);
+          }
+        }
+      }
+    }
+    Sorted(nbh);
+  }
+  std::size_t size() const override { return points_.size(); }
+  void list(std::vector<T>& data) const override {
+    data.clear();
+    data.reserve(points_.size());
+    for (const Point& p : points_) data.push_back(p.data);
+  }
+
+ private:
+  struct Point {
+    std::array<double, 3> x;
+    T data;
+    int next = -1;  // the next point in the same bucket
+  };
+  static constexpr std::size_t kMinCapacity = 256;
+  // Slack for rounding in bucket assignment and the bound below: far above the error of either
+  // (coordinates of at most 10^4 m, 2^-52 relative), far below any distance that matters.
+  static constexpr double kMargin = 1e-6;
+
+  static const double* Coords(const T& data) {
+    return data->state->template as<ompl::base::RealVectorStateSpace::StateType>()->values;
+  }
+  // RealVectorStateSpace::distance, operation for operation.
+  static double Distance(const double* a, const double* b) {
+    double dist = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double diff = a[i] - b[i];
+      dist += diff * diff;
+    }
+    return std::sqrt(dist);
+  }
+
+  int CellOf(double v, int axis) const {
+    const double f = std::floor((v - lo_[axis]) * inv_cell_[axis]);
+    if (!(f >= 0.0)) return 0;  // below, or NaN
+    return f >= dims_[axis] - 1 ? dims_[axis] - 1 : static_cast<int>(f);
+  }
+  std::size_t Cell(int x, int y, int z) const {
+    return (static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0] + x;
+  }
+  void Link(int index) {
+    Point& p = points_[index];
+    int& head = head_[Cell(CellOf(p.x[0], 0), CellOf(p.x[1], 1), CellOf(p.x[2], 2))];
+    p.next = head;
+    head = index;
+  }
+  // About two points per bucket at `capacity` points, the buckets as near cubes as the bounds
+  // allow. Deterministic: the same points in the same order give the same buckets.
+  void Rebuild(std::size_t capacity) {
+    capacity_ = capacity;
+    const double buckets = 0.5 * static_cast<double>(capacity);
+    double side = std::cbrt(extent_.prod() / buckets);
+    auto count = [&] {
+      double n = 1.0;
+      for (int i = 0; i < 3; ++i) n *= std::ceil(extent_[i] / side);
+      return n;
+    };
+    while (count() > 4.0 * buckets) side *= 1.25;  // a flat box: its thin axis gets one bucket
+    for (int i = 0; i < 3; ++i) {
+      dims_[i] = static_cast<int>(std::ceil(extent_[i] / side));
+      inv_cell_[i] = dims_[i] / extent_[i];
+      cell_[i] = extent_[i] / dims_[i];
+    }
+    head_.assign(static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2], -1);
+    for (int i = 0; i < static_cast<int>(points_.size()); ++i) Link(i);
+  }
+
+  // Calls visit(index) for every point in the buckets at Chebyshev distance r from c.
+  template <class Visit>
+  void VisitShell(const std::array<int, 3>& c, int r, Visit&& visit) const {
+    const int x0 = std::max(c[0] - r, 0), x1 = std::min(c[0] + r, dims_[0] - 1);
+    const int y0 = std::max(c[1] - r, 0), y1 = std::min(c[1] + r, dims_[1] - 1);
+    const int z0 = std::max(c[2] - r, 0), z1 = std::min(c[2] + r, dims_[2] - 1);
+    auto bucket = [&](int x, int y, int z) {
+      for (int i = head_[Cell(x, y, z)]; i >= 0; i = points_[i].next) visit(i);
+    };
+    for (int x = x0; x <= x1; ++x) {
+      for (int y = y0; y <= y1; ++y) {
+        if (std::abs(x - c[0]) == r || std::abs(y - c[1]) == r) {
+          for (int z = z0; z <= z1; ++z) bucket(x, y, z);
+        } else {  // inside the shell's xy square: only its top and bottom (r >= 1)
+          if (c[2] - r >= 0) bucket(x, y, c[2] - r);
+          if (c[2] + r < dims_[2]) bucket(x, y, c[2] + r);
+        }
+      }
+    }
+  }
+  // A lower bound on the distance from q to any point outside the buckets within Chebyshev
+  // distance r of c: the nearest face of that block that has buckets beyond it (less the
+  // margin); infinity when the block covers the grid.
+  double Beyond(const double* q, const std::array<int, 3>& c, int r) const {
+    double bound = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 3; ++i) {
+      if (c[i] - r > 0) bound = std::min(bound, q[i] - (lo_[i] + (c[i] - r) * cell_[i]));
+      if (c[i] + r < dims_[i] - 1) {
+        bound = std::min(bound, lo_[i] + (c[i] + r + 1) * cell_[i] - q[i]);
+      }
+    }
+    return bound - kMargin;
+  }
+  // Leaves in near_ the k nearest points to q (all when there are fewer), unordered: shell by
+  // shell outwards from q's bucket, keeping the k nearest so far, until no bucket left can hold
+  // a nearer one.
+  void SearchK(const double* q, std::size_t k) const {
+    std::array<int, 3> c;
+    for (int i = 0; i < 3; ++i) c[i] = CellOf(q[i], i);
+    near_.clear();
+    const int max_r =
+        std::max({c[0], dims_[0] - 1 - c[0], c[1], dims_[1] - 1 - c[1], c[2], dims_[2] - 1 - c[2]});
+    for (int r = 0; r <= max_r; ++r) {
+      VisitShell(c, r, [&](int i) { near_.emplace_back(Distance(q, points_[i].x.data()), i); });
+      if (near_.size() < k) continue;
+      KeepNearest(k);
+      if (near_[k - 1].first < Beyond(q, c, r)) return;
+    }
+    if (near_.size() > k) KeepNearest(k);
+  }
+  // Keeps the k smallest (distance, insertion index) pairs, the largest of them last.
+  void KeepNearest(std::size_t k) const {
+    std::nth_element(near_.begin(), near_.begin() + static_cast<std::ptrdiff_t>(k - 1),
+                     near_.end());
+    near_.resize(k);
+  }
+  void Sorted(std::vector<T>& nbh) const {
+    std::sort(near_.begin(), near_.end());
+    nbh.reserve(near_.size());
+    for (const auto& [d, index] : near_) nbh.push_back(points_[index].data);
+  }
+  Eigen::Vector3d lo_, extent_;
+  std::array<int, 3> dims_{1, 1, 1};
+  std::array<double, 3> inv_cell_{}, cell_{};
+  std::size_t capacity_ = 0;
+  std::vector<Point> points_;
+  std::vector<int> head_;  // the last point added to each bucket, or -1
+  mutable std::vector<std::pair<double, int>> near_;
+};
+
+}  // namespace dwa3d::internal
