@@ -28,11 +28,12 @@ bash tools/build.sh
 
 status=0
 werror=ON
-# File by file (no unity units), so that a planner source that leans on another's includes fails.
-echo "== standalone planner build (planner/ alone)"
+# The library file by file (no unity units), so that a planner source that leans on another's
+# includes fails; planner/'s tools compile in the whole build above (their configure runs here).
+echo "== standalone planner build (planner/ alone, the library)"
 cmake -S planner -B build/planner-standalone -DCMAKE_BUILD_TYPE=Release -DDWA3D_WERROR="$werror" \
   -DCMAKE_UNITY_BUILD=OFF >/dev/null
-cmake --build build/planner-standalone -j2 || status=1
+cmake --build build/planner-standalone -j2 --target dwa3d_planner || status=1
 echo "== ctest"
 ctest --test-dir build --output-on-failure -j2 "$@" || status=1
 
