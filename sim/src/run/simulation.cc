@@ -141,8 +141,7 @@ Simulation::Simulation(const SimulationConfig& config) : impl_(std::make_unique<
   s.vehicle->ResetToHover(config.start_p_W, config.start_yaw_rad);
   sensors::SceneConfig scene_config;
   scene_config.excluded_root_body = config.vehicle_body;
-  s.scene =
-      std::make_unique<sensors::EmbreeScene>(s.vehicle->model(), scene_config, &s.vehicle->data());
+  s.scene = std::make_unique<sensors::EmbreeScene>(s.vehicle->model(), scene_config);
   s.lidar = std::make_unique<sensors::LidarEmulator>(config.lidar, config.seed);
   s.clearance = std::make_unique<ClearanceProbe>(s.vehicle->model(), body);
   s.rangefinder = std::make_unique<sensors::Rangefinder>(config.rangefinder, config.seed);

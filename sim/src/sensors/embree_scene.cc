@@ -471,7 +471,7 @@ std::string GeomName(const mjModel& model, int geom_id) {
   return (name && name[0]) ? std::string(name) : std::string("#").append(std::to_string(geom_id));
 }
 
-EmbreeScene::EmbreeScene(const mjModel& model, const SceneConfig& config, const mjData* posed) {
+EmbreeScene::EmbreeScene(const mjModel& model, const SceneConfig& config) {
   config.Validate();
   // One thread: a run uses one core (sweeps fill the others with runs).
   device_.reset(rtcNewDevice("threads=1"));
@@ -494,13 +494,9 @@ EmbreeScene::EmbreeScene(const mjModel& model, const SceneConfig& config, const 
                                         model.body_jntnum[b] == 0 && model.body_mocapid[b] < 0;
   }
 
-  // World poses of static geoms (any configuration gives the same: no joint moves them).
-  DataPtr own;
-  if (posed == nullptr) {
-    own = MakeData(model);
-    mj_kinematics(&model, own.get());
-  }
-  const mjData* data = posed ? posed : own.get();
+  // World poses of static geoms from the reference configuration.
+  DataPtr data = MakeData(model);
+  mj_kinematics(&model, data.get());
 
   static_space_ = std::make_unique<Space>();
   static_space_->plane_fast_path = config.plane_fast_path;

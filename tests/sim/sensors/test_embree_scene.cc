@@ -230,53 +230,6 @@ TEST(EmbreeScene, BodyMovedBetweenScansIsSeenAtItsNewPlace) {
   ExpectNoMujocoWarnings();
 }
 
-// The Simulation hands the scene its vehicle's data: static geoms (here nested in turned static
-// bodies) come out where the scene's own data puts them, so every hit is the same, bit for bit.
-TEST(EmbreeScene, APosedDataGivesTheSceneItsOwnDataGives) {
-  const ModelPtr model = LoadModelString(R"(
-<mujoco>
-  <worldbody>
-    <geom name="ground" type="plane" size="0 0 1"/>
-    <body name="shelf" pos="1 2 0.5" euler="0 0 27">
-      <geom name="board" type="box" pos="0.3 0 0.4" euler="11 0 0" size="0.8 0.2 0.05"/>
-      <body name="bracket" pos="-0.4 0.1 0.2" euler="0 33 0">
-        <geom name="post" type="cylinder" size="0.05 0.6"/>
-      </body>
-    </body>
-    <body name="crate" pos="3 0 1">
-      <freejoint/>
-      <geom name="crate_box" type="box" size="0.5 0.5 0.5" mass="1"/>
-    </body>
-    <body name="door" mocap="true" pos="0 3 1">
-      <geom name="door_box" type="box" size="0.5 0.05 1"/>
-    </body>
-  </worldbody>
-</mujoco>)");
-  const DataPtr posed = MakeData(*model);
-  posed->qpos[0] = -2.0;
-  posed->qpos[2] = 2.5;
-  posed->mocap_pos[0] = 1.5;
-  mj_forward(model.get(), posed.get());
-  EmbreeScene own(*model);
-  EmbreeScene given(*model, SceneConfig{}, posed.get());
-  own.Update(*posed);  // the same moving poses in both
-  std::mt19937_64 rng(5);
-  int hits = 0;
-  for (int i = 0; i < 4000; ++i) {
-    const Eigen::Vector3d o(2.0 * (rng() % 1000) / 1000.0 - 1.0, 1.0, 0.8);
-    const Eigen::Vector3d d = RandomUnit(rng);
-    const auto a = own.Cast(o, d, 0.0, kFar_m), b = given.Cast(o, d, 0.0, kFar_m);
-    ASSERT_EQ(a.has_value(), b.has_value()) << i;
-    if (!a) continue;
-    ++hits;
-    EXPECT_EQ(a->range_m, b->range_m) << i;
-    EXPECT_EQ(a->normal_W, b->normal_W) << i;
-    EXPECT_EQ(a->geom_id, b->geom_id) << i;
-  }
-  EXPECT_GT(hits, 2000);
-  ExpectNoMujocoWarnings();
-}
-
 TEST(EmbreeScene, NonFiniteBodyPoseIsRejectedByName) {
   const ModelPtr model = LoadModelString(kMovingXml);
   const DataPtr data = MakeData(*model);

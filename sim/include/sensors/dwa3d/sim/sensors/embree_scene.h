@@ -66,14 +66,10 @@ using ScenePtr = std::unique_ptr<RTCSceneTy, SceneDeleter>;
 class EmbreeScene {
  public:
   // Builds the scene from `model`'s geoms; moving bodies start at the model's reference pose
-  // (qpos0), or at their poses in `posed` when given. Throws SceneError on non-finite or
-  // non-positive sizes or poses, non-finite mesh vertices, unsupported geom types (hfield) or an
-  // Embree failure. Degenerate mesh triangles are dropped and listed in warnings().
-  // `posed` (not owned, read during the call only): a data of `model` after mj_kinematics or
-  // mj_forward, which spares the scene an mjData of its own (tens of ms with njmax's stack). The
-  // static geoms' poses do not depend on the configuration, so the scene is the same.
-  explicit EmbreeScene(const mjModel& model, const SceneConfig& config = {},
-                       const mjData* posed = nullptr);
+  // (qpos0). Throws SceneError on non-finite or non-positive sizes or poses, non-finite mesh
+  // vertices, unsupported geom types (hfield) or an Embree failure. Degenerate mesh triangles are
+  // dropped and listed in warnings().
+  explicit EmbreeScene(const mjModel& model, const SceneConfig& config = {});
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
