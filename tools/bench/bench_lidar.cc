@@ -1,13 +1,18 @@
 // OS0-32 emulator speed: one 32 x 1024 frame on one thread, Embree against mj_ray per ray on the
 // same scene, for a furnished room and a tunnel mesh of a few thousand triangles; and the cost of
-// motion distortion and of moving-body updates. Run: build/bin/bench_lidar
+// motion distortion and of moving-body updates; and a frame's range-noise draws (two per ray) from
+// the sensors' generator against std::mt19937_64 (the same numbers). Run: build/bin/bench_lidar
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <numbers>
 #include <optional>
+#include <random>
 #include <vector>
 
 #include "dwa3d/sim/mujoco_handle.h"
 #include "dwa3d/sim/sensors/embree_scene.h"
+#include "dwa3d/sim/sensors/faults.h"
 #include "dwa3d/sim/sensors/lidar.h"
 #include "scene_models.h"
 
@@ -132,6 +137,31 @@ void BM_SceneUpdate(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SceneUpdate)->Unit(benchmark::kMicrosecond);
+
+// 32 x 1024 range-noise deviates from a freshly seeded stream (as each frame does), from
+// Mt19937_64 (0) or from std::mt19937_64 (1), Box-Muller as StandardNormal takes it.
+void BM_FrameNoiseDraws(benchmark::State& state) {
+  constexpr int kRays = 32 * 1024;
+  double sum = 0.0;
+  std::uint64_t seed = 1;
+  auto normal = [](auto& rng) {
+    const double u1 = 1.0 - static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    const double u2 = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  };
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      Mt19937_64 rng(++seed);
+      for (int i = 0; i < kRays; ++i) sum += normal(rng);
+    } else {
+      std::mt19937_64 rng(++seed);
+      for (int i = 0; i < kRays; ++i) sum += normal(rng);
+    }
+  }
+  benchmark::DoNotOptimize(sum);
+  state.SetLabel(state.range(0) == 0 ? "Mt19937_64" : "std::mt19937_64");
+}
+BENCHMARK(BM_FrameNoiseDraws)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace dwa3d::sim::sensors

@@ -4,6 +4,7 @@ add_library(dwa3d_sim_sensors
   faults.cc
   lidar.cc
   lidar_json.cc
+  mt19937.cc
   odometry.cc
   rangefinder.cc
 )

@@ -86,16 +86,16 @@ std::uint64_t StreamSeed(std::uint64_t seed, std::string_view name, double stamp
   return SplitMix64(SplitMix64(seed ^ h) ^ std::bit_cast<std::uint64_t>(stamp_s + 0.0));
 }
 
-double Uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+double Uniform01(Mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
-double StandardNormal(std::mt19937_64& rng) {
+double StandardNormal(Mt19937_64& rng) {
   const double u1 = 1.0 - Uniform01(rng);  // (0, 1]: log is finite
   const double u2 = Uniform01(rng);
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
 double DustReturnRange(const DustVolume& volume, const Eigen::Vector3d& o_W,
-                       const Eigen::Vector3d& d_W, double max_t, std::mt19937_64& rng) {
+                       const Eigen::Vector3d& d_W, double max_t, Mt19937_64& rng) {
   const double u = Uniform01(rng);
   constexpr double kInf = std::numeric_limits<double>::infinity();
   if (volume.extinction_per_m <= 0.0) return kInf;

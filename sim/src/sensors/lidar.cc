@@ -203,10 +203,10 @@ std::optional<LidarFrame> LidarEmulator::Scan(const EmbreeScene& scene, const Se
   if (!any_column) return std::nullopt;
 
   // One stream per fault kind, seeded for this frame.
-  std::mt19937_64 noise_rng(StreamSeed(seed_, "lidar/range_noise", stamp_s));
-  std::mt19937_64 dropout_rng(StreamSeed(seed_, "lidar/dropout", stamp_s));
-  std::mt19937_64 grazing_rng(StreamSeed(seed_, "lidar/grazing", stamp_s));
-  std::mt19937_64 dust_rng(StreamSeed(seed_, "lidar/dust", stamp_s));
+  Mt19937_64 noise_rng(StreamSeed(seed_, "lidar/range_noise", stamp_s));
+  Mt19937_64 dropout_rng(StreamSeed(seed_, "lidar/dropout", stamp_s));
+  Mt19937_64 grazing_rng(StreamSeed(seed_, "lidar/grazing", stamp_s));
+  Mt19937_64 dust_rng(StreamSeed(seed_, "lidar/dust", stamp_s));
   const double cos_grazing = std::cos(faults.grazing_angle_rad);
   const bool grazing = faults.grazing_dropout_probability > 0.0;  // the only reader of normals
   const double n = config_.beams.origin_to_beam_origin_m;

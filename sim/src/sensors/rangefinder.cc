@@ -29,8 +29,8 @@ std::optional<double> Rangefinder::Measure(const EmbreeScene& scene, const Eigen
   if (!std::isfinite(stamp_s) || !X_WR.matrix().allFinite()) {
     throw SensorConfigError("rangefinder: stamp and pose must be finite");
   }
-  std::mt19937_64 noise_rng(StreamSeed(seed_, "rangefinder/range_noise", stamp_s));
-  std::mt19937_64 dropout_rng(StreamSeed(seed_, "rangefinder/dropout", stamp_s));
+  Mt19937_64 noise_rng(StreamSeed(seed_, "rangefinder/range_noise", stamp_s));
+  Mt19937_64 dropout_rng(StreamSeed(seed_, "rangefinder/dropout", stamp_s));
   const double noise_m =
       config_.range_noise ? config_.range_sigma_m * StandardNormal(noise_rng) : 0.0;
   const bool lost =

@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <concepts>
 #include <limits>
+#include <numbers>
+#include <random>
+#include <vector>
 
 #include "dwa3d/sim/sensors/faults.h"
 #include "dwa3d/sim/sensors/odometry.h"
@@ -120,6 +124,34 @@ TEST(Odometry, ConfigIsValidated) {
   c = Drift();
   c.fusion_weight = 1.1;
   EXPECT_EQ(c.Validate().errors.at(0).key, "fusion_weight");
+}
+
+// The sensors' generator (odometry drift, LiDAR and rangefinder noise) is std::mt19937_64's
+// sequence, word for word, over many blocks of 312 and seeds at and beside the edges.
+TEST(Mt19937_64, IsStdMt19937_64WordForWord) {
+  static_assert(std::uniform_random_bit_generator<Mt19937_64>);
+  std::mt19937_64 seeds(123);
+  std::vector<std::uint64_t> tried = {0, 1, 5489, ~std::uint64_t{0}, std::uint64_t{1} << 63};
+  for (int i = 0; i < 20; ++i) tried.push_back(seeds());
+  for (const std::uint64_t seed : tried) {
+    std::mt19937_64 reference(seed);
+    Mt19937_64 fast(seed);
+    for (int i = 0; i < 100000; ++i)
+      ASSERT_EQ(fast(), reference()) << "seed " << seed << " draw " << i;
+  }
+  Mt19937_64 default_seeded;
+  std::mt19937_64 reference;
+  for (int i = 0; i < 1000; ++i) ASSERT_EQ(default_seeded(), reference()) << i;
+  // The draws built on it, against the same draws from std::mt19937_64.
+  Mt19937_64 a(42);
+  std::mt19937_64 b(42);
+  for (int i = 0; i < 1000; ++i) {
+    const double u1 = 1.0 - static_cast<double>(b() >> 11) * 0x1.0p-53;
+    const double u2 = static_cast<double>(b() >> 11) * 0x1.0p-53;
+    ASSERT_EQ(StandardNormal(a),
+              std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2));
+    ASSERT_EQ(Uniform01(a), static_cast<double>(b() >> 11) * 0x1.0p-53);
+  }
 }
 
 }  // namespace

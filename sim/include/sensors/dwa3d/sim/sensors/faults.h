@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "dwa3d/param_info.h"
+#include "dwa3d/sim/sensors/mt19937.h"
 #include "dwa3d/validation.h"
 
 namespace dwa3d::sim::sensors {
@@ -210,12 +211,12 @@ const T* ActiveAt(const std::vector<T>& intervals, double t_s) {
 std::uint64_t StreamSeed(std::uint64_t seed, std::string_view name, double stamp_s);
 
 // Portable draws (std distributions differ between standard libraries; these do not).
-double Uniform01(std::mt19937_64& rng);       // [0, 1)
-double StandardNormal(std::mt19937_64& rng);  // Box-Muller, two draws from rng
+double Uniform01(Mt19937_64& rng);       // [0, 1)
+double StandardNormal(Mt19937_64& rng);  // Box-Muller, two draws from rng
 
 // Distance along a ray (origin o, unit direction d, up to max_t) at which dust in `volume` returns
 // the ray, given `rng`; +inf when it passes. Draws exactly one number from `rng`.
 double DustReturnRange(const DustVolume& volume, const Eigen::Vector3d& o_W,
-                       const Eigen::Vector3d& d_W, double max_t, std::mt19937_64& rng);
+                       const Eigen::Vector3d& d_W, double max_t, Mt19937_64& rng);
 
 }  // namespace dwa3d::sim::sensors

@@ -6,9 +6,10 @@
 // Drift model: d(t) = sigma * W(t) per axis (W a standard Wiener process), so the spread of d grows
 // like sigma * sqrt(t). The estimate is
 //   p_WB_odo = p_WB + d_p_W,   R_WB_odo = Rz(d_yaw) * R_WB.
-// Draws come from one std::mt19937_64 stream, seeded once from (seed, "odometry/drift"), three
-// normal deviates per axis step in the order x, y, z, yaw; the drift at a time depends on the
-// times AdvanceTo was called with (a Wiener process sampled there), which the loop fixes.
+// Draws come from one Mt19937_64 stream (std::mt19937_64's sequence), seeded once from (seed,
+// "odometry/drift"), three normal deviates per axis step in the order x, y, z, yaw; the drift at a
+// time depends on the times AdvanceTo was called with (a Wiener process sampled there), which the
+// loop fixes.
 //
 // Not thread-safe. Units: metres, radians, seconds; frame W (z up), B the body.
 #pragma once
@@ -18,6 +19,7 @@
 #include <random>
 
 #include "dwa3d/param_info.h"
+#include "dwa3d/sim/sensors/mt19937.h"
 #include "dwa3d/validation.h"
 
 namespace dwa3d::sim::sensors {
@@ -88,7 +90,7 @@ class OdometryEmulator {
 
  private:
   LocalizationConfig config_;
-  std::mt19937_64 rng_;
+  Mt19937_64 rng_;
   OdometryDrift drift_;
   double t_s_ = 0.0;
 };
