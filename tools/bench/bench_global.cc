@@ -20,13 +20,14 @@ const char* const kMaps[] = {"wall.json", "narrow_gaps.json"};
 const dwa3d::GlobalVariant kVariants[] = {dwa3d::GlobalVariant::kRrtStar,
                                           dwa3d::GlobalVariant::kRrtStarSizeAware};
 
-void Run(benchmark::State& state, bool first_solution) {
+// One plan per iteration (seeds 1, 2, ...) with the budget `configure` sets; the counters are
+// means over the iterations.
+template <class Configure>
+void Run(benchmark::State& state, Configure configure) {
   dwa3d::io::GlobalCase c = dwa3d::io::LoadGlobalCase(kCases / kMaps[state.range(0)]);
   const dwa3d::OccupancyMap map = dwa3d::io::BuildCaseMap(c.map);
   c.planner.variant = kVariants[state.range(1)];
-  c.planner.max_iterations = 0;
-  c.planner.time_limit_s = first_solution ? 10.0 : 1.0;
-  c.planner.stop_at_first_solution = first_solution;
+  configure(state, &c.planner);
   double cost = 0, iterations = 0, solved = 0;
   std::uint32_t seed = 0;
   for (auto _ : state) {
@@ -42,34 +43,33 @@ void Run(benchmark::State& state, bool first_solution) {
   state.counters["cost"] = cost / n;
   state.counters["rrt_iterations"] = iterations / n;
   state.counters["solved"] = solved / n;
-  state.SetLabel(std::string(kMaps[state.range(0)]) + " " + dwa3d::ToString(c.planner.variant));
-}
-
-void BM_Plan3000(benchmark::State& state) {
-  dwa3d::io::GlobalCase c = dwa3d::io::LoadGlobalCase(kCases / kMaps[state.range(0)]);
-  const dwa3d::OccupancyMap map = dwa3d::io::BuildCaseMap(c.map);
-  c.planner.variant = kVariants[state.range(1)];
-  c.planner.nearest_neighbors =
-      state.range(2) ? dwa3d::NearestNeighbors::kGnat : dwa3d::NearestNeighbors::kGrid;
-  c.planner.max_iterations = 3000;
-  c.planner.time_limit_s = 30.0;
-  c.planner.k_height = 5.0;
-  std::uint32_t seed = 0;
-  double cost = 0;
-  for (auto _ : state) {
-    c.planner.seed = ++seed;
-    const dwa3d::GlobalPath path =
-        dwa3d::MakeGlobalPlanner(c.planner)->Plan(map, c.start_W, c.goal_W);
-    state.SetIterationTime(path.planning_time_s);
-    cost += path.cost;
-  }
-  state.counters["cost"] = cost / static_cast<double>(state.iterations());
   state.SetLabel(std::string(kMaps[state.range(0)]) + " " + dwa3d::ToString(c.planner.variant) +
                  " " + dwa3d::ToString(c.planner.nearest_neighbors));
 }
 
-void BM_TimeToFirstSolution(benchmark::State& s) { Run(s, true); }
-void BM_CostAfter1s(benchmark::State& s) { Run(s, false); }
+void BM_TimeToFirstSolution(benchmark::State& s) {
+  Run(s, [](benchmark::State&, dwa3d::GlobalPlannerParams* p) {
+    p->max_iterations = 0;
+    p->time_limit_s = 10.0;
+    p->stop_at_first_solution = true;
+  });
+}
+void BM_CostAfter1s(benchmark::State& s) {
+  Run(s, [](benchmark::State&, dwa3d::GlobalPlannerParams* p) {
+    p->max_iterations = 0;
+    p->time_limit_s = 1.0;
+    p->stop_at_first_solution = false;
+  });
+}
+void BM_Plan3000(benchmark::State& s) {
+  Run(s, [](benchmark::State& state, dwa3d::GlobalPlannerParams* p) {
+    p->nearest_neighbors =
+        state.range(2) ? dwa3d::NearestNeighbors::kGnat : dwa3d::NearestNeighbors::kGrid;
+    p->max_iterations = 3000;
+    p->time_limit_s = 30.0;
+    p->k_height = 5.0;
+  });
+}
 
 BENCHMARK(BM_Plan3000)
     ->ArgsProduct({{0, 1}, {0, 1}, {0, 1}})
