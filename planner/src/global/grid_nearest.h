@@ -88,10 +88,10 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     for (int x = lo[0]; x <= hi[0]; ++x) {
       for (int y = lo[1]; y <= hi[1]; ++y) {
         for (int z = lo[2]; z <= hi[2]; ++z) {
-          for (int i = head_[Cell(x, y, z)]; i >= 0; i = points_[i].next) {
+          ForEachIn(x, y, z, [&](int i) {
             const double d = Distance(q, points_[i].x.data());
             if (d <= radius) near_.emplace_back(d, i);
-          }
+          });
         }
       }
     }
@@ -136,6 +136,11 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
   std::size_t Cell(int x, int y, int z) const {
     return (static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0] + x;
   }
+  // Calls visit(index) for every point in bucket (x, y, z).
+  template <class Visit>
+  void ForEachIn(int x, int y, int z, Visit&& visit) const {
+    for (int i = head_[Cell(x, y, z)]; i >= 0; i = points_[i].next) visit(i);
+  }
   void Link(int index) {
     Point& p = points_[index];
     int& head = head_[Cell(CellOf(p.x[0], 0), CellOf(p.x[1], 1), CellOf(p.x[2], 2))];
@@ -169,9 +174,7 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     const int x0 = std::max(c[0] - r, 0), x1 = std::min(c[0] + r, dims_[0] - 1);
     const int y0 = std::max(c[1] - r, 0), y1 = std::min(c[1] + r, dims_[1] - 1);
     const int z0 = std::max(c[2] - r, 0), z1 = std::min(c[2] + r, dims_[2] - 1);
-    auto bucket = [&](int x, int y, int z) {
-      for (int i = head_[Cell(x, y, z)]; i >= 0; i = points_[i].next) visit(i);
-    };
+    auto bucket = [&](int x, int y, int z) { ForEachIn(x, y, z, visit); };
     for (int x = x0; x <= x1; ++x) {
       for (int y = y0; y <= y1; ++y) {
         if (std::abs(x - c[0]) == r || std::abs(y - c[1]) == r) {

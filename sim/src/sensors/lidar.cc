@@ -5,7 +5,6 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
-#include <random>
 #include <string>
 
 #include "dwa3d/sim/input_file.h"

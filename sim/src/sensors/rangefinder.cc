@@ -1,7 +1,6 @@
 #include "dwa3d/sim/sensors/rangefinder.h"
 
 #include <cmath>
-#include <random>
 #include <string>
 #include <utility>
 

@@ -9,7 +9,6 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <limits>
-#include <random>
 #include <stdexcept>
 #include <string_view>
 #include <vector>

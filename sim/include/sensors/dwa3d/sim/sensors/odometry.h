@@ -16,7 +16,6 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
-#include <random>
 
 #include "dwa3d/param_info.h"
 #include "dwa3d/sim/sensors/mt19937.h"
