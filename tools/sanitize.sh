@@ -37,7 +37,7 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWI
 pattern='fuzz'
 [ $ci -eq 0 ] && pattern='test\|fuzz'
 tests=$(cmake --build "$build" --target help | sed -n "s/^\.\.\. \(\($pattern\)_[A-Za-z0-9_]*\)$/\1/p" |
-  grep -vxE 'test_renderer|test_snapshots_cli|test_scenario_results' | tr '\n' ' ')
+  grep -vxE 'test_sim_render|test_scenario_results' | tr '\n' ' ')
 # shellcheck disable=SC2086  # a list of target names
 cmake --build "$build" -j"$jobs" --target dwa3d-sim dwa3d-plan dwa3d-global $tests
 echo "sanitize.sh: built in $((SECONDS - start)) s"

@@ -1,8 +1,8 @@
 # tests of the batch module (sim/src/batch) and of dwa3d-sim sweep / merge
 find_package(nlohmann_json 3 REQUIRED)
-dwa3d_add_gtest(test_batch LABEL unit SOURCES test_batch.cc LIBS dwa3d_sim_batch)
-dwa3d_add_gtest(test_child_process LABEL unit SOURCES test_child_process.cc LIBS dwa3d_sim_batch)
-dwa3d_add_gtest(test_driver LABEL unit SOURCES test_driver.cc LIBS dwa3d_sim_batch)
+dwa3d_add_gtest(test_batch_unit LABEL unit
+  SOURCES test_batch.cc test_child_process.cc test_driver.cc
+  LIBS dwa3d_sim_batch dwa3d_test_support)
 
 # Test only: the program test_sweep_cli gives `dwa3d-sim sweep --run-program` to make chosen runs
 # crash or hang (docs/testing.md); every other run goes on to dwa3d-sim.

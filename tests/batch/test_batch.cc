@@ -15,6 +15,7 @@
 
 #include "dwa3d/sim/batch/manifest.h"
 #include "dwa3d/sim/batch/results.h"
+#include "dwa3d/test/run_command.h"
 
 namespace dwa3d::sim::batch {
 namespace {
@@ -46,12 +47,7 @@ std::string Shortest(double v) {
   return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
 }
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using dwa3d::testing::Slurp;
 
 const char* kGrid = R"(name: grid
 scenarios: [tiny.yaml]

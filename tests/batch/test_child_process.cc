@@ -9,13 +9,14 @@
 #include <sstream>
 
 #include "dwa3d/sim/batch/child_process.h"
+#include "dwa3d/test/run_command.h"
 
 namespace dwa3d::sim::batch {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path TempDir(const std::string& name) {
+fs::path ChildTempDir(const std::string& name) {
   const fs::path p =
       fs::temp_directory_path() / ("dwa3d_child_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(p);
@@ -23,12 +24,7 @@ fs::path TempDir(const std::string& name) {
   return p;
 }
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using dwa3d::testing::Slurp;
 
 ChildSpec Shell(const std::string& script, const fs::path& dir) {
   ChildSpec s;
@@ -40,7 +36,7 @@ ChildSpec Shell(const std::string& script, const fs::path& dir) {
 }
 
 TEST(BatchChild, ExitCodeStdoutAndStderrTail) {
-  const fs::path dir = TempDir("exit");
+  const fs::path dir = ChildTempDir("exit");
   const ChildOutcome r =
       RunChild(Shell("echo hello; for i in 1 2 3 4 5; do echo line$i >&2; done; exit 7", dir));
   EXPECT_EQ(r.end, ChildEnd::kExited);
@@ -54,7 +50,7 @@ TEST(BatchChild, ExitCodeStdoutAndStderrTail) {
 }
 
 TEST(BatchChild, StdinIsEmpty) {
-  const fs::path dir = TempDir("stdin");
+  const fs::path dir = ChildTempDir("stdin");
   // `cat` would wait forever on a terminal or an inherited pipe.
   ChildSpec spec = Shell("cat; echo done", dir);
   spec.timeout_s = 20;
@@ -65,7 +61,7 @@ TEST(BatchChild, StdinIsEmpty) {
 }
 
 TEST(BatchChild, SignalIsACrash) {
-  const fs::path dir = TempDir("signal");
+  const fs::path dir = ChildTempDir("signal");
   const ChildOutcome r = RunChild(Shell("echo dying >&2; kill -SEGV $$", dir));
   EXPECT_EQ(r.end, ChildEnd::kSignaled);
   EXPECT_EQ(r.signal, SIGSEGV);
@@ -75,7 +71,7 @@ TEST(BatchChild, SignalIsACrash) {
 }
 
 TEST(BatchChild, WatchdogKillsTheWholeGroup) {
-  const fs::path dir = TempDir("hang");
+  const fs::path dir = ChildTempDir("hang");
   // A grandchild that would outlive a kill of the shell alone writes its pid first.
   ChildSpec spec = Shell("sleep 60 & echo $! > " + (dir / "grandchild").string() + "; wait", dir);
   spec.timeout_s = 0.5;
@@ -98,7 +94,7 @@ TEST(BatchChild, WatchdogKillsTheWholeGroup) {
 }
 
 TEST(BatchChild, ProgramThatCannotStart) {
-  const fs::path dir = TempDir("nostart");
+  const fs::path dir = ChildTempDir("nostart");
   ChildSpec spec;
   spec.program = dir / "no_such_program";
   spec.args = {"x"};
@@ -109,7 +105,7 @@ TEST(BatchChild, ProgramThatCannotStart) {
 }
 
 TEST(BatchChild, PollDoesNotBlock) {
-  const fs::path dir = TempDir("poll");
+  const fs::path dir = ChildTempDir("poll");
   Child child(Shell("sleep 0.3", dir));
   EXPECT_FALSE(child.Poll());
   EXPECT_EQ(child.Wait().end, ChildEnd::kExited);

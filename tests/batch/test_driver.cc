@@ -17,12 +17,13 @@
 #include <vector>
 
 #include "dwa3d/sim/batch/driver.h"
+#include "dwa3d/test/run_command.h"
 
 namespace dwa3d::sim::batch {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kData = fs::path(DWA3D_SOURCE_DIR) / "tests" / "data" / "batch";
+const fs::path kBatchData = fs::path(DWA3D_SOURCE_DIR) / "tests" / "data" / "batch";
 
 // `program run SCENARIO --out DIR`: appends DIR's name to calls.log, then does what the line
 // "ID action" of behaviour.txt says (default pass): pass / fail (a summary.json with that
@@ -40,12 +41,7 @@ case "$action" in
 esac
 )";
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using dwa3d::testing::Slurp;
 
 std::vector<std::string> Lines(const fs::path& p) {
   std::vector<std::string> lines;
@@ -90,7 +86,7 @@ class Driver : public ::testing::Test {
     std::ofstream(program_) << kRunProgram;
     fs::permissions(program_, fs::perms::owner_all);
     sweep_ = ParseSweepFile("name: four\nscenarios: [tiny.yaml]\nseeds: {first: 1, count: 4}\n",
-                            "sweep.yaml", kData);
+                            "sweep.yaml", kBatchData);
     manifest_ = BuildManifest(sweep_, "test");
     options_.out = dir_ / "out";
     options_.jobs = 2;
@@ -155,8 +151,9 @@ TEST_F(Driver, ResumeRerunsOnlyTheUnfinishedRuns) {
 TEST_F(Driver, ResumeRefusesAnotherPlanOrAnotherShard) {
   RunSweep(sweep_, manifest_, options_);
   options_.resume = true;
-  const SweepFile other = ParseSweepFile(
-      "name: four\nscenarios: [tiny.yaml]\nseeds: {first: 2, count: 4}\n", "sweep.yaml", kData);
+  const SweepFile other =
+      ParseSweepFile("name: four\nscenarios: [tiny.yaml]\nseeds: {first: 2, count: 4}\n",
+                     "sweep.yaml", kBatchData);
   EXPECT_NE(Refusal([&] {
               RunSweep(other, BuildManifest(other, "test"), options_);
             }).find("cannot resume"),

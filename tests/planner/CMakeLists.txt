@@ -1,29 +1,22 @@
-dwa3d_add_gtest(test_dwa3d_terms LABEL unit SOURCES test_terms.cc LIBS dwa3d_planner)
-dwa3d_add_gtest(test_dwa3d_params LABEL unit SOURCES test_params.cc LIBS dwa3d_planner
-  dwa3d_test_support)
-dwa3d_add_gtest(test_occupancy_map LABEL unit SOURCES test_occupancy_map.cc LIBS dwa3d_planner)
-dwa3d_add_gtest(test_map_insertion LABEL unit SOURCES test_map_insertion.cc
-  LIBS dwa3d_test_support_planner dwa3d_planner_internal)
-dwa3d_add_gtest(test_dwa3d_planner LABEL unit SOURCES test_dwa3d_planner.cc LIBS dwa3d_planner)
-dwa3d_add_gtest(test_dense_cast LABEL unit SOURCES test_dense_cast.cc
-  LIBS dwa3d_test_support_planner)
-dwa3d_add_gtest(test_clearance_grid LABEL unit SOURCES test_clearance_grid.cc
-  LIBS dwa3d_planner_internal)
-dwa3d_add_gtest(test_sweep_lines LABEL unit SOURCES test_sweep_lines.cc
-  LIBS dwa3d_planner_internal)
-dwa3d_add_gtest(test_navigator LABEL integration SOURCES test_navigator.cc
-  LIBS dwa3d_test_support_planner)
-dwa3d_add_gtest(test_height_fusion LABEL unit SOURCES test_height_fusion.cc LIBS dwa3d_planner)
-
+# The planner's tests, one program per label (each program's sources compile as unity units in
+# CI's builds: GoogleTest's code once per unit, not once per file).
+set(unit_sources test_terms.cc test_params.cc test_occupancy_map.cc test_map_insertion.cc
+  test_dwa3d_planner.cc test_dense_cast.cc test_clearance_grid.cc test_sweep_lines.cc
+  test_height_fusion.cc)
+set(unit_libs dwa3d_planner dwa3d_test_support dwa3d_test_support_planner dwa3d_planner_internal)
+set(integration_sources test_navigator.cc)
+set(integration_libs dwa3d_test_support_planner)
 # The JSON tools and their tests (built when nlohmann-json and CLI11 are present).
 if(TARGET dwa3d_planner_io)
   find_package(nlohmann_json 3 REQUIRED)
-  dwa3d_add_gtest(test_global_planner LABEL unit SOURCES test_global_planner.cc
-    LIBS dwa3d_planner_io dwa3d_planner_internal)
-  dwa3d_add_gtest(test_dwa3d_plan_cli LABEL integration SOURCES test_dwa3d_plan_cli.cc
-    LIBS dwa3d_test_support nlohmann_json::nlohmann_json)
-  add_dependencies(test_dwa3d_plan_cli dwa3d-plan)
-  dwa3d_add_gtest(test_dwa3d_global_cli LABEL integration SOURCES test_dwa3d_global_cli.cc
-    LIBS dwa3d_test_support nlohmann_json::nlohmann_json)
-  add_dependencies(test_dwa3d_global_cli dwa3d-global)
+  list(APPEND unit_sources test_global_planner.cc)
+  list(APPEND unit_libs dwa3d_planner_io)
+  list(APPEND integration_sources test_dwa3d_plan_cli.cc test_dwa3d_global_cli.cc)
+  list(APPEND integration_libs dwa3d_test_support nlohmann_json::nlohmann_json)
+endif()
+dwa3d_add_gtest(test_planner_unit LABEL unit SOURCES ${unit_sources} LIBS ${unit_libs})
+dwa3d_add_gtest(test_planner_integration LABEL integration SOURCES ${integration_sources}
+  LIBS ${integration_libs})
+if(TARGET dwa3d_planner_io)
+  add_dependencies(test_planner_integration dwa3d-plan dwa3d-global)
 endif()

@@ -16,12 +16,13 @@
 #include "dwa3d/map/octree_access.h"
 #include "dwa3d/navigator.h"
 #include "dwa3d/test/box_scene.h"
+#include "dwa3d/test/constants.h"
 
 namespace dwa3d {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
+using dwa3d::testing::kDeg;
+using dwa3d::testing::kPi;
 
 double RefCast(const OccupancyMap& map, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                double len, bool unknown_blocks) {

@@ -14,17 +14,19 @@ namespace fs = std::filesystem;
 using dwa3d::testing::CommandResult;
 using nlohmann::json;
 
-const fs::path kExe = fs::path(DWA3D_BIN_DIR) / "dwa3d-global";
-const fs::path kCases = fs::path(DWA3D_SOURCE_DIR) / "tests" / "data" / "global";
+const fs::path kGlobalExe = fs::path(DWA3D_BIN_DIR) / "dwa3d-global";
+const fs::path kGlobalCases = fs::path(DWA3D_SOURCE_DIR) / "tests" / "data" / "global";
 
-json Case(const std::string& name) { return json::parse(dwa3d::testing::Slurp(kCases / name)); }
+json Case(const std::string& name) {
+  return json::parse(dwa3d::testing::Slurp(kGlobalCases / name));
+}
 
 CommandResult RunCase(const json& c, const std::string& name, const std::string& extra = "") {
   return dwa3d::testing::RunCommand(
-      kExe, "--case " + dwa3d::testing::WriteTemp(name, c.dump()).string() + " " + extra);
+      kGlobalExe, "--case " + dwa3d::testing::WriteTemp(name, c.dump()).string() + " " + extra);
 }
 
-void ExpectBadInput(const json& c, const std::string& name, const std::string& expected) {
+void ExpectGlobalBadInput(const json& c, const std::string& name, const std::string& expected) {
   const CommandResult r = RunCase(c, name);
   EXPECT_EQ(r.exit_code, 2) << name;
   EXPECT_TRUE(r.out.empty()) << name << ": " << r.out;
@@ -114,38 +116,38 @@ TEST(Dwa3dGlobalCli, SaysWhenTheWallClockEndedTheSearch) {
 TEST(Dwa3dGlobalCli, BadInput) {
   json c = Case("wall.json");
   c["planner"]["variant"] = "prm";
-  ExpectBadInput(c, "variant", "planner.variant: must be");
+  ExpectGlobalBadInput(c, "variant", "planner.variant: must be");
   c = Case("wall.json");
   c["planner"]["colour"] = 1;
-  ExpectBadInput(c, "unknown", "planner.colour: unknown key");
+  ExpectGlobalBadInput(c, "unknown", "planner.colour: unknown key");
   c = Case("wall.json");
   c.erase("goal");
-  ExpectBadInput(c, "missing", "goal: missing");
+  ExpectGlobalBadInput(c, "missing", "goal: missing");
   c = Case("wall.json");
   c["planner"]["seed"] = 1.5;
-  ExpectBadInput(c, "seed", "planner.seed: must be a whole number");
+  ExpectGlobalBadInput(c, "seed", "planner.seed: must be a whole number");
   c = Case("wall.json");
   c["planner"]["time_limit_s"] = -1;
-  ExpectBadInput(c, "time", "planner.time_limit_s: must be in (0, 3600], got -1");
+  ExpectGlobalBadInput(c, "time", "planner.time_limit_s: must be in (0, 3600], got -1");
   c = Case("wall.json");
   c["start"] = {-5.0, 0.0, 1.0};
-  ExpectBadInput(c, "bounds", "start: lies outside planner.bounds");
+  ExpectGlobalBadInput(c, "bounds", "start: lies outside planner.bounds");
   c = Case("wall.json");
   c["map"]["occupied"][0] = {0, "x", 0};
-  ExpectBadInput(c, "occ", "map.occupied[0][1]: must be a number");
+  ExpectGlobalBadInput(c, "occ", "map.occupied[0][1]: must be a number");
   // Absurd sizes (issue 16): refused, naming the key and its line.
   c = Case("wall.json");
   c["planner"]["bounds"]["max"] = {1e308, 3, 3};
-  ExpectBadInput(c, "huge_bounds", "planner.bounds: must lie within +-1e4 m");
+  ExpectGlobalBadInput(c, "huge_bounds", "planner.bounds: must lie within +-1e4 m");
   c = Case("wall.json");
   c["planner"]["bounds"] = {{"min", {-500, -500, 0}}, {"max", {500, 500, 50}}};
-  ExpectBadInput(c, "grid", "planner.bounds: the planning grid would have");
+  ExpectGlobalBadInput(c, "grid", "planner.bounds: the planning grid would have");
   c = Case("wall.json");
   c["planner"]["range_m"] = 1e-9;
-  ExpectBadInput(c, "step", "planner.range_m: must be 0 (OMPL's choice) or in [0.01, 1e4] m");
+  ExpectGlobalBadInput(c, "step", "planner.range_m: must be 0 (OMPL's choice) or in [0.01, 1e4] m");
   c = Case("wall.json");
   c["start"] = {1e300, 0, 0.7};
-  ExpectBadInput(c, "far_start", "start[0]: must lie within");
+  ExpectGlobalBadInput(c, "far_start", "start[0]: must lie within");
 }
 
 }  // namespace

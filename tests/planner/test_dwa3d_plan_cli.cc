@@ -15,18 +15,18 @@ using nlohmann::json;
 using Result = dwa3d::testing::CommandResult;
 using dwa3d::testing::Slurp;
 
-const fs::path kExe = fs::path(DWA3D_BIN_DIR) / "dwa3d-plan";
-const fs::path kCases = fs::path(DWA3D_SOURCE_DIR) / "tests" / "data" / "cases";
+const fs::path kPlanExe = fs::path(DWA3D_BIN_DIR) / "dwa3d-plan";
+const fs::path kPlanCases = fs::path(DWA3D_SOURCE_DIR) / "tests" / "data" / "cases";
 
-Result RunPlan(const std::string& args) { return dwa3d::testing::RunCommand(kExe, args); }
+Result RunPlan(const std::string& args) { return dwa3d::testing::RunCommand(kPlanExe, args); }
 
 fs::path WriteCase(const std::string& name, const std::string& text) {
   return dwa3d::testing::WriteTemp(name, text);
 }
 
-json OpenSpace() { return json::parse(Slurp(kCases / "open_space.json")); }
+json OpenSpace() { return json::parse(Slurp(kPlanCases / "open_space.json")); }
 
-void ExpectBadInput(const json& j, const std::string& name, const std::string& expected) {
+void ExpectPlanBadInput(const json& j, const std::string& name, const std::string& expected) {
   const Result r = RunPlan("--case " + WriteCase(name, j.dump()).string());
   EXPECT_EQ(r.exit_code, 2) << name;
   EXPECT_TRUE(r.out.empty()) << name << ": " << r.out;
@@ -35,7 +35,7 @@ void ExpectBadInput(const json& j, const std::string& name, const std::string& e
 }
 
 TEST(Dwa3dPlanCli, PrintsTheDecisionSchema) {
-  const Result r = RunPlan("--case " + (kCases / "wall_ahead_vertical.json").string());
+  const Result r = RunPlan("--case " + (kPlanCases / "wall_ahead_vertical.json").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json d = json::parse(r.out);
   for (const char* key : {"command", "emergency_brake", "score", "terms", "dist_min", "candidates",
@@ -54,7 +54,7 @@ TEST(Dwa3dPlanCli, PrintsTheDecisionSchema) {
 }
 
 TEST(Dwa3dPlanCli, CandidatesListsEveryCandidate) {
-  const Result r = RunPlan("--case " + (kCases / "open_space.json").string() + " --candidates");
+  const Result r = RunPlan("--case " + (kPlanCases / "open_space.json").string() + " --candidates");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json d = json::parse(r.out);
   ASSERT_TRUE(d["evaluated"].is_array());
@@ -81,7 +81,7 @@ TEST(Dwa3dPlanCli, ValidationWarningsAreReported) {
 }
 
 TEST(Dwa3dPlanCli, CastBackendsGiveTheSameOutput) {
-  json j = json::parse(Slurp(kCases / "wall_ahead_vertical.json"));
+  json j = json::parse(Slurp(kPlanCases / "wall_ahead_vertical.json"));
   std::string outputs[2];
   for (int i = 0; i < 2; ++i) {
     j["params"]["cast_backend"] = i == 0 ? "dense" : "octomap";
@@ -91,9 +91,9 @@ TEST(Dwa3dPlanCli, CastBackendsGiveTheSameOutput) {
   }
   EXPECT_EQ(outputs[0], outputs[1]);
   j["params"]["cast_backend"] = "embree";
-  ExpectBadInput(j, "bad_backend", "params.cast_backend");
+  ExpectPlanBadInput(j, "bad_backend", "params.cast_backend");
   j["params"]["cast_backend"] = 1;
-  ExpectBadInput(j, "bad_backend_type", "params.cast_backend");
+  ExpectPlanBadInput(j, "bad_backend_type", "params.cast_backend");
 }
 
 TEST(Dwa3dPlanCli, MalformedJsonNamesFileAndLine) {
@@ -107,31 +107,31 @@ TEST(Dwa3dPlanCli, MalformedJsonNamesFileAndLine) {
 TEST(Dwa3dPlanCli, UnknownKey) {
   json j = OpenSpace();
   j["state"]["colour"] = "red";
-  ExpectBadInput(j, "unknown", "state.colour: unknown key");
+  ExpectPlanBadInput(j, "unknown", "state.colour: unknown key");
   j = OpenSpace();
   j["params"] = {{"alpah", 0.3}};
-  ExpectBadInput(j, "unknown_param", "params.alpah: unknown key");
+  ExpectPlanBadInput(j, "unknown_param", "params.alpah: unknown key");
 }
 
 TEST(Dwa3dPlanCli, MissingKey) {
   json j = OpenSpace();
   j.erase("subgoal");
-  ExpectBadInput(j, "missing", "subgoal: missing");
+  ExpectPlanBadInput(j, "missing", "subgoal: missing");
   j = OpenSpace();
   j["state"]["velocity"].erase("wz");
-  ExpectBadInput(j, "missing_wz", "state.velocity.wz: missing");
+  ExpectPlanBadInput(j, "missing_wz", "state.velocity.wz: missing");
 }
 
 TEST(Dwa3dPlanCli, WrongType) {
   json j = OpenSpace();
   j["state"]["yaw"] = "north";
-  ExpectBadInput(j, "type_yaw", "state.yaw: must be a number");
+  ExpectPlanBadInput(j, "type_yaw", "state.yaw: must be a number");
   j = OpenSpace();
   j["subgoal"] = {1, 2};
-  ExpectBadInput(j, "type_goal", "subgoal: must be an array of 3 numbers");
+  ExpectPlanBadInput(j, "type_goal", "subgoal: must be an array of 3 numbers");
   j = OpenSpace();
   j["params"] = {{"unknown_is_obstacle", 1}};
-  ExpectBadInput(j, "type_bool", "params.unknown_is_obstacle: must be true or false");
+  ExpectPlanBadInput(j, "type_bool", "params.unknown_is_obstacle: must be true or false");
 }
 
 TEST(Dwa3dPlanCli, NonFiniteNumber) {
@@ -152,9 +152,9 @@ TEST(Dwa3dPlanCli, NonFiniteNumber) {
 TEST(Dwa3dPlanCli, InvalidParameter) {
   json j = OpenSpace();
   j["params"] = {{"alpha", 0.5}};
-  ExpectBadInput(j, "sum", "params.alpha+beta+gamma: must sum to 1");
+  ExpectPlanBadInput(j, "sum", "params.alpha+beta+gamma: must sum to 1");
   j["params"] = {{"r_search_m", 0.3}};
-  ExpectBadInput(j, "rsearch", "params.r_search_m: must be > r_drone_m");
+  ExpectPlanBadInput(j, "rsearch", "params.r_search_m: must be > r_drone_m");
 }
 
 TEST(Dwa3dPlanCli, MissingFileAndMissingOption) {

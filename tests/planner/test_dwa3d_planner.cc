@@ -7,11 +7,12 @@
 #include <numbers>
 
 #include "dwa3d/local/dwa3d.h"
+#include "dwa3d/test/constants.h"
 
 namespace dwa3d {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using dwa3d::testing::kDeg;
 
 // A map with a known-free box and optional occupied boxes (voxel centres at 0.05 + 0.1 k).
 struct MapBuilder {

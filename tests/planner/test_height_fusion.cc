@@ -6,11 +6,12 @@
 #include <stdexcept>
 
 #include "dwa3d/localization/height_fusion.h"
+#include "dwa3d/test/constants.h"
 
 namespace dwa3d {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using dwa3d::testing::kInf;
 
 HeightFusion Make(double w, double max_step_m = kInf) {
   HeightFusionParams p;

@@ -12,7 +12,7 @@ namespace {
 
 constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
 
-Eigen::Isometry3d Pose(const Eigen::Vector3d& t, double yaw) {
+Eigen::Isometry3d SensorPose(const Eigen::Vector3d& t, double yaw) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   X.translation() = t;
@@ -20,7 +20,7 @@ Eigen::Isometry3d Pose(const Eigen::Vector3d& t, double yaw) {
 }
 
 // A 2 m x 2 m wall of points, 2 m ahead of the sensor along its x axis.
-std::vector<Eigen::Vector3f> WallAhead(float distance) {
+std::vector<Eigen::Vector3f> WallCloud(float distance) {
   std::vector<Eigen::Vector3f> pts;
   for (int iy = -20; iy <= 20; ++iy)
     for (int iz = -20; iz <= 20; ++iz) pts.emplace_back(distance, 0.05f * iy, 0.05f * iz);
@@ -42,7 +42,7 @@ TEST(OccupancyMap, DefaultsAndValidation) {
 TEST(OccupancyMap, InsertScanInSensorFrameWithSensorPose) {
   OccupancyMap map;
   // Sensor at (1, 1, 1) facing +y: sensor x is world +y, so the wall lands at y = 3.
-  const auto stats = map.InsertScan(WallAhead(2.0f), Pose({1, 1, 1}, M_PI / 2));
+  const auto stats = map.InsertScan(WallCloud(2.0f), SensorPose({1, 1, 1}, M_PI / 2));
   EXPECT_EQ(stats.inserted, 41u * 41u);
   EXPECT_EQ(map.occupancy({1.0, 3.0, 1.0}), Occupancy::kOccupied);
   EXPECT_EQ(map.occupancy({1.0, 2.0, 1.0}), Occupancy::kFree);     // on the ray: cleared
@@ -56,16 +56,16 @@ TEST(OccupancyMap, NonFiniteAndFarPointsAreDroppedAndCounted) {
                                       {1, std::numeric_limits<float>::infinity(), 0},
                                       {1e7f, 0, 0},  // beyond the tree's +-3276.8 m key range
                                       {1, 0, 0}};
-  const auto stats = map.InsertScan(pts, Pose({0, 0, 1}, 0));
+  const auto stats = map.InsertScan(pts, SensorPose({0, 0, 1}, 0));
   EXPECT_EQ(stats.dropped_nonfinite, 2u);
   EXPECT_EQ(stats.dropped_out_of_key_range, 1u);
   EXPECT_EQ(stats.inserted, 1u);
   EXPECT_EQ(map.occupancy({1.0, 0.0, 1.0}), Occupancy::kOccupied);
 
   // A non-finite sensor pose inserts nothing.
-  Eigen::Isometry3d bad = Pose({0, 0, 1}, 0);
+  Eigen::Isometry3d bad = SensorPose({0, 0, 1}, 0);
   bad.translation().x() = std::nan("");
-  const auto none = map.InsertScan(WallAhead(2.0f), bad);
+  const auto none = map.InsertScan(WallCloud(2.0f), bad);
   EXPECT_EQ(none.inserted, 0u);
   EXPECT_EQ(none.dropped_nonfinite, 41u * 41u);
   EXPECT_EQ(map.occupancy({std::nan(""), 0.0, 0.0}), Occupancy::kUnknown);
@@ -75,7 +75,7 @@ TEST(OccupancyMap, MaxRangeClearsButDoesNotMark) {
   OccupancyMapParams params;
   params.max_range_m = 3.0;
   OccupancyMap map(params);
-  const auto stats = map.InsertScan({{5.0f, 0.0f, 0.0f}}, Pose({0, 0, 1}, 0));
+  const auto stats = map.InsertScan({{5.0f, 0.0f, 0.0f}}, SensorPose({0, 0, 1}, 0));
   EXPECT_EQ(stats.beyond_max_range, 1u);
   EXPECT_EQ(map.occupancy({5.0, 0.0, 1.0}), Occupancy::kUnknown);  // endpoint not marked
   EXPECT_EQ(map.occupancy({2.5, 0.0, 1.0}), Occupancy::kFree);     // cleared up to 3 m
@@ -84,8 +84,9 @@ TEST(OccupancyMap, MaxRangeClearsButDoesNotMark) {
 
 TEST(OccupancyMap, CastRayReturnsDistanceToVoxelCentre) {
   OccupancyMap map;
-  map.InsertScan(WallAhead(2.0f), Pose({0.05, 0.05, 1.05}, 0));  // wall voxels centred x = 2.05
-  const Eigen::Vector3d o(0.05, 0.05, 1.05);                     // a voxel centre
+  map.InsertScan(WallCloud(2.0f),
+                 SensorPose({0.05, 0.05, 1.05}, 0));  // wall voxels centred x = 2.05
+  const Eigen::Vector3d o(0.05, 0.05, 1.05);          // a voxel centre
   RayHit hit = map.CastRay(o, {1, 0, 0}, 5.0, true);
   ASSERT_EQ(hit.kind, RayHit::Kind::kOccupied);
   EXPECT_NEAR(hit.distance_m, 2.0, 1e-6);
@@ -137,10 +138,10 @@ TEST(OccupancyMap, FarCoordinatesAreRefusedBeforeTheKeyCast) {
       EXPECT_FALSE(map.SetOccupied({0, far, 0}));
       EXPECT_EQ(map.occupancy({far, 0, 1}), Occupancy::kUnknown);
       EXPECT_EQ(map.CastRay({0, 0, far}, {1, 0, 0}, 1, true).kind, RayHit::Kind::kUnknown);
-      const InsertStats from_far = map.InsertScan(WallAhead(1.0f), Pose({far, 0, 1}, 0));
+      const InsertStats from_far = map.InsertScan(WallCloud(1.0f), SensorPose({far, 0, 1}, 0));
       EXPECT_EQ(from_far.inserted, 0u);
-      const InsertStats to_far =
-          map.InsertScan({Eigen::Vector3f(static_cast<float>(far), 0, 0)}, Pose({0, 0, 1}, 0));
+      const InsertStats to_far = map.InsertScan({Eigen::Vector3f(static_cast<float>(far), 0, 0)},
+                                                SensorPose({0, 0, 1}, 0));
       EXPECT_EQ(to_far.inserted, 0u);
     }
   }
@@ -148,17 +149,17 @@ TEST(OccupancyMap, FarCoordinatesAreRefusedBeforeTheKeyCast) {
 
 TEST(OccupancyMap, MovedObstacleIsClearedByLaterScans) {
   OccupancyMap map;
-  const auto X = Pose({0, 0, 1}, 0);
-  for (int i = 0; i < 3; ++i) map.InsertScan(WallAhead(1.0f), X);
+  const auto X = SensorPose({0, 0, 1}, 0);
+  for (int i = 0; i < 3; ++i) map.InsertScan(WallCloud(1.0f), X);
   ASSERT_EQ(map.occupancy({1.0, 0.0, 1.0}), Occupancy::kOccupied);
-  for (int i = 0; i < 10; ++i) map.InsertScan(WallAhead(3.0f), X);  // the wall moved back
+  for (int i = 0; i < 10; ++i) map.InsertScan(WallCloud(3.0f), X);  // the wall moved back
   EXPECT_EQ(map.occupancy({1.0, 0.0, 1.0}), Occupancy::kFree);
   EXPECT_EQ(map.occupancy({3.0, 0.0, 1.0}), Occupancy::kOccupied);
 }
 
 TEST(OccupancyMap, SaveAndLoadBtAndOt) {
   OccupancyMap map;
-  map.InsertScan(WallAhead(2.0f), Pose({0, 0, 1}, 0));
+  map.InsertScan(WallCloud(2.0f), SensorPose({0, 0, 1}, 0));
   const auto dir = std::filesystem::temp_directory_path() / "dwa3d_map_test";
   std::filesystem::create_directories(dir);
   for (const char* name : {"map.bt", "map.ot"}) {

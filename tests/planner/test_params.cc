@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dwa3d/local/dwa3d_params.h"
+#include "dwa3d/test/constants.h"
 #include "dwa3d/test/field_names.h"
 
 namespace dwa3d {
@@ -88,7 +89,7 @@ TEST_P(HardErrors, NamedInTheReport) {
 }
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using dwa3d::testing::kInf;
 
 INSTANTIATE_TEST_SUITE_P(
     Validate, HardErrors,

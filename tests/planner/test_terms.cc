@@ -6,12 +6,13 @@
 #include <numbers>
 
 #include "dwa3d/local/terms.h"
+#include "dwa3d/test/constants.h"
 
 namespace dwa3d {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
+using dwa3d::testing::kDeg;
+using dwa3d::testing::kPi;
 
 TEST(PredictPose, YawFirstThenTranslationAlongNewYaw) {
   const Pose x{{1.0, 2.0, 3.0}, 0.0};

@@ -24,9 +24,13 @@ endforeach()
 dwa3d_add_gtest(test_scenario_results LABEL scenario FIXTURE scenario_runs
   SOURCES test_scenario_results.cc LIBS nlohmann_json::nlohmann_json)
 
-dwa3d_add_gtest(test_run_cli LABEL integration SOURCES test_run_cli.cc
-  LIBS dwa3d_test_support nlohmann_json::nlohmann_json)
-add_dependencies(test_run_cli dwa3d-sim)
+# dwa3d-sim run as a user calls it (test_run_cli.cc); SIGKILL at 20 moments: run never leaves a
+# partial or stale summary.json, and a killed and resumed sweep ends with the uninterrupted
+# results (test_crash_consistency.cc, docs/hardening.md "Crash consistency").
+dwa3d_add_gtest(test_scenarios_integration LABEL integration
+  SOURCES test_run_cli.cc test_crash_consistency.cc
+  LIBS dwa3d_test_support nlohmann_json::nlohmann_json TIMEOUT 600)
+add_dependencies(test_scenarios_integration dwa3d-sim)
 
 # Exactness: the fast paths (dense DWA-3D ray casts, block-grid map insertion) and the reference
 # paths (OctoMap CastRay, OctoMap insertion) fly the same run, byte for byte: trajectory.csv,
@@ -41,8 +45,3 @@ foreach(name wall_lateral wall_vertical wall_lateral_rrt_star wall_vertical_rrt_
   set_tests_properties(identical.${name} PROPERTIES LABELS scenario TIMEOUT 900)
 endforeach()
 
-# SIGKILL at 20 moments: run never leaves a partial or stale summary.json; a killed and resumed
-# sweep ends with the uninterrupted results (docs/hardening.md, "Crash consistency").
-dwa3d_add_gtest(test_crash_consistency LABEL integration SOURCES test_crash_consistency.cc
-  LIBS dwa3d_test_support nlohmann_json::nlohmann_json TIMEOUT 600)
-add_dependencies(test_crash_consistency dwa3d-sim)

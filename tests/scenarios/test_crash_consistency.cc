@@ -40,7 +40,7 @@ using dwa3d::testing::RunCommand;
 using dwa3d::testing::Slurp;
 using Clock = std::chrono::steady_clock;
 
-const fs::path kExe = fs::path(DWA3D_BIN_DIR) / "dwa3d-sim";
+const fs::path kSimExe = fs::path(DWA3D_BIN_DIR) / "dwa3d-sim";
 const fs::path kSource = DWA3D_SOURCE_DIR;
 constexpr int kKills = 20;
 
@@ -62,7 +62,7 @@ pid_t Start(const std::vector<std::string>& args, const fs::path& log) {
     if (in < 0 || out < 0 || ::dup2(in, 0) < 0 || ::dup2(out, 1) < 0 || ::dup2(out, 2) < 0) {
       std::_Exit(127);
     }
-    ::execv(kExe.c_str(), argv.data());
+    ::execv(kSimExe.c_str(), argv.data());
     std::_Exit(127);
   }
   return pid;
@@ -229,7 +229,7 @@ TEST(CrashConsistency, SweepKilledAndResumedAtRandomMomentsEndsWithTheUninterrup
                                             << Slurp(work / "kill.log");
   }
   const CommandResult last =
-      RunCommand(kExe, "sweep " + file.string() + " --out " + out.string() + " -j 2 --resume");
+      RunCommand(kSimExe, "sweep " + file.string() + " --out " + out.string() + " -j 2 --resume");
   ASSERT_EQ(last.exit_code, 0) << last.out << last.err;
   std::printf("%d attempts, %d drivers killed (sweep: %.2f s)\n", attempts, kills, span_s);
   EXPECT_EQ(kills, kKills);

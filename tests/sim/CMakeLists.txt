@@ -1,5 +1,5 @@
-dwa3d_add_gtest(test_mujoco_handle LABEL unit SOURCES test_mujoco_handle.cc LIBS dwa3d_sim_core)
-dwa3d_add_gtest(test_sim_files LABEL unit SOURCES test_files.cc LIBS dwa3d_sim_core)
+dwa3d_add_gtest(test_sim_unit LABEL unit SOURCES test_mujoco_handle.cc test_files.cc
+  LIBS dwa3d_sim_core)
 add_subdirectory(vehicle)
 add_subdirectory(sensors)
 add_subdirectory(run)

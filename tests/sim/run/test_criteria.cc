@@ -7,7 +7,7 @@ namespace {
 
 // A straight flight at 10 Hz along x from x = -2 to 2, at heights z(x).
 template <class Z>
-RunResult Flight(Z z_of_x, double y = 0.0) {
+RunResult FlownRun(Z z_of_x, double y = 0.0) {
   RunResult r;
   r.outcome = Outcome::kSuccess;
   r.time_to_goal_s = 10.0;
@@ -28,19 +28,19 @@ const Eigen::AlignedBox3d kRing(Eigen::Vector3d(-0.05, -0.85, 0.35),
 
 TEST(ObservedAvoidance, OverUnderBesideThroughNone) {
   const auto hop = [](double x) { return std::abs(x) < 0.6 ? 1.3 : 1.0; };
-  EXPECT_EQ(ObservedAvoidance(Flight(hop), kWall, 0.15), Avoidance::kOver);
+  EXPECT_EQ(ObservedAvoidance(FlownRun(hop), kWall, 0.15), Avoidance::kOver);
   // Grazing the top with the drone's bottom below it is not "over".
-  EXPECT_EQ(ObservedAvoidance(Flight([](double) { return 1.1; }), kWall, 0.15), Avoidance::kNone);
+  EXPECT_EQ(ObservedAvoidance(FlownRun([](double) { return 1.1; }), kWall, 0.15), Avoidance::kNone);
   const Eigen::AlignedBox3d pipe(Eigen::Vector3d(-0.1, -3, 1.5), Eigen::Vector3d(0.1, 3, 1.7));
-  EXPECT_EQ(ObservedAvoidance(Flight([](double) { return 1.0; }), pipe, 0.15), Avoidance::kUnder);
-  EXPECT_EQ(ObservedAvoidance(Flight([](double) { return 1.0; }, 1.2), kWall, 0.15),
+  EXPECT_EQ(ObservedAvoidance(FlownRun([](double) { return 1.0; }), pipe, 0.15), Avoidance::kUnder);
+  EXPECT_EQ(ObservedAvoidance(FlownRun([](double) { return 1.0; }, 1.2), kWall, 0.15),
             Avoidance::kBeside);
-  EXPECT_EQ(ObservedAvoidance(Flight([](double) { return 1.2; }), kRing, 0.15),
+  EXPECT_EQ(ObservedAvoidance(FlownRun([](double) { return 1.2; }), kRing, 0.15),
             Avoidance::kThrough);
-  EXPECT_EQ(ObservedAvoidance(Flight([](double) { return 1.2; }, 1.4), kRing, 0.15),
+  EXPECT_EQ(ObservedAvoidance(FlownRun([](double) { return 1.2; }, 1.4), kRing, 0.15),
             Avoidance::kBeside);
   // Never on both sides: none.
-  RunResult half = Flight([](double) { return 1.0; }, 2.0);
+  RunResult half = FlownRun([](double) { return 1.0; }, 2.0);
   half.trajectory.resize(40);
   EXPECT_EQ(ObservedAvoidance(half, kWall, 0.15), Avoidance::kNone);
 }
@@ -49,7 +49,7 @@ TEST(Judge, EachCriterionFailsOnItsOwn) {
   PassCriteria c;
   c.last_goal_W = Eigen::Vector3d(2, 0, 1);
   c.avoidance.push_back({"wall", Avoidance::kBeside, kWall});
-  const RunResult beside = Flight([](double) { return 1.0; }, 1.2);
+  const RunResult beside = FlownRun([](double) { return 1.0; }, 1.2);
   c.last_goal_W = beside.trajectory.back().truth.p_W;
   Verdict v = Judge(c, beside);
   EXPECT_TRUE(v.pass) << (v.failures.empty() ? "" : v.failures.front());
@@ -89,7 +89,7 @@ TEST(Judge, AnExpectedFailureOutcomePassesOnlyWhenTheRunEndsSo) {
   c.outcome = Outcome::kStuck;
   c.last_goal_W = Eigen::Vector3d(20, 0, 1);  // far from where the flight ends
   c.time_limit_s = 1.0;
-  RunResult r = Flight([](double) { return 1.0; });
+  RunResult r = FlownRun([](double) { return 1.0; });
   r.outcome = Outcome::kStuck;
   r.time_to_goal_s = 5.0;
   const Verdict v = Judge(c, r);

@@ -60,7 +60,7 @@ struct ZError {
   double max_xy_m = 0.0;
 };
 
-ZError Analyse(const RunResult& r, double hover_s) {
+ZError AnalyseZ(const RunResult& r, double hover_s) {
   ZError e;
   bool first = true;
   double err0 = 0.0;
@@ -94,8 +94,8 @@ TEST(LocalizationLoop, HeightFusionBoundsTheZDrift) {
   ASSERT_NE(on.outcome, Outcome::kError) << on.reason;
   ASSERT_GT(off.trajectory.size(), 40u);
   ASSERT_GT(on.trajectory.size(), 40u);
-  const ZError e_off = Analyse(off, off_config.initial_hover_s);
-  const ZError e_on = Analyse(on, off_config.initial_hover_s);
+  const ZError e_off = AnalyseZ(off, off_config.initial_hover_s);
+  const ZError e_on = AnalyseZ(on, off_config.initial_hover_s);
   std::cout << "z error, fusion off: max " << e_off.max_abs_m << " m, growth " << e_off.max_growth_m
             << " m; fusion on: max " << e_on.max_abs_m << " m, growth " << e_on.max_growth_m
             << " m; xy max " << e_off.max_xy_m << " m\n";

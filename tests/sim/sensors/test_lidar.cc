@@ -15,7 +15,7 @@ namespace {
 using testing::ExpectNoMujocoWarnings;
 using testing::Mjcf;
 using testing::RoomWalls;
-constexpr double kTol_m = 1e-3;
+constexpr double kRangeTol_m = 1e-3;
 constexpr double kPi = std::numbers::pi;
 
 // Range from o along unit d to the inside of the room x in [-5, 5], y in [-4, 4], z in [0, 3].
@@ -52,7 +52,7 @@ TEST_F(RoomTest, EveryRayHitsAndRangesMatchTheRoomWithinAMillimetre) {
   ASSERT_EQ(frame->range_image_m.size(), 32u * 1024u);
   for (const LidarPoint& p : frame->points) {
     const Eigen::Vector3d d_W = motion_.X_WS.linear() * lidar.BeamDirection_S(p.ring, p.column);
-    ASSERT_NEAR(p.range_m, RoomRange(motion_.X_WS.translation(), d_W), kTol_m);
+    ASSERT_NEAR(p.range_m, RoomRange(motion_.X_WS.translation(), d_W), kRangeTol_m);
     ASSERT_NEAR(p.p_S.cast<double>().norm(), p.range_m, 1e-5);
     ASSERT_EQ(frame->RangeAt(p.ring, p.column), p.range_m);
   }
@@ -188,10 +188,10 @@ TEST(Lidar, NearBlindZoneBlocksAndMaxRangeCuts) {
   for (const LidarPoint& p : f50->points) ASSERT_LE(p.range_m, 50.0);
   // Ring 15 is 1.45 deg above horizontal; column 512 looks along +x (59.9 m), 0 along -x.
   EXPECT_EQ(f50->RangeAt(15, 512), 0.f);
-  EXPECT_NEAR(f50->RangeAt(15, 0), 9.9 / std::cos(45.0 / 31 * kPi / 180), kTol_m);
+  EXPECT_NEAR(f50->RangeAt(15, 0), 9.9 / std::cos(45.0 / 31 * kPi / 180), kRangeTol_m);
   config.max_range_m = 100;
   auto f100 = LidarEmulator(config, 1).Scan(scene, PoseAt({0, 0, 0}), 0.0);
-  EXPECT_NEAR(f100->RangeAt(15, 512), 59.9 / std::cos(45.0 / 31 * kPi / 180), kTol_m);
+  EXPECT_NEAR(f100->RangeAt(15, 512), 59.9 / std::cos(45.0 / 31 * kPi / 180), kRangeTol_m);
 }
 
 TEST(Lidar, BodyMovedBetweenScansIsSeenAtItsNewPlace) {
@@ -204,14 +204,14 @@ TEST(Lidar, BodyMovedBetweenScansIsSeenAtItsNewPlace) {
   const SensorMotion at = PoseAt({0, 0, 1.2});
   // Ring 15 and 16 straddle the horizontal; column 512 looks along +x, column 768 along -y.
   EXPECT_NEAR(lidar.Scan(scene, at, 0.0)->RangeAt(16, 512), 1.8 / std::cos(45.0 / 31 * kPi / 180),
-              kTol_m);
+              kRangeTol_m);
   data->qpos[0] = 0.0;
   data->qpos[1] = -3.0;
   mj_forward(model.get(), data.get());
   scene.Update(*data);
   const auto moved = lidar.Scan(scene, at, 0.1);
-  EXPECT_NEAR(moved->RangeAt(16, 512), 5.0 / std::cos(45.0 / 31 * kPi / 180), kTol_m);  // wall
-  EXPECT_NEAR(moved->RangeAt(16, 768), 2.8 / std::cos(45.0 / 31 * kPi / 180), kTol_m);
+  EXPECT_NEAR(moved->RangeAt(16, 512), 5.0 / std::cos(45.0 / 31 * kPi / 180), kRangeTol_m);  // wall
+  EXPECT_NEAR(moved->RangeAt(16, 768), 2.8 / std::cos(45.0 / 31 * kPi / 180), kRangeTol_m);
   ExpectNoMujocoWarnings();
 }
 
@@ -237,7 +237,7 @@ TEST(Lidar, TheDroneNeverAppearsInItsOwnScan) {
   EXPECT_EQ(frame->points.size(), 32u * 1024u);
   for (const LidarPoint& p : frame->points) {
     const Eigen::Vector3d d_W = at.X_WS.linear() * lidar.BeamDirection_S(p.ring, p.column);
-    ASSERT_NEAR(p.range_m, RoomRange(at.X_WS.translation(), d_W), kTol_m);
+    ASSERT_NEAR(p.range_m, RoomRange(at.X_WS.translation(), d_W), kRangeTol_m);
   }
   // Control: with nothing excluded the frame's own geoms come back.
   const auto self = lidar.Scan(EmbreeScene(*model, SceneConfig{""}), at, 0.0);
@@ -458,7 +458,7 @@ TEST(BeamIntrinsics, LoadsOusterMetadataAndUsesBeamOrigins) {
     // ... and that point lies on the room's boundary.
     const Eigen::Vector3d q = at.X_WS * p.p_S.cast<double>();
     const double gap = std::min({5 - std::abs(q.x()), 4 - std::abs(q.y()), q.z(), 3 - q.z()});
-    ASSERT_NEAR(gap, 0.0, kTol_m) << q.transpose();
+    ASSERT_NEAR(gap, 0.0, kRangeTol_m) << q.transpose();
   }
 }
 

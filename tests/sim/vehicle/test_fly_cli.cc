@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 const std::string kBin = DWA3D_BIN_DIR "/dwa3d-sim";
-const std::string kModel = DWA3D_SOURCE_DIR "/models/hexarotor_f550.xml";
+const std::string kModelFile = DWA3D_SOURCE_DIR "/models/hexarotor_f550.xml";
 
 struct Result {
   int code = -1;
@@ -60,7 +60,7 @@ class FlyCli : public ::testing::Test {
 
 TEST_F(FlyCli, WritesTheStateAt100HzFromHoverAtOneMetre) {
   const std::string cmd = Write("cmd.csv", "t,vx,vz,wz\n0,0.3,0,0\n1.5,0,0.2,0.5\n3,0,0,0\n");
-  const Result r = RunSim("fly --commands " + cmd + " --out " + Out() + " --model " + kModel);
+  const Result r = RunSim("fly --commands " + cmd + " --out " + Out() + " --model " + kModelFile);
   ASSERT_EQ(r.code, 0) << r.output;
   const std::vector<std::string> lines = Lines("state.csv");
   ASSERT_EQ(lines.size(), 1u + 301u);  // header + t = 0.00 .. 3.00
@@ -88,9 +88,9 @@ TEST_F(FlyCli, WritesTheStateAt100HzFromHoverAtOneMetre) {
 
 TEST_F(FlyCli, WindAndGustOptionsChangeTheFlight) {
   const std::string cmd = Write("cmd.csv", "t,vx,vz,wz\n0,0,0,0\n3,0,0,0\n");
-  ASSERT_EQ(RunSim("fly --commands " + cmd + " --out " + Out() + " --model " + kModel).code, 0);
+  ASSERT_EQ(RunSim("fly --commands " + cmd + " --out " + Out() + " --model " + kModelFile).code, 0);
   const std::string calm = Lines("state.csv").back();
-  const Result r = RunSim("fly --commands " + cmd + " --out " + Out() + " --model " + kModel +
+  const Result r = RunSim("fly --commands " + cmd + " --out " + Out() + " --model " + kModelFile +
                           " --wind 1,0,0 --gust 1,0.5,1,0,2,0 --random-gusts 1,3 --seed 5");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(Lines("state.csv").back(), calm);
@@ -98,13 +98,13 @@ TEST_F(FlyCli, WindAndGustOptionsChangeTheFlight) {
 
 TEST_F(FlyCli, BadInputExitsTwoNamingFileLineAndWritesNothing) {
   const std::string nan_cmd = Write("nan.csv", "t,vx,vz,wz\n0,0,0,0\n1,nan,0,0\n2,0,0,0\n");
-  Result r = RunSim("fly --commands " + nan_cmd + " --out " + Out() + " --model " + kModel);
+  Result r = RunSim("fly --commands " + nan_cmd + " --out " + Out() + " --model " + kModelFile);
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.output, HasSubstr(nan_cmd + ":3: vx is not finite"));
   EXPECT_FALSE(fs::exists(Out()));
 
   const std::string header = Write("header.csv", "time,vx,vz,wz\n0,0,0,0\n1,0,0,0\n");
-  r = RunSim("fly --commands " + header + " --out " + Out() + " --model " + kModel);
+  r = RunSim("fly --commands " + header + " --out " + Out() + " --model " + kModelFile);
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.output, HasSubstr(header + ":1: expected the header"));
 
@@ -113,9 +113,10 @@ TEST_F(FlyCli, BadInputExitsTwoNamingFileLineAndWritesNothing) {
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.output, HasSubstr("missing.csv:0: cannot open"));
 
-  r = RunSim("fly --commands " + ok + " --out " + Out() + " --model " + kModel + " --wind 1,nan,0");
+  r = RunSim("fly --commands " + ok + " --out " + Out() + " --model " + kModelFile +
+             " --wind 1,nan,0");
   EXPECT_EQ(r.code, 2) << r.output;
-  r = RunSim("fly --commands " + ok + " --out " + Out() + " --model " + kModel +
+  r = RunSim("fly --commands " + ok + " --out " + Out() + " --model " + kModelFile +
              " --gust 1,0,1,0,2,0");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.output, HasSubstr("rise_s"));
@@ -127,7 +128,7 @@ TEST_F(FlyCli, BadInputExitsTwoNamingFileLineAndWritesNothing) {
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.output, HasSubstr("broken.xml"));
   r = RunSim("fly --commands " + ok + " --out " + (dir_ / "nodir" / "s.csv").string() +
-             " --model " + kModel);
+             " --model " + kModelFile);
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.output, HasSubstr("directory does not exist"));
   r = RunSim("fly --out " + Out());
@@ -136,7 +137,7 @@ TEST_F(FlyCli, BadInputExitsTwoNamingFileLineAndWritesNothing) {
 }
 
 TEST_F(FlyCli, DivergingModelExitsOneWithAClearMessage) {
-  std::ifstream in(kModel);
+  std::ifstream in(kModelFile);
   std::stringstream text;
   text << in.rdbuf();
   std::string xml = text.str();

@@ -17,8 +17,8 @@ namespace dwa3d::sim::world {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kSource = DWA3D_SOURCE_DIR;
-const fs::path kVehicle = kSource / "models/hexarotor_f550.xml";
+const fs::path kSourceDir = DWA3D_SOURCE_DIR;
+const fs::path kVehicle = kSourceDir / "models/hexarotor_f550.xml";
 
 // A binary STL unit cube centred at the origin (12 triangles).
 void WriteCubeStl(const fs::path& path) {
@@ -224,7 +224,7 @@ TEST_F(WorldBuilder, LargeWorldsCompileAndStep) {
 }
 
 TEST_F(WorldBuilder, WallScenarioAndTunnelCompile) {
-  const Scenario wall = LoadScenario(kSource / "scenarios/wall_vertical.yaml");
+  const Scenario wall = LoadScenario(kSourceDir / "scenarios/wall_vertical.yaml");
   const Compiled c = Compile(wall, dir_);
   EXPECT_TRUE(GeomPos(c, "wall").isApprox(Eigen::Vector3d(0, 0, 0.5)));
   const Scenario tunnel = ParseScenario(
@@ -237,7 +237,7 @@ TEST_F(WorldBuilder, WallScenarioAndTunnelCompile) {
 }
 
 TEST_F(WorldBuilder, LoadsFromMemoryToo) {
-  const Scenario wall = LoadScenario(kSource / "scenarios/wall_lateral.yaml");
+  const Scenario wall = LoadScenario(kSourceDir / "scenarios/wall_lateral.yaml");
   TakeMujocoWarnings();
   const ModelPtr m = LoadModelString(BuildWorldMjcf(wall, kVehicle), "wall_lateral.xml");
   EXPECT_GE(mj_name2id(m.get(), mjOBJ_GEOM, "wall"), 0);
@@ -293,7 +293,7 @@ TEST_F(WorldBuilder, MissingVehicleModelIsAnError) {
 }
 
 TEST_F(WorldBuilder, SimulationConfigFromScenario) {
-  Scenario s = LoadScenario(kSource / "scenarios/wall_vertical.yaml");
+  Scenario s = LoadScenario(kSourceDir / "scenarios/wall_vertical.yaml");
   ApplyOverride(&s, "seed=7");
   ApplyOverride(&s, "wind.constant_W_mps=[0.5, 0, 0]");
   ApplyOverride(&s, "sensors.lidar.columns=512");
