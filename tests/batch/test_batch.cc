@@ -11,7 +11,6 @@
 #include <fstream>
 #include <functional>
 #include <set>
-#include <sstream>
 
 #include "dwa3d/sim/batch/manifest.h"
 #include "dwa3d/sim/batch/results.h"

@@ -6,7 +6,6 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "dwa3d/sim/batch/child_process.h"
 #include "dwa3d/test/run_command.h"

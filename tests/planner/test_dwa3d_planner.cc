@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <limits>
-#include <numbers>
 
 #include "dwa3d/local/dwa3d.h"
 #include "dwa3d/test/constants.h"

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "dwa3d/local/terms.h"
 #include "dwa3d/test/constants.h"
