@@ -82,7 +82,8 @@ Measured Fly(const fs::path& scenario_file, const std::vector<std::string>& sets
   m.cycle_mean_s = r.trajectory.empty() ? 0.0 : r.wall_time_s / r.trajectory.size();
   for (const Stage& st : kStages) {
     std::vector<double> v;
-    // Navigating cycles only: the initial hover inserts its scans inside the LiDAR stage.
+    // Navigating cycles only: the initial hover's rows have no DWA-3D cycle, and their map
+    // insertions are the hover scans'.
     for (std::size_t i = 1; i < r.trajectory.size(); ++i) {
       const TrajectorySample& s = r.trajectory[i];
       if (s.state == dwa3d::NavigatorState::kWaitingForMap) continue;

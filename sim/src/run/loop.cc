@@ -125,15 +125,16 @@ CommandLink::CommandLink(std::vector<sensors::PlannerOverrun> overruns, int phys
     : overruns_(std::move(overruns)), physics_per_nav_(physics_per_nav) {}
 
 void CommandLink::DeliverDue(long step) {
-  if (late_ && step >= late_step_) {
-    flown_ = *late_;
-    late_.reset();
+  if (late_pending_ && step >= late_step_) {
+    flown_ = late_;
+    late_pending_ = false;
   }
 }
 
 void CommandLink::Send(const Twist& command, double t_s, long step) {
   if (const sensors::PlannerOverrun* o = sensors::ActiveAt(overruns_, t_s)) {
     late_ = command;  // fault: the command arrives late_cycles periods late
+    late_pending_ = true;
     late_step_ = step + static_cast<long>(o->late_cycles) * physics_per_nav_;
     busy_until_step_ = late_step_;
   } else {

@@ -224,6 +224,9 @@ RunResult Simulation::Run(RunObserver* observer) {
   };
 
   LoopTimes loop_times;
+  // Hover scans go into the map outside a navigator cycle: timed as the next row's map insertion,
+  // not as the stage that happens to run them.
+  double hover_insert_s = 0.0;
   Lap lap;
   // An exception inside the loop (a sensor or planner error) ends the run as "error" and keeps
   // the trajectory so far.
@@ -251,7 +254,9 @@ RunResult Simulation::Run(RunObserver* observer) {
           if (navigating || s.estimator->drifts()) {  // drift: inserted at the cycle, corrected
             pending_cloud = std::move(cloud);
           } else {
+            lap.To(&loop_times.lidar_s);
             s.navigator->Observe(*cloud);
+            lap.To(&hover_insert_s);
           }
         }
         lap.To(&loop_times.lidar_s);
@@ -287,7 +292,9 @@ RunResult Simulation::Run(RunObserver* observer) {
             s.estimator->Estimate(t, X_WB, range, rf ? &rf->X_WS : nullptr, navigating);
         if (pending_cloud) pending_cloud->X_WS = estimate.Correct(pending_cloud->X_WS);
         if (!navigating && pending_cloud) {  // a hover scan, drifting
+          lap.To(&loop_times.record_s);
           s.navigator->Observe(*pending_cloud);
+          lap.To(&hover_insert_s);
           pending_cloud.reset();
         }
         row.X_WB_estimate = estimate.X_WB;
@@ -323,6 +330,10 @@ RunResult Simulation::Run(RunObserver* observer) {
         }
         metrics.OnCycle(x, navigating);
         row.command = link.flown();
+        if (!navigating) {
+          row.times.map_insert_s = hover_insert_s;
+          hover_insert_s = 0.0;
+        }
         lap.To(&loop_times.record_s);
         row.loop = loop_times;
         loop_times = LoopTimes{};

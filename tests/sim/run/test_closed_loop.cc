@@ -135,6 +135,27 @@ TEST(ClosedLoop, SameSeedGivesTheSameTrajectory) {
       << "another seed, other noise and drift";
 }
 
+// The initial hover's scans go into the map outside a navigator cycle: their time is the row's map
+// insertion, not the stage that runs them (the LiDAR's, or with drifting odometry the
+// recording's), so the stage breakdown does not count the map as LiDAR.
+TEST(ClosedLoop, HoverScansAreTimedAsMapInsertion) {
+  for (const auto mode :
+       {sensors::LocalizationMode::kGroundTruth, sensors::LocalizationMode::kDrift}) {
+    SimulationConfig c = WallConfig(Dwa3dParams::Lateral());
+    c.time_limit_s = 1.5;
+    c.localization.mode = mode;
+    const RunResult r = Simulation(c).Run();
+    int hover_rows = 0, timed = 0;
+    for (const TrajectorySample& s : r.trajectory) {
+      if (s.t_s >= c.initial_hover_s - 1e-9) break;
+      ++hover_rows;
+      if (s.times.map_insert_s > 0) ++timed;
+    }
+    EXPECT_EQ(hover_rows, 10) << sensors::ToString(mode);
+    EXPECT_EQ(timed, hover_rows) << sensors::ToString(mode);
+  }
+}
+
 // Runs in one process do not depend on each other: each RRT* plan draws only on RNGs seeded
 // from the run's seed (bench_loop flies two modes in one process; a batch could fly many).
 TEST(ClosedLoop, RrtStarRunsInOneProcessDoNotDependOnEachOther) {

@@ -125,7 +125,10 @@ class CommandLink {
   std::vector<sensors::PlannerOverrun> overruns_;
   int physics_per_nav_;
   Twist flown_;
-  std::optional<Twist> late_;
+  // A command on its way (late_pending_), not an optional: GCC 12 takes an engaged optional's
+  // copy for a read of uninitialized memory once the loop is inlined around it.
+  bool late_pending_ = false;
+  Twist late_;
   long late_step_ = 0, busy_until_step_ = 0;
 };
 
