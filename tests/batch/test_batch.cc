@@ -2,7 +2,6 @@
 // of bad one as "file:line: key.path: reason"), sets applied together, the manifest and its JSON,
 // shards, the Wilson interval, classification of a child's end, and the tables.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <charconv>
 #include <cmath>
@@ -33,13 +32,7 @@ std::string Message(const std::function<void()>& fn) {
   return "(no SweepError)";
 }
 
-fs::path TempDir(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("dwa3d_batch_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+using dwa3d::testing::FreshTempDir;
 
 std::string Shortest(double v) {
   char buf[64];
@@ -309,7 +302,7 @@ TEST(BatchClassify, EveryStatus) {
 }
 
 TEST(BatchResults, RecordRoundTripAndTables) {
-  const fs::path dir = TempDir("tables");
+  const fs::path dir = FreshTempDir("batch_tables");
   Manifest m = BuildManifest(Parse(kGrid), "v");
   std::map<std::string, RunRecord> records;
   for (const PlannedRun& r : m.runs) {

@@ -15,13 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path ChildTempDir(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("dwa3d_child_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+using dwa3d::testing::FreshTempDir;
 
 using dwa3d::testing::Slurp;
 
@@ -35,7 +29,7 @@ ChildSpec Shell(const std::string& script, const fs::path& dir) {
 }
 
 TEST(BatchChild, ExitCodeStdoutAndStderrTail) {
-  const fs::path dir = ChildTempDir("exit");
+  const fs::path dir = FreshTempDir("child_exit");
   const ChildOutcome r =
       RunChild(Shell("echo hello; for i in 1 2 3 4 5; do echo line$i >&2; done; exit 7", dir));
   EXPECT_EQ(r.end, ChildEnd::kExited);
@@ -49,7 +43,7 @@ TEST(BatchChild, ExitCodeStdoutAndStderrTail) {
 }
 
 TEST(BatchChild, StdinIsEmpty) {
-  const fs::path dir = ChildTempDir("stdin");
+  const fs::path dir = FreshTempDir("child_stdin");
   // `cat` would wait forever on a terminal or an inherited pipe.
   ChildSpec spec = Shell("cat; echo done", dir);
   spec.timeout_s = 20;
@@ -60,7 +54,7 @@ TEST(BatchChild, StdinIsEmpty) {
 }
 
 TEST(BatchChild, SignalIsACrash) {
-  const fs::path dir = ChildTempDir("signal");
+  const fs::path dir = FreshTempDir("child_signal");
   const ChildOutcome r = RunChild(Shell("echo dying >&2; kill -SEGV $$", dir));
   EXPECT_EQ(r.end, ChildEnd::kSignaled);
   EXPECT_EQ(r.signal, SIGSEGV);
@@ -70,7 +64,7 @@ TEST(BatchChild, SignalIsACrash) {
 }
 
 TEST(BatchChild, WatchdogKillsTheWholeGroup) {
-  const fs::path dir = ChildTempDir("hang");
+  const fs::path dir = FreshTempDir("child_hang");
   // A grandchild that would outlive a kill of the shell alone writes its pid first.
   ChildSpec spec = Shell("sleep 60 & echo $! > " + (dir / "grandchild").string() + "; wait", dir);
   spec.timeout_s = 0.5;
@@ -93,7 +87,7 @@ TEST(BatchChild, WatchdogKillsTheWholeGroup) {
 }
 
 TEST(BatchChild, ProgramThatCannotStart) {
-  const fs::path dir = ChildTempDir("nostart");
+  const fs::path dir = FreshTempDir("child_nostart");
   ChildSpec spec;
   spec.program = dir / "no_such_program";
   spec.args = {"x"};
@@ -104,7 +98,7 @@ TEST(BatchChild, ProgramThatCannotStart) {
 }
 
 TEST(BatchChild, PollDoesNotBlock) {
-  const fs::path dir = ChildTempDir("poll");
+  const fs::path dir = FreshTempDir("child_poll");
   Child child(Shell("sleep 0.3", dir));
   EXPECT_FALSE(child.Poll());
   EXPECT_EQ(child.Wait().end, ChildEnd::kExited);

@@ -30,7 +30,7 @@ namespace fs = std::filesystem;
 using dwa3d::testing::ColumnById;
 using dwa3d::testing::CommandResult;
 using dwa3d::testing::DeterministicColumns;
-using dwa3d::testing::FreshTempPath;
+using dwa3d::testing::FreshTempDir;
 using dwa3d::testing::RunCommand;
 using dwa3d::testing::Slurp;
 
@@ -38,12 +38,6 @@ const fs::path kExe = fs::path(DWA3D_BIN_DIR) / "dwa3d-sim";
 // Test only (tests/batch/fault_runner.cc): crashes or hangs the runs named in DWA3D_FAULT_RUNNER.
 const fs::path kFaultRunner = fs::path(DWA3D_BIN_DIR) / "dwa3d_fault_runner";
 const fs::path kData = fs::path(DWA3D_SOURCE_DIR) / "tests" / "data" / "batch";
-
-fs::path TempDir(const std::string& name) {
-  const fs::path p = FreshTempPath("sweep_cli_" + name);
-  fs::create_directories(p);
-  return p;
-}
 
 // A sweep of tiny.yaml: time limits x seeds (3 s: a failure, 10 s: a pass).
 fs::path WriteSweep(const fs::path& dir, const std::string& grid, const std::string& seeds,
@@ -77,7 +71,7 @@ int ProcessesMentioning(const std::string& text) {
 }
 
 TEST(SweepCli, CrashAndHangAreRecordedWhileTheOthersComplete) {
-  const fs::path dir = TempDir("faults");
+  const fs::path dir = FreshTempDir("sweep_cli_faults");
   const fs::path file = WriteSweep(dir, "  - time_limit_s: [3, 10]\n", "[1, 2]", 20);
   ::setenv("DWA3D_FAULT_RUNNER", "0001-tiny-s2=crash,0002-tiny-s1=hang", 1);
   const CommandResult r =
@@ -110,7 +104,7 @@ TEST(SweepCli, CrashAndHangAreRecordedWhileTheOthersComplete) {
 // The product has no fault hooks: no test-fault subcommand, and DWA3D_FAULT_RUNNER alone (or the
 // old DWA3D_TEST_FAULTS) changes nothing; a --run-program that cannot run is bad input.
 TEST(SweepCli, FaultsNeedTheTestRunnerAndABadRunProgramIsRefused) {
-  const fs::path dir = TempDir("no_hooks");
+  const fs::path dir = FreshTempDir("sweep_cli_no_hooks");
   EXPECT_EQ(RunCommand(kExe, "test-fault crash").exit_code, 2);
   const fs::path file = WriteSweep(dir, "  - time_limit_s: [3]\n", "[1]", 60);
   ::setenv("DWA3D_FAULT_RUNNER", "0000-tiny-s1=crash", 1);
@@ -134,7 +128,7 @@ TEST(SweepCli, FaultsNeedTheTestRunnerAndABadRunProgramIsRefused) {
 }
 
 TEST(SweepCli, SigkillOfTheDriverThenResumeLosesNothingAndRepeatsNothing) {
-  const fs::path dir = TempDir("sigkill");
+  const fs::path dir = FreshTempDir("sweep_cli_sigkill");
   const fs::path file = WriteSweep(dir, "  - time_limit_s: [3]\n", "[1, 2, 3, 4, 5, 6]", 120);
   const fs::path out = dir / "out";
   const pid_t driver = ::fork();
@@ -215,7 +209,7 @@ TEST(SweepCli, ShardsThroughGnuParallelMergeIntoTheUnshardedResult) {
   if (std::system("command -v parallel >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "GNU parallel is not installed (tools/setup.sh installs it)";
   }
-  const fs::path dir = TempDir("shards");
+  const fs::path dir = FreshTempDir("sweep_cli_shards");
   const fs::path file = WriteSweep(
       dir, "  - {dwa.k_psi: [0.2, 0.7], dwa.k_z: [0.8, 0.3]}\n  - time_limit_s: [3, 10]\n", "[1]",
       120);
@@ -275,7 +269,7 @@ TEST(SweepCli, MalformedSweepFilesExit2WithFileLineAndKeyAndWriteNothing) {
     std::getline(std::ifstream(e.path()) >> std::ws, first);
     ASSERT_EQ(first.rfind("# expect: ", 0), 0u) << e.path();
     const std::string expected = e.path().string() + ":" + first.substr(10);
-    const fs::path out = TempDir("bad_" + e.path().stem().string());
+    const fs::path out = FreshTempDir("sweep_cli_bad_" + e.path().stem().string());
     const CommandResult r = RunCommand(kExe, Sweep(e.path(), out / "out"));
     EXPECT_EQ(r.exit_code, 2) << e.path() << ": " << r.err;
     EXPECT_NE(r.err.find(expected), std::string::npos) << r.err << "wanted: " << expected;
@@ -283,7 +277,7 @@ TEST(SweepCli, MalformedSweepFilesExit2WithFileLineAndKeyAndWriteNothing) {
     fs::remove_all(out);
   }
   EXPECT_GE(files, 6);
-  const fs::path dir = TempDir("bad_args");
+  const fs::path dir = FreshTempDir("sweep_cli_bad_args");
   const fs::path file = WriteSweep(dir, "  - time_limit_s: [3]\n", "[1]", 60);
   EXPECT_EQ(RunCommand(kExe, Sweep(file, dir / "o", "--shard 3/2")).exit_code, 2);
   EXPECT_EQ(RunCommand(kExe, Sweep(file, dir / "o", "-j 0")).exit_code, 2);
@@ -303,7 +297,7 @@ std::string PythonWithMatplotlib() {
 TEST(SweepCli, ReportToolDrawsHeatmapsAndRanksTheWorstRuns) {
   const std::string python = PythonWithMatplotlib();
   if (python.empty()) GTEST_SKIP() << "python3-matplotlib is not installed (tools/setup.sh)";
-  const fs::path dir = TempDir("report");
+  const fs::path dir = FreshTempDir("sweep_cli_report");
   const fs::path file = WriteSweep(
       dir, "  - {dwa.k_psi: [0.2, 0.7], dwa.k_z: [0.8, 0.3]}\n  - time_limit_s: [3, 10]\n", "[1]",
       120);

@@ -46,4 +46,10 @@ std::filesystem::path FreshTempPath(const std::string& name) {
   return p;
 }
 
+std::filesystem::path FreshTempDir(const std::string& name) {
+  const auto p = FreshTempPath(name);
+  std::filesystem::create_directories(p);
+  return p;
+}
+
 }  // namespace dwa3d::testing

@@ -24,5 +24,7 @@ std::filesystem::path WriteTemp(const std::string& name, const std::string& text
 
 // A path in the temporary folder unique to this process and `name`, emptied: nothing is there.
 std::filesystem::path FreshTempPath(const std::string& name);
+// FreshTempPath(name), created: an empty folder.
+std::filesystem::path FreshTempDir(const std::string& name);
 
 }  // namespace dwa3d::testing
