@@ -22,6 +22,7 @@ add_library(dwa3d_planner
   src/occupancy_map.cc
   src/blocked_grid.cc
   src/map/block_grid.cc
+  src/motion_tracker.cc
   src/dwa3d_params.cc
   src/terms.cc
   src/dwa3d.cc

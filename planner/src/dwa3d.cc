@@ -43,7 +43,37 @@ struct Scored {
   Pose predicted;
   double dist_min_m;
   bool admissible;
+  // Dwa3dParams::predict_motion: the least clearance from the moving obstacles, and whether the
+  // candidate is admissible but for them.
+  double moving_clearance_m = std::numeric_limits<double>::infinity();
+  bool clear_but_moving = false;
 };
+
+// The moving obstacles a plan takes into account: none unless predict_motion.
+const std::vector<MovingObstacle>* Predicted(const std::vector<MovingObstacle>* movers,
+                                             const Dwa3dParams& p) {
+  return p.predict_motion && movers != nullptr && !movers->empty() ? movers : nullptr;
+}
+
+// A candidate's admissibility from its beam's dist_min and the moving obstacles (`movers`, may
+// be null); `sweep_clear` is asked only when the beam allows it. Sets s's fields.
+template <class SweepClear>
+void Judge(const Pose& pose, double beam_dist_m, const std::vector<MovingObstacle>* movers,
+           const Dwa3dParams& p, SweepClear&& sweep_clear, Scored* s) {
+  s->dist_min_m = beam_dist_m;
+  bool clear = Admissible(s->v, beam_dist_m, p);
+  if (clear && p.swept_check) clear = sweep_clear();
+  // Moving obstacles: it must still be able to stop clear of them (the paper's V_a, braking
+  // before the obstacle, with the obstacle moving on); how far it keeps from them flying on
+  // picks the escape when no command can.
+  bool can_stop = true;
+  if (clear && movers) {
+    can_stop = StoppingClearance(pose, s->v, *movers, p) > 0.0;
+    s->moving_clearance_m = MovingClearance(pose, s->v, *movers, p);
+  }
+  s->admissible = clear && can_stop;
+  s->clear_but_moving = clear && !can_stop;
+}
 
 // Pass 2: objective and selection. max_dz: the admissible set's max |z_g - z'| (for Head_z).
 Decision Select(const std::vector<Scored>& scored, double max_dz, const Eigen::Vector3d& subgoal_W,
@@ -72,6 +102,22 @@ Decision Select(const std::vector<Scored>& scored, double max_dz, const Eigen::V
   }
 
   if (best == nullptr) {
+    // Admissible but for the moving obstacles: the one that keeps farthest from them.
+    for (const Scored& s : scored) {
+      if (!s.clear_but_moving) continue;
+      if (best == nullptr || s.moving_clearance_m > best->moving_clearance_m ||
+          (s.moving_clearance_m == best->moving_clearance_m && PreferOnTie(s.v, best->v))) {
+        best = &s;
+      }
+    }
+    if (best != nullptr) {
+      decision.evading = true;
+      decision.command = best->v;
+      decision.dist_min_m = best->dist_min_m;
+      decision.predicted = best->predicted;
+      decision.moving_clearance_m = best->moving_clearance_m;
+      return decision;
+    }
     decision.emergency_brake = true;  // command: a stop (brake_to_stop)
     if (!p.brake_to_stop && !scored.empty()) {
       // The window's command nearest a stop: the candidates are a grid, so the component-wise
@@ -91,6 +137,7 @@ Decision Select(const std::vector<Scored>& scored, double max_dz, const Eigen::V
   decision.terms = best_terms;
   decision.dist_min_m = best->dist_min_m;
   decision.predicted = best->predicted;
+  decision.moving_clearance_m = best->moving_clearance_m;
   return decision;
 }
 
@@ -136,12 +183,13 @@ Dwa3dPlanner::Dwa3dPlanner(const Dwa3dParams& params) : params_(params) {
 
 Decision Dwa3dPlanner::Plan(const Pose& pose, const Twist& current,
                             const Eigen::Vector3d& subgoal_W, const OccupancyMap& map,
-                            Evaluation* evaluation, const RayHorizon* horizon) const {
+                            Evaluation* evaluation, const RayHorizon* horizon,
+                            const std::vector<MovingObstacle>* movers) const {
   if (params_.cast_backend == CastBackend::kDense) {
-    return PlanDense(pose, current, subgoal_W, map, evaluation, horizon);
+    return PlanDense(pose, current, subgoal_W, map, evaluation, horizon, movers);
   }
   return Plan(pose, current, subgoal_W, OctomapCast(map, params_.unknown_is_obstacle, horizon),
-              evaluation);
+              evaluation, movers);
 }
 
 std::vector<BeamRay> Dwa3dPlanner::BeamRays(const Pose& predicted, const Twist& v,
@@ -164,8 +212,10 @@ std::vector<BeamRay> Dwa3dPlanner::BeamRays(const Pose& predicted, const Twist& 
 
 Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
                                  const Eigen::Vector3d& subgoal_W, const OccupancyMap& map,
-                                 Evaluation* evaluation, const RayHorizon* horizon) const {
+                                 Evaluation* evaluation, const RayHorizon* horizon,
+                                 const std::vector<MovingObstacle>* movers) const {
   const Dwa3dParams& p = params_;
+  movers = Predicted(movers, p);
   Decision decision;
   if (evaluation) evaluation->candidates.clear();
   if (!InputsFinite(pose, current, subgoal_W)) {
@@ -235,25 +285,25 @@ Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
     }
     first = nearest;
     decision.rays_cast += n_rays;
-    s.dist_min_m = dist_min;
-    bool ok = Admissible(s.v, dist_min, p);
-    if (ok && p.swept_check) {
-      const SweepResult sweep = internal::Sweep(
-          pose, s.v, p,
-          [&](const Eigen::Vector3d& ro, const Eigen::Vector3d& d, double len) {
-            const BlockedGrid::Origin from = grid.origin(ro, clear_m - (ro - pose.p_W).norm());
-            return grid.CastRayBelow(from, d, Limited(horizon, ro, len),
-                                     std::numeric_limits<double>::infinity()) >= 0.0;
-          },
-          [&grid, &clear_cube](const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) {
-            return grid.AnyBlocked(lo_W, hi_W, clear_cube);
-          },
-          map.resolution());
-      decision.rays_cast += sweep.rays_cast;
-      ok = sweep.clear;
-    }
-    if (ok) max_dz = std::max(max_dz, std::abs(subgoal_W.z() - s.predicted.p_W.z()));
-    s.admissible = ok;
+    Judge(
+        pose, dist_min, movers, p,
+        [&] {
+          const SweepResult sweep = internal::Sweep(
+              pose, s.v, p,
+              [&](const Eigen::Vector3d& ro, const Eigen::Vector3d& d, double len) {
+                const BlockedGrid::Origin from = grid.origin(ro, clear_m - (ro - pose.p_W).norm());
+                return grid.CastRayBelow(from, d, Limited(horizon, ro, len),
+                                         std::numeric_limits<double>::infinity()) >= 0.0;
+              },
+              [&grid, &clear_cube](const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) {
+                return grid.AnyBlocked(lo_W, hi_W, clear_cube);
+              },
+              map.resolution());
+          decision.rays_cast += sweep.rays_cast;
+          return sweep.clear;
+        },
+        &s);
+    if (s.admissible) max_dz = std::max(max_dz, std::abs(subgoal_W.z() - s.predicted.p_W.z()));
   }
   decision.candidates = candidates.size();
   return Select(scored, max_dz, subgoal_W, p, evaluation, decision);
@@ -261,8 +311,10 @@ Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
 
 Decision Dwa3dPlanner::Plan(const Pose& pose, const Twist& current,
                             const Eigen::Vector3d& subgoal_W, const RayCastFn& cast,
-                            Evaluation* evaluation) const {
+                            Evaluation* evaluation,
+                            const std::vector<MovingObstacle>* movers) const {
   const Dwa3dParams& p = params_;
+  movers = Predicted(movers, p);
   Decision decision;
   if (evaluation) evaluation->candidates.clear();
   if (!InputsFinite(pose, current, subgoal_W)) {
@@ -279,14 +331,17 @@ Decision Dwa3dPlanner::Plan(const Pose& pose, const Twist& current,
     const Pose predicted = PredictPose(pose, v, p.prediction_dt_s);
     const BeamResult beam = CastBeam(predicted, v, p, cast);
     decision.rays_cast += beam.rays_cast;
-    bool ok = Admissible(v, beam.dist_min_m, p);
-    if (ok && p.swept_check) {
-      const SweepResult sweep = CastSweep(pose, v, p, cast);
-      decision.rays_cast += sweep.rays_cast;
-      ok = sweep.clear;
-    }
-    if (ok) max_dz = std::max(max_dz, std::abs(subgoal_W.z() - predicted.p_W.z()));
-    scored.push_back({v, predicted, beam.dist_min_m, ok});
+    Scored s{v, predicted, beam.dist_min_m, false};
+    Judge(
+        pose, beam.dist_min_m, movers, p,
+        [&] {
+          const SweepResult sweep = CastSweep(pose, v, p, cast);
+          decision.rays_cast += sweep.rays_cast;
+          return sweep.clear;
+        },
+        &s);
+    if (s.admissible) max_dz = std::max(max_dz, std::abs(subgoal_W.z() - predicted.p_W.z()));
+    scored.push_back(s);
   }
   decision.candidates = candidates.size();
   return Select(scored, max_dz, subgoal_W, p, evaluation, decision);

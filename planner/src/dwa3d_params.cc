@@ -43,6 +43,7 @@ void Dwa3dParams::SetAsPublished() {
   vs_nearest_edge = false;
   brake_to_stop = false;
   d_col_from_body = false;
+  predict_motion = false;
   window_horizon_s = prediction_dt_s;
 }
 

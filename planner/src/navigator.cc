@@ -60,6 +60,8 @@ const char* ToString(NavigatorState s) {
       return "emergency_brake";
     case NavigatorState::kSensorStale:
       return "sensor_stale";
+    case NavigatorState::kEvading:
+      return "evading";
   }
   return "?";
 }
@@ -85,6 +87,7 @@ Navigator::Navigator(const NavigatorParams& params, std::vector<Eigen::Vector3d>
     : params_(params),
       goals_(std::move(goals_W)),
       map_(CheckedMapParams(params)),
+      motion_(params.motion_memory_s, params.motion_window_s, params.motion_min_speed_mps),
       dwa_(params.dwa),
       global_(MakeGlobalPlanner(params.global)) {
   if (goals_.empty()) throw std::invalid_argument("the mission has no goal");
@@ -183,7 +186,9 @@ NavigatorOutput Navigator::Update(double t_s, const Eigen::Isometry3d& X_WB, con
   }
   if (cloud) {
     const auto t0 = Clock::now();
-    out.insert = map_.InsertScan(cloud->points_S, cloud->X_WS);
+    const bool track = params_.dwa.predict_motion;
+    out.insert = map_.InsertScan(cloud->points_S, cloud->X_WS, track ? &hit_in_free_ : nullptr);
+    if (track) motion_.Update(t_s, hit_in_free_, map_);
     out.times.map_insert_s = Seconds(t0);
     map_ready_ = map_ready_ || out.insert.inserted > 0;
     map_changed_ = true;
@@ -268,12 +273,14 @@ NavigatorOutput Navigator::Update(double t_s, const Eigen::Isometry3d& X_WB, con
   const RayHorizon horizon = ApproachHorizon();
   out.dwa = dwa_.Plan({p_W, YawOf(X_WB)}, velocity, out.subgoal_W, map_,
                       keep_evaluation_ ? &last_evaluation_.emplace() : nullptr,
-                      final_approach_ ? &horizon : nullptr);
+                      final_approach_ ? &horizon : nullptr, &motion_.obstacles());
   out.times.dwa_s = Seconds(t0);
   out.command = out.dwa.command;
   last_decision_ = out.dwa;
   if (out.dwa.emergency_brake) {
     out.state = NavigatorState::kEmergencyBrake;
+  } else if (out.dwa.evading) {
+    out.state = NavigatorState::kEvading;
   } else {
     out.state = out.replanned ? NavigatorState::kPlanning : NavigatorState::kTracking;
   }

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "dwa3d/map/octree_access.h"
 #include "map/block_grid.h"
@@ -237,8 +238,10 @@ bool OccupancyMap::KeyOf(const Eigen::Vector3d& p_W, octomap::OcTreeKey* key) co
 }
 
 InsertStats OccupancyMap::InsertScan(const std::vector<Eigen::Vector3f>& points_S,
-                                     const Eigen::Isometry3d& X_WS) {
+                                     const Eigen::Isometry3d& X_WS,
+                                     std::vector<octomap::OcTreeKey>* hit_in_free) {
   InsertStats stats;
+  if (hit_in_free) hit_in_free->clear();
   const Eigen::Vector3d origin_W = X_WS.translation();
   octomap::OcTreeKey origin_key;
   if (!X_WS.matrix().allFinite() || !KeyOf(origin_W, &origin_key)) {
@@ -280,8 +283,28 @@ InsertStats OccupancyMap::InsertScan(const std::vector<Eigen::Vector3f>& points_
                                  params_.max_range_m, params_.discretize, &mirror_->grid) > 0) {
       mirror_->tree_stale.store(true, std::memory_order_release);
     }
-  } else {
+    if (hit_in_free) *hit_in_free = mirror_->inserter.hit_in_free();
+  } else if (!hit_in_free) {
     tree_->insertPointCloud(cloud, o, params_.max_range_m, /*lazy_eval=*/false, params_.discretize);
+  } else {
+    // The scan's occupied voxels as insertPointCloud classifies them, read before it.
+    octomap::KeySet free_cells, occupied_cells;
+    if (params_.discretize) {
+      tree_->computeDiscreteUpdate(cloud, o, free_cells, occupied_cells, params_.max_range_m);
+    } else {
+      tree_->computeUpdate(cloud, o, free_cells, occupied_cells, params_.max_range_m);
+    }
+    for (const octomap::OcTreeKey& k : occupied_cells) {
+      const octomap::OcTreeNode* node = tree_->search(k);
+      if (node && node->getLogOdds() <= tree_->getClampingThresMinLog()) hit_in_free->push_back(k);
+    }
+    tree_->insertPointCloud(cloud, o, params_.max_range_m, /*lazy_eval=*/false, params_.discretize);
+  }
+  if (hit_in_free) {
+    std::sort(hit_in_free->begin(), hit_in_free->end(),
+              [](const octomap::OcTreeKey& a, const octomap::OcTreeKey& b) {
+                return std::tie(a[0], a[1], a[2]) < std::tie(b[0], b[1], b[2]);
+              });
   }
   return stats;
 }

@@ -129,6 +129,65 @@ bool Admissible(const Twist& v, double dist_min_m, const Dwa3dParams& p) {
   return std::hypot(v.vx_mps, v.vz_mps) <= std::sqrt(2.0 * d_col * a_max);
 }
 
+double MotionHorizon(const Dwa3dParams& p) {
+  return p.prediction_dt_s + p.r_search_m / p.v_max_x_mps;
+}
+
+namespace {
+
+// The least horizontal clearance between the body at q(s) and the moving obstacles at s, over
+// the steps s = T, 2T, ... up to MotionHorizon(p).
+template <class Position>
+double LeastClearance(const std::vector<MovingObstacle>& movers, const Dwa3dParams& p,
+                      Position&& q_at) {
+  double least = std::numeric_limits<double>::infinity();
+  if (movers.empty()) return least;
+  const auto steps = static_cast<int>(std::floor(MotionHorizon(p) / p.control_period_s + 1e-9));
+  for (int k = 1; k <= steps; ++k) {
+    const double s = k * p.control_period_s;
+    const Eigen::Vector3d q = q_at(s);
+    for (const MovingObstacle& o : movers) {
+      const Eigen::Vector3d c = o.p_W + s * o.v_W;
+      const double dz = s * o.v_W.z();
+      if (q.z() + 0.5 * p.h_drone_m < o.z_min_m + dz ||
+          q.z() - 0.5 * p.h_drone_m > o.z_max_m + dz) {
+        continue;
+      }
+      least = std::min(least, (q - c).head<2>().norm() - o.radius_m - p.r_drone_m);
+    }
+  }
+  return least;
+}
+
+}  // namespace
+
+double MovingClearance(const Pose& pose, const Twist& v, const std::vector<MovingObstacle>& movers,
+                       const Dwa3dParams& p) {
+  const Pose predicted = PredictPose(pose, v, p.prediction_dt_s);
+  const Eigen::Vector3d on(v.vx_mps * std::cos(predicted.yaw_rad),
+                           v.vx_mps * std::sin(predicted.yaw_rad), v.vz_mps);
+  return LeastClearance(movers, p, [&](double s) {
+    return s <= p.prediction_dt_s ? PredictPose(pose, v, s).p_W
+                                  : Eigen::Vector3d(predicted.p_W + (s - p.prediction_dt_s) * on);
+  });
+}
+
+double StoppingClearance(const Pose& pose, const Twist& v,
+                         const std::vector<MovingObstacle>& movers, const Dwa3dParams& p) {
+  const double T = p.control_period_s;
+  const Pose after = PredictPose(pose, v, T);
+  const Eigen::Vector3d u(v.vx_mps * std::cos(after.yaw_rad), v.vx_mps * std::sin(after.yaw_rad),
+                          v.vz_mps);
+  const double speed = u.norm();
+  const double a = std::min(p.a_max_x_mps2, p.a_max_z_mps2);
+  const double t_stop = speed / a;
+  return LeastClearance(movers, p, [&](double s) {
+    if (s <= T) return PredictPose(pose, v, s).p_W;
+    const double b = std::min(s - T, t_stop);  // braking at a along u, then at rest
+    return Eigen::Vector3d(after.p_W + (speed > 0.0 ? (b - 0.5 * a * b * b / speed) : 0.0) * u);
+  });
+}
+
 double VelocityTerm(const Twist& v, double head_psi, const Dwa3dParams& p) {
   const bool reward = p.k_z > p.k_psi || (p.k_psi > p.k_z && head_psi > 0.5);
   return reward ? v.vx_mps / p.v_max_x_mps : 0.0;

@@ -3,9 +3,10 @@
 # drone moves (as in moving_obstacle_continue.yaml, whose scene this is), over 20 seeds with the
 # LiDAR's range noise on. A demanding user's question: does the drone ever get hit?
 #   dwa3d-sim sweep scenarios/sweeps/crossing_obstacles.yaml --out runs/crossing -j 2
-# (240 runs, 7.5 min.) DWA-3D sees the obstacle only as it is mapped, with no velocity, and
-# cannot fly backwards: at 0.3 m/s every run is hit today. Results and what the drone does:
-# docs/decisions.md, "Crossing obstacles".
+# (240 runs, 4.5 min.) DWA-3D sees the obstacle only as it is mapped: at 78da8ce, without the
+# motion prediction (`--set dwa.predict_motion=false`), every run at 0.3 m/s was hit. With it, all
+# 240 fly without contact: 236 arrive, 4 (the box at 0.4 m/s) end stuck facing the arena's wall.
+# Results and what the drone does: docs/decisions.md, "Moving obstacles".
 name: crossing_obstacles
 description: A box or a cylinder crosses the path from either side at 0.3-0.5 m/s, 20 noisy seeds
 scenarios:

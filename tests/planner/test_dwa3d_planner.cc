@@ -307,5 +307,105 @@ TEST(Dwa3dPlanner, UnknownSpaceSwitch) {
   EXPECT_GT(open.command.vx_mps, 0.1);
 }
 
+// Moving obstacles (Dwa3dParams::predict_motion). A robot (0.3 m in radius) crossing from the
+// right at 0.3 m/s along x = 0.765 m: from 0.3 m/s the drone flies 0.03 m in a period and brakes
+// in 0.045 m, within reach of its path (0.3 + 0.4 m); from 0.25 m/s it stops 0.056 m on, clear.
+MovingObstacle CrossingRobot() {
+  MovingObstacle o;
+  o.p_W = {0.765, -1.0, 0.8};
+  o.v_W = {0.0, 0.3, 0.0};
+  o.radius_m = 0.3;
+  o.z_min_m = 0.0;
+  o.z_max_m = 1.6;
+  return o;
+}
+
+TEST(Dwa3dPlanner, AMovingObstacleCountsWhereItWillBe) {
+  const OccupancyMap map = OpenRoom();
+  const Dwa3dPlanner planner(Dwa3dParams{});
+  const std::vector<MovingObstacle> movers = {CrossingRobot()};
+  const Pose pose{{0, 0, 1}, 0.0};
+  const Twist current{0.3, 0, 0};
+  Evaluation eval;
+  const Decision d = planner.Plan(pose, current, {4, 0, 1}, map, &eval, nullptr, &movers);
+  EXPECT_FALSE(d.emergency_brake);
+  EXPECT_FALSE(d.evading);
+  EXPECT_LT(d.admissible, d.candidates);
+  // Every admissible command can still stop clear of the robot; the straight one at full speed
+  // cannot, and is not chosen.
+  for (const CandidateEvaluation& c : eval.candidates) {
+    if (c.admissible) {
+      EXPECT_GT(StoppingClearance(pose, c.v, movers, planner.params()), 0.0);
+    }
+  }
+  EXPECT_LE(StoppingClearance(pose, {0.3, 0, 0}, movers, planner.params()), 0.0);
+  EXPECT_FALSE(d.command.vx_mps == 0.3 && d.command.wz_radps == 0.0 && d.command.vz_mps == 0.0);
+  // Without prediction (as printed), or with no obstacle, the robot changes nothing.
+  const Decision none = planner.Plan(pose, current, {4, 0, 1}, map);
+  Dwa3dParams off;
+  off.predict_motion = false;
+  const Decision ignored =
+      Dwa3dPlanner(off).Plan(pose, current, {4, 0, 1}, map, nullptr, nullptr, &movers);
+  const std::vector<MovingObstacle> empty;
+  const Decision no_movers = planner.Plan(pose, current, {4, 0, 1}, map, nullptr, nullptr, &empty);
+  for (const Decision* x : {&ignored, &no_movers}) {
+    EXPECT_EQ(x->command.vx_mps, none.command.vx_mps);
+    EXPECT_EQ(x->command.vz_mps, none.command.vz_mps);
+    EXPECT_EQ(x->command.wz_radps, none.command.wz_radps);
+    EXPECT_EQ(x->score, none.score);
+    EXPECT_EQ(x->admissible, none.admissible);
+    EXPECT_EQ(x->moving_clearance_m, std::numeric_limits<double>::infinity());
+  }
+  EXPECT_EQ(none.admissible, none.candidates);
+}
+
+TEST(Dwa3dPlanner, MovingObstaclesGiveTheSameDecisionOnBothBackends) {
+  const OccupancyMap map = OpenRoom();
+  Dwa3dParams dense, reference;
+  reference.cast_backend = CastBackend::kOctomap;
+  const std::vector<MovingObstacle> movers = {CrossingRobot()};
+  for (const Twist& current : {Twist{0.3, 0, 0}, Twist{0.1, 0.1, 0.2}, Twist{0, 0, 0}}) {
+    Evaluation a, b;
+    const Pose pose{{0, 0, 1}, 0.0};
+    const Decision x =
+        Dwa3dPlanner(dense).Plan(pose, current, {4, 0, 1}, map, &a, nullptr, &movers);
+    const Decision y =
+        Dwa3dPlanner(reference).Plan(pose, current, {4, 0, 1}, map, &b, nullptr, &movers);
+    EXPECT_EQ(x.command.vx_mps, y.command.vx_mps);
+    EXPECT_EQ(x.command.wz_radps, y.command.wz_radps);
+    EXPECT_EQ(x.command.vz_mps, y.command.vz_mps);
+    EXPECT_EQ(x.admissible, y.admissible);
+    EXPECT_EQ(x.moving_clearance_m, y.moving_clearance_m);
+    ASSERT_EQ(a.candidates.size(), b.candidates.size());
+    for (std::size_t i = 0; i < a.candidates.size(); ++i) {
+      EXPECT_EQ(a.candidates[i].admissible, b.candidates[i].admissible);
+      EXPECT_EQ(a.candidates[i].g, b.candidates[i].g);
+    }
+  }
+}
+
+TEST(Dwa3dPlanner, WhenNoCommandCanStopClearItEvadesRatherThanBrakes) {
+  // The robot comes straight at the hovering drone from the right, 0.9 m away: stopping is hit,
+  // so the command that keeps farthest from it is flown instead of a stop.
+  const OccupancyMap map = OpenRoom();
+  const Dwa3dPlanner planner(Dwa3dParams{});
+  MovingObstacle o = CrossingRobot();
+  o.p_W = {0.0, -0.9, 0.8};
+  o.v_W = {0.0, 0.5, 0.0};
+  const std::vector<MovingObstacle> movers = {o};
+  const Pose pose{{0, 0, 1}, 0.0};
+  const Decision d = planner.Plan(pose, {0, 0, 0}, {4, 0, 1}, map, nullptr, nullptr, &movers);
+  EXPECT_EQ(d.admissible, 0u);
+  EXPECT_TRUE(d.evading);
+  EXPECT_FALSE(d.emergency_brake);
+  // The most clearance among the window's commands: the fastest forward one.
+  EXPECT_NEAR(d.command.vx_mps, 0.1, 1e-9);
+  double best = -std::numeric_limits<double>::infinity();
+  for (const Twist& v : CandidateVelocities({0, 0, 0}, planner.params())) {
+    best = std::max(best, MovingClearance(pose, v, movers, planner.params()));
+  }
+  EXPECT_EQ(d.moving_clearance_m, best);
+}
+
 }  // namespace
 }  // namespace dwa3d

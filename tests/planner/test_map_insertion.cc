@@ -120,6 +120,7 @@ TEST(MapInsertion, RandomScansGiveTheReferenceLogOddsBitForBit) {
   // (limit 0), or either, scan by scan (a limit some boxes pass).
   // On the bitmap, eight walks at a time in AVX-512 registers (where the CPU has them) or two.
   const std::size_t dense_limits[] = {std::size_t{1} << 27, 0, 40000};
+  std::size_t hits_in_free = 0;
   for (int trial = 0; trial < 24; ++trial) {
     const std::size_t dense_limit = dense_limits[trial % 3];
     const bool wide = (trial / 3) % 2 == 0;
@@ -147,10 +148,16 @@ TEST(MapInsertion, RandomScansGiveTheReferenceLogOddsBitForBit) {
     for (int scan = 0; scan < 16; ++scan) {
       const Eigen::Isometry3d X_WS = RandomPose(rng, spread);
       const auto pts = RandomScan(rng, X_WS, p.resolution_m, p.max_range_m);
-      const InsertStats a = m.fast.InsertScan(pts, X_WS);
-      const InsertStats b = m.ref.InsertScan(pts, X_WS);
+      // Every other scan also lists its returns from confidently free voxels (MotionTracker's
+      // input): the same list from both backends, and the same map as without it.
+      std::vector<octomap::OcTreeKey> in_free_fast, in_free_ref;
+      const bool listed = scan % 2 == 1;
+      const InsertStats a = m.fast.InsertScan(pts, X_WS, listed ? &in_free_fast : nullptr);
+      const InsertStats b = m.ref.InsertScan(pts, X_WS, listed ? &in_free_ref : nullptr);
       ASSERT_EQ(a.inserted, b.inserted);
       ASSERT_EQ(a.beyond_max_range, b.beyond_max_range);
+      ASSERT_EQ(in_free_fast, in_free_ref);
+      hits_in_free += in_free_fast.size();
       if (scan % 6 == 5) {  // edits between scans, and a sync in the middle of the run
         const Eigen::Vector3d c = X_WS.translation();
         EXPECT_EQ(m.fast.MarkFreeIfUnknown(c, 0.4, c.z() - 0.5, c.z() + 0.5),
@@ -183,6 +190,7 @@ TEST(MapInsertion, RandomScansGiveTheReferenceLogOddsBitForBit) {
       ASSERT_EQ(m.fast.occupancy(p_W), m.ref.occupancy(p_W));
     }
   }
+  EXPECT_GT(hits_in_free, 100u) << "scans from nearby origins return from free voxels";
 }
 
 // The scan's range check (TreeKeyInRange, which skips the key) against OctoMap's

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "dwa3d/map/motion_tracker.h"
 #include "dwa3d/map/occupancy_map.h"
 
 namespace dwa3d {
@@ -174,6 +175,50 @@ TEST(OccupancyMap, SaveAndLoadBtAndOt) {
   EXPECT_THROW(other.Load(dir / "missing.bt"), std::runtime_error);
   EXPECT_THROW(map.Save(dir / "map.txt"), std::runtime_error);
   std::filesystem::remove_all(dir);
+}
+
+// MotionTracker's contract on a synthetic map: validated parameters, nothing from non-finite
+// times, and a wall that appears in free space at 0.5 m/s (a box of voxels set occupied where
+// the map held them free, its back freed behind it) is reported with that velocity once its motion
+// spans half the window.
+TEST(MotionTracker, ParametersTimeAndASyntheticMover) {
+  EXPECT_THROW(MotionTracker(0.0, 1.0, 0.1), std::invalid_argument);
+  EXPECT_THROW(MotionTracker(2.0, std::nan(""), 0.1), std::invalid_argument);
+  OccupancyMap map;
+  for (double x = 0.05; x < 3.0; x += 0.1)
+    for (double y = -2.95; y < 3.0; y += 0.1)
+      for (double z = 0.05; z < 2.0; z += 0.1) map.SetFree({x, y, z});
+  MotionTracker tracker(2.0, 1.0, 0.1);
+  std::vector<octomap::OcTreeKey> hits;
+  tracker.Update(std::nan(""), hits, map);
+  EXPECT_TRUE(tracker.obstacles().empty());
+  for (int k = 0; k <= 20; ++k) {
+    const double t = 0.1 * k, y0 = -1.0 + 0.5 * t;
+    hits.clear();
+    // The box's leading face (0.3 m wide in x, 1 m tall) enters the free voxels ahead of it.
+    for (double x = 1.05; x < 1.35; x += 0.1)
+      for (double z = 0.55; z < 1.5; z += 0.1) {
+        octomap::OcTreeKey key;
+        ASSERT_TRUE(map.KeyOf({x, y0, z}, &key));
+        if (map.OccupancyAt(key) == Occupancy::kFree) {
+          hits.push_back(key);
+        }
+        map.SetOccupied({x, y0, z});
+        map.SetFree({x, y0 - 0.3, z});  // where its back was: seen through, free again
+      }
+    tracker.Update(t, hits, map);
+    if (t < 0.45) {
+      EXPECT_TRUE(tracker.obstacles().empty()) << t;
+    }
+  }
+  ASSERT_EQ(tracker.obstacles().size(), 1u);
+  const MovingObstacle& o = tracker.obstacles().front();
+  EXPECT_NEAR(o.v_W.y(), 0.5, 0.05);
+  EXPECT_NEAR(o.v_W.x(), 0.0, 0.02);
+  EXPECT_EQ(o.v_W.z(), 0.0);
+  EXPECT_NEAR(o.p_W.x(), 1.2, 0.06);
+  EXPECT_LE(o.z_min_m, 0.5 + 1e-9);
+  EXPECT_GE(o.z_max_m, 1.5 - 1e-9);
 }
 
 }  // namespace

@@ -342,5 +342,33 @@ TEST(WrapAngle, IntoMinusPiPi) {
   EXPECT_NEAR(WrapAngle(0.1), 0.1, 1e-15);
 }
 
+TEST(Terms, MovingAndStoppingClearance) {
+  const Dwa3dParams p;  // r_drone 0.4, h_drone 0.3, T 0.1 s, prediction 1 s, horizon 6 s
+  EXPECT_DOUBLE_EQ(MotionHorizon(p), 1.0 + 1.5 / 0.3);
+  const Pose pose{{0, 0, 1}, 0.0};
+  MovingObstacle o;
+  o.p_W = {3.0, 0.0, 1.0};
+  o.radius_m = 0.2;
+  o.z_min_m = 0.0;
+  o.z_max_m = 2.0;
+  const std::vector<MovingObstacle> movers = {o};
+  // At rest 3 m apart: 3 - 0.2 - 0.4 either way.
+  EXPECT_NEAR(MovingClearance(pose, {0, 0, 0}, movers, p), 2.4, 1e-12);
+  EXPECT_NEAR(StoppingClearance(pose, {0, 0, 0}, movers, p), 2.4, 1e-12);
+  // Flying at it at 0.3 m/s for the 6 s horizon ends 1.8 m on; stopping after one period (0.03 m,
+  // then 0.045 m of braking at 1 m/s^2) ends 0.075 m on.
+  EXPECT_NEAR(MovingClearance(pose, {0.3, 0, 0}, movers, p), 2.4 - 1.8, 1e-9);
+  EXPECT_NEAR(StoppingClearance(pose, {0.3, 0, 0}, movers, p), 2.4 - 0.03 - 0.045, 1e-9);
+  // Coming at the drone at 0.5 m/s, it reaches the hovering drone within the horizon.
+  std::vector<MovingObstacle> coming = movers;
+  coming[0].v_W = {-0.5, 0, 0};
+  EXPECT_LT(StoppingClearance(pose, {0, 0, 0}, coming, p), 0.0);
+  // Above the body, it never counts; no obstacle is +inf.
+  std::vector<MovingObstacle> above = coming;
+  above[0].z_min_m = 1.2;
+  EXPECT_EQ(StoppingClearance(pose, {0, 0, 0}, above, p), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(MovingClearance(pose, {0.3, 0, 0}, {}, p), std::numeric_limits<double>::infinity());
+}
+
 }  // namespace
 }  // namespace dwa3d

@@ -17,6 +17,7 @@
 
 #include "dwa3d/global/global_planner.h"
 #include "dwa3d/local/dwa3d.h"
+#include "dwa3d/map/motion_tracker.h"
 #include "dwa3d/map/occupancy_map.h"
 #include "dwa3d/types.h"
 #include "dwa3d/validation.h"
@@ -66,6 +67,12 @@ struct NavigatorParams {
   // as a frozen driver republishes its last buffer). 0.5 s: five frames missed at 10 Hz, about
   // 0.5 m flown blind at the presets' 1 m/s.
   double scan_timeout_s = 0.5;
+  // Not in the paper: the MotionTracker behind dwa.predict_motion (map/motion_tracker.h): how
+  // long a voxel something moved into counts, the window its clusters' motion is fitted over,
+  // and the slowest motion reported.
+  double motion_memory_s = 2.0;
+  double motion_window_s = 1.0;
+  double motion_min_speed_mps = 0.1;
 
   ValidationReport Validate() const;  // its members too, keys below "dwa.", "map.", "global."
 
@@ -125,6 +132,26 @@ struct NavigatorParams {
               .min = 0,
               .min_exclusive = true},
              &scan_timeout_s);
+    a->Visit({.name = "motion_memory_s",
+              .unit = "s",
+              .doc = "not in the paper (dwa.predict_motion): how long a voxel something moved "
+                     "into counts as moving",
+              .min = 0,
+              .min_exclusive = true},
+             &motion_memory_s);
+    a->Visit({.name = "motion_window_s",
+              .unit = "s",
+              .doc = "not in the paper (dwa.predict_motion): the window a moving cluster's "
+                     "velocity is fitted over",
+              .min = 0,
+              .min_exclusive = true},
+             &motion_window_s);
+    a->Visit({.name = "motion_min_speed_mps",
+              .unit = "m/s",
+              .doc = "not in the paper (dwa.predict_motion): the slowest motion tracked",
+              .min = 0,
+              .min_exclusive = true},
+             &motion_min_speed_mps);
   }
 };
 
@@ -142,6 +169,7 @@ enum class NavigatorState {
   kNoPath,          // the global planner found no path: hover, retry after replan_period_s
   kEmergencyBrake,  // DWA-3D found no admissible command
   kSensorStale,     // no fresh scan for scan_timeout_s, or a non-finite pose: hover
+  kEvading,         // no command can stop clear of a moving obstacle: the farthest from it
 };
 const char* ToString(NavigatorState s);
 
@@ -202,6 +230,8 @@ class Navigator {
   const std::vector<Eigen::Vector3d>& goals() const { return goals_; }
   bool MissionComplete() const { return goal_index_ >= goals_.size(); }
   const NavigatorParams& params() const { return params_; }
+  // The moving obstacles as of the last Update() (empty unless dwa.predict_motion).
+  const std::vector<MovingObstacle>& moving_obstacles() const { return motion_.obstacles(); }
 
   // The beam of the command chosen by the last Update(), cast again on the map as it is now
   // (rays that met something have hit_m >= 0); empty when that update chose no command (no
@@ -223,6 +253,8 @@ class Navigator {
   NavigatorParams params_;
   std::vector<Eigen::Vector3d> goals_;
   OccupancyMap map_;
+  MotionTracker motion_;
+  std::vector<octomap::OcTreeKey> hit_in_free_;  // of the last scan (scratch)
   Dwa3dPlanner dwa_;
   std::unique_ptr<GlobalPlanner> global_;
   GlobalPath path_;

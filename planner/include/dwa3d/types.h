@@ -37,6 +37,17 @@ struct RangeReading {
   double range_m = 0.0;
 };
 
+// A moving obstacle as tracked at some time t (MotionTracker), assumed to move on at constant
+// velocity: at t + s it is the vertical cylinder of radius_m around p_W + s v_W between z_min_m
+// and z_max_m.
+struct MovingObstacle {
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  // m/s
+  double radius_m = 0.0;
+  double z_min_m = 0.0;
+  double z_max_m = 0.0;
+};
+
 // Wraps an angle to [-pi, pi].
 double WrapAngle(double angle_rad);
 

@@ -431,6 +431,19 @@ inline bool UpdateVoxel(const TreeConstants& c, VoxelBlock* b, int row, int lx, 
 
 }  // namespace
 
+inline void ScanInserter::UpdateHit(const TreeConstants& c, VoxelBlock* b,
+                                    const octomap::OcTreeKey& k, BlockGrid* grid,
+                                    std::size_t* updated) {
+  const int row = RowOf(k), lx = LxOf(k);
+  const auto r = static_cast<std::size_t>(row);
+  const std::uint64_t bit = std::uint64_t{1} << lx;
+  if ((b->known[r] & b->at_min[r] & bit) != 0) hit_in_free_.push_back(k);
+  if (UpdateVoxel(c, b, row, lx, c.hit_log)) {
+    grid->ListDirty(b);
+    ++*updated;
+  }
+}
+
 WalkFrame::WalkFrame(const TreeConstants& c, const Point3f& o, const octomap::OcTreeKey& ko,
                      const int box_lo[3], const int box_shift[3])
     : origin(o), key_origin(ko), resolution(c.resolution) {
@@ -665,6 +678,7 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
     epoch_ = 1;
   }
   const std::uint32_t epoch = epoch_;
+  hit_in_free_.clear();
   auto block_for = [&](const octomap::OcTreeKey& k) {
     VoxelBlock* b = grid->FindOrCreate(k);
     if (b->mark_epoch != epoch) {
@@ -816,13 +830,7 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
       RayWalk(lane, [&](int kx, int ky, int kz) { visit_free(&lane, kx, ky, kz); });
     }
   }
-  for (const octomap::OcTreeKey& k : hits_) {
-    VoxelBlock* b = block_for(k);
-    if (UpdateVoxel(c, b, RowOf(k), LxOf(k), c.hit_log)) {
-      grid->ListDirty(b);
-      ++updated;
-    }
-  }
+  for (const octomap::OcTreeKey& k : hits_) UpdateHit(c, block_for(k), k, grid, &updated);
   return updated;
 }
 
@@ -1037,13 +1045,8 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
     }
     marked[m] = 0;
   }
-  for (const octomap::OcTreeKey& k : hits_) {
-    VoxelBlock* const block = box_block(k[0], k[1], k[2]);
-    if (UpdateVoxel(c, block, RowOf(k), LxOf(k), c.hit_log)) {
-      grid->ListDirty(block);
-      ++*updated;
-    }
-  }
+  for (const octomap::OcTreeKey& k : hits_)
+    UpdateHit(c, box_block(k[0], k[1], k[2]), k, grid, updated);
   return true;
 }
 

@@ -218,6 +218,9 @@ class ScanInserter {
   // point). Changed voxels are marked dirty in `grid`. Returns the number of voxels updated.
   std::size_t Insert(const TreeConstants& c, const std::vector<Point3f>& cloud,
                      const Point3f& origin, double maxrange, bool discretize, BlockGrid* grid);
+  // The voxels the last Insert() hit that were free at the lower clamp before it (seen empty
+  // with full confidence), in the order their hits were applied.
+  const std::vector<octomap::OcTreeKey>& hit_in_free() const { return hit_in_free_; }
 
   // The free walks run on a dense bitmap of the scan's bounding box (DenseWalks) when it holds at
   // most this many voxels, else on the blocks' seen bits. Both find the same free voxels and
@@ -228,6 +231,10 @@ class ScanInserter {
   bool wide_walks = true;
 
  private:
+  // The hit update of one of the scan's occupied voxels, listing it in hit_in_free_ when it was
+  // at the lower clamp (defined, and only used, in block_grid.cc).
+  inline void UpdateHit(const TreeConstants& c, VoxelBlock* b, const octomap::OcTreeKey& k,
+                        BlockGrid* grid, std::size_t* updated);
   bool DenseWalks(const TreeConstants& c, const Point3f& origin,
                   const octomap::OcTreeKey& key_origin, BlockGrid* grid, std::size_t* updated);
 
@@ -239,6 +246,7 @@ class ScanInserter {
   std::uint32_t end_gen_ = 0;
   std::vector<RayEnd> ray_ends_;          // where each ray's free walk ends
   std::vector<octomap::OcTreeKey> hits_;  // occupied voxels of this scan, each once
+  std::vector<octomap::OcTreeKey> hit_in_free_;
   std::uint32_t epoch_ = 0;
   std::vector<std::uint64_t> dense_seen_;    // DenseWalks' bitmap: all zero between scans
   std::vector<std::uint64_t> dense_marked_;  // a bit per word of it set since: zero between scans

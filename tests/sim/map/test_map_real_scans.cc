@@ -1,7 +1,7 @@
 // The fast map insertion against OctoMap's on real OS0-32 frames (Embree LiDAR emulator, the
 // scenario's noise and dust) in the wall arena and the tunnel: 50 scans each, a ray per return and
-// discretized, every voxel's log-odds compared bit for bit in the grid and in the synced tree, and
-// the readers.
+// discretized, every voxel's log-odds compared bit for bit in the grid and in the synced tree, the
+// readers, and each scan's returns from confidently free voxels (MotionTracker's input).
 #include <gtest/gtest.h>
 
 #include "dwa3d/map/octree_access.h"
@@ -20,11 +20,14 @@ void ExpectSameMaps(const testing::RealScans& scans, bool discretize) {
   OccupancyMap fast(p);
   p.insertion = MapInsertion::kOctomap;
   OccupancyMap ref(p);
-  std::size_t points = 0;
+  std::size_t points = 0, hits_in_free = 0;
   for (std::size_t i = 0; i < scans.X_WS.size(); ++i) {
-    const InsertStats a = fast.InsertScan(scans.points_S[i], scans.X_WS[i]);
-    const InsertStats b = ref.InsertScan(scans.points_S[i], scans.X_WS[i]);
+    std::vector<octomap::OcTreeKey> in_free_fast, in_free_ref;
+    const InsertStats a = fast.InsertScan(scans.points_S[i], scans.X_WS[i], &in_free_fast);
+    const InsertStats b = ref.InsertScan(scans.points_S[i], scans.X_WS[i], &in_free_ref);
     ASSERT_EQ(a.inserted, b.inserted);
+    ASSERT_EQ(in_free_fast, in_free_ref) << "scan " << i;
+    hits_in_free += in_free_fast.size();
     points += a.inserted;
     if (i == 24) {  // halfway: compare, and sync the fast tree once mid-run
       const auto ref_voxels = testing::Voxels(internal::SyncedTree(ref));
@@ -34,6 +37,7 @@ void ExpectSameMaps(const testing::RealScans& scans, bool discretize) {
     }
   }
   EXPECT_GT(points, 50u * 10000u) << "real frames have tens of thousands of returns";
+  EXPECT_GT(hits_in_free, 0u) << "range noise returns from voxels seen free";
   const auto ref_voxels = testing::Voxels(internal::SyncedTree(ref));
   EXPECT_GT(ref_voxels.size(), 50000u);
   ASSERT_TRUE(testing::GridMatchesTree(fast, ref, ref_voxels));

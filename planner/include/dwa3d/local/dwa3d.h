@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,11 @@ struct Decision {
   std::size_t candidates = 0;  // |V_s and V_d|
   std::size_t admissible = 0;  // |V_r|
   std::size_t rays_cast = 0;   // over all candidates
+  // Dwa3dParams::predict_motion: the chosen command's least clearance from the moving obstacles
+  // (+inf with none), and whether no command kept clear of them, so that the one keeping
+  // farthest from them was chosen (then score and terms are 0).
+  double moving_clearance_m = std::numeric_limits<double>::infinity();
+  bool evading = false;
 };
 
 // A limit on every ray's length (beam and sweep): a ray from origin o of length L is cast for
@@ -77,9 +83,11 @@ class Dwa3dPlanner {
   // params().cast_backend says; both backends give the same Decision and Evaluation, except
   // that with kDense the beam's rays may stop early at the running minimum (rays_cast still
   // counts every ray of every beam and sweep). Non-finite inputs yield an emergency brake.
+  // `movers`, when not null, are the moving obstacles at the pose's time (predict_motion).
   Decision Plan(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W,
                 const OccupancyMap& map, Evaluation* evaluation = nullptr,
-                const RayHorizon* horizon = nullptr) const;
+                const RayHorizon* horizon = nullptr,
+                const std::vector<MovingObstacle>* movers = nullptr) const;
 
   // BeamRays of (predicted, v) on the map, with params().cast_backend and the horizon: every
   // ray cast in full (for display).
@@ -88,14 +96,15 @@ class Dwa3dPlanner {
 
   // The same with any obstacle query (tests use analytic geometry); see RayCastFn.
   Decision Plan(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W,
-                const RayCastFn& cast, Evaluation* evaluation = nullptr) const;
+                const RayCastFn& cast, Evaluation* evaluation = nullptr,
+                const std::vector<MovingObstacle>* movers = nullptr) const;
 
   const Dwa3dParams& params() const { return params_; }
 
  private:
   Decision PlanDense(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W,
-                     const OccupancyMap& map, Evaluation* evaluation,
-                     const RayHorizon* horizon) const;
+                     const OccupancyMap& map, Evaluation* evaluation, const RayHorizon* horizon,
+                     const std::vector<MovingObstacle>* movers) const;
 
   Dwa3dParams params_;
 };

@@ -86,6 +86,14 @@ struct Dwa3dParams {
   // paper's "euclidean distance from the predicted drone position to its closest obstacle",
   // dist_min itself.
   bool d_col_from_body = true;
+  // Not in the paper: obstacles that move (the navigator's MotionTracker) count where they will
+  // be. A candidate is admissible only if the drone, flying it for one control period and then
+  // braking at a_max, stays clear of every moving obstacle moving on at its velocity over
+  // MotionHorizon() (StoppingClearance): V_a's "able to brake before the obstacle" for an
+  // obstacle that keeps moving. When no candidate is admissible but some are only for the moving
+  // obstacles, the one that keeps farthest from them flying on (MovingClearance) is flown
+  // (Decision::evading). The paper's DWA-3D sees obstacles only as mapped.
+  bool predict_motion = true;
 
   // Not in the paper: how rays are cast on an OccupancyMap (same results, different speed).
   CastBackend cast_backend = CastBackend::kDense;
@@ -94,8 +102,9 @@ struct Dwa3dParams {
   static Dwa3dParams Lateral();   // k_psi 0.2, k_z 0.8
   static Dwa3dParams Vertical();  // k_psi 0.8, k_z 0.2
   // DWA-3D as printed: every addition above off (swept_check, vs_nearest_edge, brake_to_stop,
-  // d_col_from_body) and the dynamic window over the paper's Delta t (window_horizon_s =
-  // prediction_dt_s). The navigator's own addition is NavigatorParams::goal_horizon.
+  // d_col_from_body, predict_motion) and the dynamic window over the paper's Delta t
+  // (window_horizon_s = prediction_dt_s). The navigator's own addition is
+  // NavigatorParams::goal_horizon.
   void SetAsPublished();
 
   // Every field once: its key, unit, range and meaning (param_info.h). Validate() checks the
@@ -325,6 +334,11 @@ struct Dwa3dParams {
               .doc = "not in the paper: V_a's d_col is dist_min - r_drone (false: dist_min, "
                      "from the predicted position, as printed)"},
              &d_col_from_body);
+    a->Visit({.name = "predict_motion",
+              .unit = "",
+              .doc = "not in the paper: a command must let the drone brake clear of the "
+                     "tracked moving obstacles as they move on (false: obstacles as mapped)"},
+             &predict_motion);
     a->Visit({.name = "cast_backend",
               .unit = "",
               .doc = "not in the paper: how rays are cast "

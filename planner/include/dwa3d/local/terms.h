@@ -91,6 +91,22 @@ double DistanceTerm(double dist_min_m, const Dwa3dParams& p);
 // a_max = min(a_max_x_mps2, a_max_z_mps2).
 bool Admissible(const Twist& v, double dist_min_m, const Dwa3dParams& p);
 
+// Not in the paper (Dwa3dParams::predict_motion): the least horizontal clearance between the
+// body (cylinder r_drone_m x h_drone_m) flying command v from `pose` and the moving obstacles,
+// each where it will be at the same time, over MotionHorizon(p) at steps of control_period_s
+// (from one step on). The body follows PredictPose up to prediction_dt_s, then flies straight
+// on along the predicted heading at v (the beam's line). Obstacles that do not overlap the body
+// vertically at a step do not count there. +inf when none counts; <= 0 means contact.
+double MovingClearance(const Pose& pose, const Twist& v, const std::vector<MovingObstacle>& movers,
+                       const Dwa3dParams& p);
+// The same for the body that flies v for one control period, then brakes to a stop along its
+// heading at min(a_max_x, a_max_z) and stays there: whether it can still stop clear of them.
+double StoppingClearance(const Pose& pose, const Twist& v,
+                         const std::vector<MovingObstacle>& movers, const Dwa3dParams& p);
+// prediction_dt_s + r_search_m / v_max_x_mps: the time to reach the predicted pose and fly the
+// beam's reach from it at full speed.
+double MotionHorizon(const Dwa3dParams& p);
+
 // Vel = v_x / v_max_x_mps if k_z > k_psi, or if k_psi > k_z and Head_psi > 0.5; otherwise 0.
 double VelocityTerm(const Twist& v, double head_psi, const Dwa3dParams& p);
 

@@ -186,8 +186,13 @@ class OccupancyMap {
   // Inserts one scan: free space along each ray from the sensor origin, endpoints occupied.
   // Non-finite points and points outside the tree's key range are dropped and counted. A
   // non-finite X_WS inserts nothing (every point is counted as dropped_nonfinite).
+  // hit_in_free, when not null, receives the voxels the scan marks occupied that were free at
+  // the lower clamp before it (seen empty with full confidence), sorted by x, y, z key: where
+  // something has moved into space seen empty (MotionTracker). Both insertion backends give the
+  // same list.
   InsertStats InsertScan(const std::vector<Eigen::Vector3f>& points_S,
-                         const Eigen::Isometry3d& X_WS);
+                         const Eigen::Isometry3d& X_WS,
+                         std::vector<octomap::OcTreeKey>* hit_in_free = nullptr);
 
   // Occupancy of the voxel containing p_W (unknown for non-finite or out-of-range points).
   Occupancy occupancy(const Eigen::Vector3d& p_W) const;
