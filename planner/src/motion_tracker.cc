@@ -38,12 +38,6 @@ MotionTracker::MotionTracker(double memory_s, double window_s, double min_speed_
   }
 }
 
-void MotionTracker::Clear() {
-  live_.clear();
-  tracks_.clear();
-  obstacles_.clear();
-}
-
 std::vector<MotionTracker::Cluster> MotionTracker::Clusters(const OccupancyMap& map) const {
   // live_ is sorted by x key: a sweep along x finds every pair within the link distance.
   std::vector<octomap::OcTreeKey> keys;
@@ -143,9 +137,8 @@ void MotionTracker::Update(double t_s, const std::vector<octomap::OcTreeKey>& hi
   // The new voxels come in key order (InsertScan's): one merge keeps live_ sorted.
   std::inplace_merge(live_.begin(), live_.begin() + static_cast<std::ptrdiff_t>(kept), live_.end(),
                      [](const Live& a, const Live& b) { return KeyLess(a.key, b.key); });
-  // A surface's own flicker (range noise, a new view of it) lies against it: a horizontal
-  // neighbour (of the six) occupied and not moved into. Decided once, when the voxel first reads
-  // occupied.
+  // A surface's own flicker (range noise, a new view of it) lies against it: a face neighbour
+  // occupied and not moved into. Decided once, when the voxel first reads occupied.
   for (Live& l : live_) {
     if (!l.confirmed || l.checked) continue;
     l.checked = true;

@@ -61,9 +61,6 @@ class MotionTracker {
               const OccupancyMap& map);
   // The moving obstacles at the last update's time.
   const std::vector<MovingObstacle>& obstacles() const { return obstacles_; }
-  // How many moved-in voxels are kept (for reporting).
-  std::size_t voxels() const { return live_.size(); }
-  void Clear();
 
  private:
   struct Live {
