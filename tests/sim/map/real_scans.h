@@ -1,16 +1,19 @@
 // Real OS0-32 frames for the map tests and benchmarks: the scenario's world (world builder ->
 // MuJoCo -> Embree), its LiDAR configuration (noise, dust) and seed, and sensor poses along a
-// path through the arena (start, the scenario's goals; `via_W` inserted after the start).
+// path through the arena (start, the scenario's goals; `via_W` inserted after the start); and a
+// world whose moving obstacle the test drives (MoverWorld).
 #pragma once
 
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "dwa3d/map/occupancy_map.h"
 #include "dwa3d/sim/mujoco_handle.h"
+#include "dwa3d/sim/run/mover.h"
 #include "dwa3d/sim/sensors/embree_scene.h"
 #include "dwa3d/sim/sensors/lidar.h"
 #include "dwa3d/sim/world/scenario.h"
@@ -84,5 +87,44 @@ inline RealScans WallArenaScans(const std::filesystem::path& source_dir, int cou
 inline RealScans TunnelScans(const std::filesystem::path& source_dir, int count) {
   return MakeRealScans(source_dir, "tunnel", count);
 }
+
+// A scenario's world whose one moving obstacle is driven by hand (the ghost and tracker tests):
+// its MuJoCo model, Embree scene, LiDAR (configuration, noise and seed) and the obstacle's script.
+struct MoverWorld {
+  explicit MoverWorld(const sim::world::Scenario& scenario, const std::filesystem::path& vehicle)
+      : config(sim::world::ToSimulationConfig(scenario, "world.xml")),
+        model(sim::LoadModelString(sim::world::BuildWorldMjcf(scenario, vehicle))),
+        data(sim::MakeData(*model)),
+        mocap(model->body_mocapid[mj_name2id(model.get(), mjOBJ_BODY,
+                                             config.movers.front().body.c_str())]),
+        scene(*model, SceneConfigOf(config)),
+        lidar(config.lidar, config.seed),
+        mover(scenario.world.moving_obstacles.front().script) {}
+
+  // The obstacle moved to where its script has it at t_s, then a frame from `motion`. c_W: the
+  // obstacle's centre.
+  std::optional<sim::sensors::LidarFrame> Scan(double t_s, const sim::sensors::SensorMotion& motion,
+                                               Eigen::Vector3d* c_W) {
+    *c_W = mover.Advance(t_s, motion.X_WS.translation(), 0.0, {0, 0, 0});
+    for (int i = 0; i < 3; ++i) data->mocap_pos[3 * mocap + i] = (*c_W)[i];
+    mj_kinematics(model.get(), data.get());
+    scene.Update(*data);
+    return lidar.Scan(scene, motion, t_s);
+  }
+
+  static sim::sensors::SceneConfig SceneConfigOf(const sim::run::SimulationConfig& c) {
+    sim::sensors::SceneConfig scene_config;
+    scene_config.excluded_root_body = c.vehicle_body;
+    return scene_config;
+  }
+
+  const sim::run::SimulationConfig config;
+  sim::ModelPtr model;
+  sim::DataPtr data;
+  const int mocap;
+  sim::sensors::EmbreeScene scene;
+  const sim::sensors::LidarEmulator lidar;
+  sim::run::Mover mover;
+};
 
 }  // namespace dwa3d::testing

@@ -52,18 +52,8 @@ GhostStats MeasureGhosts(const std::string& scenario_name, double speed_mps,
   o.script.start = sim::run::MoverStart::kAtTime;
   o.script.start_time_s = 1.0;  // let the map see the obstacle at rest first
   o.script.stop = sim::run::MoverStop::kOnArrival;
-  const std::string mjcf =
-      sim::world::BuildWorldMjcf(scenario, DWA3D_SOURCE_DIR "/models/hexarotor_f550.xml");
-  const sim::run::SimulationConfig config = sim::world::ToSimulationConfig(scenario, "world.xml");
-  sim::ModelPtr model = sim::LoadModelString(mjcf);
-  sim::DataPtr data = sim::MakeData(*model);
-  const int body = mj_name2id(model.get(), mjOBJ_BODY, config.movers.front().body.c_str());
-  const int mocap = model->body_mocapid[body];
-  sim::sensors::SceneConfig scene_config;
-  scene_config.excluded_root_body = config.vehicle_body;
-  sim::sensors::EmbreeScene scene(*model, scene_config);
-  const sim::sensors::LidarEmulator lidar(config.lidar, config.seed);
-  sim::run::Mover mover(o.script);
+  testing::MoverWorld world(scenario, DWA3D_SOURCE_DIR "/models/hexarotor_f550.xml");
+  const sim::run::SimulationConfig& config = world.config;
   OccupancyMapParams map_params = config.navigator.map;
   map_params.discretize = discretize;
   OccupancyMap map(map_params);
@@ -93,11 +83,8 @@ GhostStats MeasureGhosts(const std::string& scenario_name, double speed_mps,
   octomap::KeyRay ray;
   for (int k = 0; k < scans; ++k) {
     const double t_s = k * scan_period_s;
-    const Eigen::Vector3d c_W = mover.Advance(t_s, motion.X_WS.translation(), 0.0, {0, 0, 0});
-    for (int i = 0; i < 3; ++i) data->mocap_pos[3 * mocap + i] = c_W[i];
-    mj_kinematics(model.get(), data.get());
-    scene.Update(*data);
-    const auto frame = lidar.Scan(scene, motion, t_s);
+    Eigen::Vector3d c_W;
+    const auto frame = world.Scan(t_s, motion, &c_W);
     EXPECT_TRUE(frame.has_value());
     if (!frame) continue;
     std::vector<Eigen::Vector3f> points_S;

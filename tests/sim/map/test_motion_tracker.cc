@@ -46,18 +46,8 @@ TrackStats Track(const Setup& setup) {
   o.script.start_time_s = 1.0;
   o.script.stop = sim::run::MoverStop::kOnArrival;
   if (!setup.obstacle) o.script.waypoints_W = {{2.8, 2.8, 0.8}, {2.8, 2.8 + 1e-3, 0.8}};
-  const std::string mjcf =
-      sim::world::BuildWorldMjcf(scenario, DWA3D_SOURCE_DIR "/models/hexarotor_f550.xml");
-  const sim::run::SimulationConfig config = sim::world::ToSimulationConfig(scenario, "world.xml");
-  sim::ModelPtr model = sim::LoadModelString(mjcf);
-  sim::DataPtr data = sim::MakeData(*model);
-  const int body = mj_name2id(model.get(), mjOBJ_BODY, config.movers.front().body.c_str());
-  const int mocap = model->body_mocapid[body];
-  sim::sensors::SceneConfig scene_config;
-  scene_config.excluded_root_body = config.vehicle_body;
-  sim::sensors::EmbreeScene scene(*model, scene_config);
-  const sim::sensors::LidarEmulator lidar(config.lidar, config.seed);
-  sim::run::Mover mover(o.script);
+  testing::MoverWorld world(scenario, DWA3D_SOURCE_DIR "/models/hexarotor_f550.xml");
+  const sim::run::SimulationConfig& config = world.config;
   OccupancyMap map(config.navigator.map);
   const NavigatorParams& nav = config.navigator;
   MotionTracker tracker(nav.motion_memory_s, nav.motion_window_s, nav.motion_min_speed_mps);
@@ -73,11 +63,8 @@ TrackStats Track(const Setup& setup) {
     motion.X_WS.translation() =
         config.start_p_W + Eigen::Vector3d(setup.sensor_speed_mps * t_s, 0, 0.113);
     motion.v_W = Eigen::Vector3d(setup.sensor_speed_mps, 0, 0);
-    const Eigen::Vector3d c_W = mover.Advance(t_s, motion.X_WS.translation(), 0.0, {0, 0, 0});
-    for (int i = 0; i < 3; ++i) data->mocap_pos[3 * mocap + i] = c_W[i];
-    mj_kinematics(model.get(), data.get());
-    scene.Update(*data);
-    const auto frame = lidar.Scan(scene, motion, t_s);
+    Eigen::Vector3d c_W;
+    const auto frame = world.Scan(t_s, motion, &c_W);
     if (!frame) continue;
     std::vector<Eigen::Vector3f> points_S;
     for (const auto& p : frame->points) points_S.push_back(p.p_S);
