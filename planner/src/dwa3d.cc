@@ -43,8 +43,8 @@ struct Scored {
   Pose predicted;
   double dist_min_m;
   bool admissible;
-  // Dwa3dParams::predict_motion: the least clearance from the moving obstacles, and whether the
-  // candidate is admissible but for them.
+  // Dwa3dParams::predict_motion: whether the candidate is admissible but for the moving
+  // obstacles, and then its least clearance from them flying on (the escape's measure).
   double moving_clearance_m = std::numeric_limits<double>::infinity();
   bool clear_but_moving = false;
 };
@@ -69,15 +69,17 @@ void Judge(const Pose& pose, double beam_dist_m, const std::vector<MovingObstacl
   bool can_stop = true;
   if (clear && movers) {
     can_stop = StoppingClearance(pose, s->v, *movers, p) > 0.0;
-    s->moving_clearance_m = MovingClearance(pose, s->v, *movers, p);
+    if (!can_stop) s->moving_clearance_m = MovingClearance(pose, s->v, *movers, p);
   }
   s->admissible = clear && can_stop;
   s->clear_but_moving = clear && !can_stop;
 }
 
 // Pass 2: objective and selection. max_dz: the admissible set's max |z_g - z'| (for Head_z).
+// movers (may be null): for the chosen command's clearance from them.
 Decision Select(const std::vector<Scored>& scored, double max_dz, const Eigen::Vector3d& subgoal_W,
-                const Dwa3dParams& p, Evaluation* evaluation, Decision decision) {
+                const Pose& pose, const std::vector<MovingObstacle>* movers, const Dwa3dParams& p,
+                Evaluation* evaluation, Decision decision) {
   const Scored* best = nullptr;
   Terms best_terms;
   double best_g = 0.0;
@@ -137,7 +139,7 @@ Decision Select(const std::vector<Scored>& scored, double max_dz, const Eigen::V
   decision.terms = best_terms;
   decision.dist_min_m = best->dist_min_m;
   decision.predicted = best->predicted;
-  decision.moving_clearance_m = best->moving_clearance_m;
+  if (movers) decision.moving_clearance_m = MovingClearance(pose, best->v, *movers, p);
   return decision;
 }
 
@@ -306,7 +308,7 @@ Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
     if (s.admissible) max_dz = std::max(max_dz, std::abs(subgoal_W.z() - s.predicted.p_W.z()));
   }
   decision.candidates = candidates.size();
-  return Select(scored, max_dz, subgoal_W, p, evaluation, decision);
+  return Select(scored, max_dz, subgoal_W, pose, movers, p, evaluation, decision);
 }
 
 Decision Dwa3dPlanner::Plan(const Pose& pose, const Twist& current,
@@ -344,7 +346,7 @@ Decision Dwa3dPlanner::Plan(const Pose& pose, const Twist& current,
     scored.push_back(s);
   }
   decision.candidates = candidates.size();
-  return Select(scored, max_dz, subgoal_W, p, evaluation, decision);
+  return Select(scored, max_dz, subgoal_W, pose, movers, p, evaluation, decision);
 }
 
 }  // namespace dwa3d

@@ -17,6 +17,8 @@ bool KeyLess(const octomap::OcTreeKey& a, const octomap::OcTreeKey& b) {
   return std::tie(a[0], a[1], a[2]) < std::tie(b[0], b[1], b[2]);  // InsertScan's order
 }
 
+bool LiveLess(const auto& a, const auto& b) { return KeyLess(a.key, b.key); }
+
 int Root(std::vector<int>& parent, int i) {
   while (parent[static_cast<std::size_t>(i)] != i) {
     int& p = parent[static_cast<std::size_t>(i)];
@@ -94,6 +96,10 @@ std::vector<MotionTracker::Cluster> MotionTracker::Clusters(const OccupancyMap& 
   return out;
 }
 
+bool MotionTracker::MovedInto(const octomap::OcTreeKey& key) const {
+  return std::binary_search(live_.begin(), live_.end(), Live{key, 0.0}, LiveLess<Live, Live>);
+}
+
 bool MotionTracker::SlidesAlongStatic(const Cluster& c, const Eigen::Vector3d& v_W,
                                       const OccupancyMap& map) const {
   const Eigen::Vector3d back = -window_s_ * v_W;
@@ -101,10 +107,7 @@ bool MotionTracker::SlidesAlongStatic(const Cluster& c, const Eigen::Vector3d& v
   for (const octomap::OcTreeKey& k : c.keys) {
     octomap::OcTreeKey b;
     if (!map.KeyOf(map.CenterOf(k) + back, &b)) continue;
-    const bool moved_into =
-        std::binary_search(live_.begin(), live_.end(), Live{b, 0.0},
-                           [](const Live& x, const Live& y) { return KeyLess(x.key, y.key); });
-    if (!moved_into && map.OccupancyAt(b) == Occupancy::kOccupied) ++static_behind;
+    if (!MovedInto(b) && map.OccupancyAt(b) == Occupancy::kOccupied) ++static_behind;
   }
   return static_behind > kMaxStaticBehind * static_cast<double>(c.keys.size());
 }
@@ -136,7 +139,7 @@ void MotionTracker::Update(double t_s, const std::vector<octomap::OcTreeKey>& hi
   }
   // The new voxels come in key order (InsertScan's): one merge keeps live_ sorted.
   std::inplace_merge(live_.begin(), live_.begin() + static_cast<std::ptrdiff_t>(kept), live_.end(),
-                     [](const Live& a, const Live& b) { return KeyLess(a.key, b.key); });
+                     LiveLess<Live, Live>);
   // A surface's own flicker (range noise, a new view of it) lies against it: a face neighbour
   // occupied and not moved into. Decided once, when the voxel first reads occupied.
   for (Live& l : live_) {
@@ -146,10 +149,7 @@ void MotionTracker::Update(double t_s, const std::vector<octomap::OcTreeKey>& hi
     for (const auto& d : kD) {
       octomap::OcTreeKey n = l.key;
       for (int i = 0; i < 3; ++i) n[i] = static_cast<octomap::key_type>(n[i] + d[i]);
-      const bool moved_into =
-          std::binary_search(live_.begin(), live_.end(), Live{n, 0.0},
-                             [](const Live& x, const Live& y) { return KeyLess(x.key, y.key); });
-      if (!moved_into && map.OccupancyAt(n) == Occupancy::kOccupied) {
+      if (!MovedInto(n) && map.OccupancyAt(n) == Occupancy::kOccupied) {
         l.against_static = true;
         break;
       }

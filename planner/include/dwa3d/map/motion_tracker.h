@@ -91,6 +91,7 @@ class MotionTracker {
                          const OccupancyMap& map) const;
 
   std::vector<Cluster> Clusters(const OccupancyMap& map) const;
+  bool MovedInto(const octomap::OcTreeKey& key) const;  // in live_ (sorted)
 
   double memory_s_, window_s_, min_speed_mps_;
   std::vector<Live> live_;
