@@ -189,6 +189,28 @@ TEST_F(WorldBuilder, ClearanceContactsFit) {
   EXPECT_TRUE(TakeMujocoWarnings().empty());
 }
 
+// The constraint rows (njmax, 400: MuJoCo 2.2 allocates njmax^2 doubles in every mjData) hold
+// far more than a first touch needs: the drone level with its body's origin 5 cm below the floor,
+// every low geom in contact, and the drone cut through by the wall.
+TEST_F(WorldBuilder, ConstraintRowsHoldTheDroneSunkIntoTheFloor) {
+  const Scenario s = ParseScenario(kAllKinds, "all.yaml", dir_);
+  Compiled c = Compile(s, dir_);
+  mjModel& m = *c.model;
+  const int drone = mj_name2id(&m, mjOBJ_BODY, "hexarotor");
+  const int q = m.jnt_qposadr[m.body_jntadr[drone]];
+  EXPECT_EQ(m.njmax, 400);
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(-4, 0, -0.05), Eigen::Vector3d(4, 0, 0.5)}) {
+    mj_resetData(&m, c.data.get());
+    for (int i = 0; i < 3; ++i) c.data->qpos[q + i] = p[i];
+    TakeMujocoWarnings();
+    mj_forward(&m, c.data.get());
+    EXPECT_GT(c.data->ncon, 30) << p.transpose();
+    EXPECT_LE(c.data->nefc, m.njmax) << p.transpose();
+    EXPECT_TRUE(ActiveWarnings(*c.data).empty()) << p.transpose();
+    EXPECT_TRUE(TakeMujocoWarnings().empty()) << p.transpose();
+  }
+}
+
 // Large worlds compile and step: MuJoCo's stack grows with the obstacle bodies squared (its
 // broadphase takes a slot per body pair), so 10^4 boxes, and the most geoms and bodies a world
 // may have, run instead of overflowing it. One geom past the limit is refused.
