@@ -505,7 +505,13 @@ TEST(GridNearestNeighbors, AnswersAreGnatsOnRandomSets) {
       const double kind = u01(rng);
       if (kind < 0.4) p.z() = plane_z;
       if (kind > 0.95) p += (u01(rng) - 0.5) * 4.0 * size;  // some outside the bounds
-      if (kind > 0.8 && kind <= 0.95 && !items.empty()) {   // near an earlier point
+      if (kind > 0.75 && kind <= 0.8 && !items.empty()) {   // on an earlier point: equal distances
+        const double* q = items[static_cast<std::size_t>(u01(rng) * items.size())]
+                              .state->as<ob::RealVectorStateSpace::StateType>()
+                              ->values;
+        p = Eigen::Vector3d(q[0], q[1], q[2]);
+      }
+      if (kind > 0.8 && kind <= 0.95 && !items.empty()) {  // near an earlier point
         const double* q = items[static_cast<std::size_t>(u01(rng) * items.size())]
                               .state->as<ob::RealVectorStateSpace::StateType>()
                               ->values;

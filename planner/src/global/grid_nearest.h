@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -223,9 +224,53 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     near_.resize(k);
   }
   void Sorted(std::vector<T>& nbh) const {
-    std::sort(near_.begin(), near_.end());
+    SortNear();
     nbh.reserve(near_.size());
     for (const auto& [d, index] : near_) nbh.push_back(points_[index].data);
+  }
+  // Sorts near_ as std::sort would, by (distance, index). RRT*'s k (hundreds) makes the
+  // comparisons' mispredictions most of a query: above kRadixMin entries, a stable radix sort on
+  // the distances' bits (which order as the distances do, for distances >= 0), skipping the bytes
+  // that every entry shares, then each run of equal distances by index.
+  void SortNear() const {
+    const std::size_t n = near_.size();
+    if (n < kRadixMin) {
+      std::sort(near_.begin(), near_.end());
+      return;
+    }
+    std::array<std::array<std::uint32_t, 256>, 8> count{};
+    for (const auto& [d, index] : near_) {
+      const std::uint64_t key = std::bit_cast<std::uint64_t>(d);
+      if (!(d >= 0.0)) {  // NaN or negative (never from Distance): the comparison sort's order
+        std::sort(near_.begin(), near_.end());
+        return;
+      }
+      for (int b = 0; b < 8; ++b) ++count[b][(key >> (8 * b)) & 0xFF];
+    }
+    radix_.resize(n);
+    std::vector<std::pair<double, int>>* from = &near_;
+    std::vector<std::pair<double, int>>* to = &radix_;
+    for (int b = 0; b < 8; ++b) {
+      std::array<std::uint32_t, 256>& c = count[b];
+      const auto first = std::bit_cast<std::uint64_t>(near_.front().first);
+      if (c[(first >> (8 * b)) & 0xFF] == n) continue;  // every key has this byte
+      std::uint32_t sum = 0;
+      for (std::uint32_t& v : c) sum += std::exchange(v, sum);
+      for (const auto& e : *from) {
+        (*to)[c[(std::bit_cast<std::uint64_t>(e.first) >> (8 * b)) & 0xFF]++] = e;
+      }
+      std::swap(from, to);
+    }
+    if (from != &near_) near_.swap(radix_);
+    for (std::size_t i = 0; i + 1 < n;) {
+      std::size_t j = i + 1;
+      while (j < n && near_[j].first == near_[i].first) ++j;
+      if (j - i > 1) {
+        std::sort(near_.begin() + static_cast<std::ptrdiff_t>(i),
+                  near_.begin() + static_cast<std::ptrdiff_t>(j));
+      }
+      i = j;
+    }
   }
   Eigen::Vector3d lo_, extent_;
   std::array<int, 3> dims_{1, 1, 1};
@@ -233,7 +278,9 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
   std::size_t capacity_ = 0;
   std::vector<Point> points_;
   std::vector<int> head_;  // the last point added to each bucket, or -1
+  static constexpr std::size_t kRadixMin = 64;
   mutable std::vector<std::pair<double, int>> near_;
+  mutable std::vector<std::pair<double, int>> radix_;  // SortNear's scratch
 };
 
 }  // namespace dwa3d::internal
