@@ -488,7 +488,28 @@ TEST(GridNearestNeighbors, AnswersAreGnatsOnRandomSets) {
     states.push_back(s);
     return Item{s};
   };
-  long compared = 0;
+  // GNAT orders equal distances (points on earlier points) by where its tree stores them,
+  // the grid by insertion: the same distances in the same order, and the same neighbours
+  // but for the order within a tie and, where k cuts a tie (`cut`), which of it are kept.
+  auto same = [&](Item query, const std::vector<Item*>& x, const std::vector<Item*>& y, bool cut) {
+    if (x.size() != y.size()) return false;
+    for (std::size_t i = 0; i < x.size();) {
+      const double di = dist(&query, x[i]);
+      std::size_t j = i;
+      std::vector<Item*> tx, ty;
+      for (; j < x.size() && dist(&query, x[j]) == di; ++j) {
+        if (dist(&query, y[j]) != di) return false;
+        tx.push_back(x[j]);
+        ty.push_back(y[j]);
+      }
+      std::sort(tx.begin(), tx.end());
+      std::sort(ty.begin(), ty.end());
+      if (tx != ty && !(cut && j == x.size())) return false;
+      i = j;
+    }
+    return true;
+  };
+  long compared = 0, ties = 0;
   for (int trial = 0; trial < 60; ++trial) {
     const Eigen::Vector3d lo(-10 * u01(rng), -5 * u01(rng), -u01(rng));
     const Eigen::Vector3d size(0.5 + 20 * u01(rng), 0.5 + 10 * u01(rng), 0.2 + 4 * u01(rng));
@@ -535,12 +556,15 @@ TEST(GridNearestNeighbors, AnswersAreGnatsOnRandomSets) {
         const std::size_t k = 1 + static_cast<std::size_t>(u01(rng) * (q == 2 ? i + 3 : 40));
         grid.nearestK(&query, k, a);
         gnat.nearestK(&query, k, b);
-        ASSERT_EQ(a, b) << "trial " << trial << " size " << i + 1 << " k " << k;
-        ASSERT_EQ(grid.nearest(&query), gnat.nearest(&query)) << "trial " << trial;
+        ASSERT_TRUE(same(query, a, b, true))
+            << "trial " << trial << " size " << i + 1 << " k " << k;
+        ties += a != b;
+        ASSERT_EQ(dist(&query, grid.nearest(&query)), dist(&query, gnat.nearest(&query)))
+            << "trial " << trial;
         const double r = u01(rng) * 0.3 * size.norm();
         grid.nearestR(&query, r, a);
         gnat.nearestR(&query, r, b);
-        ASSERT_EQ(a, b) << "trial " << trial << " radius " << r;
+        ASSERT_TRUE(same(query, a, b, false)) << "trial " << trial << " radius " << r;
         ++compared;
       }
     }
@@ -553,7 +577,7 @@ TEST(GridNearestNeighbors, AnswersAreGnatsOnRandomSets) {
     Item query = make(in_bounds());
     grid.nearestK(&query, 10, a);
     gnat.nearestK(&query, 10, b);
-    ASSERT_EQ(a, b) << "trial " << trial << " after removals";
+    ASSERT_TRUE(same(query, a, b, true)) << "trial " << trial << " after removals";
     grid.list(a);
     gnat.list(b);
     std::sort(a.begin(), a.end());
@@ -561,7 +585,33 @@ TEST(GridNearestNeighbors, AnswersAreGnatsOnRandomSets) {
     EXPECT_EQ(a, b);
   }
   EXPECT_GT(compared, 10000);
+  EXPECT_GT(ties, 0);  // the order within a tie was exercised
   for (ob::State* s : states) space->freeState(s);
+}
+
+// The neighbours' sort is std::sort's, ties (equal distances) by index, on random lists of
+// every size around the radix sort's threshold, with many equal distances and bytes in common.
+TEST(GridNearestNeighbors, SortByDistanceIsStdSort) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::vector<std::pair<double, int>> v, expected, scratch;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int n = trial < 200 ? trial : static_cast<int>(u01(rng) * 3000);
+    const int distinct = 1 + static_cast<int>(u01(rng) * n);  // few: many ties
+    const double scale = std::pow(10.0, 4.0 * u01(rng) - 2.0);
+    std::vector<double> values;
+    for (int i = 0; i < distinct; ++i) values.push_back(scale * u01(rng));
+    v.clear();
+    for (int i = 0; i < n; ++i) {
+      const double d = values[static_cast<std::size_t>(u01(rng) * distinct)];
+      v.emplace_back(trial % 5 == 0 ? std::sqrt(d) : d, static_cast<int>(u01(rng) * 4 * n));
+    }
+    if (trial % 7 == 0 && n > 0) v[0].first = 0.0;
+    expected = v;
+    std::sort(expected.begin(), expected.end());
+    internal::SortByDistance(&v, &scratch);
+    ASSERT_EQ(v, expected) << "trial " << trial << " n " << n;
+  }
 }
 
 // The whole plan with the grid against the plan with OMPL's GNAT: the same waypoints, bit for bit,

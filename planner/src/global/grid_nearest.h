@@ -5,8 +5,9 @@
 // T is a pointer to anything with a `state` member that is an ompl::base::State* of a
 // RealVectorStateSpace of dimension 3 (RRT*'s Motion*). Distances are computed as
 // RealVectorStateSpace::distance computes them, term by term, so every comparison is the one
-// GNAT makes. Results are sorted by distance; equal distances (which GNAT orders by the
-// address of its own storage) by the order of insertion.
+// GNAT makes. Results are sorted by distance; equal distances by the order of insertion. GNAT
+// orders those by where its tree stores the points, so within a tie (points on points: RRT*'s
+// goal samples) the order, and where k cuts the tie which of it are returned, may differ.
 //
 // Thread safety: none (queries reuse scratch space), as GNATNoThreadSafety.
 #pragma once
@@ -26,6 +27,52 @@
 #include <vector>
 
 namespace dwa3d::internal {
+
+// Sorts `v` as std::sort does, by (distance, index); `scratch` is working space. RRT*'s k
+// (hundreds of neighbours) makes the comparisons' mispredictions most of a query: above 64 entries,
+// a stable radix sort on the distances' bits (which order as distances >= 0 do), skipping the
+// bytes that every entry shares, then each run of equal distances by index.
+inline void SortByDistance(std::vector<std::pair<double, int>>* v,
+                           std::vector<std::pair<double, int>>* scratch) {
+  const std::size_t n = v->size();
+  if (n < 64) {
+    std::sort(v->begin(), v->end());
+    return;
+  }
+  std::array<std::array<std::uint32_t, 256>, 8> count{};
+  for (const auto& [d, index] : *v) {
+    if (!(d >= 0.0)) {  // NaN or negative (never a distance): the comparison sort's order
+      std::sort(v->begin(), v->end());
+      return;
+    }
+    const auto key = std::bit_cast<std::uint64_t>(d);
+    for (int b = 0; b < 8; ++b) ++count[b][(key >> (8 * b)) & 0xFF];
+  }
+  scratch->resize(n);
+  const auto first = std::bit_cast<std::uint64_t>(v->front().first);
+  std::vector<std::pair<double, int>>* from = v;
+  std::vector<std::pair<double, int>>* to = scratch;
+  for (int b = 0; b < 8; ++b) {
+    std::array<std::uint32_t, 256>& c = count[b];
+    if (c[(first >> (8 * b)) & 0xFF] == n) continue;  // every key has this byte
+    std::uint32_t sum = 0;
+    for (std::uint32_t& x : c) sum += std::exchange(x, sum);
+    for (const auto& e : *from) {
+      (*to)[c[(std::bit_cast<std::uint64_t>(e.first) >> (8 * b)) & 0xFF]++] = e;
+    }
+    std::swap(from, to);
+  }
+  if (from != v) v->swap(*scratch);
+  for (std::size_t i = 0; i + 1 < n;) {
+    std::size_t j = i + 1;
+    while (j < n && (*v)[j].first == (*v)[i].first) ++j;
+    if (j - i > 1) {
+      std::sort(v->begin() + static_cast<std::ptrdiff_t>(i),
+                v->begin() + static_cast<std::ptrdiff_t>(j));
+    }
+    i = j;
+  }
+}
 
 template <typename T>
 class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
@@ -224,53 +271,9 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     near_.resize(k);
   }
   void Sorted(std::vector<T>& nbh) const {
-    SortNear();
+    SortByDistance(&near_, &radix_);
     nbh.reserve(near_.size());
     for (const auto& [d, index] : near_) nbh.push_back(points_[index].data);
-  }
-  // Sorts near_ as std::sort would, by (distance, index). RRT*'s k (hundreds) makes the
-  // comparisons' mispredictions most of a query: above kRadixMin entries, a stable radix sort on
-  // the distances' bits (which order as the distances do, for distances >= 0), skipping the bytes
-  // that every entry shares, then each run of equal distances by index.
-  void SortNear() const {
-    const std::size_t n = near_.size();
-    if (n < kRadixMin) {
-      std::sort(near_.begin(), near_.end());
-      return;
-    }
-    std::array<std::array<std::uint32_t, 256>, 8> count{};
-    for (const auto& [d, index] : near_) {
-      const std::uint64_t key = std::bit_cast<std::uint64_t>(d);
-      if (!(d >= 0.0)) {  // NaN or negative (never from Distance): the comparison sort's order
-        std::sort(near_.begin(), near_.end());
-        return;
-      }
-      for (int b = 0; b < 8; ++b) ++count[b][(key >> (8 * b)) & 0xFF];
-    }
-    radix_.resize(n);
-    std::vector<std::pair<double, int>>* from = &near_;
-    std::vector<std::pair<double, int>>* to = &radix_;
-    for (int b = 0; b < 8; ++b) {
-      std::array<std::uint32_t, 256>& c = count[b];
-      const auto first = std::bit_cast<std::uint64_t>(near_.front().first);
-      if (c[(first >> (8 * b)) & 0xFF] == n) continue;  // every key has this byte
-      std::uint32_t sum = 0;
-      for (std::uint32_t& v : c) sum += std::exchange(v, sum);
-      for (const auto& e : *from) {
-        (*to)[c[(std::bit_cast<std::uint64_t>(e.first) >> (8 * b)) & 0xFF]++] = e;
-      }
-      std::swap(from, to);
-    }
-    if (from != &near_) near_.swap(radix_);
-    for (std::size_t i = 0; i + 1 < n;) {
-      std::size_t j = i + 1;
-      while (j < n && near_[j].first == near_[i].first) ++j;
-      if (j - i > 1) {
-        std::sort(near_.begin() + static_cast<std::ptrdiff_t>(i),
-                  near_.begin() + static_cast<std::ptrdiff_t>(j));
-      }
-      i = j;
-    }
   }
   Eigen::Vector3d lo_, extent_;
   std::array<int, 3> dims_{1, 1, 1};
@@ -278,9 +281,8 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
   std::size_t capacity_ = 0;
   std::vector<Point> points_;
   std::vector<int> head_;  // the last point added to each bucket, or -1
-  static constexpr std::size_t kRadixMin = 64;
   mutable std::vector<std::pair<double, int>> near_;
-  mutable std::vector<std::pair<double, int>> radix_;  // SortNear's scratch
+  mutable std::vector<std::pair<double, int>> radix_;  // SortByDistance's scratch
 };
 
 }  // namespace dwa3d::internal
