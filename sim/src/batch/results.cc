@@ -11,10 +11,7 @@
 #include <sstream>
 
 #include "dwa3d/sim/atomic_file.h"
-
-#ifndef DWA3D_VERSION
-#define DWA3D_VERSION "unknown"
-#endif
+#include "dwa3d_version.h"  // generated at build time (version.cmake)
 
 namespace dwa3d::sim::batch {
 namespace {
