@@ -3,6 +3,7 @@
 // configuration.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -164,12 +165,12 @@ TEST_F(WorldBuilder, EveryObstacleKindCompilesWhereTheScenarioSays) {
   // Arena shell outside the volume.
   EXPECT_NEAR(GeomPos(c, "arena_+x").x(), 25.05, 1e-9);
   EXPECT_NEAR(GeomPos(c, "arena_ceiling").z(), 6.05, 1e-9);
-  EXPECT_GE(m.nconmax, 64 * 8 * 10);
+  EXPECT_EQ(m.nconmax, m.njmax);  // a contact makes at least one row
 }
 
-// The runner's clearance contacts (margin = gap = 2 m on the drone's geoms) fit in nconmax with
-// the drone in the middle of the densest obstacle set.
-TEST_F(WorldBuilder, ClearanceContactsFit) {
+// More contacts than the buffer holds (a vehicle whose geoms had a 2 m margin, in the ring) are
+// MuJoCo's warning, which ends a run (VehicleSim::CheckStep), not a silent loss of contacts.
+TEST_F(WorldBuilder, ContactsBeyondTheBufferAreAWarning) {
   const Scenario s = ParseScenario(kAllKinds, "all.yaml", dir_);
   Compiled c = Compile(s, dir_);
   mjModel& m = *c.model;
@@ -184,9 +185,10 @@ TEST_F(WorldBuilder, ClearanceContactsFit) {
   c.data->qpos[m.jnt_qposadr[j] + 2] = 1.5;
   TakeMujocoWarnings();
   mj_forward(&m, c.data.get());
-  EXPECT_GT(c.data->ncon, 100);
-  EXPECT_TRUE(ActiveWarnings(*c.data).empty());
-  EXPECT_TRUE(TakeMujocoWarnings().empty());
+  EXPECT_EQ(c.data->ncon, m.nconmax);
+  const std::vector<std::string> warnings = ActiveWarnings(*c.data);
+  EXPECT_NE(std::find(warnings.begin(), warnings.end(), "mjWARN_CONTACTFULL"), warnings.end());
+  TakeMujocoWarnings();
 }
 
 // The constraint rows (njmax, 400: MuJoCo 2.2 allocates njmax^2 doubles in every mjData) hold
