@@ -334,8 +334,8 @@ std::string BuildWorldMjcf(const Scenario& scenario, const fs::path& vehicle_mod
   // one, and a run ends at its first touch: 400 of each hold even the drone sunk 5 cm into the
   // floor (WorldBuilder.ConstraintRowsHoldTheDroneSunkIntoTheFloor). MuJoCo 2.2 allocates and
   // clears them in every mjData, a run makes five, and its stack grows with njmax^2: at 1000 rows
-  // and 64 contacts per drone geom and world geom (the rings: 40 000) an mjData cost 30 ms and
-  // more. A step that needs more ends the run on MuJoCo's warning, never silently.
+  // and 512 contacts a world geom (the rings: 40 000) an mjData cost 30 ms and more. A step that
+  // needs more ends the run on MuJoCo's warning, never silently.
   const int njmax = 400;
   const int nconmax = njmax;
 

@@ -191,9 +191,9 @@ TEST_F(WorldBuilder, ContactsBeyondTheBufferAreAWarning) {
   TakeMujocoWarnings();
 }
 
-// The constraint rows (njmax, 400: MuJoCo 2.2 allocates njmax^2 doubles in every mjData) hold
-// far more than a first touch needs: the drone level with its body's origin 5 cm below the floor,
-// every low geom in contact, and the drone cut through by the wall.
+// The contacts and constraint rows (nconmax and njmax, 400: MuJoCo 2.2 allocates njmax^2 doubles
+// in every mjData) hold far more than a first touch needs: the drone level with its body's
+// origin 5 cm below the floor, every low geom in contact, and the drone cut through by the wall.
 TEST_F(WorldBuilder, ConstraintRowsHoldTheDroneSunkIntoTheFloor) {
   const Scenario s = ParseScenario(kAllKinds, "all.yaml", dir_);
   Compiled c = Compile(s, dir_);
