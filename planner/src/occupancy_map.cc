@@ -287,7 +287,8 @@ InsertStats OccupancyMap::InsertScan(const std::vector<Eigen::Vector3f>& points_
   } else if (!hit_in_free) {
     tree_->insertPointCloud(cloud, o, params_.max_range_m, /*lazy_eval=*/false, params_.discretize);
   } else {
-    // The scan's occupied voxels as insertPointCloud classifies them, read before it.
+    // insertPointCloud's own steps (OctoMap 1.9), with the scan's occupied voxels read between
+    // its update's computation and its application.
     octomap::KeySet free_cells, occupied_cells;
     if (params_.discretize) {
       tree_->computeDiscreteUpdate(cloud, o, free_cells, occupied_cells, params_.max_range_m);
@@ -298,7 +299,10 @@ InsertStats OccupancyMap::InsertScan(const std::vector<Eigen::Vector3f>& points_
       const octomap::OcTreeNode* node = tree_->search(k);
       if (node && node->getLogOdds() <= tree_->getClampingThresMinLog()) hit_in_free->push_back(k);
     }
-    tree_->insertPointCloud(cloud, o, params_.max_range_m, /*lazy_eval=*/false, params_.discretize);
+    for (const octomap::OcTreeKey& k : free_cells) tree_->updateNode(k, false, /*lazy_eval=*/false);
+    for (const octomap::OcTreeKey& k : occupied_cells) {
+      tree_->updateNode(k, true, /*lazy_eval=*/false);
+    }
   }
   if (hit_in_free) {
     std::sort(hit_in_free->begin(), hit_in_free->end(),
