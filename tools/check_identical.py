@@ -19,7 +19,8 @@ import sys
 import tempfile
 
 REFERENCE = ["planner.map.insertion=octomap", "dwa.cast_backend=octomap",
-             "planner.global.nearest_neighbors=gnat"]
+             "planner.global.nearest_neighbors=gnat",
+             "planner.global.delay_collision_checks=true"]
 # summary.json fields measured on the wall clock: never part of the comparison.
 WALL_CLOCK_FIELDS = {"real_time_factor", "cycle_time_s", "loop_time_s", "peak_memory_mb",
                      "snapshots", "video"}

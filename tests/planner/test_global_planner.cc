@@ -614,54 +614,90 @@ TEST(GridNearestNeighbors, SortByDistanceIsStdSort) {
   }
 }
 
-// The whole plan with the grid against the plan with OMPL's GNAT: the same waypoints, bit for bit,
-// and the same iterations, on random maps (boxes of voxels in random bounds), random endpoints,
-// seeds, objectives and both RRT* variants.
-TEST(GridNearestNeighbors, PlansAreTheSameAsWithGnatOnRandomMaps) {
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
-  int solved = 0;
-  for (int trial = 0; trial < 16; ++trial) {
-    GlobalPlannerParams p;
-    p.variant = trial % 2 ? GlobalVariant::kRrtStarSizeAware : GlobalVariant::kRrtStar;
-    p.seed = static_cast<std::uint32_t>(trial + 1);
-    p.max_iterations = 400 + static_cast<int>(u01(rng) * 1200);
-    p.time_limit_s = 30.0;
-    p.safety_distance_m = 0.2 + 0.3 * u01(rng);
-    p.k_height = trial % 3 == 0 ? 0.0 : 5.0 * u01(rng);
-    p.range_m = trial % 4 == 0 ? 0.0 : 0.3 + u01(rng);
-    const Eigen::Vector3d size(3 + 6 * u01(rng), 2 + 4 * u01(rng), 1.5 + 2 * u01(rng));
-    p.bounds_W = Eigen::AlignedBox3d(-0.5 * size.cwiseProduct(Eigen::Vector3d(1, 1, 0)),
-                                     0.5 * size.cwiseProduct(Eigen::Vector3d(1, 1, 2)));
-    io::CaseMap m;
-    for (int box = 0; box < 1 + trial % 4; ++box) {
-      const Eigen::Vector3d c(size.x() * (u01(rng) - 0.5) * 0.5, size.y() * (u01(rng) - 0.5),
-                              size.z() * u01(rng));
-      const Eigen::Vector3d half(0.05 + 0.3 * u01(rng), 0.2 + 0.8 * u01(rng), 0.2 + u01(rng));
-      for (double x = c.x() - half.x(); x <= c.x() + half.x(); x += 0.1) {
-        for (double y = c.y() - half.y(); y <= c.y() + half.y(); y += 0.1) {
-          for (double z = std::max(0.05, c.z() - half.z()); z <= c.z() + half.z(); z += 0.1) {
-            m.occupied_W.emplace_back(x, y, z);
-          }
+// A random planning problem: a map of voxel boxes in random bounds, random endpoints, seed,
+// budget, objective, range and RRT* variant (by trial).
+struct RandomPlan {
+  GlobalPlannerParams p;
+  OccupancyMap map;
+  Eigen::Vector3d start, goal;
+};
+RandomPlan MakeRandomPlan(int trial, std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto u01 = [&] { return u(*rng); };
+  GlobalPlannerParams p;
+  p.variant = trial % 2 ? GlobalVariant::kRrtStarSizeAware : GlobalVariant::kRrtStar;
+  p.seed = static_cast<std::uint32_t>(trial + 1);
+  p.max_iterations = 400 + static_cast<int>(u01() * 1200);
+  p.time_limit_s = 30.0;
+  p.safety_distance_m = 0.2 + 0.3 * u01();
+  p.k_height = trial % 3 == 0 ? 0.0 : 5.0 * u01();
+  p.range_m = trial % 4 == 0 ? 0.0 : 0.3 + u01();
+  const Eigen::Vector3d size(3 + 6 * u01(), 2 + 4 * u01(), 1.5 + 2 * u01());
+  p.bounds_W = Eigen::AlignedBox3d(-0.5 * size.cwiseProduct(Eigen::Vector3d(1, 1, 0)),
+                                   0.5 * size.cwiseProduct(Eigen::Vector3d(1, 1, 2)));
+  io::CaseMap m;
+  for (int box = 0; box < 1 + trial % 4; ++box) {
+    const Eigen::Vector3d c(size.x() * (u01() - 0.5) * 0.5, size.y() * (u01() - 0.5),
+                            size.z() * u01());
+    const Eigen::Vector3d half(0.05 + 0.3 * u01(), 0.2 + 0.8 * u01(), 0.2 + u01());
+    for (double x = c.x() - half.x(); x <= c.x() + half.x(); x += 0.1) {
+      for (double y = c.y() - half.y(); y <= c.y() + half.y(); y += 0.1) {
+        for (double z = std::max(0.05, c.z() - half.z()); z <= c.z() + half.z(); z += 0.1) {
+          m.occupied_W.emplace_back(x, y, z);
         }
       }
     }
-    const OccupancyMap map = io::BuildCaseMap(m);
-    const Eigen::Vector3d start(-0.42 * size.x(), size.y() * (u01(rng) - 0.5) * 0.6,
-                                0.3 + size.z() * 0.5 * u01(rng));
-    const Eigen::Vector3d goal(0.42 * size.x(), size.y() * (u01(rng) - 0.5) * 0.6,
-                               0.3 + size.z() * 0.5 * u01(rng));
-    p.nearest_neighbors = NearestNeighbors::kGrid;
-    const GlobalPath grid = MakeGlobalPlanner(p)->Plan(map, start, goal);
-    p.nearest_neighbors = NearestNeighbors::kGnat;
-    const GlobalPath gnat = MakeGlobalPlanner(p)->Plan(map, start, goal);
-    ASSERT_EQ(grid.status, gnat.status) << "trial " << trial << ": " << grid.reason;
-    EXPECT_EQ(grid.waypoints_W, gnat.waypoints_W) << "trial " << trial;
-    EXPECT_EQ(grid.iterations, gnat.iterations) << "trial " << trial;
-    EXPECT_EQ(grid.cost, gnat.cost) << "trial " << trial;
-    solved += grid.ok();
+  }
+  const Eigen::Vector3d start(-0.42 * size.x(), size.y() * (u01() - 0.5) * 0.6,
+                              0.3 + size.z() * 0.5 * u01());
+  const Eigen::Vector3d goal(0.42 * size.x(), size.y() * (u01() - 0.5) * 0.6,
+                             0.3 + size.z() * 0.5 * u01());
+  return {p, io::BuildCaseMap(m), start, goal};
+}
+
+// Plans of the same problem with two settings: the same waypoints, bit for bit, the same
+// iterations and cost.
+void ExpectSamePlans(const RandomPlan& r, const GlobalPlannerParams& a,
+                     const GlobalPlannerParams& b, int trial, int* solved) {
+  const GlobalPath pa = MakeGlobalPlanner(a)->Plan(r.map, r.start, r.goal);
+  const GlobalPath pb = MakeGlobalPlanner(b)->Plan(r.map, r.start, r.goal);
+  ASSERT_EQ(pa.status, pb.status) << "trial " << trial << ": " << pa.reason;
+  EXPECT_EQ(pa.waypoints_W, pb.waypoints_W) << "trial " << trial;
+  EXPECT_EQ(pa.iterations, pb.iterations) << "trial " << trial;
+  EXPECT_EQ(pa.cost, pb.cost) << "trial " << trial;
+  *solved += pa.ok();
+}
+
+// The whole plan with the grid against the plan with OMPL's GNAT, on random problems.
+TEST(GridNearestNeighbors, PlansAreTheSameAsWithGnatOnRandomMaps) {
+  std::mt19937_64 rng(11);
+  int solved = 0;
+  for (int trial = 0; trial < 16; ++trial) {
+    const RandomPlan r = MakeRandomPlan(trial, &rng);
+    GlobalPlannerParams grid = r.p, gnat = r.p;
+    grid.nearest_neighbors = NearestNeighbors::kGrid;
+    gnat.nearest_neighbors = NearestNeighbors::kGnat;
+    ExpectSamePlans(r, grid, gnat, trial, &solved);
   }
   EXPECT_GE(solved, 12);
+}
+
+// RRT*'s parent search with OMPL's delayed checks (sorted by cost) against the fast path (checked
+// in distance order where the cost improves), on random problems: the same plans. Either finds
+// the least-cost parent with a valid motion; the rewiring reuses the parent search's answers for
+// the motions asked the other way, which the symmetric motion check makes the same.
+TEST(GlobalPlanner, DelayedCollisionChecksChangeNothingOnRandomMaps) {
+  std::mt19937_64 rng(23);
+  int solved = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const RandomPlan r = MakeRandomPlan(trial, &rng);
+    GlobalPlannerParams fast = r.p, delayed = r.p;
+    fast.delay_collision_checks = false;
+    delayed.delay_collision_checks = true;
+    ExpectSamePlans(r, fast, delayed, trial, &solved);
+  }
+  EXPECT_GE(solved, 30);
+  EXPECT_FALSE(GlobalPlannerParams().delay_collision_checks);
 }
 
 TEST(GridNearestNeighbors, BackendNames) {

@@ -1,8 +1,9 @@
 // Global planning: time to a first solution and path cost after 1 s, for the wall and the narrow
 // gaps maps (tests/data/global), each RRT* variant. Seeds 1, 2, ... across iterations.
 // BM_Plan3000: one plan of 3000 RRT* iterations (the scenarios' budget) with each nearest-
-// neighbour structure (third argument: 0 the grid, the fast path; 1 OMPL's GNAT, the reference),
-// the same plans side by side in one run.
+// neighbour structure (third argument: 0 the grid, the fast path; 1 OMPL's GNAT, the reference)
+// and each parent search (fourth: 0 the fast path, 1 OMPL's delayed collision checks, the
+// reference), the same plans side by side in one run.
 //
 //   build/bin/bench_global
 #include <benchmark/benchmark.h>
@@ -44,7 +45,8 @@ void Run(benchmark::State& state, Configure configure) {
   state.counters["rrt_iterations"] = iterations / n;
   state.counters["solved"] = solved / n;
   state.SetLabel(std::string(kMaps[state.range(0)]) + " " + dwa3d::ToString(c.planner.variant) +
-                 " " + dwa3d::ToString(c.planner.nearest_neighbors));
+                 " " + dwa3d::ToString(c.planner.nearest_neighbors) +
+                 (c.planner.delay_collision_checks ? " delayed_checks" : ""));
 }
 
 void BM_TimeToFirstSolution(benchmark::State& s) {
@@ -65,6 +67,7 @@ void BM_Plan3000(benchmark::State& s) {
   Run(s, [](benchmark::State& state, dwa3d::GlobalPlannerParams* p) {
     p->nearest_neighbors =
         state.range(2) ? dwa3d::NearestNeighbors::kGnat : dwa3d::NearestNeighbors::kGrid;
+    p->delay_collision_checks = state.range(3) != 0;
     p->max_iterations = 3000;
     p->time_limit_s = 30.0;
     p->k_height = 5.0;
@@ -72,7 +75,7 @@ void BM_Plan3000(benchmark::State& s) {
 }
 
 BENCHMARK(BM_Plan3000)
-    ->ArgsProduct({{0, 1}, {0, 1}, {0, 1}})
+    ->ArgsProduct({{0, 1}, {0, 1}, {0, 1}, {0, 1}})
     ->UseManualTime()
     ->Iterations(10)
     ->Unit(benchmark::kMillisecond);

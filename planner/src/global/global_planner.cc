@@ -186,7 +186,13 @@ struct Validity {
     if (!size_aware || IsRelaxed(p)) return !grid.blocked(p);
     return grid.SphereClear(p, radius_m);
   }
-  bool motion(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  // Symmetric by construction: the checks run from the lexicographically smaller end, so a motion
+  // has one answer whichever way it is asked (RRT* asks the parent search's motions one way and
+  // the rewiring's the other, and with delayed checks reuses one for the other).
+  bool motion(const Eigen::Vector3d& p, const Eigen::Vector3d& q) const {
+    const bool swap = std::lexicographical_compare(q.data(), q.data() + 3, p.data(), p.data() + 3);
+    const Eigen::Vector3d& a = swap ? q : p;
+    const Eigen::Vector3d& b = swap ? p : q;
     if (!size_aware) return grid.LineOfSight(a, b);
     if (!IsRelaxed(a) && !IsRelaxed(b)) return grid.SweptSphereClear(a, b, radius_m);
     const Eigen::Vector3d& s = IsRelaxed(a) ? a : b;
@@ -273,9 +279,10 @@ std::uint32_t StreamSeed(std::uint32_t seed, std::uint32_t stream) {
 class SeededRrtStar : public og::RRTstar {
  public:
   SeededRrtStar(const ob::SpaceInformationPtr& si, std::uint32_t seed, NearestNeighbors nn,
-                const Eigen::AlignedBox3d& bounds_W)
+                bool delay_collision_checks, const Eigen::AlignedBox3d& bounds_W)
       : og::RRTstar(si) {
     rng_.setLocalSeed(seed);
+    setDelayCC(delay_collision_checks);
     if (nn == NearestNeighbors::kGrid) {
       nn_ = std::make_shared<internal::GridNearestNeighbors<Motion*>>(bounds_W);
     }
@@ -420,7 +427,7 @@ class RrtStarPlanner final : public GlobalPlanner {
         si, params_.k_length, params_.k_height, goal_W.z()));
 
     planner_ = std::make_shared<SeededRrtStar>(si, StreamSeed(seed, 1), params_.nearest_neighbors,
-                                               params_.bounds_W);
+                                               params_.delay_collision_checks, params_.bounds_W);
     if (params_.range_m > 0.0) planner_->setRange(params_.range_m);
     planner_->setProblemDefinition(pdef);
     planner_->setup();

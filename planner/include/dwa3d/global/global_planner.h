@@ -62,6 +62,12 @@ struct GlobalPlannerParams {
   // and better-placed waypoints, never a worse cost. Off gives RRT*'s own tree path.
   bool simplify = true;
   NearestNeighbors nearest_neighbors = NearestNeighbors::kGrid;
+  // Not in the paper: OMPL RRT*'s delayCC, how a new vertex's parent is found among its near
+  // vertices. true (OMPL's default, the reference): all of them sorted by cost, then motions
+  // checked in that order up to the first valid one; false (the fast path): in distance order,
+  // each checked only where it would lower the best cost so far. Both give the least-cost valid
+  // parent, hence the same tree (motion checks are symmetric; tests/planner).
+  bool delay_collision_checks = false;
 
   ValidationReport Validate() const;
 
@@ -145,6 +151,12 @@ struct GlobalPlannerParams {
          .doc = "not in the paper: how RRT* finds near "
                 "vertices (grid: the fast path; gnat: OMPL's, the reference; the same results)"},
         &nearest_neighbors);
+    a->Visit({.name = "delay_collision_checks",
+              .unit = "",
+              .doc = "not in the paper: OMPL RRT*'s delayCC (true: near vertices sorted by cost "
+                     "first, OMPL's default, the reference; false: the fast path; the same "
+                     "results)"},
+             &delay_collision_checks);
   }
 };
 
