@@ -591,6 +591,72 @@ TEST(GridNearestNeighbors, AnswersAreGnatsOnRandomSets) {
 
 // The neighbours' sort is std::sort's, ties (equal distances) by index, on random lists of
 // every size around the radix sort's threshold, with many equal distances and bytes in common.
+// The k-nearest search over every point at once (RRT*'s large k) against the shells' search: the
+// same neighbours in the same order, ties by insertion too, on random sets with points on points,
+// near points, points outside the bounds, queries on points and sets in a sliver of space.
+TEST(GridNearestNeighbors, SearchOverAllPointsIsTheShellsSearch) {
+  namespace ob = ompl::base;
+  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::vector<ob::State*> states;
+  auto make = [&](const Eigen::Vector3d& p) {
+    ob::State* s = space->allocState();
+    for (int i = 0; i < 3; ++i) s->as<ob::RealVectorStateSpace::StateType>()->values[i] = p[i];
+    states.push_back(s);
+    return Item{s};
+  };
+  long compared = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    const Eigen::Vector3d lo(-10 * u01(rng), -5 * u01(rng), -u01(rng));
+    // Every fifth set in a sliver (distances a few micrometres apart), else a few metres.
+    const double extent = trial % 5 == 4 ? 1e-5 : 1.0;
+    const Eigen::Vector3d size =
+        extent * Eigen::Vector3d(0.5 + 20 * u01(rng), 0.5 + 10 * u01(rng), 0.2 + 4 * u01(rng));
+    const Eigen::AlignedBox3d bounds(lo, lo + size);
+    auto in_bounds = [&] {
+      return Eigen::Vector3d(lo + size.cwiseProduct(Eigen::Vector3d(u01(rng), u01(rng), u01(rng))));
+    };
+    const int n = 1 + static_cast<int>(u01(rng) * (trial % 4 == 0 ? 60 : 2500));
+    std::vector<Item> items;
+    items.reserve(static_cast<std::size_t>(n) + 100);
+    for (int i = 0; i < n; ++i) {
+      Eigen::Vector3d p = in_bounds();
+      const double kind = u01(rng);
+      if (kind > 0.95) p += (u01(rng) - 0.5) * 4.0 * size;  // outside the bounds
+      if (kind > 0.7 && kind <= 0.95 && !items.empty()) {   // on or near an earlier point
+        const double* q = items[static_cast<std::size_t>(u01(rng) * items.size())]
+                              .state->as<ob::RealVectorStateSpace::StateType>()
+                              ->values;
+        p = Eigen::Vector3d(q[0], q[1], q[2]);
+        if (kind > 0.85) p.x() += 1e-9 * u01(rng);
+      }
+      items.push_back(make(p));
+    }
+    internal::GridNearestNeighbors<Item*> all(bounds), shells(bounds);
+    shells.search_all = false;
+    std::vector<Item*> a, b;
+    for (int i = 0; i < n; ++i) {
+      all.add(&items[static_cast<std::size_t>(i)]);
+      shells.add(&items[static_cast<std::size_t>(i)]);
+      if (i % 5 != 0 && i + 1 != n) continue;
+      for (int q = 0; q < 3; ++q) {
+        Item query = q == 0 ? items[static_cast<std::size_t>(u01(rng) * (i + 1))]
+                            : make(q == 2 ? Eigen::Vector3d(in_bounds() + (u01(rng) - 0.5) * size)
+                                          : in_bounds());
+        // From an eighth of the set (where the search over all points starts) to past its size.
+        const std::size_t k = 1 + static_cast<std::size_t>((0.1 + 1.1 * u01(rng)) * (i + 1));
+        all.nearestK(&query, k, a);
+        shells.nearestK(&query, k, b);
+        ASSERT_EQ(a, b) << "trial " << trial << " size " << i + 1 << " k " << k;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 10000);
+  for (ob::State* s : states) space->freeState(s);
+}
+
 TEST(GridNearestNeighbors, SortByDistanceIsStdSort) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u01(0.0, 1.0);

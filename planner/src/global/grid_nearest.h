@@ -1,6 +1,8 @@
 // Exact nearest neighbours of points in R^3 on a uniform grid of buckets: the answers of OMPL's
 // default for RRT* (NearestNeighborsGNATNoThreadSafety), found by visiting only the buckets that
-// can hold them. Private to the planner (global_planner.cc).
+// can hold them, or, for a k of an eighth of the points or more (RRT*'s k_rrt ln n is a sixth of
+// a tree of 3 000 vertices, and more of a smaller one), from every point's distance at once.
+// Private to the planner (global_planner.cc).
 //
 // T is a pointer to anything with a `state` member that is an ompl::base::State* of a
 // RealVectorStateSpace of dimension 3 (RRT*'s Motion*). Distances are computed as
@@ -25,6 +27,9 @@
 #include <limits>
 #include <utility>
 #include <vector>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace dwa3d::internal {
 
@@ -86,6 +91,7 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
   bool reportsSortedResults() const override { return true; }
   void clear() override {
     points_.clear();
+    for (auto& c : coords_) c.clear();
     Rebuild(kMinCapacity);
   }
   void add(const T& data) override {
@@ -94,6 +100,7 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     p.x = {v[0], v[1], v[2]};
     p.data = data;
     points_.push_back(p);
+    for (int i = 0; i < 3; ++i) coords_[i].push_back(v[i]);
     if (points_.size() > capacity_) {
       Rebuild(2 * capacity_);
     } else {
@@ -104,6 +111,7 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     for (std::size_t i = 0; i < points_.size(); ++i) {
       if (points_[i].data != data) continue;
       points_.erase(points_.begin() + static_cast<std::ptrdiff_t>(i));
+      for (auto& c : coords_) c.erase(c.begin() + static_cast<std::ptrdiff_t>(i));
       Rebuild(capacity_);
       return true;
     }
@@ -119,6 +127,12 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
   void nearestK(const T& data, std::size_t k, std::vector<T>& nbh) const override {
     nbh.clear();
     if (k == 0 || points_.empty()) return;
+    // RRT*'s k (k_rrt ln n) is a sixth of a 3 000-vertex tree or more: every point at once.
+    if (search_all && 8 * k >= points_.size() && SearchAll(Coords(data), k)) {
+      nbh.reserve(near_.size());
+      for (const auto& [d, index] : near_) nbh.push_back(points_[index].data);
+      return;
+    }
     SearchK(Coords(data), k);
     Sorted(nbh);
   }
@@ -146,6 +160,9 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     Sorted(nbh);
   }
   std::size_t size() const override { return points_.size(); }
+  // k-nearest queries for a k of at least an eighth of the points take SearchAll; tests turn it
+  // off to compare it with the shells' search (the same answers, ties in the same order).
+  bool search_all = true;
   void list(std::vector<T>& data) const override {
     data.clear();
     data.reserve(points_.size());
@@ -264,6 +281,78 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     }
     if (near_.size() > k) KeepNearest(k);
   }
+  // Leaves in near_ the k nearest points to q sorted by (distance, insertion index), from every
+  // point's distance: bucketed linearly over [min, max] distance (a monotone map, so every pair
+  // in a lower bucket is smaller), the buckets up to the one that holds the k-th spread in bucket
+  // order (by index within one), then sorted by insertion (nearly sorted already) and cut to k.
+  // False, with near_ undefined, where a distance is NaN or infinite (the shells' path then).
+  bool SearchAll(const double* q, std::size_t k) const {
+    const std::size_t n = points_.size();
+    dist_.resize(n);
+    double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+    std::size_t i = 0;
+#if defined(__SSE2__)
+    // Two at a time: Distance's operations in its order, lane by lane (IEEE in every lane).
+    {
+      const __m128d q0 = _mm_set1_pd(q[0]), q1 = _mm_set1_pd(q[1]), q2 = _mm_set1_pd(q[2]);
+      __m128d vlo = _mm_set1_pd(lo), vhi = _mm_set1_pd(hi), bad = _mm_setzero_pd();
+      const __m128d max = _mm_set1_pd(std::numeric_limits<double>::max());
+      for (; i + 2 <= n; i += 2) {
+        const __m128d d0 = _mm_sub_pd(q0, _mm_loadu_pd(coords_[0].data() + i));
+        const __m128d d1 = _mm_sub_pd(q1, _mm_loadu_pd(coords_[1].data() + i));
+        const __m128d d2 = _mm_sub_pd(q2, _mm_loadu_pd(coords_[2].data() + i));
+        const __m128d d = _mm_sqrt_pd(
+            _mm_add_pd(_mm_add_pd(_mm_mul_pd(d0, d0), _mm_mul_pd(d1, d1)), _mm_mul_pd(d2, d2)));
+        _mm_storeu_pd(dist_.data() + i, d);
+        bad = _mm_or_pd(bad, _mm_cmpnle_pd(d, max));  // NaN or infinite
+        vlo = _mm_min_pd(vlo, d);
+        vhi = _mm_max_pd(vhi, d);
+      }
+      if (_mm_movemask_pd(bad) != 0) return false;
+      alignas(16) double l[2], h[2];
+      _mm_store_pd(l, vlo);
+      _mm_store_pd(h, vhi);
+      lo = std::min(l[0], l[1]);
+      hi = std::max(h[0], h[1]);
+    }
+#endif
+    for (; i < n; ++i) {
+      const double d = Distance(q, points_[i].x.data());
+      if (!(d <= std::numeric_limits<double>::max())) return false;  // NaN or infinite
+      dist_[i] = d;
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+    std::size_t buckets = 64;
+    while (buckets < n) buckets *= 2;
+    const double scale = hi > lo ? static_cast<double>(buckets) / (hi - lo) : 0.0;
+    if (!std::isfinite(scale)) return false;  // a range too small to divide by
+    const double top = static_cast<double>(buckets - 1);
+    bucket_.resize(n);
+    start_.assign(buckets + 1, 0);
+    for (std::size_t j = 0; j < n; ++j) {
+      const double b = (dist_[j] - lo) * scale;
+      const auto bj = static_cast<std::uint32_t>(b >= top ? top : b);
+      bucket_[j] = bj;
+      ++start_[bj + 1];
+    }
+    std::size_t last = 0, total = start_[1];
+    while (total < k && last + 1 < buckets) total += start_[++last + 1];
+    for (std::size_t b = 1; b <= last + 1; ++b) start_[b] += start_[b - 1];
+    near_.resize(total);
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::uint32_t b = bucket_[j];
+      if (b <= last) near_[start_[b]++] = {dist_[j], static_cast<int>(j)};
+    }
+    for (std::size_t j = 1; j < total; ++j) {
+      const std::pair<double, int> e = near_[j];
+      std::size_t m = j;
+      for (; m > 0 && e < near_[m - 1]; --m) near_[m] = near_[m - 1];
+      near_[m] = e;
+    }
+    near_.resize(std::min(k, total));
+    return true;
+  }
   // Keeps the k smallest (distance, insertion index) pairs, the largest of them last.
   void KeepNearest(std::size_t k) const {
     std::nth_element(near_.begin(), near_.begin() + static_cast<std::ptrdiff_t>(k - 1),
@@ -283,6 +372,10 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
   std::vector<int> head_;  // the last point added to each bucket, or -1
   mutable std::vector<std::pair<double, int>> near_;
   mutable std::vector<std::pair<double, int>> radix_;  // SortByDistance's scratch
+  std::array<std::vector<double>, 3> coords_;  // points_' coordinates by axis, for SearchAll
+  mutable std::vector<double> dist_;           // SearchAll's scratch
+  mutable std::vector<std::uint32_t> bucket_;
+  mutable std::vector<std::size_t> start_;
 };
 
 }  // namespace dwa3d::internal
