@@ -888,15 +888,22 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
   };
   // The scan's occupied voxels, each once: never free (their keys are ends' keys: in the box), so
   // set during the walks, so that they are not taken for free ones, and cleared after.
-  hits_.clear();
+  // Without a branch on the bit (whether another ray has hit the voxel already is as
+  // unpredictable as the scene): every key written, the count moved on the fresh ones only.
+  hits_.resize(ray_ends_.size());
+  std::size_t fresh_hits = 0;
   for (const RayEnd& e : ray_ends_) {
     if (!e.hit) continue;
     const std::uint64_t at = index(e.key);
-    if ((seen[at >> 6] & (std::uint64_t{1} << (at & 63))) == 0) {
-      set(at);
-      hits_.push_back(e.key);
-    }
+    std::uint64_t& word = seen[at >> 6];
+    const std::uint64_t bit = std::uint64_t{1} << (at & 63);
+    const std::size_t fresh = (word & bit) == 0 ? 1 : 0;
+    word |= bit;
+    marked[at >> 12] |= std::uint64_t{1} << ((at >> 6) & 63);
+    hits_[fresh_hits] = e.key;
+    fresh_hits += fresh;
   }
+  hits_.resize(fresh_hits);
 
   const std::uint64_t at_origin = frame.at_origin;
   std::size_t next = 0;
