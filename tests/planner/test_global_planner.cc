@@ -470,24 +470,39 @@ struct Item {
   ompl::base::State* state = nullptr;
 };
 
+// States of a RealVectorStateSpace(3) for Items, freed with it.
+struct States {
+  std::shared_ptr<ompl::base::RealVectorStateSpace> space =
+      std::make_shared<ompl::base::RealVectorStateSpace>(3);
+  std::vector<ompl::base::State*> made;
+  States() = default;
+  States(const States&) = delete;
+  States& operator=(const States&) = delete;
+  ~States() {
+    for (ompl::base::State* s : made) space->freeState(s);
+  }
+  Item Make(const Eigen::Vector3d& p) {
+    ompl::base::State* s = space->allocState();
+    auto* values = s->as<ompl::base::RealVectorStateSpace::StateType>()->values;
+    for (int i = 0; i < 3; ++i) values[i] = p[i];
+    made.push_back(s);
+    return Item{s};
+  }
+};
+
 // The grid's answers against OMPL's GNAT, the structure RRT* uses by default, on random point
 // sets: uniform in the bounds, on a plane (RRT*'s height samples), clustered, a few outside the
 // bounds; queries anywhere, members included; k from 1 past the set's size.
 TEST(GridNearestNeighbors, AnswersAreGnatsOnRandomSets) {
   namespace ob = ompl::base;
-  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
+  States states;
+  const auto& space = states.space;
   auto dist = [&space](Item* const& a, Item* const& b) {
     return space->distance(a->state, b->state);
   };
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  std::vector<ob::State*> states;
-  auto make = [&](const Eigen::Vector3d& p) {
-    ob::State* s = space->allocState();
-    for (int i = 0; i < 3; ++i) s->as<ob::RealVectorStateSpace::StateType>()->values[i] = p[i];
-    states.push_back(s);
-    return Item{s};
-  };
+  auto make = [&](const Eigen::Vector3d& p) { return states.Make(p); };
   // GNAT orders equal distances (points on earlier points) by where its tree stores them,
   // the grid by insertion: the same distances in the same order, and the same neighbours
   // but for the order within a tie and, where k cuts a tie (`cut`), which of it are kept.
@@ -586,26 +601,19 @@ TEST(GridNearestNeighbors, AnswersAreGnatsOnRandomSets) {
   }
   EXPECT_GT(compared, 10000);
   EXPECT_GT(ties, 0);  // the order within a tie was exercised
-  for (ob::State* s : states) space->freeState(s);
 }
 
 // The neighbours' sort is std::sort's, ties (equal distances) by index, on random lists of
 // every size around the radix sort's threshold, with many equal distances and bytes in common.
 // The k-nearest search over every point at once (RRT*'s large k) against the shells' search: the
 // same neighbours in the same order, ties by insertion too, on random sets with points on points,
-// near points, points outside the bounds, queries on points and sets in a sliver of space.
+// near points, points outside the bounds or far away, queries on points, sets in a sliver.
 TEST(GridNearestNeighbors, SearchOverAllPointsIsTheShellsSearch) {
   namespace ob = ompl::base;
-  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
+  States states;
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  std::vector<ob::State*> states;
-  auto make = [&](const Eigen::Vector3d& p) {
-    ob::State* s = space->allocState();
-    for (int i = 0; i < 3; ++i) s->as<ob::RealVectorStateSpace::StateType>()->values[i] = p[i];
-    states.push_back(s);
-    return Item{s};
-  };
+  auto make = [&](const Eigen::Vector3d& p) { return states.Make(p); };
   long compared = 0;
   for (int trial = 0; trial < 80; ++trial) {
     const Eigen::Vector3d lo(-10 * u01(rng), -5 * u01(rng), -u01(rng));
@@ -624,7 +632,9 @@ TEST(GridNearestNeighbors, SearchOverAllPointsIsTheShellsSearch) {
       Eigen::Vector3d p = in_bounds();
       const double kind = u01(rng);
       if (kind > 0.95) p += (u01(rng) - 0.5) * 4.0 * size;  // outside the bounds
-      if (kind > 0.7 && kind <= 0.95 && !items.empty()) {   // on or near an earlier point
+      // Every seventh set has one point 10 km away: the rest bunched in the lowest buckets.
+      if (trial % 7 == 3 && i == n / 2) p.x() += 1e4;
+      if (kind > 0.7 && kind <= 0.95 && !items.empty()) {  // on or near an earlier point
         const double* q = items[static_cast<std::size_t>(u01(rng) * items.size())]
                               .state->as<ob::RealVectorStateSpace::StateType>()
                               ->values;
@@ -654,7 +664,6 @@ TEST(GridNearestNeighbors, SearchOverAllPointsIsTheShellsSearch) {
     }
   }
   EXPECT_GT(compared, 10000);
-  for (ob::State* s : states) space->freeState(s);
 }
 
 TEST(GridNearestNeighbors, SortByDistanceIsStdSort) {

@@ -336,19 +336,26 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
       bucket_[j] = bj;
       ++start_[bj + 1];
     }
-    std::size_t last = 0, total = start_[1];
-    while (total < k && last + 1 < buckets) total += start_[++last + 1];
+    std::size_t last = 0, total = start_[1], crowded = start_[1];
+    while (total < k && last + 1 < buckets) {
+      total += start_[++last + 1];
+      crowded = std::max(crowded, start_[last + 1]);
+    }
     for (std::size_t b = 1; b <= last + 1; ++b) start_[b] += start_[b - 1];
     near_.resize(total);
     for (std::size_t j = 0; j < n; ++j) {
       const std::uint32_t b = bucket_[j];
       if (b <= last) near_[start_[b]++] = {dist_[j], static_cast<int>(j)};
     }
-    for (std::size_t j = 1; j < total; ++j) {
-      const std::pair<double, int> e = near_[j];
-      std::size_t m = j;
-      for (; m > 0 && e < near_[m - 1]; --m) near_[m] = near_[m - 1];
-      near_[m] = e;
+    if (crowded > 64) {  // distances bunched against the range (an outlier): no quadratic sort
+      std::sort(near_.begin(), near_.end());
+    } else {
+      for (std::size_t j = 1; j < total; ++j) {
+        const std::pair<double, int> e = near_[j];
+        std::size_t m = j;
+        for (; m > 0 && e < near_[m - 1]; --m) near_[m] = near_[m - 1];
+        near_[m] = e;
+      }
     }
     near_.resize(std::min(k, total));
     return true;
