@@ -36,24 +36,51 @@ inline BeamLayout MakeBeamLayout(const Dwa3dParams& p) {
   return b;
 }
 
-// Calls fn(k, dir_W, length_m) for ray k of the beam of `v` from `predicted`, in CastBeam's order.
-template <class Fn>
-inline void ForEachBeamRay(const Pose& predicted, const Twist& v, const BeamLayout& b, Fn&& fn) {
-  const double theta_beam = BeamElevation(v);
-  // cos and sin of each elevation once per beam, not once per ray (the same values).
-  std::vector<double> c_el(b.thetas.size()), s_el(b.thetas.size());
-  for (std::size_t j = 0; j < b.thetas.size(); ++j) {
-    const double el = b.thetas[j] + theta_beam;
-    c_el[j] = std::cos(el);
-    s_el[j] = std::sin(el);
+// cos and sin of offsets[i] + angle for every i, for one angle.
+struct TrigTable {
+  double angle = 0.0;
+  std::vector<double> c, s;
+};
+// The table for `angle` in `cache`, made on its first use. Angles that compare equal give equal
+// sums (x + 0.0 and x + -0.0 are the same), hence the same values as computed afresh.
+inline const TrigTable& TrigOf(std::vector<TrigTable>* cache, const std::vector<double>& offsets,
+                               double angle) {
+  for (const TrigTable& t : *cache) {
+    if (t.angle == angle) return t;
   }
+  TrigTable& t = cache->emplace_back();
+  t.angle = angle;
+  t.c.resize(offsets.size());
+  t.s.resize(offsets.size());
+  for (std::size_t i = 0; i < offsets.size(); ++i) {
+    const double a = offsets[i] + angle;
+    t.c[i] = std::cos(a);
+    t.s[i] = std::sin(a);
+  }
+  return t;
+}
+// ForEachBeamRay's sines and cosines across the beams of one cycle, for one BeamLayout: the
+// candidates share their elevations (theta_beam depends on v_x and v_z only) and their headings
+// (the predicted yaw on w_z only), so each distinct one's are computed once.
+struct BeamTrig {
+  std::vector<TrigTable> elevations, azimuths;
+};
+
+// Calls fn(k, dir_W, length_m) for ray k of the beam of `v` from `predicted`, in CastBeam's order.
+// `trig`, when given, keeps the sines and cosines for the next beams of the same layout.
+template <class Fn>
+inline void ForEachBeamRay(const Pose& predicted, const Twist& v, const BeamLayout& b, Fn&& fn,
+                           BeamTrig* trig = nullptr) {
+  BeamTrig local;
+  BeamTrig& t = trig ? *trig : local;
+  const TrigTable& el = TrigOf(&t.elevations, b.thetas, BeamElevation(v));
+  const TrigTable& az = TrigOf(&t.azimuths, b.psis, predicted.yaw_rad);
   std::size_t k = 0;
-  for (double psi_i : b.psis) {
-    const double az = psi_i + predicted.yaw_rad;
-    const double c_az = std::cos(az);
-    const double s_az = std::sin(az);
+  for (std::size_t i = 0; i < b.psis.size(); ++i) {
+    const double c_az = az.c[i];
+    const double s_az = az.s[i];
     for (std::size_t j = 0; j < b.thetas.size(); ++j) {
-      const Eigen::Vector3d dir(c_az * c_el[j], s_az * c_el[j], s_el[j]);
+      const Eigen::Vector3d dir(c_az * el.c[j], s_az * el.c[j], el.s[j]);
       fn(k, dir, b.lengths[k]);
       ++k;
     }

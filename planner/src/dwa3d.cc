@@ -247,11 +247,12 @@ Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
   const BlockedGrid::ClearCube clear_cube = grid.ClearCubeAround(pose.p_W, p.r_search_m + 1.0);
   const double clear_m = grid.clearance(clear_cube);
   double max_dz = 0.0;
+  internal::BeamTrig trig;  // the candidates' shared elevations and headings
   for (Scored& s : scored) {
     const Eigen::Vector3d& o = s.predicted.p_W;
     internal::ForEachBeamRay(
         s.predicted, s.v, layout,
-        [&dirs](std::size_t k, const Eigen::Vector3d& dir, double) { dirs[k] = dir; });
+        [&dirs](std::size_t k, const Eigen::Vector3d& dir, double) { dirs[k] = dir; }, &trig);
     const double horizon_m = horizon ? (horizon->goal_W - o).norm() + horizon->margin_m
                                      : std::numeric_limits<double>::infinity();
     double dist_min = p.r_search_m;
