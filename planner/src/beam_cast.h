@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -41,12 +42,13 @@ struct TrigTable {
   double angle = 0.0;
   std::vector<double> c, s;
 };
-// The table for `angle` in `cache`, made on its first use. Angles that compare equal give equal
-// sums (x + 0.0 and x + -0.0 are the same), hence the same values as computed afresh.
+// The table for `angle` in `cache`, made on its first use. Looked up by the angle's bits (0.0 and
+// -0.0 compare equal but can give sums of different signs), so a table holds exactly the values
+// computed afresh.
 inline const TrigTable& TrigOf(std::vector<TrigTable>* cache, const std::vector<double>& offsets,
                                double angle) {
   for (const TrigTable& t : *cache) {
-    if (t.angle == angle) return t;
+    if (std::bit_cast<std::uint64_t>(t.angle) == std::bit_cast<std::uint64_t>(angle)) return t;
   }
   TrigTable& t = cache->emplace_back();
   t.angle = angle;
