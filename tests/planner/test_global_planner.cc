@@ -743,17 +743,26 @@ void ExpectSamePlans(const RandomPlan& r, const GlobalPlannerParams& a,
   *solved += pa.ok();
 }
 
+// ExpectSamePlans on `trials` random problems (MakeRandomPlan from `seed`), the two settings
+// made by set(&params, false) and set(&params, true); returns how many were solved.
+int SolvedWithSamePlans(std::uint64_t seed, int trials, void (*set)(GlobalPlannerParams*, bool)) {
+  std::mt19937_64 rng(seed);
+  int solved = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    const RandomPlan r = MakeRandomPlan(trial, &rng);
+    GlobalPlannerParams a = r.p, b = r.p;
+    set(&a, false);
+    set(&b, true);
+    ExpectSamePlans(r, a, b, trial, &solved);
+  }
+  return solved;
+}
+
 // The whole plan with the grid against the plan with OMPL's GNAT, on random problems.
 TEST(GridNearestNeighbors, PlansAreTheSameAsWithGnatOnRandomMaps) {
-  std::mt19937_64 rng(11);
-  int solved = 0;
-  for (int trial = 0; trial < 16; ++trial) {
-    const RandomPlan r = MakeRandomPlan(trial, &rng);
-    GlobalPlannerParams grid = r.p, gnat = r.p;
-    grid.nearest_neighbors = NearestNeighbors::kGrid;
-    gnat.nearest_neighbors = NearestNeighbors::kGnat;
-    ExpectSamePlans(r, grid, gnat, trial, &solved);
-  }
+  const int solved = SolvedWithSamePlans(11, 16, [](GlobalPlannerParams* p, bool gnat) {
+    p->nearest_neighbors = gnat ? NearestNeighbors::kGnat : NearestNeighbors::kGrid;
+  });
   EXPECT_GE(solved, 12);
 }
 
@@ -762,15 +771,8 @@ TEST(GridNearestNeighbors, PlansAreTheSameAsWithGnatOnRandomMaps) {
 // the least-cost parent with a valid motion; the rewiring reuses the parent search's answers for
 // the motions asked the other way, which the symmetric motion check makes the same.
 TEST(GlobalPlanner, DelayedCollisionChecksChangeNothingOnRandomMaps) {
-  std::mt19937_64 rng(23);
-  int solved = 0;
-  for (int trial = 0; trial < 40; ++trial) {
-    const RandomPlan r = MakeRandomPlan(trial, &rng);
-    GlobalPlannerParams fast = r.p, delayed = r.p;
-    fast.delay_collision_checks = false;
-    delayed.delay_collision_checks = true;
-    ExpectSamePlans(r, fast, delayed, trial, &solved);
-  }
+  const int solved = SolvedWithSamePlans(
+      23, 40, [](GlobalPlannerParams* p, bool delayed) { p->delay_collision_checks = delayed; });
   EXPECT_GE(solved, 30);
   EXPECT_FALSE(GlobalPlannerParams().delay_collision_checks);
 }
