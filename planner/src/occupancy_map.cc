@@ -249,33 +249,43 @@ InsertStats OccupancyMap::InsertScan(const std::vector<Eigen::Vector3f>& points_
     return stats;
   }
   const bool fast = params_.insertion == MapInsertion::kFast;
+  const double key_factor = 1.0 / tree_->getResolution();  // as TreeKeyChecked's
   std::vector<map_internal::Point3f>& cloud_W = mirror_->cloud_W;
-  cloud_W.clear();
   octomap::Pointcloud cloud;
   if (fast) {
-    cloud_W.reserve(points_S.size());
+    // The loop below, a block of points at a time (the same points, the same floats).
+    double R[3][3], t[3], o[3];
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) R[i][j] = X_WS.linear()(i, j);
+      t[i] = X_WS.translation()[i];
+      o[i] = origin_W[i];
+    }
+    static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
+    cloud_W.resize(points_S.size());
+    map_internal::CloudCounts counts;
+    cloud_W.resize(map_internal::CloudToWorld(
+        points_S.data()->data(), points_S.size(), R, t, o, key_factor, params_.max_range_m,
+        mirror_->inserter.wide_walks, cloud_W.data(), &counts));
+    stats.inserted = counts.inserted;
+    stats.dropped_nonfinite = counts.dropped_nonfinite;
+    stats.dropped_out_of_key_range = counts.dropped_out_of_key_range;
+    stats.beyond_max_range = counts.beyond_max_range;
   } else {
     cloud.reserve(points_S.size());
-  }
-  const double key_factor = 1.0 / tree_->getResolution();  // as TreeKeyChecked's
-  for (const Eigen::Vector3f& p_S : points_S) {
-    if (!p_S.allFinite()) {
-      ++stats.dropped_nonfinite;
-      continue;
+    for (const Eigen::Vector3f& p_S : points_S) {
+      if (!p_S.allFinite()) {
+        ++stats.dropped_nonfinite;
+        continue;
+      }
+      const Eigen::Vector3d p_W = X_WS * p_S.cast<double>();
+      if (!map_internal::TreeKeyInRange(key_factor, p_W)) {
+        ++stats.dropped_out_of_key_range;
+        continue;
+      }
+      if ((p_W - origin_W).norm() > params_.max_range_m) ++stats.beyond_max_range;
+      cloud.push_back(ToOcto(p_W));
+      ++stats.inserted;
     }
-    const Eigen::Vector3d p_W = X_WS * p_S.cast<double>();
-    if (!map_internal::TreeKeyInRange(key_factor, p_W)) {
-      ++stats.dropped_out_of_key_range;
-      continue;
-    }
-    if ((p_W - origin_W).norm() > params_.max_range_m) ++stats.beyond_max_range;
-    const octomap::point3d p = ToOcto(p_W);
-    if (fast) {
-      cloud_W.push_back({{p.x(), p.y(), p.z()}});
-    } else {
-      cloud.push_back(p);
-    }
-    ++stats.inserted;
   }
   const octomap::point3d o = ToOcto(origin_W);
   if (fast) {

@@ -231,6 +231,84 @@ TEST(MapInsertion, KeyRangeCheckIsOctomapsCoordToKeyChecked) {
   }
 }
 
+// The scan's points to W a block at a time (CloudToWorld, eight at a time in AVX-512 registers and
+// one at a time) against InsertScan's reference loop, Eigen's transform and norm: the same points
+// kept, in order, float bits equal, and the same counts. Random poses and points, some not
+// finite, some beyond the key range or its float, some at the key range's edges.
+TEST(MapInsertion, CloudToWorldIsTheReferenceLoopBitForBit) {
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const float kNaN = std::numeric_limits<float>::quiet_NaN(),
+              kInf = std::numeric_limits<float>::infinity();
+  std::size_t kept_total = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const double res = std::array{0.1, 0.05, 0.13, 0.25}[trial % 4];
+    const double factor = 1.0 / res, edge = 32768.0 * res;
+    Eigen::Quaterniond q(u(rng), u(rng), u(rng), u(rng));
+    q.normalize();
+    Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+    if (trial % 5 != 0) X_WS.linear() = q.toRotationMatrix();
+    X_WS.translation() = Eigen::Vector3d(u(rng), u(rng), u(rng)) * (trial % 7 == 0 ? edge : 50.0);
+    const Eigen::Vector3d origin_W = X_WS.translation();
+    std::vector<Eigen::Vector3f> points(std::uniform_int_distribution<int>(0, 300)(rng));
+    for (Eigen::Vector3f& p : points) {
+      const double reach = std::array{0.5, 10.0, 40.0, 2.0 * edge, 1e30}[trial % 5];
+      for (int i = 0; i < 3; ++i) p[i] = static_cast<float>(reach * u(rng));
+      if (u(rng) > 0.95)
+        p[std::uniform_int_distribution<int>(0, 2)(rng)] = u(rng) > 0 ? kNaN : kInf;
+      if (u(rng) > 0.97) p[0] = -kInf;
+    }
+    // The reference: InsertScan's loop for the OctoMap path.
+    std::vector<map_internal::Point3f> ref;
+    std::vector<double> norms;
+    map_internal::CloudCounts ref_counts;
+    for (const Eigen::Vector3f& p_S : points) {
+      if (!p_S.allFinite()) {
+        ++ref_counts.dropped_nonfinite;
+        continue;
+      }
+      const Eigen::Vector3d p_W = X_WS * p_S.cast<double>();
+      if (!map_internal::TreeKeyInRange(factor, p_W)) {
+        ++ref_counts.dropped_out_of_key_range;
+        continue;
+      }
+      norms.push_back((p_W - origin_W).norm());
+      ref.push_back({{static_cast<float>(p_W.x()), static_cast<float>(p_W.y()),
+                      static_cast<float>(p_W.z())}});
+      ++ref_counts.inserted;
+    }
+    // Mostly a max range equal to one point's norm: a norm or a coordinate a double's last bit
+    // away from Eigen's then changes the count, where the floats would rarely show it.
+    double max_range = trial % 6 == 0 ? -1.0 : 20.0 * std::abs(u(rng));
+    if (trial % 6 > 1 && !norms.empty()) {
+      max_range = norms[std::uniform_int_distribution<std::size_t>(0, norms.size() - 1)(rng)];
+    }
+    for (const double norm : norms) ref_counts.beyond_max_range += norm > max_range ? 1 : 0;
+    double R[3][3], t[3], o[3];
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) R[i][j] = X_WS.linear()(i, j);
+      t[i] = X_WS.translation()[i];
+      o[i] = origin_W[i];
+    }
+    for (const bool wide : {false, true}) {
+      std::vector<map_internal::Point3f> out(points.size());
+      map_internal::CloudCounts counts;
+      const std::size_t kept = map_internal::CloudToWorld(
+          points.empty() ? nullptr : points.data()->data(), points.size(), R, t, o, factor,
+          max_range, wide, out.data(), &counts);
+      ASSERT_EQ(kept, ref.size()) << "trial " << trial << (wide ? ", wide" : "");
+      ASSERT_EQ(std::memcmp(out.data(), ref.data(), kept * sizeof(map_internal::Point3f)), 0)
+          << "trial " << trial << (wide ? ", wide" : "");
+      EXPECT_EQ(counts.inserted, ref_counts.inserted);
+      EXPECT_EQ(counts.dropped_nonfinite, ref_counts.dropped_nonfinite);
+      EXPECT_EQ(counts.dropped_out_of_key_range, ref_counts.dropped_out_of_key_range);
+      EXPECT_EQ(counts.beyond_max_range, ref_counts.beyond_max_range) << "trial " << trial;
+    }
+    kept_total += ref.size();
+  }
+  EXPECT_GT(kept_total, 20000u);
+}
+
 // The walks' start states, set up eight at a time in AVX-512 registers, against RayStart's one at a
 // time, field by field and bit for bit: random rays from random origins (some on voxel borders,
 // some along axes, some ending in the origin's voxel or out of the key range).

@@ -492,6 +492,135 @@ bool WideWalksSupported() {
 #endif
 }
 
+namespace {
+
+// CloudToWorld for points [first, n), one at a time.
+std::size_t CloudToWorldScalar(const float* p_S, std::size_t first, std::size_t n,
+                               const double R[3][3], const double t[3], const double o_W[3],
+                               double key_factor, double max_range_m, Point3f* out,
+                               std::size_t kept, CloudCounts* counts) {
+  for (std::size_t j = first; j < n; ++j) {
+    const float* p = p_S + 3 * j;
+    if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) {
+      ++counts->dropped_nonfinite;
+      continue;
+    }
+    const double x = p[0], y = p[1], z = p[2];
+    double v[3];
+    bool in = true;
+    for (int i = 0; i < 3; ++i) {
+      v[i] = ((R[i][0] * x + R[i][1] * y) + R[i][2] * z) + t[i];
+      const double scaled = key_factor * v[i];
+      in &= scaled >= -kTreeMaxVal && scaled < kTreeMaxVal;
+    }
+    if (!in) {
+      ++counts->dropped_out_of_key_range;
+      continue;
+    }
+    const double d0 = v[0] - o_W[0], d1 = v[1] - o_W[1], d2 = v[2] - o_W[2];
+    if (std::sqrt((d0 * d0 + d1 * d1) + d2 * d2) > max_range_m) ++counts->beyond_max_range;
+    out[kept++] = {{static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])}};
+    ++counts->inserted;
+  }
+  return kept;
+}
+
+#if defined(__x86_64__)
+// GCC 12's headers start unmasked AVX-512 conversions from an "undefined" register, which
+// -Wmaybe-uninitialized reports; every lane here is written.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// Eight points at a time in AVX-512 registers: lane by lane the scalar operations (IEEE in every
+// lane; this file is built without contraction), the kept points compacted in order.
+__attribute__((target("avx512f"))) std::size_t CloudToWorldWide(
+    const float* p_S, std::size_t n, const double R[3][3], const double t[3], const double o_W[3],
+    double key_factor, double max_range_m, Point3f* out, CloudCounts* counts) {
+  // x, y, z of eight interleaved points from 24 floats (a: the first 16, b: the last 8).
+  const __m512i ix = _mm512_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21, 0, 0, 0, 0, 0, 0, 0, 0);
+  const __m512i iy = _mm512_setr_epi32(1, 4, 7, 10, 13, 16, 19, 22, 0, 0, 0, 0, 0, 0, 0, 0);
+  const __m512i iz = _mm512_setr_epi32(2, 5, 8, 11, 14, 17, 20, 23, 0, 0, 0, 0, 0, 0, 0, 0);
+  // Back to 24 interleaved floats from (x, y) in one register and z in another.
+  const __m512i o0 = _mm512_setr_epi32(0, 8, 16, 1, 9, 17, 2, 10, 18, 3, 11, 19, 4, 12, 20, 5);
+  const __m512i o1 = _mm512_setr_epi32(13, 21, 6, 14, 22, 7, 15, 23, 0, 0, 0, 0, 0, 0, 0, 0);
+  __m512d r[3][3], tv[3], ov[3];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) r[i][j] = _mm512_set1_pd(R[i][j]);
+    tv[i] = _mm512_set1_pd(t[i]);
+    ov[i] = _mm512_set1_pd(o_W[i]);
+  }
+  const __m512d factor = _mm512_set1_pd(key_factor), lo = _mm512_set1_pd(-kTreeMaxVal),
+                hi = _mm512_set1_pd(kTreeMaxVal), range = _mm512_set1_pd(max_range_m),
+                zero = _mm512_setzero_pd();
+  std::size_t kept = 0, j = 0;
+  for (; j + 8 <= n; j += 8) {
+    const float* p = p_S + 3 * j;
+    const __m512 a = _mm512_loadu_ps(p);
+    const __m512 b = _mm512_maskz_loadu_ps(0xFF, p + 16);
+    const __m512d c[3] = {
+        _mm512_cvtps_pd(_mm512_castps512_ps256(_mm512_permutex2var_ps(a, ix, b))),
+        _mm512_cvtps_pd(_mm512_castps512_ps256(_mm512_permutex2var_ps(a, iy, b))),
+        _mm512_cvtps_pd(_mm512_castps512_ps256(_mm512_permutex2var_ps(a, iz, b)))};
+    __mmask8 finite = 0xFF;
+    for (int i = 0; i < 3; ++i) {
+      finite &= _mm512_cmp_pd_mask(_mm512_sub_pd(c[i], c[i]), zero, _CMP_EQ_OQ);
+    }
+    __m512d v[3];
+    __mmask8 in = finite;
+    for (int i = 0; i < 3; ++i) {
+      v[i] = _mm512_add_pd(
+          _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(r[i][0], c[0]), _mm512_mul_pd(r[i][1], c[1])),
+                        _mm512_mul_pd(r[i][2], c[2])),
+          tv[i]);
+      const __m512d scaled = _mm512_mul_pd(factor, v[i]);
+      in &= _mm512_cmp_pd_mask(scaled, lo, _CMP_GE_OQ) & _mm512_cmp_pd_mask(scaled, hi, _CMP_LT_OQ);
+    }
+    const __m512d d0 = _mm512_sub_pd(v[0], ov[0]), d1 = _mm512_sub_pd(v[1], ov[1]),
+                  d2 = _mm512_sub_pd(v[2], ov[2]);
+    const __m512d norm = _mm512_sqrt_pd(_mm512_add_pd(
+        _mm512_add_pd(_mm512_mul_pd(d0, d0), _mm512_mul_pd(d1, d1)), _mm512_mul_pd(d2, d2)));
+    const __mmask8 beyond = in & _mm512_cmp_pd_mask(norm, range, _CMP_GT_OQ);
+    counts->dropped_nonfinite += static_cast<std::size_t>(8 - __builtin_popcount(finite));
+    counts->dropped_out_of_key_range +=
+        static_cast<std::size_t>(__builtin_popcount(finite) - __builtin_popcount(in));
+    counts->beyond_max_range += static_cast<std::size_t>(__builtin_popcount(beyond));
+    // Only values in the key range reach the conversion to float (beyond float's range UB).
+    __m256 f[3];
+    for (int i = 0; i < 3; ++i) f[i] = _mm512_cvtpd_ps(_mm512_maskz_mov_pd(in, v[i]));
+    float* dst = out[kept].x;
+    if (in == 0xFF) {
+      const __m512 xy = _mm512_castpd_ps(_mm512_insertf64x4(
+          _mm512_castpd256_pd512(_mm256_castps_pd(f[0])), _mm256_castps_pd(f[1]), 1));
+      const __m512 zz = _mm512_castps256_ps512(f[2]);
+      _mm512_storeu_ps(dst, _mm512_permutex2var_ps(xy, o0, zz));
+      _mm512_mask_storeu_ps(dst + 16, 0xFF, _mm512_permutex2var_ps(xy, o1, zz));
+      kept += 8;
+    } else {
+      alignas(32) float lanes[3][8];
+      for (int i = 0; i < 3; ++i) _mm256_store_ps(lanes[i], f[i]);
+      for (int k = 0; k < 8; ++k) {
+        if ((in >> k) & 1) out[kept++] = {{lanes[0][k], lanes[1][k], lanes[2][k]}};
+      }
+    }
+  }
+  counts->inserted += kept;
+  return CloudToWorldScalar(p_S, j, n, R, t, o_W, key_factor, max_range_m, out, kept, counts);
+}
+#pragma GCC diagnostic pop
+#endif
+
+}  // namespace
+
+std::size_t CloudToWorld(const float* p_S, std::size_t n, const double R[3][3], const double t[3],
+                         const double o_W[3], double key_factor, double max_range_m, bool wide,
+                         Point3f* out, CloudCounts* counts) {
+#if defined(__x86_64__)
+  if (wide && WideWalksSupported()) {
+    return CloudToWorldWide(p_S, n, R, t, o_W, key_factor, max_range_m, out, counts);
+  }
+#endif
+  return CloudToWorldScalar(p_S, 0, n, R, t, o_W, key_factor, max_range_m, out, 0, counts);
+}
+
 // ---- BlockGrid ---------------------------------------------------------------------------------
 
 BlockGrid::BlockGrid() { Clear(); }
