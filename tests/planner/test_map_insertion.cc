@@ -309,6 +309,68 @@ TEST(MapInsertion, CloudToWorldIsTheReferenceLoopBitForBit) {
   EXPECT_GT(kept_total, 20000u);
 }
 
+// Insert's rays to eight end points in range, eight at a time in AVX-512 registers, against one at
+// a time (Insert's own arithmetic): the same answer, and each ray's end, length and key bit for
+// bit. Random ends near and far, on voxel borders, at the key range's edges and past them, not
+// finite, within and beyond the max range (negative: none).
+TEST(MapInsertion, EightInRangeRaysAreInsertsRaysBitForBit) {
+  if (!map_internal::WideWalksSupported()) GTEST_SKIP() << "this CPU has no AVX-512F";
+  std::mt19937_64 rng(25122026);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int in_range = 0, keyed = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double res = std::array{0.1, 0.05, 0.13, 0.25}[trial % 4];
+    const double edge = 32768.0 * res;
+    const double maxrange = std::array{-1.0, 20.0, 200.0, 1e9}[(trial / 4) % 4];
+    map_internal::Point3f origin;
+    for (float& x : origin.x) x = static_cast<float>(trial % 3 == 0 ? edge * u(rng) : 5.0 * u(rng));
+    map_internal::Point3f ends[8];
+    for (map_internal::Point3f& e : ends) {
+      for (int i = 0; i < 3; ++i) {
+        double x = origin.x[i] + std::array{0.3, 10.0, 100.0}[(trial / 16) % 3] * u(rng);
+        switch (std::uniform_int_distribution<int>(0, 40)(rng)) {
+          case 0:
+            x = std::round(x / res) * res;  // on a border
+            break;
+          case 1:
+            x = (u(rng) > 0 ? edge : -edge) + res * u(rng);  // at the key range's edge
+            break;
+          case 2:
+            x = std::numeric_limits<double>::infinity();
+            break;
+          case 3:
+            x = std::numeric_limits<double>::quiet_NaN();
+            break;
+          case 4:
+            x = 1e12 * u(rng);
+            break;
+          default:
+            break;
+        }
+        e.x[i] = static_cast<float>(x);
+      }
+    }
+    map_internal::RayEnd one[8], eight[8];
+    const bool a = map_internal::EightInRangeRays(1.0 / res, ends, origin, maxrange, false, one);
+    const bool b = map_internal::EightInRangeRays(1.0 / res, ends, origin, maxrange, true, eight);
+    ASSERT_EQ(a, b) << "trial " << trial;
+    if (!a) continue;
+    ++in_range;
+    for (int j = 0; j < 8; ++j) {
+      ASSERT_EQ(std::memcmp(&one[j].end, &eight[j].end, sizeof(map_internal::Point3f)), 0);
+      ASSERT_EQ(std::memcmp(&one[j].length, &eight[j].length, sizeof(float)), 0)
+          << "trial " << trial << ", ray " << j;
+      ASSERT_EQ(one[j].keyed, eight[j].keyed) << "trial " << trial << ", ray " << j;
+      ASSERT_EQ(one[j].hit, eight[j].hit);
+      if (!one[j].keyed) continue;
+      ++keyed;
+      for (int i = 0; i < 3; ++i) ASSERT_EQ(one[j].key[i], eight[j].key[i]) << "trial " << trial;
+    }
+  }
+  EXPECT_GT(in_range, 3000);
+  EXPECT_GT(keyed, 20000);
+}
+
 // The walks' start states, set up eight at a time in AVX-512 registers, against RayStart's one at a
 // time, field by field and bit for bit: random rays from random origins (some on voxel borders,
 // some along axes, some ending in the origin's voxel or out of the key range).

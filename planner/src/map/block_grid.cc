@@ -621,6 +621,93 @@ std::size_t CloudToWorld(const float* p_S, std::size_t n, const double R[3][3], 
   return CloudToWorldScalar(p_S, 0, n, R, t, o_W, key_factor, max_range_m, out, 0, counts);
 }
 
+namespace {
+
+// EightInRangeRays one ray at a time: Insert's own arithmetic.
+bool EightInRangeRaysScalar(double resolution_factor, const Point3f* ends, const Point3f& origin,
+                            double maxrange, RayEnd* out) {
+  double norm[8];
+  for (int j = 0; j < 8; ++j) {
+    const float d[3] = {ends[j].x[0] - origin.x[0], ends[j].x[1] - origin.x[1],
+                        ends[j].x[2] - origin.x[2]};
+    norm[j] = Norm(d);
+    if (!(maxrange < 0.0 || norm[j] <= maxrange)) return false;
+  }
+  for (int j = 0; j < 8; ++j) {
+    RayEnd& r = out[j];
+    r.end = ends[j];
+    r.length = static_cast<float>(norm[j]);
+    r.keyed = CoordToKeyChecked(resolution_factor, ends[j], &r.key);
+    r.hit = r.keyed;
+  }
+  return true;
+}
+
+#if defined(__x86_64__)
+// Lane by lane the same: Norm's float sum and double root, CoordToKeyChecked's |scaled| < 1e9,
+// FloorToInt (the truncation, one less where it rounded up) and key range.
+__attribute__((target("avx512f"))) bool EightInRangeRaysWide(double resolution_factor,
+                                                             const Point3f* ends,
+                                                             const Point3f& origin, double maxrange,
+                                                             RayEnd* out) {
+  const __m256i ix = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
+  const float* p = ends[0].x;
+  __m256 e[3], d[3];
+  for (int i = 0; i < 3; ++i) {
+    e[i] = _mm256_i32gather_ps(p + i, ix, 4);
+    d[i] = _mm256_sub_ps(e[i], _mm256_set1_ps(origin.x[i]));
+  }
+  const __m256 sq =
+      _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(d[0], d[0]), _mm256_mul_ps(d[1], d[1])),
+                    _mm256_mul_ps(d[2], d[2]));
+  const __m512d norm = _mm512_maskz_sqrt_pd(0xFF, _mm512_maskz_cvtps_pd(0xFF, sq));
+  if (maxrange >= 0.0 && _mm512_cmp_pd_mask(norm, _mm512_set1_pd(maxrange), _CMP_LE_OQ) != 0xFF) {
+    return false;
+  }
+  const __m512d factor = _mm512_set1_pd(resolution_factor);
+  __mmask8 keyed = 0xFF;
+  alignas(32) std::int32_t key[3][8];
+  for (int i = 0; i < 3; ++i) {
+    const __m512d scaled = _mm512_mul_pd(factor, _mm512_maskz_cvtps_pd(0xFF, e[i]));
+    const __m512d magnitude = _mm512_castsi512_pd(
+        _mm512_and_epi64(_mm512_castpd_si512(scaled), _mm512_set1_epi64(0x7FFFFFFFFFFFFFFF)));
+    keyed &= _mm512_cmp_pd_mask(magnitude, _mm512_set1_pd(1e9), _CMP_LT_OQ);
+    const __m512d truncated =
+        _mm512_maskz_cvtepi32_pd(0xFF, _mm512_maskz_cvttpd_epi32(0xFF, scaled));
+    const __mmask8 up = _mm512_cmp_pd_mask(truncated, scaled, _CMP_GT_OQ);
+    const __m512d k =
+        _mm512_add_pd(_mm512_mask_sub_pd(truncated, up, truncated, _mm512_set1_pd(1.0)),
+                      _mm512_set1_pd(kTreeMaxVal));
+    keyed &= _mm512_cmp_pd_mask(k, _mm512_setzero_pd(), _CMP_GE_OQ) &
+             _mm512_cmp_pd_mask(k, _mm512_set1_pd(2.0 * kTreeMaxVal), _CMP_LT_OQ);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(key[i]), _mm512_maskz_cvttpd_epi32(0xFF, k));
+  }
+  alignas(32) float length[8];
+  _mm256_store_ps(length, _mm512_maskz_cvtpd_ps(0xFF, norm));
+  for (int j = 0; j < 8; ++j) {
+    RayEnd& r = out[j];
+    r.end = ends[j];
+    r.length = length[j];
+    r.keyed = (keyed >> j) & 1;
+    r.hit = r.keyed;
+    for (int i = 0; i < 3; ++i) r.key[i] = static_cast<octomap::key_type>(key[i][j]);
+  }
+  return true;
+}
+#endif
+
+}  // namespace
+
+bool EightInRangeRays(double resolution_factor, const Point3f* ends, const Point3f& origin,
+                      double maxrange, bool wide, RayEnd* out) {
+#if defined(__x86_64__)
+  if (wide && WideWalksSupported()) {
+    return EightInRangeRaysWide(resolution_factor, ends, origin, maxrange, out);
+  }
+#endif
+  return EightInRangeRaysScalar(resolution_factor, ends, origin, maxrange, out);
+}
+
 // ---- BlockGrid ---------------------------------------------------------------------------------
 
 BlockGrid::BlockGrid() { Clear(); }
@@ -855,7 +942,22 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
     ray.keyed = CoordToKeyChecked(c.resolution_factor, end, &ray.key);
     ray.hit = in_range && ray.keyed;
   };
-  for (const Point3f& p : cloud) {
+  const bool wide = wide_walks && WideWalksSupported();
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+#if defined(__x86_64__)
+    // Eight at a time where all eight are within range; else these eight one by one.
+    if (wide && !discretize && i % 8 == 0 && i + 8 <= cloud.size()) {
+      const std::size_t at = ray_ends_.size();
+      ray_ends_.resize(at + 8);
+      if (EightInRangeRays(c.resolution_factor, &cloud[i], origin, maxrange, true,
+                           &ray_ends_[at])) {
+        i += 7;
+        continue;
+      }
+      ray_ends_.resize(at);
+    }
+#endif
+    const Point3f& p = cloud[i];
     // The point's key, read only when discretized (each coordinate within the key range: the
     // caller's check).
     octomap::OcTreeKey k;

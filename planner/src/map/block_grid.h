@@ -216,6 +216,13 @@ struct WalkFrame {
   std::uint64_t at_origin = 0;  // the origin's voxel, every walk's first
 };
 
+// ScanInserter::Insert's rays (not discretized) to the eight end points [ends, ends + 8), in order,
+// when all eight lie within maxrange (or maxrange is negative): each end, its length and its key
+// (undefined where not keyed), hit where keyed. False, with `out` undefined, where one lies
+// beyond. Eight at a time in AVX-512 registers when `wide` and the CPU has them: the same rays.
+bool EightInRangeRays(double resolution_factor, const Point3f* ends, const Point3f& origin,
+                      double maxrange, bool wide, RayEnd* out);
+
 // The walks of rays [rays, rays + n) that have one (computeRayKeys adds a key after the origin's),
 // in order, written to `out`; returns their number. One ray at a time (RayStart), or eight at a
 // time in AVX-512 registers when `wide` and the CPU has them: the same walks, bit for bit.
