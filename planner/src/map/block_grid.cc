@@ -429,6 +429,40 @@ inline bool UpdateVoxel(const TreeConstants& c, VoxelBlock* b, int row, int lx, 
   return true;
 }
 
+#if defined(__x86_64__)
+// UpdateVoxel on every voxel of `bits` in one row, none of them past its clamp for `update` (the
+// caller's early abort): sixteen voxels a register, the same float operations lane by lane (a
+// voxel not known starts at 0, the sum, the clamps as UpdateVoxel's comparisons), the bit rows
+// set as SetBits sets them. Every voxel of `bits` changes.
+__attribute__((target("avx512f"))) void UpdateRowWide(const TreeConstants& c, VoxelBlock* b,
+                                                      int row, std::uint64_t bits, float update) {
+  const auto r = static_cast<std::size_t>(row);
+  const std::uint64_t known = b->known[r];
+  float* v = &b->log_odds[VoxelIndex(row, 0)];
+  const __m512 add = _mm512_set1_ps(update), lo = _mm512_set1_ps(c.clamp_min_log),
+               hi = _mm512_set1_ps(c.clamp_max_log), occ = _mm512_set1_ps(c.occupancy_log);
+  std::uint64_t occupied = 0, at_min = 0, at_max = 0;
+  for (int q = 0; q < 4; ++q) {
+    const auto m = static_cast<__mmask16>(bits >> (16 * q));
+    if (m == 0) continue;
+    const auto k = static_cast<__mmask16>(known >> (16 * q));
+    __m512 x = _mm512_add_ps(_mm512_maskz_loadu_ps(static_cast<__mmask16>(m & k), v + 16 * q), add);
+    const __mmask16 below = _mm512_cmp_ps_mask(x, lo, _CMP_LT_OQ);
+    const __mmask16 above = static_cast<__mmask16>(~below & _mm512_cmp_ps_mask(x, hi, _CMP_GT_OQ));
+    x = _mm512_mask_mov_ps(_mm512_mask_mov_ps(x, below, lo), above, hi);
+    _mm512_mask_storeu_ps(v + 16 * q, m, x);
+    occupied |= std::uint64_t{_mm512_cmp_ps_mask(x, occ, _CMP_GE_OQ)} << (16 * q);
+    at_min |= std::uint64_t{_mm512_cmp_ps_mask(x, lo, _CMP_LE_OQ)} << (16 * q);
+    at_max |= std::uint64_t{_mm512_cmp_ps_mask(x, hi, _CMP_GE_OQ)} << (16 * q);
+  }
+  b->known[r] = known | bits;
+  b->occupied[r] = (b->occupied[r] & ~bits) | (occupied & bits);
+  b->at_min[r] = (b->at_min[r] & ~bits) | (at_min & bits);
+  b->at_max[r] = (b->at_max[r] & ~bits) | (at_max & bits);
+  b->dirty[r] |= bits;
+}
+#endif
+
 }  // namespace
 
 inline void ScanInserter::UpdateHit(const TreeConstants& c, VoxelBlock* b,
@@ -1273,6 +1307,16 @@ bool ScanInserter::DenseWalks(const TreeConstants& c, const Point3f& origin,
       bits &= ~(block->known[r] &
                 ((update >= 0 ? block->at_max[r] : 0) | (update <= 0 ? block->at_min[r] : 0)));
       bool changed = false;
+#if defined(__x86_64__)
+      if (wide) {
+        if (bits != 0) {
+          UpdateRowWide(c, block, row, bits, update);
+          *updated += static_cast<std::size_t>(__builtin_popcountll(bits));
+          changed = true;
+        }
+        bits = 0;
+      }
+#endif
       for (; bits != 0; bits &= bits - 1) {
         if (UpdateVoxel(c, block, row, __builtin_ctzll(bits), update)) {
           changed = true;
