@@ -20,3 +20,8 @@ dwa3d_add_gtest(test_planner_integration LABEL integration SOURCES ${integration
 if(TARGET dwa3d_planner_io)
   add_dependencies(test_planner_integration dwa3d-plan dwa3d-global)
 endif()
+# It compiles the nearest-neighbour grid's AVX-512 code (src/global/grid_nearest.h), which must
+# repeat OMPL's distances: no fused multiply-adds, as in the planner's own build.
+if(TARGET dwa3d_planner_io)
+  set_source_files_properties(test_global_planner.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+endif()

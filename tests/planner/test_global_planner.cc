@@ -605,9 +605,10 @@ TEST(GridNearestNeighbors, AnswersAreGnatsOnRandomSets) {
 
 // The neighbours' sort is std::sort's, ties (equal distances) by index, on random lists of
 // every size around the radix sort's threshold, with many equal distances and bytes in common.
-// The k-nearest search over every point at once (RRT*'s large k) against the shells' search: the
-// same neighbours in the same order, ties by insertion too, on random sets with points on points,
-// near points, points outside the bounds or far away, queries on points, sets in a sliver.
+// The k-nearest search over every point at once (RRT*'s large k; eight points at a time in AVX-512
+// registers and two at a time) against the shells' search: the same neighbours in the same order,
+// ties by insertion too, on random sets with points on points, near points, points outside the
+// bounds or far away, queries on points, sets in a sliver.
 TEST(GridNearestNeighbors, SearchOverAllPointsIsTheShellsSearch) {
   namespace ob = ompl::base;
   States states;
@@ -643,11 +644,13 @@ TEST(GridNearestNeighbors, SearchOverAllPointsIsTheShellsSearch) {
       }
       items.push_back(make(p));
     }
-    internal::GridNearestNeighbors<Item*> all(bounds), shells(bounds);
+    internal::GridNearestNeighbors<Item*> all(bounds), narrow(bounds), shells(bounds);
+    narrow.wide = false;  // SearchAll two points at a time (SSE2), as on a CPU without AVX-512
     shells.search_all = false;
-    std::vector<Item*> a, b;
+    std::vector<Item*> a, a2, b;
     for (int i = 0; i < n; ++i) {
       all.add(&items[static_cast<std::size_t>(i)]);
+      narrow.add(&items[static_cast<std::size_t>(i)]);
       shells.add(&items[static_cast<std::size_t>(i)]);
       if (i % 5 != 0 && i + 1 != n) continue;
       for (int q = 0; q < 3; ++q) {
@@ -657,8 +660,10 @@ TEST(GridNearestNeighbors, SearchOverAllPointsIsTheShellsSearch) {
         // From an eighth of the set (where the search over all points starts) to past its size.
         const std::size_t k = 1 + static_cast<std::size_t>((0.1 + 1.1 * u01(rng)) * (i + 1));
         all.nearestK(&query, k, a);
+        narrow.nearestK(&query, k, a2);
         shells.nearestK(&query, k, b);
         ASSERT_EQ(a, b) << "trial " << trial << " size " << i + 1 << " k " << k;
+        ASSERT_EQ(a2, b) << "trial " << trial << " size " << i + 1 << " k " << k;
         ++compared;
       }
     }

@@ -30,6 +30,11 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+#include "cpu.h"
 
 namespace dwa3d::internal {
 
@@ -163,6 +168,9 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
   // k-nearest queries for a k of at least an eighth of the points take SearchAll; tests turn it
   // off to compare it with the shells' search (the same answers, ties in the same order).
   bool search_all = true;
+  // SearchAll eight points at a time in AVX-512 registers where the CPU has them; tests turn it
+  // off to compare the two (the same answers).
+  bool wide = true;
   void list(std::vector<T>& data) const override {
     data.clear();
     data.reserve(points_.size());
@@ -287,6 +295,9 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
   // order (by index within one), then sorted by insertion (nearly sorted already) and cut to k.
   // False, with near_ undefined, where a distance is NaN or infinite (the shells' path then).
   bool SearchAll(const double* q, std::size_t k) const {
+#if defined(__x86_64__)
+    if (wide && Avx512fSupported()) return SearchAllWide(q, k);
+#endif
     const std::size_t n = points_.size();
     dist_.resize(n);
     double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
@@ -360,6 +371,101 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     near_.resize(std::min(k, total));
     return true;
   }
+#if defined(__x86_64__)
+  // SearchAll in AVX-512 registers, eight points at a time: the same distances (Distance's
+  // operations lane by lane; this header's includer is built without contraction), the same
+  // buckets, and only the points of the buckets kept spread in bucket order. The same near_.
+  __attribute__((target("avx512f"))) bool SearchAllWide(const double* q, std::size_t k) const {
+    const std::size_t n = points_.size();
+    dist_.resize(n + 8);
+    bucket_.resize(n + 8);
+    double* const dist = dist_.data();
+    const double* const x = coords_[0].data();
+    const double* const y = coords_[1].data();
+    const double* const z = coords_[2].data();
+    const __m512d q0 = _mm512_set1_pd(q[0]), q1 = _mm512_set1_pd(q[1]), q2 = _mm512_set1_pd(q[2]);
+    const __m512d max = _mm512_set1_pd(std::numeric_limits<double>::max());
+    __m512d vlo = _mm512_set1_pd(std::numeric_limits<double>::infinity());
+    __m512d vhi = _mm512_setzero_pd();
+    __mmask8 bad = 0;
+    for (std::size_t i = 0; i < n; i += 8) {
+      const auto m = static_cast<__mmask8>(n - i >= 8 ? 0xFF : (1u << (n - i)) - 1);
+      const __m512d d0 = _mm512_sub_pd(q0, _mm512_maskz_loadu_pd(m, x + i));
+      const __m512d d1 = _mm512_sub_pd(q1, _mm512_maskz_loadu_pd(m, y + i));
+      const __m512d d2 = _mm512_sub_pd(q2, _mm512_maskz_loadu_pd(m, z + i));
+      const __m512d d = _mm512_maskz_sqrt_pd(
+          0xFF, _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(d0, d0), _mm512_mul_pd(d1, d1)),
+                              _mm512_mul_pd(d2, d2)));
+      _mm512_storeu_pd(dist + i, d);
+      bad |= static_cast<__mmask8>(m & _mm512_cmp_pd_mask(d, max, _CMP_NLE_UQ));
+      vlo = _mm512_mask_min_pd(vlo, m, vlo, d);
+      vhi = _mm512_mask_max_pd(vhi, m, vhi, d);
+    }
+    if (bad != 0) return false;  // NaN or infinite: the shells' path
+    alignas(64) double l[8], h[8];
+    _mm512_store_pd(l, vlo);
+    _mm512_store_pd(h, vhi);
+    const double lo = *std::min_element(l, l + 8), hi = *std::max_element(h, h + 8);
+    std::size_t buckets = 64;
+    while (buckets < n) buckets *= 2;
+    const double scale = hi > lo ? static_cast<double>(buckets) / (hi - lo) : 0.0;
+    if (!std::isfinite(scale)) return false;  // a range too small to divide by
+    const double top = static_cast<double>(buckets - 1);
+    std::uint32_t* const bucket = bucket_.data();
+    const __m512d vlo_b = _mm512_set1_pd(lo), vscale = _mm512_set1_pd(scale),
+                  vtop = _mm512_set1_pd(top);
+    for (std::size_t i = 0; i < n; i += 8) {
+      const __m512d b = _mm512_mul_pd(_mm512_sub_pd(_mm512_loadu_pd(dist + i), vlo_b), vscale);
+      const __m512d capped = _mm512_mask_mov_pd(b, _mm512_cmp_pd_mask(b, vtop, _CMP_GE_OQ), vtop);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(bucket + i),
+                          _mm512_maskz_cvttpd_epu32(0xFF, capped));
+    }
+    start_.assign(buckets + 1, 0);
+    for (std::size_t j = 0; j < n; ++j) ++start_[bucket[j] + 1];
+    std::size_t last = 0, total = start_[1], crowded = start_[1];
+    while (total < k && last + 1 < buckets) {
+      total += start_[++last + 1];
+      crowded = std::max(crowded, start_[last + 1]);
+    }
+    for (std::size_t b = 1; b <= last + 1; ++b) start_[b] += start_[b - 1];
+    // The points of the buckets kept, in order (compressed eight at a time), then spread.
+    kept_.resize(total + 16);
+    std::uint32_t* const kept = kept_.data();
+    std::size_t n_kept = 0;
+    const __m256i vlast = _mm256_set1_epi32(static_cast<int>(last));
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    for (std::size_t i = 0; i < n; i += 8) {
+      const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(bucket + i));
+      const auto m = static_cast<__mmask8>(n - i >= 8 ? 0xFF : (1u << (n - i)) - 1);
+      // b <= last, unsigned (both below 2^31): not (b > last).
+      const auto in = static_cast<__mmask8>(
+          m & ~_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(b, vlast))));
+      const __m512i idx =
+          _mm512_castsi256_si512(_mm256_add_epi32(lane, _mm256_set1_epi32(static_cast<int>(i))));
+      _mm512_mask_compressstoreu_epi32(kept + n_kept, static_cast<__mmask16>(in), idx);
+      n_kept += static_cast<std::size_t>(__builtin_popcount(in));
+    }
+    near_.resize(total);
+    for (std::size_t j = 0; j < n_kept; ++j) {
+      const std::uint32_t p = kept[j];
+      near_[start_[bucket[p]]++] = {dist[p], static_cast<int>(p)};
+    }
+    if (crowded > 64) {  // distances bunched against the range (an outlier): no quadratic sort
+      std::sort(near_.begin(), near_.end());
+    } else {
+      for (std::size_t j = 1; j < total; ++j) {
+        const std::pair<double, int> e = near_[j];
+        std::size_t m = j;
+        for (; m > 0 && e < near_[m - 1]; --m) near_[m] = near_[m - 1];
+        near_[m] = e;
+      }
+    }
+    near_.resize(std::min(k, total));
+    dist_.resize(n);
+    bucket_.resize(n);
+    return true;
+  }
+#endif
   // Keeps the k smallest (distance, insertion index) pairs, the largest of them last.
   void KeepNearest(std::size_t k) const {
     std::nth_element(near_.begin(), near_.begin() + static_cast<std::ptrdiff_t>(k - 1),
@@ -382,6 +488,7 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
   std::array<std::vector<double>, 3> coords_;  // points_' coordinates by axis, for SearchAll
   mutable std::vector<double> dist_;           // SearchAll's scratch
   mutable std::vector<std::uint32_t> bucket_;
+  mutable std::vector<std::uint32_t> kept_;  // SearchAllWide: the indices of the buckets kept
   mutable std::vector<std::size_t> start_;
 };
 

@@ -16,6 +16,7 @@
 #include <immintrin.h>
 #endif
 
+#include "cpu.h"
 #include "map/tree_key.h"
 
 namespace dwa3d::map_internal {
@@ -517,14 +518,7 @@ std::size_t StartWalks(const TreeConstants& c, const WalkFrame& f, const RayEnd*
   return walks;
 }
 
-bool WideWalksSupported() {
-#if defined(__x86_64__)
-  static const bool supported = __builtin_cpu_supports("avx512f");
-  return supported;
-#else
-  return false;
-#endif
-}
+bool WideWalksSupported() { return internal::Avx512fSupported(); }
 
 namespace {
 
