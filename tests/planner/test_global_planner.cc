@@ -16,6 +16,7 @@
 #include "dwa3d/map/octree_access.h"
 #include "dwa3d/navigator.h"
 #include "global/grid_nearest.h"
+#include "global/length_height_objective.h"
 
 namespace dwa3d {
 namespace {
@@ -90,6 +91,35 @@ TEST(GlobalPlanner, PathCostFormula) {
   EXPECT_NEAR(PathLength(w), 2 * std::sqrt(2.0), 1e-12);
   // 2 * 2 sqrt 2 + 3 * (|2 - 0| + |2 - 1| + 0)
   EXPECT_NEAR(PathCost(w, 2.0, 3.0), 4 * std::sqrt(2.0) + 9.0, 1e-12);
+}
+
+// The objective RRT* minimizes, on random states: k_length times the space's own distance() plus
+// k_height |z_goal - z| of the end state, bit for bit (its distance skips the virtual calls).
+TEST(GlobalPlanner, ObjectiveIsLengthAndHeightBitForBit) {
+  namespace ob = ompl::base;
+  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
+  space->setBounds(-50.0, 50.0);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  std::mt19937_64 rng(2512);
+  std::uniform_real_distribution<double> u(-50.0, 50.0), k(0.0, 10.0);
+  ob::State* a = space->allocState();
+  ob::State* b = space->allocState();
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double k_length = k(rng), k_height = trial % 4 == 0 ? 0.0 : k(rng), z_goal = u(rng);
+    const internal::LengthHeightObjective objective(si, k_length, k_height, z_goal);
+    for (ob::State* s : {a, b}) {
+      double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+      for (int i = 0; i < 3; ++i) v[i] = trial % 5 == 0 ? std::round(u(rng)) : u(rng);
+    }
+    const double z_b = b->as<ob::RealVectorStateSpace::StateType>()->values[2];
+    const double height = k_height * std::abs(z_goal - z_b);
+    ASSERT_EQ(objective.motionCost(a, b).value(), k_length * si->distance(a, b) + height)
+        << "trial " << trial;
+    ASSERT_EQ(objective.motionCostHeuristic(a, b).value(), k_length * si->distance(a, b));
+    ASSERT_EQ(objective.stateCost(b).value(), height);
+  }
+  space->freeState(a);
+  space->freeState(b);
 }
 
 TEST(GlobalPlanner, NaiveIsTheStraightSegment) {

@@ -22,6 +22,7 @@
 
 #include "clearance_grid.h"
 #include "grid_nearest.h"
+#include "length_height_objective.h"
 
 namespace dwa3d {
 namespace ob = ompl::base;
@@ -237,31 +238,6 @@ class GridMotionValidator : public ob::MotionValidator {
   Validity v_;
 };
 
-// k_length * |s1 s2| + k_height * |z_goal - z(s2)|: the height term enters each motion through
-// its end state, so a path's cost is the objective summed over every waypoint after the start.
-class LengthHeightObjective : public ob::OptimizationObjective {
- public:
-  LengthHeightObjective(const ob::SpaceInformationPtr& si, double k_length, double k_height,
-                        double z_goal)
-      : ob::OptimizationObjective(si), k_length_(k_length), k_height_(k_height), z_goal_(z_goal) {
-    description_ = "k_length * length + k_height * sum |z_goal - z_i|";
-  }
-  ob::Cost stateCost(const ob::State* s) const override {
-    return ob::Cost(k_height_ * std::abs(z_goal_ - ToEigen(s).z()));
-  }
-  ob::Cost motionCost(const ob::State* s1, const ob::State* s2) const override {
-    return ob::Cost(k_length_ * si_->distance(s1, s2) + stateCost(s2).value());
-  }
-  // The height term belongs to the end state, so a motion costs differently each way.
-  bool isSymmetric() const override { return false; }
-  ob::Cost motionCostHeuristic(const ob::State* s1, const ob::State* s2) const override {
-    return ob::Cost(k_length_ * si_->distance(s1, s2));  // admissible: the height term is >= 0
-  }
-
- private:
-  double k_length_, k_height_, z_goal_;
-};
-
 // One stream per RNG (the sampler takes the seed itself): the plan's seed mixed with the index
 // (splitmix32), so that no two draw the same sequence.
 std::uint32_t StreamSeed(std::uint32_t seed, std::uint32_t stream) {
@@ -423,7 +399,7 @@ class RrtStarPlanner final : public GlobalPlanner {
     }
     auto pdef = std::make_shared<ob::ProblemDefinition>(si);
     pdef->setStartAndGoalStates(start, goal, params_.goal_tolerance_m);
-    pdef->setOptimizationObjective(std::make_shared<LengthHeightObjective>(
+    pdef->setOptimizationObjective(std::make_shared<internal::LengthHeightObjective>(
         si, params_.k_length, params_.k_height, goal_W.z()));
 
     planner_ = std::make_shared<SeededRrtStar>(si, StreamSeed(seed, 1), params_.nearest_neighbors,

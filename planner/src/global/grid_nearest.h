@@ -38,6 +38,16 @@
 
 namespace dwa3d::internal {
 
+// RealVectorStateSpace::distance between two states of a 3D space, operation for operation.
+inline double RealVectorDistance3(const double* a, const double* b) {
+  double dist = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double diff = a[i] - b[i];
+    dist += diff * diff;
+  }
+  return std::sqrt(dist);
+}
+
 // Sorts `v` as std::sort does, by (distance, index); `scratch` is working space. RRT*'s k
 // (hundreds of neighbours) makes the comparisons' mispredictions most of a query: above 64 entries,
 // a stable radix sort on the distances' bits (which order as distances >= 0 do), skipping the
@@ -191,15 +201,7 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
   static const double* Coords(const T& data) {
     return data->state->template as<ompl::base::RealVectorStateSpace::StateType>()->values;
   }
-  // RealVectorStateSpace::distance, operation for operation.
-  static double Distance(const double* a, const double* b) {
-    double dist = 0.0;
-    for (int i = 0; i < 3; ++i) {
-      const double diff = a[i] - b[i];
-      dist += diff * diff;
-    }
-    return std::sqrt(dist);
-  }
+  static double Distance(const double* a, const double* b) { return RealVectorDistance3(a, b); }
 
   int CellOf(double v, int axis) const {
     const double f = std::floor((v - lo_[axis]) * inv_cell_[axis]);
