@@ -254,18 +254,11 @@ InsertStats OccupancyMap::InsertScan(const std::vector<Eigen::Vector3f>& points_
   octomap::Pointcloud cloud;
   if (fast) {
     // The loop below, a block of points at a time (the same points, the same floats).
-    double R[3][3], t[3], o[3];
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) R[i][j] = X_WS.linear()(i, j);
-      t[i] = X_WS.translation()[i];
-      o[i] = origin_W[i];
-    }
-    static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
     cloud_W.resize(points_S.size());
     map_internal::CloudCounts counts;
-    cloud_W.resize(map_internal::CloudToWorld(
-        points_S.data()->data(), points_S.size(), R, t, o, key_factor, params_.max_range_m,
-        mirror_->inserter.wide_walks, cloud_W.data(), &counts));
+    cloud_W.resize(map_internal::CloudToWorld(points_S, X_WS, origin_W, key_factor,
+                                              params_.max_range_m, mirror_->inserter.wide_walks,
+                                              cloud_W.data(), &counts));
     stats.inserted = counts.inserted;
     stats.dropped_nonfinite = counts.dropped_nonfinite;
     stats.dropped_out_of_key_range = counts.dropped_out_of_key_range;

@@ -284,18 +284,11 @@ TEST(MapInsertion, CloudToWorldIsTheReferenceLoopBitForBit) {
       max_range = norms[std::uniform_int_distribution<std::size_t>(0, norms.size() - 1)(rng)];
     }
     for (const double norm : norms) ref_counts.beyond_max_range += norm > max_range ? 1 : 0;
-    double R[3][3], t[3], o[3];
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) R[i][j] = X_WS.linear()(i, j);
-      t[i] = X_WS.translation()[i];
-      o[i] = origin_W[i];
-    }
     for (const bool wide : {false, true}) {
       std::vector<map_internal::Point3f> out(points.size());
       map_internal::CloudCounts counts;
-      const std::size_t kept = map_internal::CloudToWorld(
-          points.empty() ? nullptr : points.data()->data(), points.size(), R, t, o, factor,
-          max_range, wide, out.data(), &counts);
+      const std::size_t kept = map_internal::CloudToWorld(points, X_WS, origin_W, factor, max_range,
+                                                          wide, out.data(), &counts);
       ASSERT_EQ(kept, ref.size()) << "trial " << trial << (wide ? ", wide" : "");
       ASSERT_EQ(std::memcmp(out.data(), ref.data(), kept * sizeof(map_internal::Point3f)), 0)
           << "trial " << trial << (wide ? ", wide" : "");

@@ -349,28 +349,14 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
       bucket_[j] = bj;
       ++start_[bj + 1];
     }
-    std::size_t last = 0, total = start_[1], crowded = start_[1];
-    while (total < k && last + 1 < buckets) {
-      total += start_[++last + 1];
-      crowded = std::max(crowded, start_[last + 1]);
-    }
-    for (std::size_t b = 1; b <= last + 1; ++b) start_[b] += start_[b - 1];
+    const Kept kept_buckets = KeepBuckets(buckets, k);
+    const std::size_t last = kept_buckets.last, total = kept_buckets.total;
     near_.resize(total);
     for (std::size_t j = 0; j < n; ++j) {
       const std::uint32_t b = bucket_[j];
       if (b <= last) near_[start_[b]++] = {dist_[j], static_cast<int>(j)};
     }
-    if (crowded > 64) {  // distances bunched against the range (an outlier): no quadratic sort
-      std::sort(near_.begin(), near_.end());
-    } else {
-      for (std::size_t j = 1; j < total; ++j) {
-        const std::pair<double, int> e = near_[j];
-        std::size_t m = j;
-        for (; m > 0 && e < near_[m - 1]; --m) near_[m] = near_[m - 1];
-        near_[m] = e;
-      }
-    }
-    near_.resize(std::min(k, total));
+    SortKept(kept_buckets, k);
     return true;
   }
 #if defined(__x86_64__)
@@ -424,12 +410,8 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     }
     start_.assign(buckets + 1, 0);
     for (std::size_t j = 0; j < n; ++j) ++start_[bucket[j] + 1];
-    std::size_t last = 0, total = start_[1], crowded = start_[1];
-    while (total < k && last + 1 < buckets) {
-      total += start_[++last + 1];
-      crowded = std::max(crowded, start_[last + 1]);
-    }
-    for (std::size_t b = 1; b <= last + 1; ++b) start_[b] += start_[b - 1];
+    const Kept kept_buckets = KeepBuckets(buckets, k);
+    const std::size_t last = kept_buckets.last, total = kept_buckets.total;
     // The points of the buckets kept, in order (compressed eight at a time), then spread.
     kept_.resize(total + 16);
     std::uint32_t* const kept = kept_.data();
@@ -452,22 +434,43 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
       const std::uint32_t p = kept[j];
       near_[start_[bucket[p]]++] = {dist[p], static_cast<int>(p)};
     }
-    if (crowded > 64) {  // distances bunched against the range (an outlier): no quadratic sort
+    SortKept(kept_buckets, k);
+    dist_.resize(n);
+    bucket_.resize(n);
+    return true;
+  }
+#endif
+  // SearchAll's buckets kept: [0, last], `total` points, at most `crowded` in one of them.
+  struct Kept {
+    std::size_t last, total, crowded;
+  };
+  // From start_[b + 1] = bucket b's count: the buckets up to the one that holds the k-th point,
+  // and start_[b] turned into bucket b's first place (for b <= last).
+  Kept KeepBuckets(std::size_t buckets, std::size_t k) const {
+    Kept kept{0, start_[1], start_[1]};
+    while (kept.total < k && kept.last + 1 < buckets) {
+      kept.total += start_[++kept.last + 1];
+      kept.crowded = std::max(kept.crowded, start_[kept.last + 1]);
+    }
+    for (std::size_t b = 1; b <= kept.last + 1; ++b) start_[b] += start_[b - 1];
+    return kept;
+  }
+  // near_, spread in bucket order (by index within a bucket), sorted by (distance, index) and cut
+  // to k: an insertion sort (nearly sorted already), or std::sort where a bucket is crowded
+  // (distances bunched against the range's outlier: no quadratic sort).
+  void SortKept(const Kept& kept, std::size_t k) const {
+    if (kept.crowded > 64) {
       std::sort(near_.begin(), near_.end());
     } else {
-      for (std::size_t j = 1; j < total; ++j) {
+      for (std::size_t j = 1; j < kept.total; ++j) {
         const std::pair<double, int> e = near_[j];
         std::size_t m = j;
         for (; m > 0 && e < near_[m - 1]; --m) near_[m] = near_[m - 1];
         near_[m] = e;
       }
     }
-    near_.resize(std::min(k, total));
-    dist_.resize(n);
-    bucket_.resize(n);
-    return true;
+    near_.resize(std::min(k, kept.total));
   }
-#endif
   // Keeps the k smallest (distance, insertion index) pairs, the largest of them last.
   void KeepNearest(std::size_t k) const {
     std::nth_element(near_.begin(), near_.begin() + static_cast<std::ptrdiff_t>(k - 1),

@@ -638,9 +638,19 @@ __attribute__((target("avx512f"))) std::size_t CloudToWorldWide(
 
 }  // namespace
 
-std::size_t CloudToWorld(const float* p_S, std::size_t n, const double R[3][3], const double t[3],
-                         const double o_W[3], double key_factor, double max_range_m, bool wide,
-                         Point3f* out, CloudCounts* counts) {
+std::size_t CloudToWorld(const std::vector<Eigen::Vector3f>& points_S,
+                         const Eigen::Isometry3d& X_WS, const Eigen::Vector3d& o_W_d,
+                         double key_factor, double max_range_m, bool wide, Point3f* out,
+                         CloudCounts* counts) {
+  double R[3][3], t[3], o_W[3];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) R[i][j] = X_WS.linear()(i, j);
+    t[i] = X_WS.translation()[i];
+    o_W[i] = o_W_d[i];
+  }
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));  // x, y, z interleaved
+  const float* p_S = points_S.empty() ? nullptr : points_S.data()->data();
+  const std::size_t n = points_S.size();
 #if defined(__x86_64__)
   if (wide && WideWalksSupported()) {
     return CloudToWorldWide(p_S, n, R, t, o_W, key_factor, max_range_m, out, counts);

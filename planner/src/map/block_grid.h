@@ -20,6 +20,8 @@
 #include <octomap/octomap_types.h>  // OcTreeKey.h is not self-contained
 // clang-format off
 #include <octomap/OcTreeKey.h>
+
+#include <Eigen/Geometry>
 // clang-format on
 
 #include <array>
@@ -155,15 +157,15 @@ struct CloudCounts {
 };
 
 // The scan's points in W as OccupancyMap::InsertScan reads them, a block at a time without a
-// branch per point: each finite point p_S (x, y, z interleaved) to R p_S + t in Eigen's operations
-// (((R_i0 x + R_i1 y) + R_i2 z) + t_i, in double), kept where its key is in range
-// (TreeKeyInRange), rounded to float into `out` in order; counted beyond max_range_m where
-// (p_W - o_W).norm(), Eigen's, exceeds it. Eight points at a time in AVX-512 registers when
-// `wide` and the CPU has them: the same floats. `out` holds n points' room; returns the points
-// kept.
-std::size_t CloudToWorld(const float* p_S, std::size_t n, const double R[3][3], const double t[3],
-                         const double o_W[3], double key_factor, double max_range_m, bool wide,
-                         Point3f* out, CloudCounts* counts);
+// branch per point: each finite point to X_WS * p_S in Eigen's operations (((R_i0 x + R_i1 y) +
+// R_i2 z) + t_i, in double), kept where its key is in range (TreeKeyInRange), rounded to float
+// into `out` in order; counted beyond max_range_m where (p_W - o_W).norm(), Eigen's, exceeds it.
+// Eight points at a time in AVX-512 registers when `wide` and the CPU has them: the same floats.
+// `out` holds points_S.size() points' room; returns the points kept.
+std::size_t CloudToWorld(const std::vector<Eigen::Vector3f>& points_S,
+                         const Eigen::Isometry3d& X_WS, const Eigen::Vector3d& o_W,
+                         double key_factor, double max_range_m, bool wide, Point3f* out,
+                         CloudCounts* counts);
 
 // A ray of a scan: its end, and what computeRayKeys derives from it first (the end's key, false
 // where out of range; the length from the origin as a float), found once as the scan is read.
