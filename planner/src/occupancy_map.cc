@@ -265,20 +265,13 @@ InsertStats OccupancyMap::InsertScan(const std::vector<Eigen::Vector3f>& points_
     stats.beyond_max_range = counts.beyond_max_range;
   } else {
     cloud.reserve(points_S.size());
-    for (const Eigen::Vector3f& p_S : points_S) {
-      if (!p_S.allFinite()) {
-        ++stats.dropped_nonfinite;
-        continue;
-      }
-      const Eigen::Vector3d p_W = X_WS * p_S.cast<double>();
-      if (!map_internal::TreeKeyInRange(key_factor, p_W)) {
-        ++stats.dropped_out_of_key_range;
-        continue;
-      }
-      if ((p_W - origin_W).norm() > params_.max_range_m) ++stats.beyond_max_range;
-      cloud.push_back(ToOcto(p_W));
-      ++stats.inserted;
-    }
+    map_internal::ForEachPointInW(points_S, X_WS, key_factor, &stats.dropped_nonfinite,
+                                  &stats.dropped_out_of_key_range, [&](const Eigen::Vector3d& p_W) {
+                                    if ((p_W - origin_W).norm() > params_.max_range_m)
+                                      ++stats.beyond_max_range;
+                                    cloud.push_back(ToOcto(p_W));
+                                    ++stats.inserted;
+                                  });
   }
   const octomap::point3d o = ToOcto(origin_W);
   if (fast) {

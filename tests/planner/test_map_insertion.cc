@@ -232,7 +232,8 @@ TEST(MapInsertion, KeyRangeCheckIsOctomapsCoordToKeyChecked) {
 }
 
 // The scan's points to W a block at a time (CloudToWorld, eight at a time in AVX-512 registers and
-// one at a time) against InsertScan's reference loop, Eigen's transform and norm: the same points
+// one at a time) against InsertScan's reference reading (ForEachPointInW), Eigen's transform and
+// norm: the same points
 // kept, in order, float bits equal, and the same counts. Random poses and points, some not
 // finite, some beyond the key range or its float, some at the key range's edges.
 TEST(MapInsertion, CloudToWorldIsTheReferenceLoopBitForBit) {
@@ -258,25 +259,18 @@ TEST(MapInsertion, CloudToWorldIsTheReferenceLoopBitForBit) {
         p[std::uniform_int_distribution<int>(0, 2)(rng)] = u(rng) > 0 ? kNaN : kInf;
       if (u(rng) > 0.97) p[0] = -kInf;
     }
-    // The reference: InsertScan's loop for the OctoMap path.
+    // The reference: InsertScan's reading for the OctoMap path.
     std::vector<map_internal::Point3f> ref;
     std::vector<double> norms;
     map_internal::CloudCounts ref_counts;
-    for (const Eigen::Vector3f& p_S : points) {
-      if (!p_S.allFinite()) {
-        ++ref_counts.dropped_nonfinite;
-        continue;
-      }
-      const Eigen::Vector3d p_W = X_WS * p_S.cast<double>();
-      if (!map_internal::TreeKeyInRange(factor, p_W)) {
-        ++ref_counts.dropped_out_of_key_range;
-        continue;
-      }
-      norms.push_back((p_W - origin_W).norm());
-      ref.push_back({{static_cast<float>(p_W.x()), static_cast<float>(p_W.y()),
-                      static_cast<float>(p_W.z())}});
-      ++ref_counts.inserted;
-    }
+    map_internal::ForEachPointInW(
+        points, X_WS, factor, &ref_counts.dropped_nonfinite, &ref_counts.dropped_out_of_key_range,
+        [&](const Eigen::Vector3d& p_W) {
+          norms.push_back((p_W - origin_W).norm());
+          ref.push_back({{static_cast<float>(p_W.x()), static_cast<float>(p_W.y()),
+                          static_cast<float>(p_W.z())}});
+          ++ref_counts.inserted;
+        });
     // Mostly a max range equal to one point's norm: a norm or a coordinate a double's last bit
     // away from Eigen's then changes the count, where the floats would rarely show it.
     double max_range = trial % 6 == 0 ? -1.0 : 20.0 * std::abs(u(rng));

@@ -336,20 +336,17 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
       lo = std::min(lo, d);
       hi = std::max(hi, d);
     }
-    std::size_t buckets = 64;
-    while (buckets < n) buckets *= 2;
-    const double scale = hi > lo ? static_cast<double>(buckets) / (hi - lo) : 0.0;
-    if (!std::isfinite(scale)) return false;  // a range too small to divide by
-    const double top = static_cast<double>(buckets - 1);
+    const Buckets bk = MakeBuckets(n, lo, hi);
+    if (!std::isfinite(bk.scale)) return false;  // a range too small to divide by
     bucket_.resize(n);
-    start_.assign(buckets + 1, 0);
+    start_.assign(bk.count + 1, 0);
     for (std::size_t j = 0; j < n; ++j) {
-      const double b = (dist_[j] - lo) * scale;
-      const auto bj = static_cast<std::uint32_t>(b >= top ? top : b);
+      const double b = (dist_[j] - lo) * bk.scale;
+      const auto bj = static_cast<std::uint32_t>(b >= bk.top ? bk.top : b);
       bucket_[j] = bj;
       ++start_[bj + 1];
     }
-    const Kept kept_buckets = KeepBuckets(buckets, k);
+    const Kept kept_buckets = KeepBuckets(bk.count, k);
     const std::size_t last = kept_buckets.last, total = kept_buckets.total;
     near_.resize(total);
     for (std::size_t j = 0; j < n; ++j) {
@@ -376,8 +373,12 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     __m512d vlo = _mm512_set1_pd(std::numeric_limits<double>::infinity());
     __m512d vhi = _mm512_setzero_pd();
     __mmask8 bad = 0;
+    // The lanes of points [i, i + 8) that exist.
+    auto lanes = [n](std::size_t i) {
+      return static_cast<__mmask8>(n - i >= 8 ? 0xFF : (1u << (n - i)) - 1);
+    };
     for (std::size_t i = 0; i < n; i += 8) {
-      const auto m = static_cast<__mmask8>(n - i >= 8 ? 0xFF : (1u << (n - i)) - 1);
+      const __mmask8 m = lanes(i);
       const __m512d d0 = _mm512_sub_pd(q0, _mm512_maskz_loadu_pd(m, x + i));
       const __m512d d1 = _mm512_sub_pd(q1, _mm512_maskz_loadu_pd(m, y + i));
       const __m512d d2 = _mm512_sub_pd(q2, _mm512_maskz_loadu_pd(m, z + i));
@@ -394,23 +395,20 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     _mm512_store_pd(l, vlo);
     _mm512_store_pd(h, vhi);
     const double lo = *std::min_element(l, l + 8), hi = *std::max_element(h, h + 8);
-    std::size_t buckets = 64;
-    while (buckets < n) buckets *= 2;
-    const double scale = hi > lo ? static_cast<double>(buckets) / (hi - lo) : 0.0;
-    if (!std::isfinite(scale)) return false;  // a range too small to divide by
-    const double top = static_cast<double>(buckets - 1);
+    const Buckets bk = MakeBuckets(n, lo, hi);
+    if (!std::isfinite(bk.scale)) return false;  // a range too small to divide by
     std::uint32_t* const bucket = bucket_.data();
-    const __m512d vlo_b = _mm512_set1_pd(lo), vscale = _mm512_set1_pd(scale),
-                  vtop = _mm512_set1_pd(top);
+    const __m512d vlo_b = _mm512_set1_pd(lo), vscale = _mm512_set1_pd(bk.scale),
+                  vtop = _mm512_set1_pd(bk.top);
     for (std::size_t i = 0; i < n; i += 8) {
       const __m512d b = _mm512_mul_pd(_mm512_sub_pd(_mm512_loadu_pd(dist + i), vlo_b), vscale);
       const __m512d capped = _mm512_mask_mov_pd(b, _mm512_cmp_pd_mask(b, vtop, _CMP_GE_OQ), vtop);
       _mm256_storeu_si256(reinterpret_cast<__m256i*>(bucket + i),
                           _mm512_maskz_cvttpd_epu32(0xFF, capped));
     }
-    start_.assign(buckets + 1, 0);
+    start_.assign(bk.count + 1, 0);
     for (std::size_t j = 0; j < n; ++j) ++start_[bucket[j] + 1];
-    const Kept kept_buckets = KeepBuckets(buckets, k);
+    const Kept kept_buckets = KeepBuckets(bk.count, k);
     const std::size_t last = kept_buckets.last, total = kept_buckets.total;
     // The points of the buckets kept, in order (compressed eight at a time), then spread.
     kept_.resize(total + 16);
@@ -420,10 +418,9 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
     const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     for (std::size_t i = 0; i < n; i += 8) {
       const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(bucket + i));
-      const auto m = static_cast<__mmask8>(n - i >= 8 ? 0xFF : (1u << (n - i)) - 1);
       // b <= last, unsigned (both below 2^31): not (b > last).
       const auto in = static_cast<__mmask8>(
-          m & ~_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(b, vlast))));
+          lanes(i) & ~_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(b, vlast))));
       const __m512i idx =
           _mm512_castsi256_si512(_mm256_add_epi32(lane, _mm256_set1_epi32(static_cast<int>(i))));
       _mm512_mask_compressstoreu_epi32(kept + n_kept, static_cast<__mmask16>(in), idx);
@@ -435,11 +432,23 @@ class GridNearestNeighbors : public ompl::NearestNeighbors<T> {
       near_[start_[bucket[p]]++] = {dist[p], static_cast<int>(p)};
     }
     SortKept(kept_buckets, k);
-    dist_.resize(n);
-    bucket_.resize(n);
     return true;
   }
 #endif
+  // SearchAll's buckets: `count` of them (a power of two, at least the points' number), linear
+  // over [lo, hi] distance at `scale` buckets a metre, the last one, `top`, taking what rounds
+  // past it. Not finite where the range is too small to divide by.
+  struct Buckets {
+    std::size_t count;
+    double scale, top;
+  };
+  static Buckets MakeBuckets(std::size_t n, double lo, double hi) {
+    Buckets b{64, 0.0, 0.0};
+    while (b.count < n) b.count *= 2;
+    b.scale = hi > lo ? static_cast<double>(b.count) / (hi - lo) : 0.0;
+    b.top = static_cast<double>(b.count - 1);
+    return b;
+  }
   // SearchAll's buckets kept: [0, last], `total` points, at most `crowded` in one of them.
   struct Kept {
     std::size_t last, total, crowded;

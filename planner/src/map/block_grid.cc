@@ -49,6 +49,20 @@ inline double Norm(const float d[3]) {
   const float sq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
   return std::sqrt(static_cast<double>(sq));
 }
+// Norm of end - origin, in float as computeUpdate takes it.
+inline double RayLength(const Point3f& end, const Point3f& origin) {
+  const float d[3] = {end.x[0] - origin.x[0], end.x[1] - origin.x[1], end.x[2] - origin.x[2]};
+  return Norm(d);
+}
+// Insert's ray to `end`, `norm` from the origin: its key and length, once; its end voxel occupied
+// where in range and keyed.
+inline void SetRay(double resolution_factor, const Point3f& end, double norm, bool in_range,
+                   RayEnd* ray) {
+  ray->end = end;
+  ray->length = static_cast<float>(norm);
+  ray->keyed = CoordToKeyChecked(resolution_factor, end, &ray->key);
+  ray->hit = in_range && ray->keyed;
+}
 inline bool SameKey(const octomap::OcTreeKey& a, const octomap::OcTreeKey& b) {
   return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
 }
@@ -666,18 +680,10 @@ bool EightInRangeRaysScalar(double resolution_factor, const Point3f* ends, const
                             double maxrange, RayEnd* out) {
   double norm[8];
   for (int j = 0; j < 8; ++j) {
-    const float d[3] = {ends[j].x[0] - origin.x[0], ends[j].x[1] - origin.x[1],
-                        ends[j].x[2] - origin.x[2]};
-    norm[j] = Norm(d);
+    norm[j] = RayLength(ends[j], origin);
     if (!(maxrange < 0.0 || norm[j] <= maxrange)) return false;
   }
-  for (int j = 0; j < 8; ++j) {
-    RayEnd& r = out[j];
-    r.end = ends[j];
-    r.length = static_cast<float>(norm[j]);
-    r.keyed = CoordToKeyChecked(resolution_factor, ends[j], &r.key);
-    r.hit = r.keyed;
-  }
+  for (int j = 0; j < 8; ++j) SetRay(resolution_factor, ends[j], norm[j], true, &out[j]);
   return true;
 }
 
@@ -974,11 +980,7 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
   ray_ends_.clear();
   // A ray to `end`, `norm` from the origin (Norm of end - origin): its key and length, once.
   auto add_ray = [&](const Point3f& end, double norm, bool in_range) {
-    RayEnd& ray = ray_ends_.emplace_back();
-    ray.end = end;
-    ray.length = static_cast<float>(norm);
-    ray.keyed = CoordToKeyChecked(c.resolution_factor, end, &ray.key);
-    ray.hit = in_range && ray.keyed;
+    SetRay(c.resolution_factor, end, norm, in_range, &ray_ends_.emplace_back());
   };
   const bool wide = wide_walks && WideWalksSupported();
   for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -1007,8 +1009,7 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
                                               static_cast<float>(KeyToCoord(c.resolution, k[1])),
                                               static_cast<float>(KeyToCoord(c.resolution, k[2]))}}
                                    : p;
-    const float d[3] = {end.x[0] - origin.x[0], end.x[1] - origin.x[1], end.x[2] - origin.x[2]};
-    const double norm = Norm(d);
+    const double norm = RayLength(end, origin);
     if (maxrange < 0.0 || norm <= maxrange) {
       if (discretize) {
         VoxelBlock* b = cached_block_for(k);
@@ -1039,7 +1040,7 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
       if (!fresh) continue;
     }
     // (p - origin).normalized(), then origin + direction * (float) maxrange.
-    float dir[3] = {d[0], d[1], d[2]};
+    float dir[3] = {end.x[0] - origin.x[0], end.x[1] - origin.x[1], end.x[2] - origin.x[2]};
     const double len = Norm(dir);
     if (len > 0) {
       for (float& v : dir) v /= static_cast<float>(len);
@@ -1047,9 +1048,7 @@ std::size_t ScanInserter::Insert(const TreeConstants& c, const std::vector<Point
     const float range = static_cast<float>(maxrange);
     const Point3f far{
         {origin.x[0] + dir[0] * range, origin.x[1] + dir[1] * range, origin.x[2] + dir[2] * range}};
-    const float to_far[3] = {far.x[0] - origin.x[0], far.x[1] - origin.x[1],
-                             far.x[2] - origin.x[2]};
-    add_ray(far, Norm(to_far), false);
+    add_ray(far, RayLength(far, origin), false);
   }
 
   std::size_t updated = 0;

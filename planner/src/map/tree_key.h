@@ -6,8 +6,10 @@
 
 #include <octomap/OcTree.h>
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cmath>
+#include <cstddef>
+#include <vector>
 
 namespace dwa3d::map_internal {
 
@@ -46,6 +48,27 @@ inline bool TreeKeyInRange(double factor, const Eigen::Vector3d& p_W) {
     in &= scaled >= -kTreeMaxVal && scaled < kTreeMaxVal;
   }
   return in;
+}
+
+// OccupancyMap::InsertScan's reading of a scan's points (the OctoMap path, and the reference of
+// the fast path's CloudToWorld): each finite point to X_WS * p_S in Eigen's arithmetic, visit(p_W)
+// in order where its key is in range; the points not finite and those out of range counted.
+template <class Visit>
+void ForEachPointInW(const std::vector<Eigen::Vector3f>& points_S, const Eigen::Isometry3d& X_WS,
+                     double key_factor, std::size_t* nonfinite, std::size_t* out_of_key_range,
+                     Visit&& visit) {
+  for (const Eigen::Vector3f& p_S : points_S) {
+    if (!p_S.allFinite()) {
+      ++*nonfinite;
+      continue;
+    }
+    const Eigen::Vector3d p_W = X_WS * p_S.cast<double>();
+    if (!TreeKeyInRange(key_factor, p_W)) {
+      ++*out_of_key_range;
+      continue;
+    }
+    visit(p_W);
+  }
 }
 
 // OcTreeBaseImpl::coordToKeyChecked(x, y, z, key); resolution_factor is 1. / resolution, as
