@@ -36,10 +36,11 @@ set_target_properties(dwa3d_planner PROPERTIES EXPORT_NAME planner)
 target_include_directories(dwa3d_planner
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/internal)
-# The fast map insertion repeats OctoMap's float arithmetic exactly, and the global planner's
-# nearest neighbours (src/global/grid_nearest.h) OMPL's distances, in AVX-512 code where the CPU
-# has it: no fused multiply-adds.
-set_source_files_properties(src/map/block_grid.cc src/global/global_planner.cc
+# The fast map insertion repeats OctoMap's float arithmetic exactly, the global planner's
+# nearest neighbours (src/global/grid_nearest.h) OMPL's distances, and DWA-3D's proofs
+# (BlockedGrid::ProvenMisses) their one-at-a-time arithmetic, in AVX-512 code where the CPU has
+# it: no fused multiply-adds.
+set_source_files_properties(src/map/block_grid.cc src/global/global_planner.cc src/blocked_grid.cc
   PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(dwa3d_planner PUBLIC Eigen3::Eigen octomap dwa3d::ompl)
 dwa3d_target_options(dwa3d_planner)

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <bit>
-#if defined(__SSE2__)
+#if defined(__x86_64__)
+#include <immintrin.h>
+#elif defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 
+#include "cpu.h"
 #include "dwa3d/map/octree_access.h"
 #include "map/tree_key.h"
 
@@ -307,14 +310,230 @@ double BlockedGrid::clearance(const ClearCube& cube) const {
   return std::max(0.0, (cube.radius + 1) * res - 0.5 * std::sqrt(3.0) * res);
 }
 
+[[gnu::always_inline]] inline bool BlockedGrid::ProvedMiss(const Origin& origin,
+                                                           const Eigen::Vector3d& dir_W,
+                                                           double dir_norm2, double max_length_m,
+                                                           double cut_m, double* t_limit,
+                                                           bool* unchecked) const {
+  const double res = tree_->getResolution();
+  // Past t_limit every voxel is entered beyond cut + half a diagonal: its centre is not nearer
+  // than the cut (the entry point lies in the voxel), so it cannot lower a minimum of cut_m.
+  *t_limit = std::min(max_length_m + res, cut_m + cut_slack_m_);
+  // Every voxel the walk reads holds a point within t_limit of the origin, so its centre is
+  // within t_limit + half a diagonal (< t_limit + cut_slack): none is blocked when clear_m is
+  // beyond that, and the walk would find nothing.
+  if (*t_limit + cut_slack_m_ < origin.clear_m) return true;
+  // Every voxel the walk reads is entered at t <= t_limit, so it holds a point within t_limit of
+  // the origin: at most `reach` voxels from the origin's on each axis. When that neighbourhood
+  // lies in the box and off the tree's edges (Origin::max_reach), no read falls back and the edge
+  // test never fires.
+  const long reach = static_cast<long>(std::min(*t_limit * inv_res_, 1e6)) + 2;
+  *unchecked = reach <= origin.max_reach;
+  // Walks that stay in the box and provably meet no blocked voxel return what the walk would.
+  // The proof needs the direction only to far below its slack: a beam's is unit already.
+  return *unchecked && ProvenClear(origin,
+                                   std::abs(dir_norm2 - 1.0) < 1e-12
+                                       ? dir_W
+                                       : Eigen::Vector3d(dir_W / std::sqrt(dir_norm2)),
+                                   *t_limit);
+}
+
+namespace {
+// CastRay's input checks: false where it returns before looking at the map.
+bool ValidRay(const BlockedGrid::Origin& origin, const Eigen::Vector3d& dir_W, double dir_norm2,
+              double max_length_m) {
+  return origin.finite && dir_W.allFinite() && std::isfinite(max_length_m) && max_length_m >= 0.0 &&
+         dir_norm2 > 0.0;
+}
+}  // namespace
+
+bool BlockedGrid::ProvenMiss(const Origin& origin, const Eigen::Vector3d& dir_W,
+                             double max_length_m, double cut_m) const {
+  const double dir_norm2 = dir_W.squaredNorm();
+  if (!ValidRay(origin, dir_W, dir_norm2, max_length_m) || !origin.in_tree) return false;
+  double t_limit = 0.0;
+  bool unchecked = false;
+  return ProvedMiss(origin, dir_W, dir_norm2, max_length_m, cut_m, &t_limit, &unchecked);
+}
+
+void BlockedGrid::ProvenMisses(const Origin& origin, const Eigen::Vector3d* dirs_W,
+                               const double* lengths_m, std::size_t n, double cut_m,
+                               std::uint64_t* proven, bool wide) const {
+  std::fill(proven, proven + (n + 63) / 64, std::uint64_t{0});
+  if (wide && internal::Avx512fSupported()) {
+    ProvenMissesWide(origin, dirs_W, lengths_m, n, cut_m, proven);
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ProvenMiss(origin, dirs_W[i], lengths_m[i], cut_m))
+      proven[i / 64] |= std::uint64_t{1} << (i % 64);
+  }
+}
+
+#if defined(__x86_64__)
+namespace {
+// ProvenClear's near() in the lanes of `m`: those whose point (px, py, pz), in voxels from the
+// box's lowest corner, lies in a voxel whose bit is set in `words` (near_), or past the box's
+// n_bits voxels (sx and sxy: the box's row and plane sizes).
+[[gnu::always_inline]] __attribute__((target("avx512f"))) inline __mmask8 NearBlockedWide(
+    const long long* words, __m512i sx, __m512i sxy, __m512i n_bits, __m512d px, __m512d py,
+    __m512d pz, __mmask8 m) {
+  const __m512i ix = _mm512_maskz_cvtepi32_epi64(0xFF, _mm512_maskz_cvttpd_epi32(0xFF, px));
+  const __m512i iy = _mm512_maskz_cvtepi32_epi64(0xFF, _mm512_maskz_cvttpd_epi32(0xFF, py));
+  const __m512i iz = _mm512_maskz_cvtepi32_epi64(0xFF, _mm512_maskz_cvttpd_epi32(0xFF, pz));
+  const __m512i at = _mm512_add_epi64(_mm512_add_epi64(ix, _mm512_maskz_mul_epi32(0xFF, sx, iy)),
+                                      _mm512_maskz_mul_epi32(0xFF, sxy, iz));
+  const __mmask8 in = m & _mm512_cmplt_epu64_mask(at, n_bits);
+  const __m512i word = _mm512_mask_i64gather_epi64(_mm512_setzero_si512(), in,
+                                                   _mm512_maskz_srli_epi64(0xFF, at, 6), words, 8);
+  const __m512i bit = _mm512_and_si512(
+      _mm512_maskz_srlv_epi64(0xFF, word, _mm512_and_si512(at, _mm512_set1_epi64(63))),
+      _mm512_set1_epi64(1));
+  return static_cast<__mmask8>((m & ~in) | _mm512_mask_test_epi64_mask(in, bit, bit));
+}
+}  // namespace
+
+// ProvedMiss and ProvenClear lane by lane: the same IEEE operations on the same values (this
+// source builds without fused multiply-adds), std::min as its comparison, the truncations to
+// int32 (every value truncated here is far inside its range: see ProvenClear), and the bit tests
+// gathered. Lanes whose direction is not unit to 1e-12, or whose input is not finite, go one by
+// one.
+__attribute__((target("avx512f"))) void BlockedGrid::ProvenMissesWide(const Origin& origin,
+                                                                      const Eigen::Vector3d* dirs_W,
+                                                                      const double* lengths_m,
+                                                                      std::size_t n, double cut_m,
+                                                                      std::uint64_t* proven) const {
+  if (!origin.finite || !origin.in_tree) return;  // ProvenMiss: false for each
+  const __m512d inf = _mm512_set1_pd(std::numeric_limits<double>::infinity());
+  const __m512d res = _mm512_set1_pd(tree_->getResolution());
+  const __m512d cut = _mm512_set1_pd(cut_m + cut_slack_m_);
+  const __m512d slack = _mm512_set1_pd(cut_slack_m_);
+  const __m512d clear_m = _mm512_set1_pd(origin.clear_m);
+  const __m512d inv_res = _mm512_set1_pd(inv_res_);
+  const __m512i max_reach = _mm512_set1_epi64(static_cast<long long>(origin.max_reach));
+  constexpr double kStep = 2.7;  // as ProvenClear's
+  const std::uint64_t sx = static_cast<std::uint64_t>(size_[0]);
+  const std::uint64_t sxy = sx * static_cast<std::uint64_t>(size_[1]);
+  const std::uint64_t n_bits = sxy * static_cast<std::uint64_t>(size_[2]);
+  const __m512i vsx = _mm512_set1_epi64(static_cast<long long>(sx));
+  const __m512i vsxy = _mm512_set1_epi64(static_cast<long long>(sxy));
+  const __m512i vn = _mm512_set1_epi64(static_cast<long long>(n_bits));
+  const long long* near_words = reinterpret_cast<const long long*>(near_.data());
+  const __m512d f0 = _mm512_set1_pd(origin.at_vox[0]), f1 = _mm512_set1_pd(origin.at_vox[1]),
+                f2 = _mm512_set1_pd(origin.at_vox[2]);
+  // Eight directions' x, y and z from their 24 doubles (x0 y0 z0 x1 ...): two permutes each.
+  const __m512i x01 = _mm512_set_epi64(0, 0, 15, 12, 9, 6, 3, 0);
+  const __m512i x2 = _mm512_set_epi64(13, 10, 5, 4, 3, 2, 1, 0);
+  const __m512i y01 = _mm512_set_epi64(0, 0, 0, 13, 10, 7, 4, 1);
+  const __m512i y2 = _mm512_set_epi64(14, 11, 8, 4, 3, 2, 1, 0);
+  const __m512i z01 = _mm512_set_epi64(0, 0, 0, 14, 11, 8, 5, 2);
+  const __m512i z2 = _mm512_set_epi64(15, 12, 9, 4, 3, 2, 1, 0);
+  const double* d = dirs_W[0].data();  // a std::vector's Vector3d: 3 doubles each, no padding
+  static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double));
+  for (std::size_t g = 0; g < n; g += 8) {
+    const std::size_t count = std::min<std::size_t>(8, n - g);
+    const auto lanes = static_cast<__mmask8>((1u << count) - 1u);
+    const std::size_t doubles = 3 * count;  // of 24
+    auto mask_of = [doubles](std::size_t from) {
+      const std::size_t k = doubles > from ? std::min<std::size_t>(8, doubles - from) : 0;
+      return static_cast<__mmask8>((1u << k) - 1u);
+    };
+    const double* dg = d + 3 * g;
+    const __m512d v0 = _mm512_maskz_loadu_pd(mask_of(0), dg);
+    const __m512d v1 = _mm512_maskz_loadu_pd(mask_of(8), dg + 8);
+    const __m512d v2 = _mm512_maskz_loadu_pd(mask_of(16), dg + 16);
+    const __m512d x = _mm512_permutex2var_pd(_mm512_permutex2var_pd(v0, x01, v1), x2, v2);
+    const __m512d y = _mm512_permutex2var_pd(_mm512_permutex2var_pd(v0, y01, v1), y2, v2);
+    const __m512d z = _mm512_permutex2var_pd(_mm512_permutex2var_pd(v0, z01, v1), z2, v2);
+    const __m512d length = _mm512_maskz_loadu_pd(lanes, lengths_m + g);
+    const __mmask8 finite = _mm512_cmp_pd_mask(_mm512_abs_pd(x), inf, _CMP_LT_OQ) &
+                            _mm512_cmp_pd_mask(_mm512_abs_pd(y), inf, _CMP_LT_OQ) &
+                            _mm512_cmp_pd_mask(_mm512_abs_pd(z), inf, _CMP_LT_OQ) &
+                            _mm512_cmp_pd_mask(length, inf, _CMP_LT_OQ) &
+                            _mm512_cmp_pd_mask(length, _mm512_setzero_pd(), _CMP_GE_OQ);
+    // Eigen's squaredNorm: (x x + y y) + z z.
+    const __m512d norm2 =
+        _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(x, x), _mm512_mul_pd(y, y)), _mm512_mul_pd(z, z));
+    const __mmask8 unit =
+        lanes & finite &
+        _mm512_cmp_pd_mask(_mm512_abs_pd(_mm512_sub_pd(norm2, _mm512_set1_pd(1.0))),
+                           _mm512_set1_pd(1e-12), _CMP_LT_OQ);
+    // ProvedMiss: t_limit = std::min(length + res, cut + slack), then the clearance's proof.
+    const __m512d a = _mm512_add_pd(length, res);
+    const __m512d t_limit = _mm512_mask_mov_pd(a, _mm512_cmp_pd_mask(cut, a, _CMP_LT_OQ), cut);
+    const __mmask8 clear =
+        unit & _mm512_cmp_pd_mask(_mm512_add_pd(t_limit, slack), clear_m, _CMP_LT_OQ);
+    __mmask8 ok = 0;
+    const __mmask8 rest = unit & static_cast<__mmask8>(~clear);
+    if (rest != 0 && !origin.near_blocked) {  // else ProvenClear is false
+      // reach = (long)std::min(t_limit / res, 1e6) + 2 <= max_reach.
+      const __m512d t_vox = _mm512_mul_pd(t_limit, inv_res), cap = _mm512_set1_pd(1e6);
+      const __m512d capped =
+          _mm512_mask_mov_pd(t_vox, _mm512_cmp_pd_mask(cap, t_vox, _CMP_LT_OQ), cap);
+      const __m512i reach = _mm512_add_epi64(
+          _mm512_maskz_cvtepi32_epi64(0xFF, _mm512_maskz_cvttpd_epi32(0xFF, capped)),
+          _mm512_set1_epi64(2));
+      // ProvenClear.
+      ok = rest & _mm512_cmple_epi64_mask(reach, max_reach) &
+           _mm512_cmp_pd_mask(t_vox, _mm512_setzero_pd(), _CMP_GE_OQ) &
+           _mm512_cmp_pd_mask(t_vox, _mm512_set1_pd(1e4), _CMP_LE_OQ);
+      const __m256i k_far =
+          _mm512_maskz_cvttpd_epi32(0xFF, _mm512_mul_pd(t_vox, _mm512_set1_pd(1.0 / kStep)));
+      const __m512d t_far =
+          _mm512_mul_pd(_mm512_maskz_cvtepi32_pd(0xFF, k_far), _mm512_set1_pd(kStep));
+      __m512d px = _mm512_add_pd(f0, _mm512_mul_pd(t_far, x));
+      __m512d py = _mm512_add_pd(f1, _mm512_mul_pd(t_far, y));
+      __m512d pz = _mm512_add_pd(f2, _mm512_mul_pd(t_far, z));
+      const __m512d step_x = _mm512_mul_pd(_mm512_set1_pd(kStep), x);
+      const __m512d step_y = _mm512_mul_pd(_mm512_set1_pd(kStep), y);
+      const __m512d step_z = _mm512_mul_pd(_mm512_set1_pd(kStep), z);
+      const __m512i k_far64 = _mm512_maskz_cvtepi32_epi64(0xFF, k_far);
+      // Every sample's test is independent of the others' (no early exit: the gathers overlap).
+      // The far end first, then from each lane's own k_far down to 1 (a lane joins when k
+      // reaches its k_far).
+      __mmask8 fail =
+          NearBlockedWide(near_words, vsx, vsxy, vn, _mm512_add_pd(f0, _mm512_mul_pd(t_vox, x)),
+                          _mm512_add_pd(f1, _mm512_mul_pd(t_vox, y)),
+                          _mm512_add_pd(f2, _mm512_mul_pd(t_vox, z)), ok);
+      alignas(32) int ks[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(ks), k_far);
+      int k_max = 0;
+      for (unsigned left = ok; left != 0; left &= left - 1) {
+        k_max = std::max(k_max, ks[std::countr_zero(left)]);
+      }
+      for (int k = k_max; k >= 1; --k) {
+        const __mmask8 live = ok & _mm512_cmpge_epi64_mask(k_far64, _mm512_set1_epi64(k));
+        fail |= NearBlockedWide(near_words, vsx, vsxy, vn, px, py, pz, live);
+        px = _mm512_mask_sub_pd(px, live, px, step_x);
+        py = _mm512_mask_sub_pd(py, live, py, step_y);
+        pz = _mm512_mask_sub_pd(pz, live, pz, step_z);
+      }
+      ok &= static_cast<__mmask8>(~fail);
+    }
+    std::uint64_t bits = static_cast<unsigned>(clear | ok);
+    for (unsigned left = lanes & ~unit; left != 0; left &= left - 1) {
+      const int i = std::countr_zero(left);
+      if (ProvenMiss(origin, dirs_W[g + i], lengths_m[g + i], cut_m)) bits |= 1u << i;
+    }
+    // g is a multiple of 8: the group's bits lie in one word.
+    proven[g / 64] |= bits << (g % 64);
+  }
+}
+#else
+void BlockedGrid::ProvenMissesWide(const Origin& origin, const Eigen::Vector3d* dirs_W,
+                                   const double* lengths_m, std::size_t n, double cut_m,
+                                   std::uint64_t* proven) const {
+  ProvenMisses(origin, dirs_W, lengths_m, n, cut_m, proven, false);
+}
+#endif
+
 // OccupancyMap::CastRay (planner/src/occupancy_map.cc) up to its loop, statement for statement
 // (the origin's key looked up beforehand).
 bool BlockedGrid::SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m,
                         double cut_m, Walk* w, double* result) const {
   const Eigen::Vector3d& origin_W = origin.p_W;
   const double dir_norm2 = dir_W.squaredNorm();  // norm() is its square root: the same test
-  if (!origin.finite || !dir_W.allFinite() || !std::isfinite(max_length_m) || max_length_m < 0.0 ||
-      !(dir_norm2 > 0.0)) {
+  if (!ValidRay(origin, dir_W, dir_norm2, max_length_m)) {
     *result = -1.0;
     return false;
   }
@@ -324,29 +543,7 @@ bool BlockedGrid::SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, doub
     return false;
   }
   const double res = tree.getResolution();
-  // Past t_limit every voxel is entered beyond cut + half a diagonal: its centre is not nearer
-  // than the cut (the entry point lies in the voxel), so it cannot lower a minimum of cut_m.
-  w->t_limit = std::min(max_length_m + res, cut_m + cut_slack_m_);
-  // Every voxel the walk reads holds a point within t_limit of the origin, so its centre is
-  // within t_limit + half a diagonal (< t_limit + cut_slack): none is blocked when clear_m is
-  // beyond that, and the walk would find nothing.
-  if (w->t_limit + cut_slack_m_ < origin.clear_m) {
-    *result = -1.0;
-    return false;
-  }
-  // Every voxel the walk reads is entered at t <= t_limit, so it holds a point within t_limit of
-  // the origin: at most `reach` voxels from the origin's on each axis. When that neighbourhood
-  // lies in the box and off the tree's edges (Origin::max_reach), no read falls back and the edge
-  // test never fires.
-  const long reach = static_cast<long>(std::min(w->t_limit * inv_res_, 1e6)) + 2;
-  w->unchecked = reach <= origin.max_reach;
-  // Walks that stay in the box and provably meet no blocked voxel return what the walk would.
-  // The proof needs the direction only to far below its slack: a beam's is unit already.
-  if (w->unchecked &&
-      ProvenClear(
-          origin,
-          std::abs(dir_norm2 - 1.0) < 1e-12 ? dir_W : Eigen::Vector3d(dir_W / std::sqrt(dir_norm2)),
-          w->t_limit)) {
+  if (ProvedMiss(origin, dir_W, dir_norm2, max_length_m, cut_m, &w->t_limit, &w->unchecked)) {
     *result = -1.0;
     return false;
   }

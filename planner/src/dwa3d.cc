@@ -1,6 +1,7 @@
 #include "dwa3d/local/dwa3d.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -8,6 +9,7 @@
 #include <stdexcept>
 
 #include "beam_cast.h"
+#include "cpu.h"
 #include "dwa3d/map/blocked_grid.h"
 
 namespace dwa3d {
@@ -242,7 +244,11 @@ Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
   const internal::BeamLayout layout = internal::MakeBeamLayout(p);
   const std::size_t n_rays = layout.rays();
   std::vector<Eigen::Vector3d> dirs(n_rays);
-  std::size_t first = n_rays / 2;  // straight ahead
+  std::vector<double> limited(horizon ? n_rays : 0);  // the lengths under the goal's horizon
+  // Without AVX-512F the proofs one at a time would only repeat CastRayPairBelow's own.
+  const bool wide = internal::Avx512fSupported();
+  std::vector<std::uint64_t> proven((n_rays + 63) / 64, 0);  // without it, none
+  std::size_t first = n_rays / 2;                            // straight ahead
   // Free space around the pose: rays too short to leave it need no walk (BlockedGrid::Origin).
   const BlockedGrid::ClearCube clear_cube = grid.ClearCubeAround(pose.p_W, p.r_search_m + 1.0);
   const double clear_m = grid.clearance(clear_cube);
@@ -257,9 +263,14 @@ Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
                                      : std::numeric_limits<double>::infinity();
     double dist_min = p.r_search_m;
     std::size_t nearest = first;
-    const auto length_of = [&](std::size_t k) {
-      return horizon ? std::min(layout.lengths[k], horizon_m) : layout.lengths[k];
-    };
+    const double* lengths = layout.lengths.data();
+    if (horizon) {
+      for (std::size_t k = 0; k < n_rays; ++k) {
+        limited[k] = std::min(layout.lengths[k], horizon_m);
+      }
+      lengths = limited.data();
+    }
+    const auto length_of = [lengths](std::size_t k) { return lengths[k]; };
     const auto take = [&](std::size_t k, double d) {
       if (d >= 0.0 && d < dist_min) {
         dist_min = d;
@@ -268,20 +279,28 @@ Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
     };
     const BlockedGrid::Origin origin = grid.origin(o, clear_m - (o - pose.p_W).norm());
     take(first, grid.CastRayBelow(origin, dirs[first], length_of(first), dist_min));
-    // The rest two at a time, each pair cut at the minimum so far.
+    // The rest: those proven to meet nothing below the minimum so far are skipped (most of a
+    // beam's rays; eight proofs at once where the CPU has AVX-512F), the others cast two at a
+    // time, each pair cut at the minimum so far. A ray skipped or cut returns what cannot lower
+    // the minimum, so the minimum and the first ray to reach it are the same.
+    if (wide) grid.ProvenMisses(origin, dirs.data(), lengths, n_rays, dist_min, proven.data());
     std::size_t pending = n_rays;  // a ray waiting for a partner
-    for (std::size_t k = 0; k < n_rays; ++k) {
-      if (k == first) continue;
-      if (pending == n_rays) {
-        pending = k;
-        continue;
+    for (std::size_t word = 0; word < proven.size(); ++word) {
+      for (std::uint64_t cast = ~proven[word]; cast != 0; cast &= cast - 1) {
+        const std::size_t k = 64 * word + static_cast<std::size_t>(std::countr_zero(cast));
+        if (k >= n_rays) break;
+        if (k == first) continue;
+        if (pending == n_rays) {
+          pending = k;
+          continue;
+        }
+        double da = -1.0, db = -1.0;
+        grid.CastRayPairBelow(origin, dirs[pending], length_of(pending), dirs[k], length_of(k),
+                              dist_min, &da, &db);
+        take(pending, da);
+        take(k, db);
+        pending = n_rays;
       }
-      double da = -1.0, db = -1.0;
-      grid.CastRayPairBelow(origin, dirs[pending], length_of(pending), dirs[k], length_of(k),
-                            dist_min, &da, &db);
-      take(pending, da);
-      take(k, db);
-      pending = n_rays;
     }
     if (pending != n_rays) {
       take(pending, grid.CastRayBelow(origin, dirs[pending], length_of(pending), dist_min));

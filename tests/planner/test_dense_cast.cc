@@ -6,9 +6,11 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "dwa3d/local/dwa3d.h"
 #include "dwa3d/map/blocked_grid.h"
@@ -367,6 +369,101 @@ TEST(DenseCast, AnyBlockedWithAClearCubeAsWithout) {
   }
   EXPECT_GT(skipped, 300);
   EXPECT_GT(blocked, 300);
+}
+
+// BlockedGrid::ProvenMisses, the beam's proofs eight at a time (AVX-512 where the CPU has it),
+// against ProvenMiss one by one: the same bits for beams of unit directions, random unit and
+// non-unit directions, bad input and every kind of cut; and every ray proven is one whose walk
+// meets nothing below the cut (CastRay's own value, from the map).
+TEST(DenseCast, ProvenMissesEightAtATimeAreProvenMissOneByOne) {
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double resolutions[] = {0.05, 0.1, 0.15, 0.2, 0.3};
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  long rays = 0, proven_rays = 0;
+  for (int m = 0; m < 200; ++m) {
+    const double res = resolutions[m % 5];
+    const Eigen::Vector3d centre(20.0 * (u01(rng) - 0.5), 20.0 * (u01(rng) - 0.5),
+                                 20.0 * (u01(rng) - 0.5));
+    const int half_side = 6 + static_cast<int>(rng() % 10);
+    const RandomMap rm = MakeRandomMap(rng, res, centre, half_side);
+    const bool unknown_blocks = rng() % 2 == 0;
+    BlockedGrid grid;
+    const double half = half_side * res;
+    grid.Refresh(*rm.map, centre.array() - half, centre.array() + half, unknown_blocks);
+    for (int b = 0; b < 10; ++b) {
+      Eigen::Vector3d o =
+          centre + 1.3 * half * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
+      for (int k = 0; k < 3; ++k) o[k] = Snap(rng, o[k], res);
+      const double clear = rng() % 3 == 0 ? 0.0 : grid.clearance(o, 2.0 * half);
+      const BlockedGrid::Origin origin = grid.origin(o, clear - (rng() % 2 ? 0.0 : 0.5 * res));
+      const std::size_t n = 1 + rng() % 400;
+      std::vector<Eigen::Vector3d> dirs(n);
+      std::vector<double> lengths(n);
+      const double psi = 2.0 * kPi * u01(rng), theta = kPi * (u01(rng) - 0.5);
+      const int beam = static_cast<int>(rng() % 3);  // 0: a beam, 1: random unit, 2: anything
+      for (std::size_t i = 0; i < n; ++i) {
+        const double a = psi + (static_cast<double>(i % 19) - 9.0) * 10.0 * kDeg;
+        const double e = theta + (static_cast<double>(i / 19 % 19) - 9.0) * 10.0 * kDeg;
+        if (beam == 0) {
+          dirs[i] =
+              Eigen::Vector3d(std::cos(a) * std::cos(e), std::sin(a) * std::cos(e), std::sin(e));
+        } else {
+          dirs[i] = RandomDir(rng);
+          if (beam == 1 || rng() % 2 == 0) dirs[i].normalize();
+        }
+        lengths[i] = 1.5 * half * u01(rng);
+        if (beam == 2) {
+          switch (rng() % 12) {
+            case 0:
+              lengths[i] = 0.0;
+              break;
+            case 1:
+              lengths[i] = -res;
+              break;
+            case 2:
+              lengths[i] = rng() % 2 ? inf : nan;
+              break;
+            case 3:
+              dirs[i][static_cast<int>(rng() % 3)] = rng() % 2 ? inf : nan;
+              break;
+            case 4:
+              dirs[i] = Eigen::Vector3d::Zero();
+              break;
+            default:
+              break;
+          }
+        }
+      }
+      const double cuts[] = {inf, 0.0, half * u01(rng), 0.3 * half * u01(rng), -res};
+      for (const double cut : cuts) {
+        std::vector<std::uint64_t> wide((n + 63) / 64, ~std::uint64_t{0});
+        std::vector<std::uint64_t> one_by_one((n + 63) / 64, ~std::uint64_t{0});
+        grid.ProvenMisses(origin, dirs.data(), lengths.data(), n, cut, wide.data(), true);
+        grid.ProvenMisses(origin, dirs.data(), lengths.data(), n, cut, one_by_one.data(), false);
+        for (std::size_t i = 0; i < n; ++i) {
+          const bool w = (wide[i / 64] >> (i % 64)) & 1u;
+          const bool s = (one_by_one[i / 64] >> (i % 64)) & 1u;
+          ASSERT_EQ(w, s) << rm.kind << " res " << res << " ray " << i << " of " << n << " o "
+                          << o.transpose() << " d " << dirs[i].transpose() << " len " << lengths[i]
+                          << " cut " << cut;
+          ASSERT_EQ(s, grid.ProvenMiss(origin, dirs[i], lengths[i], cut));
+          if (s) {
+            ASSERT_EQ(grid.CastRayBelow(origin, dirs[i], lengths[i], cut), -1.0);
+            const double ref = RefCast(*rm.map, o, dirs[i], lengths[i], unknown_blocks);
+            ASSERT_TRUE(ref == -1.0 || ref >= cut)
+                << "proven, but the walk meets a voxel at " << ref << " below the cut " << cut;
+          }
+          ++rays;
+          proven_rays += s;
+        }
+      }
+    }
+  }
+  // Both outcomes, in numbers (rays proven and rays walked).
+  EXPECT_GT(proven_rays, rays / 5);
+  EXPECT_LT(proven_rays, rays - rays / 5);
 }
 
 TEST(DenseCast, RaysLeavingTheBoxFallBackToTheMap) {

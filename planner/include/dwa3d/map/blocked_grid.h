@@ -84,6 +84,19 @@ class BlockedGrid {
   double CastRayBelow(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m,
                       double cut_m) const;
 
+  // Whether CastRayBelow(origin, dir_W, max_length_m, cut_m) returns -1 by its proofs alone,
+  // without a walk: the origin's clearance, or ProvenClear on a walk that stays in the box. False
+  // for input it rejects (not finite, a zero direction, a negative length, an origin outside the
+  // tree).
+  bool ProvenMiss(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m,
+                  double cut_m) const;
+  // ProvenMiss for rays i < n from one origin with one cut, as bit i % 64 of proven[i / 64]
+  // ((n + 63) / 64 words, all written): eight at a time in AVX-512 registers where the CPU has
+  // AVX-512F and `wide`, with the same IEEE operations lane by lane (for directions of unit length
+  // to 1e-12, a beam's; the others one by one), else one by one. The same bits either way.
+  void ProvenMisses(const Origin& origin, const Eigen::Vector3d* dirs_W, const double* lengths_m,
+                    std::size_t n, double cut_m, std::uint64_t* proven, bool wide = true) const;
+
   // CastRayBelow for two rays from one origin with one cut, walked side by side (a voxel walk is
   // a chain of dependent additions; two at once keep the CPU busy): *result_a, *result_b.
   void CastRayPairBelow(const Origin& origin, const Eigen::Vector3d& dir_a, double length_a,
@@ -124,6 +137,13 @@ class BlockedGrid {
     double t_delta[3];
     bool unchecked;  // every voxel it can read is in the box and off the tree's edges
   };
+  // SetUp's proofs for a valid ray (input checked, origin in the tree): sets *t_limit and
+  // *unchecked as SetUp does and returns whether the walk is proven to meet nothing.
+  bool ProvedMiss(const Origin& origin, const Eigen::Vector3d& dir_W, double dir_norm2,
+                  double max_length_m, double cut_m, double* t_limit, bool* unchecked) const;
+  void ProvenMissesWide(const Origin& origin, const Eigen::Vector3d* dirs_W,
+                        const double* lengths_m, std::size_t n, double cut_m,
+                        std::uint64_t* proven) const;
   // Returns false with *result set when CastRay returns before walking.
   bool SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m, double cut_m,
              Walk* w, double* result) const;
