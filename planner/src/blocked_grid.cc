@@ -310,11 +310,9 @@ double BlockedGrid::clearance(const ClearCube& cube) const {
   return std::max(0.0, (cube.radius + 1) * res - 0.5 * std::sqrt(3.0) * res);
 }
 
-[[gnu::always_inline]] inline bool BlockedGrid::ProvedMiss(const Origin& origin,
-                                                           const Eigen::Vector3d& dir_W,
-                                                           double dir_norm2, double max_length_m,
-                                                           double cut_m, double* t_limit,
-                                                           bool* unchecked) const {
+[[gnu::always_inline]] inline bool BlockedGrid::ProvedMiss(
+    const Origin& origin, const Eigen::Vector3d& dir_W, double dir_norm2, double max_length_m,
+    double cut_m, double* t_limit, bool* unchecked, bool prove_clear) const {
   const double res = tree_->getResolution();
   // Past t_limit every voxel is entered beyond cut + half a diagonal: its centre is not nearer
   // than the cut (the entry point lies in the voxel), so it cannot lower a minimum of cut_m.
@@ -331,11 +329,12 @@ double BlockedGrid::clearance(const ClearCube& cube) const {
   *unchecked = reach <= origin.max_reach;
   // Walks that stay in the box and provably meet no blocked voxel return what the walk would.
   // The proof needs the direction only to far below its slack: a beam's is unit already.
-  return *unchecked && ProvenClear(origin,
-                                   std::abs(dir_norm2 - 1.0) < 1e-12
-                                       ? dir_W
-                                       : Eigen::Vector3d(dir_W / std::sqrt(dir_norm2)),
-                                   *t_limit);
+  return *unchecked && prove_clear &&
+         ProvenClear(origin,
+                     std::abs(dir_norm2 - 1.0) < 1e-12
+                         ? dir_W
+                         : Eigen::Vector3d(dir_W / std::sqrt(dir_norm2)),
+                     *t_limit);
 }
 
 namespace {
@@ -530,7 +529,7 @@ void BlockedGrid::ProvenMissesWide(const Origin& origin, const Eigen::Vector3d* 
 // OccupancyMap::CastRay (planner/src/occupancy_map.cc) up to its loop, statement for statement
 // (the origin's key looked up beforehand).
 bool BlockedGrid::SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m,
-                        double cut_m, Walk* w, double* result) const {
+                        double cut_m, Walk* w, double* result, bool prove_clear) const {
   const Eigen::Vector3d& origin_W = origin.p_W;
   const double dir_norm2 = dir_W.squaredNorm();  // norm() is its square root: the same test
   if (!ValidRay(origin, dir_W, dir_norm2, max_length_m)) {
@@ -543,7 +542,8 @@ bool BlockedGrid::SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, doub
     return false;
   }
   const double res = tree.getResolution();
-  if (ProvedMiss(origin, dir_W, dir_norm2, max_length_m, cut_m, &w->t_limit, &w->unchecked)) {
+  if (ProvedMiss(origin, dir_W, dir_norm2, max_length_m, cut_m, &w->t_limit, &w->unchecked,
+                 prove_clear)) {
     *result = -1.0;
     return false;
   }
@@ -592,7 +592,8 @@ double BlockedGrid::WalkChecked(Walk& w) const {
   return -1.0;
 }
 
-double BlockedGrid::HitAt(const Walk& w, std::uint64_t at) const {
+double BlockedGrid::HitAt(const Eigen::Vector3d& origin_W, double max_length_m,
+                          std::uint64_t at) const {
   const std::uint64_t sx = static_cast<std::uint64_t>(size_[0]);
   const std::uint64_t plane = sx * static_cast<std::uint64_t>(size_[1]);
   const std::uint64_t rem = at % plane;
@@ -601,8 +602,8 @@ double BlockedGrid::HitAt(const Walk& w, std::uint64_t at) const {
       tree.keyToCoord(static_cast<octomap::key_type>(lo_[0] + rem % sx)),
       tree.keyToCoord(static_cast<octomap::key_type>(lo_[1] + rem / sx)),
       tree.keyToCoord(static_cast<octomap::key_type>(lo_[2] + at / plane)));
-  const double centre_dist = (centre - *w.origin_W).norm();
-  return centre_dist <= w.max_length_m ? centre_dist : -1.0;
+  const double centre_dist = (centre - origin_W).norm();
+  return centre_dist <= max_length_m ? centre_dist : -1.0;
 }
 
 double BlockedGrid::CastRayBelow(const Origin& origin, const Eigen::Vector3d& dir_W,
@@ -618,10 +619,216 @@ double BlockedGrid::WalkOne(Walk& w) const {
   double result = -1.0;
   Lane lane(w.t_max, w.t_delta, BitSteps(w).data(), BitIndex(w.key), w.t_limit);
   do {
-    if (bit(lane.at()) && (result = HitAt(w, lane.at())) >= 0.0) return result;
+    if (bit(lane.at()) && (result = HitAt(*w.origin_W, w.max_length_m, lane.at())) >= 0.0)
+      return result;
   } while (lane.advance());
   return -1.0;
 }
+
+void BlockedGrid::CastRaysBelow(const Origin& origin, const Eigen::Vector3d* dirs_W,
+                                const double* lengths_m, const std::uint32_t* rays, std::size_t n,
+                                double cut_m, double* results) const {
+  if (internal::Avx512fSupported()) {
+    CastRaysWide(origin, dirs_W, lengths_m, rays, n, cut_m, results);
+    return;
+  }
+  std::size_t i = 0;
+  for (; i + 1 < n; i += 2) {
+    CastRayPairBelow(origin, dirs_W[rays[i]], lengths_m[rays[i]], dirs_W[rays[i + 1]],
+                     lengths_m[rays[i + 1]], cut_m, &results[i], &results[i + 1]);
+  }
+  if (i < n) results[i] = CastRayBelow(origin, dirs_W[rays[i]], lengths_m[rays[i]], cut_m);
+}
+
+#if defined(__x86_64__)
+// Lane::advance and WalkOne's loop in eight lanes: the same axis choice, t_max sums (a masked add
+// instead of +0.0: t_max is > 0 or +inf), bit index steps and entry test lane by lane, the bit
+// tests gathered, and the rare blocked voxel's distance (HitAt) one by one. A lane whose walk ends
+// takes the next.
+__attribute__((target("avx512f"))) void BlockedGrid::CastRaysWide(
+    const Origin& origin, const Eigen::Vector3d* dirs_W, const double* lengths_m,
+    const std::uint32_t* rays, std::size_t n, double cut_m, double* results) const {
+  // Rays from an origin off the tree, near the box's edges or in a blocked voxel: one by one.
+  if (!origin.finite || !origin.in_tree || origin.max_reach < 0 || bit(BitIndex(origin.key))) {
+    for (std::size_t i = 0; i < n; ++i) {
+      results[i] = CastRayBelow(origin, dirs_W[rays[i]], lengths_m[rays[i]], cut_m);
+    }
+    return;
+  }
+  const octomap::OcTree& tree = *tree_;
+  const double res = tree.getResolution();
+  // SetUp's constants: per axis, the origin voxel's borders less the origin, and the bit steps.
+  __m512d border_hi[3], border_lo[3];
+  __m512i stride[3], neg_stride[3];
+  const std::int64_t strides[3] = {1, size_[0], static_cast<std::int64_t>(size_[0]) * size_[1]};
+  for (int i = 0; i < 3; ++i) {
+    const double centre = tree.keyToCoord(origin.key[i]);
+    border_hi[i] = _mm512_set1_pd(centre + 0.5 * res - origin.p_W[i]);
+    border_lo[i] = _mm512_set1_pd(centre - 0.5 * res - origin.p_W[i]);
+    stride[i] = _mm512_set1_epi64(strides[i]);
+    neg_stride[i] = _mm512_set1_epi64(-strides[i]);
+  }
+  const __m512d inf = _mm512_set1_pd(std::numeric_limits<double>::infinity());
+  const __m512d zero = _mm512_setzero_pd();
+  const __m512d vres = _mm512_set1_pd(res), neg_res = _mm512_set1_pd(-res);
+  const __m512d cut = _mm512_set1_pd(cut_m + cut_slack_m_), slack = _mm512_set1_pd(cut_slack_m_);
+  const __m512d clear_m = _mm512_set1_pd(origin.clear_m), inv_res = _mm512_set1_pd(inv_res_);
+  const __m512d cap = _mm512_set1_pd(1e6);
+  const __m512i max_reach = _mm512_set1_epi64(static_cast<long long>(origin.max_reach));
+  const double* d = dirs_W[0].data();  // Vector3d: 3 doubles each, no padding
+  static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double));
+  const std::uint64_t at_origin = BitIndex(origin.key);
+  const long long* words = reinterpret_cast<const long long*>(bits_.data());
+
+  constexpr std::size_t kChunk = 64;
+  // The chunk's walks as arrays: t_max, t_delta and bit step per axis, t_limit, length.
+  alignas(64) double wt[3][kChunk], wd[3][kChunk], wl[kChunk], wlen[kChunk];
+  alignas(64) std::int64_t ws[3][kChunk];
+  std::uint32_t queue[kChunk];  // the walks to run in lanes
+  for (std::size_t c0 = 0; c0 < n; c0 += kChunk) {
+    const std::size_t m = std::min(kChunk, n - c0);
+    std::size_t queued = 0;
+    // SetUp, eight rays at a time: lane by lane its operations (ProvenClear aside).
+    for (std::size_t g = 0; g < m; g += 8) {
+      const std::size_t count = std::min<std::size_t>(8, m - g);
+      const auto lanes = static_cast<__mmask8>((1u << count) - 1u);
+      alignas(64) std::int64_t idx[8] = {};
+      alignas(64) double len[8] = {};
+      for (std::size_t i = 0; i < count; ++i) {
+        idx[i] = 3 * static_cast<std::int64_t>(rays[c0 + g + i]);
+        len[i] = lengths_m[rays[c0 + g + i]];
+      }
+      const __m512i k3 = _mm512_load_si512(idx);
+      const __m512d x = _mm512_mask_i64gather_pd(zero, lanes, k3, d, 8);
+      const __m512d y = _mm512_mask_i64gather_pd(zero, lanes, k3, d + 1, 8);
+      const __m512d z = _mm512_mask_i64gather_pd(zero, lanes, k3, d + 2, 8);
+      const __m512d length = _mm512_load_pd(len);
+      // ValidRay (the origin's part holds): a finite direction of non-zero norm, a finite
+      // length >= 0.
+      const __m512d norm2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(x, x), _mm512_mul_pd(y, y)),
+                                          _mm512_mul_pd(z, z));
+      const __mmask8 valid = lanes & _mm512_cmp_pd_mask(_mm512_abs_pd(x), inf, _CMP_LT_OQ) &
+                             _mm512_cmp_pd_mask(_mm512_abs_pd(y), inf, _CMP_LT_OQ) &
+                             _mm512_cmp_pd_mask(_mm512_abs_pd(z), inf, _CMP_LT_OQ) &
+                             _mm512_cmp_pd_mask(length, inf, _CMP_LT_OQ) &
+                             _mm512_cmp_pd_mask(length, zero, _CMP_GE_OQ) &
+                             _mm512_cmp_pd_mask(norm2, zero, _CMP_GT_OQ);
+      // ProvedMiss without ProvenClear: t_limit, the clearance's proof, and the reach.
+      const __m512d a = _mm512_add_pd(length, vres);
+      const __m512d t_limit = _mm512_mask_mov_pd(a, _mm512_cmp_pd_mask(cut, a, _CMP_LT_OQ), cut);
+      const __mmask8 clear =
+          valid & _mm512_cmp_pd_mask(_mm512_add_pd(t_limit, slack), clear_m, _CMP_LT_OQ);
+      const __m512d t_vox = _mm512_mul_pd(t_limit, inv_res);
+      const __m512d capped =
+          _mm512_mask_mov_pd(t_vox, _mm512_cmp_pd_mask(cap, t_vox, _CMP_LT_OQ), cap);
+      const __m512i reach = _mm512_add_epi64(
+          _mm512_maskz_cvtepi32_epi64(0xFF, _mm512_maskz_cvttpd_epi32(0xFF, capped)),
+          _mm512_set1_epi64(2));
+      const __mmask8 walk =
+          valid & static_cast<__mmask8>(~clear) & _mm512_cmple_epi64_mask(reach, max_reach);
+      // The rest of SetUp for the walks: the unit direction, each axis's step, t_max, t_delta.
+      const __m512d norm = _mm512_maskz_sqrt_pd(0xFF, norm2);
+      const __m512d dir[3] = {_mm512_maskz_div_pd(0xFF, x, norm),
+                              _mm512_maskz_div_pd(0xFF, y, norm),
+                              _mm512_maskz_div_pd(0xFF, z, norm)};
+      for (int i = 0; i < 3; ++i) {
+        const __mmask8 pos = _mm512_cmp_pd_mask(dir[i], zero, _CMP_GT_OQ);
+        const __mmask8 neg = _mm512_cmp_pd_mask(dir[i], zero, _CMP_LT_OQ);
+        const __m512d border = _mm512_mask_mov_pd(border_lo[i], pos, border_hi[i]);
+        const __m512d num = _mm512_mask_mov_pd(neg_res, pos, vres);
+        const __mmask8 moves = pos | neg;
+        const __m512d t_max =
+            _mm512_mask_mov_pd(inf, moves, _mm512_maskz_div_pd(0xFF, border, dir[i]));
+        const __m512d t_delta =
+            _mm512_mask_mov_pd(inf, moves, _mm512_maskz_div_pd(0xFF, num, dir[i]));
+        const __m512i step =
+            _mm512_maskz_mov_epi64(moves, _mm512_mask_mov_epi64(neg_stride[i], pos, stride[i]));
+        _mm512_storeu_pd(&wt[i][g], t_max);
+        _mm512_storeu_pd(&wd[i][g], t_delta);
+        _mm512_storeu_si512(&ws[i][g], step);
+      }
+      _mm512_storeu_pd(&wl[g], t_limit);
+      _mm512_storeu_pd(&wlen[g], length);
+      for (std::size_t i = 0; i < count; ++i) {
+        const bool walks = (walk >> i) & 1u;
+        const bool one_by_one = !walks && ((valid & ~clear) >> i & 1u);  // a checked walk
+        results[c0 + g + i] = -1.0;  // invalid input or the clearance's proof: SetUp's -1
+        if (walks) {
+          queue[queued++] = static_cast<std::uint32_t>(g + i);
+        } else if (one_by_one) {
+          const std::uint32_t r = rays[c0 + g + i];
+          results[c0 + g + i] = CastRayBelow(origin, dirs_W[r], lengths_m[r], cut_m);
+        }
+      }
+    }
+    // The walks (WalkOne's first test, the origin's voxel, was made above: it is not blocked).
+    __m512d t0 = zero, t1 = zero, t2 = zero, d0 = zero, d1 = zero, d2 = zero, limit = zero;
+    __m512i s0 = _mm512_setzero_si512(), s1 = s0, s2 = s0, at = s0;
+    std::uint32_t lane_walk[8] = {};
+    unsigned live = 0;
+    std::size_t next = 0;
+    while (true) {
+      for (unsigned empty = ~live & 0xFFu; empty != 0 && next < queued; empty &= empty - 1) {
+        const int lane = std::countr_zero(empty);
+        const auto k = static_cast<__mmask8>(1u << lane);
+        const std::uint32_t w = queue[next++];
+        lane_walk[lane] = w;
+        t0 = _mm512_mask_mov_pd(t0, k, _mm512_set1_pd(wt[0][w]));
+        t1 = _mm512_mask_mov_pd(t1, k, _mm512_set1_pd(wt[1][w]));
+        t2 = _mm512_mask_mov_pd(t2, k, _mm512_set1_pd(wt[2][w]));
+        d0 = _mm512_mask_mov_pd(d0, k, _mm512_set1_pd(wd[0][w]));
+        d1 = _mm512_mask_mov_pd(d1, k, _mm512_set1_pd(wd[1][w]));
+        d2 = _mm512_mask_mov_pd(d2, k, _mm512_set1_pd(wd[2][w]));
+        limit = _mm512_mask_mov_pd(limit, k, _mm512_set1_pd(wl[w]));
+        s0 = _mm512_mask_set1_epi64(s0, k, static_cast<long long>(ws[0][w]));
+        s1 = _mm512_mask_set1_epi64(s1, k, static_cast<long long>(ws[1][w]));
+        s2 = _mm512_mask_set1_epi64(s2, k, static_cast<long long>(ws[2][w]));
+        at = _mm512_mask_set1_epi64(at, k, static_cast<long long>(at_origin));
+        live |= k;
+      }
+      if (live == 0) break;
+      const auto on = static_cast<__mmask8>(live);
+      const __mmask8 c01 = _mm512_cmp_pd_mask(t0, t1, _CMP_LT_OQ);
+      const __mmask8 m0 = c01 & _mm512_cmp_pd_mask(t0, t2, _CMP_LT_OQ);
+      const __mmask8 m1 = static_cast<__mmask8>(~c01) & _mm512_cmp_pd_mask(t1, t2, _CMP_LT_OQ);
+      const auto m2 = static_cast<__mmask8>(~(m0 | m1));
+      const __m512d entry = _mm512_mask_mov_pd(_mm512_mask_mov_pd(t2, m1, t1), m0, t0);
+      at = _mm512_add_epi64(at, _mm512_mask_mov_epi64(_mm512_mask_mov_epi64(s2, m1, s1), m0, s0));
+      t0 = _mm512_mask_add_pd(t0, m0, t0, d0);
+      t1 = _mm512_mask_add_pd(t1, m1, t1, d1);
+      t2 = _mm512_mask_add_pd(t2, m2, t2, d2);
+      const __mmask8 more = on & _mm512_cmp_pd_mask(entry, limit, _CMP_LE_OQ);
+      // The walks that go on test their new voxel.
+      const __m512i word = _mm512_mask_i64gather_epi64(
+          _mm512_setzero_si512(), more, _mm512_maskz_srli_epi64(0xFF, at, 6), words, 8);
+      const __m512i one = _mm512_set1_epi64(1);
+      const __m512i b = _mm512_and_si512(
+          _mm512_maskz_srlv_epi64(0xFF, word, _mm512_and_si512(at, _mm512_set1_epi64(63))), one);
+      unsigned blocked = _mm512_mask_test_epi64_mask(more, b, b);
+      live = more;
+      if (blocked != 0) {
+        alignas(64) std::uint64_t ats[8];
+        _mm512_store_si512(ats, at);
+        for (; blocked != 0; blocked &= blocked - 1) {
+          const int lane = std::countr_zero(blocked);
+          const std::uint32_t w = lane_walk[lane];
+          const double r = HitAt(origin.p_W, wlen[w], ats[lane]);
+          if (r >= 0.0) {
+            results[c0 + w] = r;
+            live &= ~(1u << lane);
+          }
+        }
+      }
+    }
+  }
+}
+#else
+void BlockedGrid::CastRaysWide(const Origin& origin, const Eigen::Vector3d* dirs_W,
+                               const double* lengths_m, const std::uint32_t* rays, std::size_t n,
+                               double cut_m, double* results) const {
+  (void)origin, (void)dirs_W, (void)lengths_m, (void)rays, (void)n, (void)cut_m, (void)results;
+}
+#endif
 
 void BlockedGrid::CastRayPairBelow(const Origin& origin, const Eigen::Vector3d& dir_a,
                                    double length_a, const Eigen::Vector3d& dir_b, double length_b,
@@ -637,21 +844,21 @@ void BlockedGrid::CastRayPairBelow(const Origin& origin, const Eigen::Vector3d& 
   }
   Lane a(wa.t_max, wa.t_delta, BitSteps(wa).data(), BitIndex(wa.key), wa.t_limit);
   Lane b(wb.t_max, wb.t_delta, BitSteps(wb).data(), BitIndex(wb.key), wb.t_limit);
-  double ra = bit(a.at()) ? HitAt(wa, a.at()) : -1.0;
-  double rb = bit(b.at()) ? HitAt(wb, b.at()) : -1.0;
+  double ra = bit(a.at()) ? HitAt(*wa.origin_W, wa.max_length_m, a.at()) : -1.0;
+  double rb = bit(b.at()) ? HitAt(*wb.origin_W, wb.max_length_m, b.at()) : -1.0;
   bool live_a = ra < 0.0, live_b = rb < 0.0;
   // Both walks interleaved while both go on, then whichever is left alone.
   while (live_a && live_b) {
     const bool more_a = a.advance();
     const bool more_b = b.advance();
-    live_a = more_a && !(bit(a.at()) && (ra = HitAt(wa, a.at())) >= 0.0);
-    live_b = more_b && !(bit(b.at()) && (rb = HitAt(wb, b.at())) >= 0.0);
+    live_a = more_a && !(bit(a.at()) && (ra = HitAt(*wa.origin_W, wa.max_length_m, a.at())) >= 0.0);
+    live_b = more_b && !(bit(b.at()) && (rb = HitAt(*wb.origin_W, wb.max_length_m, b.at())) >= 0.0);
   }
   while (live_a && a.advance()) {
-    if (bit(a.at()) && (ra = HitAt(wa, a.at())) >= 0.0) break;
+    if (bit(a.at()) && (ra = HitAt(*wa.origin_W, wa.max_length_m, a.at())) >= 0.0) break;
   }
   while (live_b && b.advance()) {
-    if (bit(b.at()) && (rb = HitAt(wb, b.at())) >= 0.0) break;
+    if (bit(b.at()) && (rb = HitAt(*wb.origin_W, wb.max_length_m, b.at())) >= 0.0) break;
   }
   *result_a = ra;
   *result_b = rb;

@@ -248,7 +248,12 @@ Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
   // Without AVX-512F the proofs one at a time would only repeat CastRayPairBelow's own.
   const bool wide = internal::Avx512fSupported();
   std::vector<std::uint64_t> proven((n_rays + 63) / 64, 0);  // without it, none
-  std::size_t first = n_rays / 2;                            // straight ahead
+  // The rays to cast, in order, a chunk at a time under the minimum so far.
+  std::vector<std::uint32_t> cast;
+  cast.reserve(n_rays);
+  constexpr std::size_t kCastChunk = 32;
+  double results[kCastChunk];
+  std::size_t first = n_rays / 2;  // straight ahead
   // Free space around the pose: rays too short to leave it need no walk (BlockedGrid::Origin).
   const BlockedGrid::ClearCube clear_cube = grid.ClearCubeAround(pose.p_W, p.r_search_m + 1.0);
   const double clear_m = grid.clearance(clear_cube);
@@ -280,30 +285,22 @@ Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
     const BlockedGrid::Origin origin = grid.origin(o, clear_m - (o - pose.p_W).norm());
     take(first, grid.CastRayBelow(origin, dirs[first], length_of(first), dist_min));
     // The rest: those proven to meet nothing below the minimum so far are skipped (most of a
-    // beam's rays; eight proofs at once where the CPU has AVX-512F), the others cast two at a
-    // time, each pair cut at the minimum so far. A ray skipped or cut returns what cannot lower
-    // the minimum, so the minimum and the first ray to reach it are the same.
+    // beam's rays; eight proofs at once where the CPU has AVX-512F), the others cast in order a
+    // chunk at a time, each chunk cut at the minimum so far. A ray skipped or cut returns what
+    // cannot lower the minimum, so the minimum and the first ray to reach it are the same.
     if (wide) grid.ProvenMisses(origin, dirs.data(), lengths, n_rays, dist_min, proven.data());
-    std::size_t pending = n_rays;  // a ray waiting for a partner
+    cast.clear();
     for (std::size_t word = 0; word < proven.size(); ++word) {
-      for (std::uint64_t cast = ~proven[word]; cast != 0; cast &= cast - 1) {
-        const std::size_t k = 64 * word + static_cast<std::size_t>(std::countr_zero(cast));
+      for (std::uint64_t left = ~proven[word]; left != 0; left &= left - 1) {
+        const std::size_t k = 64 * word + static_cast<std::size_t>(std::countr_zero(left));
         if (k >= n_rays) break;
-        if (k == first) continue;
-        if (pending == n_rays) {
-          pending = k;
-          continue;
-        }
-        double da = -1.0, db = -1.0;
-        grid.CastRayPairBelow(origin, dirs[pending], length_of(pending), dirs[k], length_of(k),
-                              dist_min, &da, &db);
-        take(pending, da);
-        take(k, db);
-        pending = n_rays;
+        if (k != first) cast.push_back(static_cast<std::uint32_t>(k));
       }
     }
-    if (pending != n_rays) {
-      take(pending, grid.CastRayBelow(origin, dirs[pending], length_of(pending), dist_min));
+    for (std::size_t c0 = 0; c0 < cast.size(); c0 += kCastChunk) {
+      const std::size_t m = std::min(kCastChunk, cast.size() - c0);
+      grid.CastRaysBelow(origin, dirs.data(), lengths, cast.data() + c0, m, dist_min, results);
+      for (std::size_t i = 0; i < m; ++i) take(cast[c0 + i], results[i]);
     }
     first = nearest;
     decision.rays_cast += n_rays;

@@ -466,6 +466,76 @@ TEST(DenseCast, ProvenMissesEightAtATimeAreProvenMissOneByOne) {
   EXPECT_LT(proven_rays, rays - rays / 5);
 }
 
+// BlockedGrid::CastRaysBelow, the beam's walks eight at a time (AVX-512 where the CPU has it),
+// against CastRayBelow ray by ray: the same value for every ray, with every kind of cut, rays that
+// leave the box (walked one by one from the map), bad input, and rays whose walk ends at once.
+TEST(DenseCast, CastRaysBelowIsCastRayBelowRayByRay) {
+  std::mt19937_64 rng(20261226);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double resolutions[] = {0.05, 0.1, 0.15, 0.2, 0.3};
+  const double inf = std::numeric_limits<double>::infinity();
+  long rays = 0, hits = 0;
+  for (int m = 0; m < 150; ++m) {
+    const double res = resolutions[m % 5];
+    const Eigen::Vector3d centre(20.0 * (u01(rng) - 0.5), 20.0 * (u01(rng) - 0.5),
+                                 20.0 * (u01(rng) - 0.5));
+    const int half_side = 6 + static_cast<int>(rng() % 10);
+    const RandomMap rm = MakeRandomMap(rng, res, centre, half_side);
+    const bool unknown_blocks = rng() % 2 == 0;
+    BlockedGrid grid;
+    const double half = half_side * res;
+    grid.Refresh(*rm.map, centre.array() - half, centre.array() + half, unknown_blocks);
+    for (int b = 0; b < 8; ++b) {
+      Eigen::Vector3d o =
+          centre + 1.3 * half * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
+      for (int k = 0; k < 3; ++k) o[k] = Snap(rng, o[k], res);
+      const double clear = rng() % 3 == 0 ? 0.0 : grid.clearance(o, 2.0 * half);
+      const BlockedGrid::Origin origin = grid.origin(o, clear);
+      const std::size_t n = 1 + rng() % 150;
+      std::vector<Eigen::Vector3d> dirs(n);
+      std::vector<double> lengths(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        dirs[i] = RandomDir(rng);
+        if (rng() % 4 != 0) dirs[i].normalize();
+        lengths[i] = rng() % 20 == 0 ? 0.0 : 2.0 * half * u01(rng);
+        if (rng() % 40 == 0) dirs[i] = Eigen::Vector3d::Zero();
+        if (rng() % 40 == 0) lengths[i] = rng() % 2 ? inf : -res;
+      }
+      // Every ray, or a random subset in order (a beam's rays not proven).
+      std::vector<std::uint32_t> which;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (b % 2 == 0 || rng() % 3 == 0) which.push_back(static_cast<std::uint32_t>(i));
+      }
+      const double cuts[] = {inf, 0.0, half * u01(rng), 0.3 * half * u01(rng)};
+      for (const double cut : cuts) {
+        std::vector<double> got(which.size(), 7.0);
+        grid.CastRaysBelow(origin, dirs.data(), lengths.data(), which.data(), which.size(), cut,
+                           got.data());
+        for (std::size_t i = 0; i < which.size(); ++i) {
+          const std::uint32_t k = which[i];
+          const double want = grid.CastRayBelow(origin, dirs[k], lengths[k], cut);
+          const double ref = RefCast(*rm.map, o, dirs[k], lengths[k], unknown_blocks);
+          // Both are CastRay's value below the cut, and -1 or CastRay's value above it.
+          if (ref >= 0.0 && ref < cut) {
+            ASSERT_EQ(got[i], ref)
+                << rm.kind << " res " << res << " ray " << k << " o " << o.transpose() << " d "
+                << dirs[k].transpose() << " len " << lengths[k] << " cut " << cut;
+          } else {
+            ASSERT_TRUE(got[i] == -1.0 || got[i] == ref) << got[i] << " " << ref;
+          }
+          // The same walk as CastRayBelow's: the same value (where its proof holds, the walk
+          // meets nothing either).
+          ASSERT_EQ(got[i], want) << "cut " << cut;
+          ++rays;
+          hits += ref >= 0.0 && ref < cut;
+        }
+      }
+    }
+  }
+  EXPECT_GT(hits, rays / 10);  // the maps do block rays below the cuts
+  EXPECT_LT(hits, rays - rays / 10);
+}
+
 TEST(DenseCast, RaysLeavingTheBoxFallBackToTheMap) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u01(0.0, 1.0);

@@ -97,6 +97,14 @@ class BlockedGrid {
   void ProvenMisses(const Origin& origin, const Eigen::Vector3d* dirs_W, const double* lengths_m,
                     std::size_t n, double cut_m, std::uint64_t* proven, bool wide = true) const;
 
+  // CastRayBelow(origin, dirs_W[k], lengths_m[k], cut_m) for each k = rays[i], i < n, into
+  // results[i]: where the CPU has AVX-512F, the walks eight at a time in its registers (each the
+  // same steps as CastRay's, lane by lane) and without ProvenClear's test, which ProvenMisses
+  // has made (where it would hold, the walk gives the same); else two at a time
+  // (CastRayPairBelow).
+  void CastRaysBelow(const Origin& origin, const Eigen::Vector3d* dirs_W, const double* lengths_m,
+                     const std::uint32_t* rays, std::size_t n, double cut_m, double* results) const;
+
   // CastRayBelow for two rays from one origin with one cut, walked side by side (a voxel walk is
   // a chain of dependent additions; two at once keep the CPU busy): *result_a, *result_b.
   void CastRayPairBelow(const Origin& origin, const Eigen::Vector3d& dir_a, double length_a,
@@ -140,19 +148,23 @@ class BlockedGrid {
   // SetUp's proofs for a valid ray (input checked, origin in the tree): sets *t_limit and
   // *unchecked as SetUp does and returns whether the walk is proven to meet nothing.
   bool ProvedMiss(const Origin& origin, const Eigen::Vector3d& dir_W, double dir_norm2,
-                  double max_length_m, double cut_m, double* t_limit, bool* unchecked) const;
+                  double max_length_m, double cut_m, double* t_limit, bool* unchecked,
+                  bool prove_clear = true) const;
   void ProvenMissesWide(const Origin& origin, const Eigen::Vector3d* dirs_W,
                         const double* lengths_m, std::size_t n, double cut_m,
                         std::uint64_t* proven) const;
-  // Returns false with *result set when CastRay returns before walking.
+  // Returns false with *result set when CastRay returns before walking (without `prove_clear`,
+  // ProvenClear is not tried).
   bool SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m, double cut_m,
-             Walk* w, double* result) const;
+             Walk* w, double* result, bool prove_clear = true) const;
+  void CastRaysWide(const Origin& origin, const Eigen::Vector3d* dirs_W, const double* lengths_m,
+                    const std::uint32_t* rays, std::size_t n, double cut_m, double* results) const;
   // The walk set up in `w`: WalkChecked, or the lane walk on the bits where it is unchecked.
   double WalkOne(Walk& w) const;
   // The general walk: reads outside the box from the map, stops at the tree's edges.
   double WalkChecked(Walk& w) const;
   // Distance of the blocked voxel at bit index `at` when within reach; -1 otherwise.
-  double HitAt(const Walk& w, std::uint64_t at) const;
+  double HitAt(const Eigen::Vector3d& origin_W, double max_length_m, std::uint64_t at) const;
   bool fallback(const octomap::OcTreeKey& key) const;
   std::uint64_t BitIndex(const octomap::OcTreeKey& key) const {
     return static_cast<std::uint64_t>(key[0] - lo_[0]) +
