@@ -78,7 +78,7 @@ ClearanceGrid::ClearanceGrid(const OccupancyMap& map, const Eigen::AlignedBox3d&
                             static_cast<std::size_t>(wn_.z());
   if (total == 0) return;
   blocked_.assign(total, 0);
-  std::vector<double> sq(total, kFar);
+  HugeVector<double> sq(total, kFar);
   // Cell (x, y, z) is OctoMap's voxel key0 + (x, y, z): its centre lies half a cell inside it, far
   // from rounding. Where the corners confirm that, the blocked voxels come as one bitset from the
   // map (OccupancyMap::BlockedBits, x fastest, as index()); else, at the tree's edges, cell by

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dwa3d/map/occupancy_map.h"
+#include "huge_pages.h"
 
 namespace dwa3d::internal {
 
@@ -56,8 +57,8 @@ class ClearanceGrid {
   Eigen::Vector3d origin_W_;  // corner of cell (0, 0, 0)
   Eigen::Vector3i n_;
   Eigen::Vector3i w0_ = Eigen::Vector3i::Zero(), wn_ = Eigen::Vector3i::Zero();  // the window
-  std::vector<std::uint8_t> blocked_;
-  std::vector<float> clearance_m_;
+  HugeVector<std::uint8_t> blocked_;
+  HugeVector<float> clearance_m_;
 };
 
 }  // namespace dwa3d::internal

@@ -758,6 +758,7 @@ BlockGrid::BlockGrid() { Clear(); }
 
 void BlockGrid::Clear() {
   blocks_.clear();
+  chunks_.clear();
   dirty_blocks_.clear();
   slot_key_.assign(1024, kEmpty);
   slot_block_.assign(1024, nullptr);
@@ -785,7 +786,7 @@ void BlockGrid::Grow() {
     std::size_t s = Hash(packed) & slot_mask_;
     while (slot_key_[s] != kEmpty) s = (s + 1) & slot_mask_;
     slot_key_[s] = packed;
-    slot_block_[s] = b.get();
+    slot_block_[s] = b;
   }
 }
 
@@ -796,23 +797,18 @@ VoxelBlock* BlockGrid::FindOrCreate(const octomap::OcTreeKey& key) {
     if (slot_key_[s] == packed) return slot_block_[s];
     if (slot_key_[s] == kEmpty) break;
   }
-  auto block = std::make_unique<VoxelBlock>();
-  block->known.fill(0);
-  block->occupied.fill(0);
-  block->at_min.fill(0);
-  block->at_max.fill(0);
-  block->dirty.fill(0);
-  block->seen.fill(0);
-  block->end_seen.fill(0);
+  if (chunks_.empty() || chunks_.back().size() == kChunkBlocks) {
+    chunks_.emplace_back().reserve(kChunkBlocks);
+  }
+  VoxelBlock* block = &chunks_.back().emplace_back();  // value-initialized: all bits clear
   block->bx = static_cast<std::uint16_t>(key[0] >> kBlockShiftX);
   block->by = static_cast<std::uint16_t>(key[1] >> kBlockShiftYZ);
   block->bz = static_cast<std::uint16_t>(key[2] >> kBlockShiftYZ);
-  VoxelBlock* raw = block.get();
-  blocks_.push_back(std::move(block));
+  blocks_.push_back(block);
   slot_key_[s] = packed;
-  slot_block_[s] = raw;
+  slot_block_[s] = block;
   if (2 * blocks_.size() > slot_key_.size()) Grow();  // load factor at most 1/2
-  return raw;
+  return block;
 }
 
 bool BlockGrid::LogOdds(const octomap::OcTreeKey& key, float* log_odds) const {

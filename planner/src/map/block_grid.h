@@ -30,6 +30,8 @@
 #include <memory>
 #include <vector>
 
+#include "huge_pages.h"
+
 namespace dwa3d::map_internal {
 
 inline constexpr int kBlockShiftX = 6;   // 64 voxels along x
@@ -131,12 +133,17 @@ class BlockGrid {
   }
 
   std::size_t BlockCount() const { return blocks_.size(); }
-  const std::vector<std::unique_ptr<VoxelBlock>>& blocks() const { return blocks_; }
+  const std::vector<VoxelBlock*>& blocks() const { return blocks_; }
 
  private:
   void Grow();
 
-  std::vector<std::unique_ptr<VoxelBlock>> blocks_;
+  // The blocks in creation order, stored in chunks of about 4 MiB on huge pages (huge_pages.h): a
+  // new region of the map faults once per 2 MiB, not once per page.
+  static constexpr std::size_t kChunkBlocks = 2 * internal::kHugePage / sizeof(VoxelBlock);
+  std::vector<VoxelBlock*> blocks_;
+  std::vector<internal::HugeVector<VoxelBlock>>
+      chunks_;                           // each reserved once: its blocks never move
   std::vector<std::uint64_t> slot_key_;  // kEmpty where free
   std::vector<VoxelBlock*> slot_block_;
   std::size_t slot_mask_ = 0;
