@@ -190,13 +190,15 @@ inline bool SweepChord(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, d
                           });
 }
 
-// CastSweep over any hit query (see CastSweep in terms.h). `maybe_blocked(lo_W, hi_W)`: false
-// only when nothing in that world box can block a ray; then the chord's rays are counted, not
-// cast (each would meet nothing). The box holds every ray of the chord, each extended by a voxel
-// (`margin_m`) past its end, as the walk looks.
-template <class Hits, class MaybeBlocked>
-inline SweepResult Sweep(const Pose& from, const Twist& v, const Dwa3dParams& p, Hits&& hits,
-                         MaybeBlocked&& maybe_blocked, double margin_m) {
+// CastSweep over any chord query (see CastSweep in terms.h). `chord_clear(a_W, b_W, yaw_rad,
+// &rays_cast)`: SweepChord's answer for that chord, rays_cast moved on as SweepChord moves it.
+// `maybe_blocked(lo_W, hi_W)`: false only when nothing in that world box can block a ray; then
+// the chord's rays are counted, not cast (each would meet nothing). The box holds every ray of the
+// chord, each extended by a voxel (`margin_m`) past its end, as the walk looks.
+template <class ChordClear, class MaybeBlocked>
+inline SweepResult SweepChords(const Pose& from, const Twist& v, const Dwa3dParams& p,
+                               ChordClear&& chord_clear, MaybeBlocked&& maybe_blocked,
+                               double margin_m) {
   SweepResult r;
   const int chords = std::max(1, static_cast<int>(std::ceil(p.prediction_dt_s / kSweepChord_s)));
   const double dt = p.prediction_dt_s / chords;
@@ -224,7 +226,7 @@ inline SweepResult Sweep(const Pose& from, const Twist& v, const Dwa3dParams& p,
       a = b;
       continue;
     }
-    if (!SweepChord(a, b, 0.5 * (yaw0 + yaw1), p, hits, &r.rays_cast)) {
+    if (!chord_clear(a, b, 0.5 * (yaw0 + yaw1), &r.rays_cast)) {
       r.clear = false;
       return r;
     }
@@ -233,10 +235,15 @@ inline SweepResult Sweep(const Pose& from, const Twist& v, const Dwa3dParams& p,
   return r;
 }
 
+// SweepChords with every chord's lines cast one by one: hits(origin, dir, length) -> bool,
+// whether the line meets anything.
 template <class Hits>
 inline SweepResult Sweep(const Pose& from, const Twist& v, const Dwa3dParams& p, Hits&& hits) {
-  return Sweep(
-      from, v, p, hits, [](const Eigen::Vector3d&, const Eigen::Vector3d&) { return true; }, 0.0);
+  return SweepChords(
+      from, v, p,
+      [&](const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double yaw_rad,
+          std::size_t* rays_cast) { return SweepChord(a_W, b_W, yaw_rad, p, hits, rays_cast); },
+      [](const Eigen::Vector3d&, const Eigen::Vector3d&) { return true; }, 0.0);
 }
 
 }  // namespace dwa3d::internal

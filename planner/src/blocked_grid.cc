@@ -830,6 +830,210 @@ void BlockedGrid::CastRaysWide(const Origin& origin, const Eigen::Vector3d* dirs
 }
 #endif
 
+std::size_t BlockedGrid::FirstLineHit(const Eigen::Vector3d* origins_W, const double* clear_m,
+                                      const double* lengths_m, std::size_t n,
+                                      const Eigen::Vector3d& dir_W) const {
+  if (internal::Avx512fSupported())
+    return FirstLineHitWide(origins_W, clear_m, lengths_m, n, dir_W);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (CastRayBelow(origin(origins_W[i], clear_m[i]), dir_W, lengths_m[i],
+                     std::numeric_limits<double>::infinity()) >= 0.0) {
+      return i;
+    }
+  }
+  return n;
+}
+
+#if defined(__x86_64__)
+// origin(), SetUp (cut at infinity, ProvenClear aside) and WalkOne in eight lanes, one line a lane:
+// CoordToKeyChecked's scaling, floor and range, the key's centre and the box's reach, the start
+// voxel's test, t_max per lane (the direction, its steps and t_delta are the lines' own, shared),
+// then the walks as CastRaysWide's. Lanes with input off the common case (not finite, off the
+// tree, a walk that leaves the box, a blocked start voxel) go one by one.
+__attribute__((target("avx512f"))) std::size_t BlockedGrid::FirstLineHitWide(
+    const Eigen::Vector3d* origins_W, const double* clear_m, const double* lengths_m, std::size_t n,
+    const Eigen::Vector3d& dir_W) const {
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  const double dir_norm2 = dir_W.squaredNorm();
+  // SetUp's checks of the direction: every line returns -1.
+  if (!dir_W.allFinite() || !(dir_norm2 > 0.0)) return n;
+  const octomap::OcTree& tree = *tree_;
+  const double res = tree.getResolution();
+  const double factor = 1.0 / res;  // TreeKeyChecked's
+  const Eigen::Vector3d dir = dir_W / std::sqrt(dir_norm2);
+  // The lines' shared steps and t_delta, as SetUp sets them.
+  const std::int64_t strides[3] = {1, size_[0], static_cast<std::int64_t>(size_[0]) * size_[1]};
+  __m512i step[3];
+  __m512d t_delta[3];
+  __mmask8 pos[3], moves[3];
+  for (int i = 0; i < 3; ++i) {
+    const bool up = dir[i] > 0.0, down = dir[i] < 0.0;
+    step[i] = _mm512_set1_epi64(up ? strides[i] : down ? -strides[i] : 0);
+    t_delta[i] = _mm512_set1_pd(up ? res / dir[i] : down ? -res / dir[i] : kInfinity);
+    pos[i] = up ? 0xFF : 0;
+    moves[i] = up || down ? 0xFF : 0;
+  }
+  const __m512d zero = _mm512_setzero_pd(), inf = _mm512_set1_pd(kInfinity);
+  const __m512d vfactor = _mm512_set1_pd(factor), vres = _mm512_set1_pd(res);
+  const __m512d half_res = _mm512_set1_pd(0.5 * res), slack = _mm512_set1_pd(cut_slack_m_);
+  const __m512d inv_res = _mm512_set1_pd(inv_res_), cap = _mm512_set1_pd(1e6);
+  const __m512i one = _mm512_set1_epi64(1);
+  const __m512i max_val = _mm512_set1_epi64(map_internal::kTreeMaxVal);
+  const __m512i key_max = _mm512_set1_epi64((std::int64_t{1} << tree.getTreeDepth()) - 1);
+  const __m512i sx = _mm512_set1_epi64(size_[0]), sy = _mm512_set1_epi64(size_[1]);
+  const long long* words = reinterpret_cast<const long long*>(bits_.data());
+  const __m512i x01 = _mm512_set_epi64(0, 0, 15, 12, 9, 6, 3, 0);
+  const __m512i x2 = _mm512_set_epi64(13, 10, 5, 4, 3, 2, 1, 0);
+  const __m512i y01 = _mm512_set_epi64(0, 0, 0, 13, 10, 7, 4, 1);
+  const __m512i y2 = _mm512_set_epi64(14, 11, 8, 4, 3, 2, 1, 0);
+  const __m512i z01 = _mm512_set_epi64(0, 0, 0, 14, 11, 8, 5, 2);
+  const __m512i z2 = _mm512_set_epi64(15, 12, 9, 4, 3, 2, 1, 0);
+  const double* o = origins_W[0].data();  // Vector3d: 3 doubles each, no padding
+  static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double));
+  for (std::size_t g = 0; g < n; g += 8) {
+    const std::size_t count = std::min<std::size_t>(8, n - g);
+    const auto lanes = static_cast<__mmask8>((1u << count) - 1u);
+    const std::size_t doubles = 3 * count;
+    auto mask_of = [doubles](std::size_t from) {
+      const std::size_t k = doubles > from ? std::min<std::size_t>(8, doubles - from) : 0;
+      return static_cast<__mmask8>((1u << k) - 1u);
+    };
+    const double* og = o + 3 * g;
+    const __m512d v0 = _mm512_maskz_loadu_pd(mask_of(0), og);
+    const __m512d v1 = _mm512_maskz_loadu_pd(mask_of(8), og + 8);
+    const __m512d v2 = _mm512_maskz_loadu_pd(mask_of(16), og + 16);
+    const __m512d p[3] = {_mm512_permutex2var_pd(_mm512_permutex2var_pd(v0, x01, v1), x2, v2),
+                          _mm512_permutex2var_pd(_mm512_permutex2var_pd(v0, y01, v1), y2, v2),
+                          _mm512_permutex2var_pd(_mm512_permutex2var_pd(v0, z01, v1), z2, v2)};
+    const __m512d length = _mm512_maskz_loadu_pd(lanes, lengths_m + g);
+    const __m512d clear_in = _mm512_maskz_loadu_pd(lanes, clear_m + g);
+    // origin(): finite, and the key (CoordToKeyChecked: |f c| < 1e9, floor, + max_val, in range).
+    __mmask8 common = lanes & _mm512_cmp_pd_mask(length, inf, _CMP_LT_OQ) &
+                      _mm512_cmp_pd_mask(length, zero, _CMP_GE_OQ);
+    __m512i key[3];
+    for (int i = 0; i < 3; ++i) {
+      const __m512d scaled = _mm512_mul_pd(vfactor, p[i]);
+      common &= _mm512_cmp_pd_mask(_mm512_abs_pd(scaled), _mm512_set1_pd(1e9), _CMP_LT_OQ);
+      const __m256i t = _mm512_maskz_cvttpd_epi32(0xFF, scaled);
+      const __mmask8 rounded_up =
+          _mm512_cmp_pd_mask(_mm512_maskz_cvtepi32_pd(0xFF, t), scaled, _CMP_GT_OQ);
+      const __m512i floor =
+          _mm512_mask_sub_epi64(_mm512_maskz_cvtepi32_epi64(0xFF, t), rounded_up,
+                                _mm512_maskz_cvtepi32_epi64(0xFF, t), _mm512_set1_epi64(1));
+      key[i] = _mm512_add_epi64(floor, max_val);
+      common &= _mm512_cmpge_epi64_mask(key[i], _mm512_setzero_si512()) &
+                _mm512_cmplt_epi64_mask(key[i], _mm512_add_epi64(max_val, max_val));
+    }
+    // The reach: min over the axes of the key's room in the box and in the tree.
+    __m512i reach_max = _mm512_set1_epi64(std::numeric_limits<long long>::max());
+    __m512i at = _mm512_setzero_si512();
+    for (int i = 2; i >= 0; --i) {
+      const __m512i l = _mm512_sub_epi64(key[i], _mm512_set1_epi64(lo_[i]));
+      const __m512i room = _mm512_maskz_min_epi64(
+          0xFF,
+          _mm512_maskz_min_epi64(0xFF, l, _mm512_sub_epi64(_mm512_set1_epi64(size_[i] - 1), l)),
+          _mm512_maskz_min_epi64(0xFF, key[i],
+                                 _mm512_sub_epi64(_mm512_sub_epi64(key_max, one), key[i])));
+      reach_max = _mm512_maskz_min_epi64(0xFF, reach_max, room);
+      // BitIndex: x + sx (y + sy z), built from z down.
+      at = i == 2 ? l : _mm512_add_epi64(l, _mm512_maskz_mul_epi32(0xFF, i == 1 ? sy : sx, at));
+    }
+    // SetUp with the cut at infinity: t_limit = length + res; the clearance's proof; the reach.
+    const __m512d t_limit = _mm512_add_pd(length, vres);
+    const __m512d clear = _mm512_mask_mov_pd(
+        zero, _mm512_cmp_pd_mask(_mm512_abs_pd(clear_in), inf, _CMP_LT_OQ), clear_in);
+    const __mmask8 missed =
+        common & _mm512_cmp_pd_mask(_mm512_add_pd(t_limit, slack), clear, _CMP_LT_OQ);
+    const __m512d t_vox = _mm512_mul_pd(t_limit, inv_res);
+    const __m512d capped =
+        _mm512_mask_mov_pd(t_vox, _mm512_cmp_pd_mask(cap, t_vox, _CMP_LT_OQ), cap);
+    const __m512i reach =
+        _mm512_add_epi64(_mm512_maskz_cvtepi32_epi64(0xFF, _mm512_maskz_cvttpd_epi32(0xFF, capped)),
+                         _mm512_set1_epi64(2));
+    __mmask8 walking =
+        common & static_cast<__mmask8>(~missed) & _mm512_cmple_epi64_mask(reach, reach_max);
+    // The start voxel's test: a blocked one goes one by one (HitAt decides).
+    const __m512i word0 = _mm512_mask_i64gather_epi64(
+        _mm512_setzero_si512(), walking, _mm512_maskz_srli_epi64(0xFF, at, 6), words, 8);
+    const __m512i bit0 = _mm512_and_si512(
+        _mm512_maskz_srlv_epi64(0xFF, word0, _mm512_and_si512(at, _mm512_set1_epi64(63))), one);
+    walking &= static_cast<__mmask8>(~_mm512_mask_test_epi64_mask(walking, bit0, bit0));
+    const unsigned one_by_one = lanes & ~(walking | missed);
+    // t_max per lane: (centre + 0.5 res - p) / dir or (centre - 0.5 res - p) / dir.
+    __m512d t[3];
+    for (int i = 0; i < 3; ++i) {
+      const __m512d centre = _mm512_mul_pd(
+          _mm512_add_pd(
+              _mm512_maskz_cvtepi32_pd(
+                  0xFF, _mm512_maskz_cvtepi64_epi32(0xFF, _mm512_sub_epi64(key[i], max_val))),
+              _mm512_set1_pd(0.5)),
+          vres);
+      const __m512d border =
+          pos[i] ? _mm512_add_pd(centre, half_res) : _mm512_sub_pd(centre, half_res);
+      t[i] = moves[i]
+                 ? _mm512_maskz_div_pd(0xFF, _mm512_sub_pd(border, p[i]), _mm512_set1_pd(dir[i]))
+                 : inf;
+    }
+    // The walks, all eight lanes together, until every one has ended or met a blocked voxel.
+    unsigned hit = 0;
+    unsigned live = walking;
+    while (live != 0) {
+      const auto on = static_cast<__mmask8>(live);
+      const __mmask8 c01 = _mm512_cmp_pd_mask(t[0], t[1], _CMP_LT_OQ);
+      const __mmask8 m0 = c01 & _mm512_cmp_pd_mask(t[0], t[2], _CMP_LT_OQ);
+      const __mmask8 m1 = static_cast<__mmask8>(~c01) & _mm512_cmp_pd_mask(t[1], t[2], _CMP_LT_OQ);
+      const auto m2 = static_cast<__mmask8>(~(m0 | m1));
+      const __m512d entry = _mm512_mask_mov_pd(_mm512_mask_mov_pd(t[2], m1, t[1]), m0, t[0]);
+      at = _mm512_add_epi64(
+          at, _mm512_mask_mov_epi64(_mm512_mask_mov_epi64(step[2], m1, step[1]), m0, step[0]));
+      t[0] = _mm512_mask_add_pd(t[0], m0, t[0], t_delta[0]);
+      t[1] = _mm512_mask_add_pd(t[1], m1, t[1], t_delta[1]);
+      t[2] = _mm512_mask_add_pd(t[2], m2, t[2], t_delta[2]);
+      const __mmask8 more = on & _mm512_cmp_pd_mask(entry, t_limit, _CMP_LE_OQ);
+      const __m512i word = _mm512_mask_i64gather_epi64(
+          _mm512_setzero_si512(), more, _mm512_maskz_srli_epi64(0xFF, at, 6), words, 8);
+      const __m512i b = _mm512_and_si512(
+          _mm512_maskz_srlv_epi64(0xFF, word, _mm512_and_si512(at, _mm512_set1_epi64(63))), one);
+      unsigned blocked = _mm512_mask_test_epi64_mask(more, b, b);
+      live = more;
+      if (blocked != 0) {
+        alignas(64) std::uint64_t ats[8];
+        alignas(64) double px[8], py[8], pz[8], len[8];
+        _mm512_store_si512(ats, at);
+        _mm512_store_pd(px, p[0]);
+        _mm512_store_pd(py, p[1]);
+        _mm512_store_pd(pz, p[2]);
+        _mm512_store_pd(len, length);
+        for (; blocked != 0; blocked &= blocked - 1) {
+          const int lane = std::countr_zero(blocked);
+          if (HitAt(Eigen::Vector3d(px[lane], py[lane], pz[lane]), len[lane], ats[lane]) >= 0.0) {
+            hit |= 1u << lane;
+            live &= ~(1u << lane);
+          }
+        }
+      }
+    }
+    for (unsigned left = one_by_one; left != 0; left &= left - 1) {
+      const int lane = std::countr_zero(left);
+      if (hit != 0 && std::countr_zero(hit) < lane) break;  // a line before it hits
+      const std::size_t i = g + static_cast<std::size_t>(lane);
+      if (CastRayBelow(origin(origins_W[i], clear_m[i]), dir_W, lengths_m[i], kInfinity) >= 0.0) {
+        hit |= 1u << lane;
+      }
+    }
+    if (hit != 0) return g + static_cast<std::size_t>(std::countr_zero(hit));
+  }
+  return n;
+}
+#else
+std::size_t BlockedGrid::FirstLineHitWide(const Eigen::Vector3d* origins_W, const double* clear_m,
+                                          const double* lengths_m, std::size_t n,
+                                          const Eigen::Vector3d& dir_W) const {
+  (void)origins_W, (void)clear_m, (void)lengths_m, (void)dir_W;
+  return n;
+}
+#endif
+
 void BlockedGrid::CastRayPairBelow(const Origin& origin, const Eigen::Vector3d& dir_a,
                                    double length_a, const Eigen::Vector3d& dir_b, double length_b,
                                    double cut_m, double* result_a, double* result_b) const {

@@ -253,6 +253,9 @@ Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
   cast.reserve(n_rays);
   constexpr std::size_t kCastChunk = 32;
   double results[kCastChunk];
+  // A sweep chord's lines: origins, clearances (BlockedGrid::Origin) and lengths.
+  std::vector<Eigen::Vector3d> line_origins;
+  std::vector<double> line_clear, line_lengths;
   std::size_t first = n_rays / 2;  // straight ahead
   // Free space around the pose: rays too short to leave it need no walk (BlockedGrid::Origin).
   const BlockedGrid::ClearCube clear_cube = grid.ClearCubeAround(pose.p_W, p.r_search_m + 1.0);
@@ -307,12 +310,34 @@ Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
     Judge(
         pose, dist_min, movers, p,
         [&] {
-          const SweepResult sweep = internal::Sweep(
+          const SweepResult sweep = internal::SweepChords(
               pose, s.v, p,
-              [&](const Eigen::Vector3d& ro, const Eigen::Vector3d& d, double len) {
-                const BlockedGrid::Origin from = grid.origin(ro, clear_m - (ro - pose.p_W).norm());
-                return grid.CastRayBelow(from, d, Limited(horizon, ro, len),
-                                         std::numeric_limits<double>::infinity()) >= 0.0;
+              [&](const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double yaw_rad,
+                  std::size_t* rays_cast) {
+                // The chord's lines in order, then the first that meets a blocked voxel.
+                line_origins.clear();
+                Eigen::Vector3d dir = Eigen::Vector3d::Zero();
+                double length = 0.0;
+                internal::ForEachSweepLine(
+                    a_W, b_W, yaw_rad, p,
+                    [&](const Eigen::Vector3d& ro, const Eigen::Vector3d& d, double len) {
+                      line_origins.push_back(ro);
+                      dir = d;
+                      length = len;
+                      return true;
+                    });
+                const std::size_t n = line_origins.size();
+                line_clear.resize(n);
+                line_lengths.resize(n);
+                for (std::size_t i = 0; i < n; ++i) {
+                  const Eigen::Vector3d& ro = line_origins[i];
+                  line_clear[i] = clear_m - (ro - pose.p_W).norm();
+                  line_lengths[i] = Limited(horizon, ro, length);
+                }
+                const std::size_t hit = grid.FirstLineHit(line_origins.data(), line_clear.data(),
+                                                          line_lengths.data(), n, dir);
+                *rays_cast += hit < n ? hit + 1 : n;
+                return hit == n;
               },
               [&grid, &clear_cube](const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) {
                 return grid.AnyBlocked(lo_W, hi_W, clear_cube);

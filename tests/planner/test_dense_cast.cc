@@ -536,6 +536,80 @@ TEST(DenseCast, CastRaysBelowIsCastRayBelowRayByRay) {
   EXPECT_LT(hits, rays - rays / 10);
 }
 
+// BlockedGrid::FirstLineHit, a sweep chord's lines eight at a time (AVX-512 where the CPU has it),
+// against its definition, line by line with CastRayBelow: the same first line, with lines that
+// start in blocked voxels, leave the box or the tree, and bad input.
+TEST(DenseCast, FirstLineHitIsTheFirstLineCastRayBelowHits) {
+  std::mt19937_64 rng(20261227);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double resolutions[] = {0.05, 0.1, 0.15, 0.2, 0.3};
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  int chords = 0, hit_chords = 0, lines_checked = 0;
+  for (int m = 0; m < 150; ++m) {
+    const double res = resolutions[m % 5];
+    const Eigen::Vector3d centre(20.0 * (u01(rng) - 0.5), 20.0 * (u01(rng) - 0.5),
+                                 20.0 * (u01(rng) - 0.5));
+    const int half_side = 6 + static_cast<int>(rng() % 10);
+    const RandomMap rm = MakeRandomMap(rng, res, centre, half_side);
+    const bool unknown_blocks = rng() % 2 == 0;
+    BlockedGrid grid;
+    const double half = half_side * res;
+    grid.Refresh(*rm.map, centre.array() - half, centre.array() + half, unknown_blocks);
+    for (int c = 0; c < 40; ++c) {
+      // A chord: one direction, lines from origins scattered around a point, short or long.
+      Eigen::Vector3d dir = RandomDir(rng);
+      if (rng() % 30 == 0) dir = Eigen::Vector3d::Zero();
+      if (rng() % 30 == 0) dir.x() = rng() % 2 ? inf : nan;
+      const Eigen::Vector3d at =
+          centre + 1.4 * half * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
+      const double spread = (rng() % 2 ? 0.5 : 3.0) * res;
+      const double length = (rng() % 2 ? 0.8 : 4.0) * res * u01(rng);
+      const std::size_t n = 1 + rng() % 70;
+      std::vector<Eigen::Vector3d> origins(n);
+      std::vector<double> clear(n), lengths(n);
+      const double clear_at = rng() % 3 == 0 ? 0.0 : grid.clearance(at, 2.0 * half);
+      for (std::size_t i = 0; i < n; ++i) {
+        origins[i] = at + spread * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
+        for (int k = 0; k < 3; ++k) origins[i][k] = Snap(rng, origins[i][k], res);
+        clear[i] = clear_at - (origins[i] - at).norm();
+        lengths[i] = length;
+        switch (rng() % 60) {
+          case 0:
+            origins[i].y() = nan;
+            break;
+          case 1:
+            origins[i].z() = 1e7;  // off the tree
+            break;
+          case 2:
+            lengths[i] = rng() % 2 ? inf : -res;
+            break;
+          case 3:
+            clear[i] = rng() % 2 ? inf : nan;
+            break;
+          default:
+            break;
+        }
+      }
+      std::size_t want = n;
+      for (std::size_t i = 0; i < n && want == n; ++i) {
+        if (grid.CastRayBelow(grid.origin(origins[i], clear[i]), dir, lengths[i], inf) >= 0.0) {
+          want = i;
+        }
+        ++lines_checked;
+      }
+      ASSERT_EQ(grid.FirstLineHit(origins.data(), clear.data(), lengths.data(), n, dir), want)
+          << rm.kind << " res " << res << " chord " << c << " of map " << m << ", " << n
+          << " lines, dir " << dir.transpose() << " length " << length;
+      ++chords;
+      hit_chords += want < n;
+    }
+  }
+  EXPECT_GT(hit_chords, chords / 10);  // both outcomes, in numbers
+  EXPECT_LT(hit_chords, chords - chords / 10);
+  EXPECT_GT(lines_checked, 50000);
+}
+
 TEST(DenseCast, RaysLeavingTheBoxFallBackToTheMap) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u01(0.0, 1.0);

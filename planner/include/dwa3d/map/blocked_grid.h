@@ -105,6 +105,15 @@ class BlockedGrid {
   void CastRaysBelow(const Origin& origin, const Eigen::Vector3d* dirs_W, const double* lengths_m,
                      const std::uint32_t* rays, std::size_t n, double cut_m, double* results) const;
 
+  // The first i < n for which CastRayBelow(origin(origins_W[i], clear_m[i]), dir_W, lengths_m[i],
+  // inf) meets a blocked voxel (>= 0), or n when none does: a sweep chord's lines, one direction
+  // from many origins. Where the CPU has AVX-512F, eight lines at a time in its registers (each
+  // line's origin, set-up and walk lane by lane; ProvenClear is not tried, its walk gives the
+  // same); else one by one.
+  std::size_t FirstLineHit(const Eigen::Vector3d* origins_W, const double* clear_m,
+                           const double* lengths_m, std::size_t n,
+                           const Eigen::Vector3d& dir_W) const;
+
   // CastRayBelow for two rays from one origin with one cut, walked side by side (a voxel walk is
   // a chain of dependent additions; two at once keep the CPU busy): *result_a, *result_b.
   void CastRayPairBelow(const Origin& origin, const Eigen::Vector3d& dir_a, double length_a,
@@ -157,6 +166,9 @@ class BlockedGrid {
   // ProvenClear is not tried).
   bool SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m, double cut_m,
              Walk* w, double* result, bool prove_clear = true) const;
+  std::size_t FirstLineHitWide(const Eigen::Vector3d* origins_W, const double* clear_m,
+                               const double* lengths_m, std::size_t n,
+                               const Eigen::Vector3d& dir_W) const;
   void CastRaysWide(const Origin& origin, const Eigen::Vector3d* dirs_W, const double* lengths_m,
                     const std::uint32_t* rays, std::size_t n, double cut_m, double* results) const;
   // The walk set up in `w`: WalkChecked, or the lane walk on the bits where it is unchecked.
