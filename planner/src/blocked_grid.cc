@@ -371,6 +371,65 @@ void BlockedGrid::ProvenMisses(const Origin& origin, const Eigen::Vector3d* dirs
 
 #if defined(__x86_64__)
 namespace {
+// (maskz with all lanes: GCC 12's unmasked forms start from an "undefined" register, which
+// -Wmaybe-uninitialized reports.)
+
+// The lanes of `m` whose bit `at` is set in the bitset `words`: the words gathered.
+[[gnu::always_inline]] __attribute__((target("avx512f"))) inline __mmask8 BitsSetWide(
+    const long long* words, __m512i at, __mmask8 m) {
+  const __m512i word = _mm512_mask_i64gather_epi64(_mm512_setzero_si512(), m,
+                                                   _mm512_maskz_srli_epi64(0xFF, at, 6), words, 8);
+  const __m512i bit = _mm512_and_si512(
+      _mm512_maskz_srlv_epi64(0xFF, word, _mm512_and_si512(at, _mm512_set1_epi64(63))),
+      _mm512_set1_epi64(1));
+  return _mm512_mask_test_epi64_mask(m, bit, bit);
+}
+
+// Eight Vector3d from v (count <= 8 of them; the lanes past count are zero) as x, y and z: their
+// 24 doubles in three loads, two permutes a coordinate.
+[[gnu::always_inline]] __attribute__((target("avx512f"))) inline void LoadEightWide(
+    const Eigen::Vector3d* v, std::size_t count, __m512d xyz[3]) {
+  static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double));  // no padding between them
+  const double* d = v->data();
+  const std::size_t doubles = 3 * count;
+  auto mask_of = [doubles](std::size_t from) {
+    const std::size_t k = doubles > from ? std::min<std::size_t>(8, doubles - from) : 0;
+    return static_cast<__mmask8>((1u << k) - 1u);
+  };
+  const __m512d v0 = _mm512_maskz_loadu_pd(mask_of(0), d);
+  const __m512d v1 = _mm512_maskz_loadu_pd(mask_of(8), d + 8);
+  const __m512d v2 = _mm512_maskz_loadu_pd(mask_of(16), d + 16);
+  // v0 = x0 y0 z0 x1 y1 z1 x2 y2, v1 = z2 x3 y3 z3 x4 y4 z4 x5, v2 = y5 z5 x6 y6 z6 x7 y7 z7.
+  const __m512i first[3] = {_mm512_set_epi64(0, 0, 15, 12, 9, 6, 3, 0),
+                            _mm512_set_epi64(0, 0, 0, 13, 10, 7, 4, 1),
+                            _mm512_set_epi64(0, 0, 0, 14, 11, 8, 5, 2)};
+  const __m512i last[3] = {_mm512_set_epi64(13, 10, 5, 4, 3, 2, 1, 0),
+                           _mm512_set_epi64(14, 11, 8, 4, 3, 2, 1, 0),
+                           _mm512_set_epi64(15, 12, 9, 4, 3, 2, 1, 0)};
+  for (int i = 0; i < 3; ++i) {
+    xyz[i] = _mm512_permutex2var_pd(_mm512_permutex2var_pd(v0, first[i], v1), last[i], v2);
+  }
+}
+
+// Lane::advance in the lanes of `m`: the axis choice as masks, the bit index moved by its axis's
+// step, that axis's t_max by its t_delta (a masked add: t_max is > 0 or +inf). Returns the lanes
+// whose new voxel is entered at or before `limit` (the walks that go on).
+[[gnu::always_inline]] __attribute__((target("avx512f"))) inline __mmask8 AdvanceWide(
+    __m512d t[3], const __m512d d[3], const __m512i step[3], __m512d limit, __m512i* at,
+    __mmask8 m) {
+  const __mmask8 c01 = _mm512_cmp_pd_mask(t[0], t[1], _CMP_LT_OQ);
+  const __mmask8 m0 = c01 & _mm512_cmp_pd_mask(t[0], t[2], _CMP_LT_OQ);
+  const __mmask8 m1 = static_cast<__mmask8>(~c01) & _mm512_cmp_pd_mask(t[1], t[2], _CMP_LT_OQ);
+  const auto m2 = static_cast<__mmask8>(~(m0 | m1));
+  const __m512d entry = _mm512_mask_mov_pd(_mm512_mask_mov_pd(t[2], m1, t[1]), m0, t[0]);
+  *at = _mm512_add_epi64(
+      *at, _mm512_mask_mov_epi64(_mm512_mask_mov_epi64(step[2], m1, step[1]), m0, step[0]));
+  t[0] = _mm512_mask_add_pd(t[0], m0, t[0], d[0]);
+  t[1] = _mm512_mask_add_pd(t[1], m1, t[1], d[1]);
+  t[2] = _mm512_mask_add_pd(t[2], m2, t[2], d[2]);
+  return m & _mm512_cmp_pd_mask(entry, limit, _CMP_LE_OQ);
+}
+
 // ProvenClear's near() in the lanes of `m`: those whose point (px, py, pz), in voxels from the
 // box's lowest corner, lies in a voxel whose bit is set in `words` (near_), or past the box's
 // n_bits voxels (sx and sxy: the box's row and plane sizes).
@@ -383,12 +442,7 @@ namespace {
   const __m512i at = _mm512_add_epi64(_mm512_add_epi64(ix, _mm512_maskz_mul_epi32(0xFF, sx, iy)),
                                       _mm512_maskz_mul_epi32(0xFF, sxy, iz));
   const __mmask8 in = m & _mm512_cmplt_epu64_mask(at, n_bits);
-  const __m512i word = _mm512_mask_i64gather_epi64(_mm512_setzero_si512(), in,
-                                                   _mm512_maskz_srli_epi64(0xFF, at, 6), words, 8);
-  const __m512i bit = _mm512_and_si512(
-      _mm512_maskz_srlv_epi64(0xFF, word, _mm512_and_si512(at, _mm512_set1_epi64(63))),
-      _mm512_set1_epi64(1));
-  return static_cast<__mmask8>((m & ~in) | _mm512_mask_test_epi64_mask(in, bit, bit));
+  return static_cast<__mmask8>((m & ~in) | BitsSetWide(words, at, in));
 }
 }  // namespace
 
@@ -420,30 +474,12 @@ __attribute__((target("avx512f"))) void BlockedGrid::ProvenMissesWide(const Orig
   const long long* near_words = reinterpret_cast<const long long*>(near_.data());
   const __m512d f0 = _mm512_set1_pd(origin.at_vox[0]), f1 = _mm512_set1_pd(origin.at_vox[1]),
                 f2 = _mm512_set1_pd(origin.at_vox[2]);
-  // Eight directions' x, y and z from their 24 doubles (x0 y0 z0 x1 ...): two permutes each.
-  const __m512i x01 = _mm512_set_epi64(0, 0, 15, 12, 9, 6, 3, 0);
-  const __m512i x2 = _mm512_set_epi64(13, 10, 5, 4, 3, 2, 1, 0);
-  const __m512i y01 = _mm512_set_epi64(0, 0, 0, 13, 10, 7, 4, 1);
-  const __m512i y2 = _mm512_set_epi64(14, 11, 8, 4, 3, 2, 1, 0);
-  const __m512i z01 = _mm512_set_epi64(0, 0, 0, 14, 11, 8, 5, 2);
-  const __m512i z2 = _mm512_set_epi64(15, 12, 9, 4, 3, 2, 1, 0);
-  const double* d = dirs_W[0].data();  // a std::vector's Vector3d: 3 doubles each, no padding
-  static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double));
   for (std::size_t g = 0; g < n; g += 8) {
     const std::size_t count = std::min<std::size_t>(8, n - g);
     const auto lanes = static_cast<__mmask8>((1u << count) - 1u);
-    const std::size_t doubles = 3 * count;  // of 24
-    auto mask_of = [doubles](std::size_t from) {
-      const std::size_t k = doubles > from ? std::min<std::size_t>(8, doubles - from) : 0;
-      return static_cast<__mmask8>((1u << k) - 1u);
-    };
-    const double* dg = d + 3 * g;
-    const __m512d v0 = _mm512_maskz_loadu_pd(mask_of(0), dg);
-    const __m512d v1 = _mm512_maskz_loadu_pd(mask_of(8), dg + 8);
-    const __m512d v2 = _mm512_maskz_loadu_pd(mask_of(16), dg + 16);
-    const __m512d x = _mm512_permutex2var_pd(_mm512_permutex2var_pd(v0, x01, v1), x2, v2);
-    const __m512d y = _mm512_permutex2var_pd(_mm512_permutex2var_pd(v0, y01, v1), y2, v2);
-    const __m512d z = _mm512_permutex2var_pd(_mm512_permutex2var_pd(v0, z01, v1), z2, v2);
+    __m512d xyz[3];
+    LoadEightWide(dirs_W + g, count, xyz);
+    const __m512d x = xyz[0], y = xyz[1], z = xyz[2];
     const __m512d length = _mm512_maskz_loadu_pd(lanes, lengths_m + g);
     const __mmask8 finite = _mm512_cmp_pd_mask(_mm512_abs_pd(x), inf, _CMP_LT_OQ) &
                             _mm512_cmp_pd_mask(_mm512_abs_pd(y), inf, _CMP_LT_OQ) &
@@ -762,8 +798,9 @@ __attribute__((target("avx512f"))) void BlockedGrid::CastRaysWide(
       }
     }
     // The walks (WalkOne's first test, the origin's voxel, was made above: it is not blocked).
-    __m512d t0 = zero, t1 = zero, t2 = zero, d0 = zero, d1 = zero, d2 = zero, limit = zero;
-    __m512i s0 = _mm512_setzero_si512(), s1 = s0, s2 = s0, at = s0;
+    __m512d t[3] = {zero, zero, zero}, dt[3] = {zero, zero, zero}, limit = zero;
+    __m512i step[3] = {_mm512_setzero_si512(), _mm512_setzero_si512(), _mm512_setzero_si512()};
+    __m512i at = _mm512_setzero_si512();
     std::uint32_t lane_walk[8] = {};
     unsigned live = 0;
     std::size_t next = 0;
@@ -773,38 +810,19 @@ __attribute__((target("avx512f"))) void BlockedGrid::CastRaysWide(
         const auto k = static_cast<__mmask8>(1u << lane);
         const std::uint32_t w = queue[next++];
         lane_walk[lane] = w;
-        t0 = _mm512_mask_mov_pd(t0, k, _mm512_set1_pd(wt[0][w]));
-        t1 = _mm512_mask_mov_pd(t1, k, _mm512_set1_pd(wt[1][w]));
-        t2 = _mm512_mask_mov_pd(t2, k, _mm512_set1_pd(wt[2][w]));
-        d0 = _mm512_mask_mov_pd(d0, k, _mm512_set1_pd(wd[0][w]));
-        d1 = _mm512_mask_mov_pd(d1, k, _mm512_set1_pd(wd[1][w]));
-        d2 = _mm512_mask_mov_pd(d2, k, _mm512_set1_pd(wd[2][w]));
+        for (int i = 0; i < 3; ++i) {
+          t[i] = _mm512_mask_mov_pd(t[i], k, _mm512_set1_pd(wt[i][w]));
+          dt[i] = _mm512_mask_mov_pd(dt[i], k, _mm512_set1_pd(wd[i][w]));
+          step[i] = _mm512_mask_set1_epi64(step[i], k, static_cast<long long>(ws[i][w]));
+        }
         limit = _mm512_mask_mov_pd(limit, k, _mm512_set1_pd(wl[w]));
-        s0 = _mm512_mask_set1_epi64(s0, k, static_cast<long long>(ws[0][w]));
-        s1 = _mm512_mask_set1_epi64(s1, k, static_cast<long long>(ws[1][w]));
-        s2 = _mm512_mask_set1_epi64(s2, k, static_cast<long long>(ws[2][w]));
         at = _mm512_mask_set1_epi64(at, k, static_cast<long long>(at_origin));
         live |= k;
       }
       if (live == 0) break;
-      const auto on = static_cast<__mmask8>(live);
-      const __mmask8 c01 = _mm512_cmp_pd_mask(t0, t1, _CMP_LT_OQ);
-      const __mmask8 m0 = c01 & _mm512_cmp_pd_mask(t0, t2, _CMP_LT_OQ);
-      const __mmask8 m1 = static_cast<__mmask8>(~c01) & _mm512_cmp_pd_mask(t1, t2, _CMP_LT_OQ);
-      const auto m2 = static_cast<__mmask8>(~(m0 | m1));
-      const __m512d entry = _mm512_mask_mov_pd(_mm512_mask_mov_pd(t2, m1, t1), m0, t0);
-      at = _mm512_add_epi64(at, _mm512_mask_mov_epi64(_mm512_mask_mov_epi64(s2, m1, s1), m0, s0));
-      t0 = _mm512_mask_add_pd(t0, m0, t0, d0);
-      t1 = _mm512_mask_add_pd(t1, m1, t1, d1);
-      t2 = _mm512_mask_add_pd(t2, m2, t2, d2);
-      const __mmask8 more = on & _mm512_cmp_pd_mask(entry, limit, _CMP_LE_OQ);
       // The walks that go on test their new voxel.
-      const __m512i word = _mm512_mask_i64gather_epi64(
-          _mm512_setzero_si512(), more, _mm512_maskz_srli_epi64(0xFF, at, 6), words, 8);
-      const __m512i one = _mm512_set1_epi64(1);
-      const __m512i b = _mm512_and_si512(
-          _mm512_maskz_srlv_epi64(0xFF, word, _mm512_and_si512(at, _mm512_set1_epi64(63))), one);
-      unsigned blocked = _mm512_mask_test_epi64_mask(more, b, b);
+      const __mmask8 more = AdvanceWide(t, dt, step, limit, &at, static_cast<__mmask8>(live));
+      unsigned blocked = BitsSetWide(words, at, more);
       live = more;
       if (blocked != 0) {
         alignas(64) std::uint64_t ats[8];
@@ -882,29 +900,11 @@ __attribute__((target("avx512f"))) std::size_t BlockedGrid::FirstLineHitWide(
   const __m512i key_max = _mm512_set1_epi64((std::int64_t{1} << tree.getTreeDepth()) - 1);
   const __m512i sx = _mm512_set1_epi64(size_[0]), sy = _mm512_set1_epi64(size_[1]);
   const long long* words = reinterpret_cast<const long long*>(bits_.data());
-  const __m512i x01 = _mm512_set_epi64(0, 0, 15, 12, 9, 6, 3, 0);
-  const __m512i x2 = _mm512_set_epi64(13, 10, 5, 4, 3, 2, 1, 0);
-  const __m512i y01 = _mm512_set_epi64(0, 0, 0, 13, 10, 7, 4, 1);
-  const __m512i y2 = _mm512_set_epi64(14, 11, 8, 4, 3, 2, 1, 0);
-  const __m512i z01 = _mm512_set_epi64(0, 0, 0, 14, 11, 8, 5, 2);
-  const __m512i z2 = _mm512_set_epi64(15, 12, 9, 4, 3, 2, 1, 0);
-  const double* o = origins_W[0].data();  // Vector3d: 3 doubles each, no padding
-  static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double));
   for (std::size_t g = 0; g < n; g += 8) {
     const std::size_t count = std::min<std::size_t>(8, n - g);
     const auto lanes = static_cast<__mmask8>((1u << count) - 1u);
-    const std::size_t doubles = 3 * count;
-    auto mask_of = [doubles](std::size_t from) {
-      const std::size_t k = doubles > from ? std::min<std::size_t>(8, doubles - from) : 0;
-      return static_cast<__mmask8>((1u << k) - 1u);
-    };
-    const double* og = o + 3 * g;
-    const __m512d v0 = _mm512_maskz_loadu_pd(mask_of(0), og);
-    const __m512d v1 = _mm512_maskz_loadu_pd(mask_of(8), og + 8);
-    const __m512d v2 = _mm512_maskz_loadu_pd(mask_of(16), og + 16);
-    const __m512d p[3] = {_mm512_permutex2var_pd(_mm512_permutex2var_pd(v0, x01, v1), x2, v2),
-                          _mm512_permutex2var_pd(_mm512_permutex2var_pd(v0, y01, v1), y2, v2),
-                          _mm512_permutex2var_pd(_mm512_permutex2var_pd(v0, z01, v1), z2, v2)};
+    __m512d p[3];
+    LoadEightWide(origins_W + g, count, p);
     const __m512d length = _mm512_maskz_loadu_pd(lanes, lengths_m + g);
     const __m512d clear_in = _mm512_maskz_loadu_pd(lanes, clear_m + g);
     // origin(): finite, and the key (CoordToKeyChecked: |f c| < 1e9, floor, + max_val, in range).
@@ -953,11 +953,7 @@ __attribute__((target("avx512f"))) std::size_t BlockedGrid::FirstLineHitWide(
     __mmask8 walking =
         common & static_cast<__mmask8>(~missed) & _mm512_cmple_epi64_mask(reach, reach_max);
     // The start voxel's test: a blocked one goes one by one (HitAt decides).
-    const __m512i word0 = _mm512_mask_i64gather_epi64(
-        _mm512_setzero_si512(), walking, _mm512_maskz_srli_epi64(0xFF, at, 6), words, 8);
-    const __m512i bit0 = _mm512_and_si512(
-        _mm512_maskz_srlv_epi64(0xFF, word0, _mm512_and_si512(at, _mm512_set1_epi64(63))), one);
-    walking &= static_cast<__mmask8>(~_mm512_mask_test_epi64_mask(walking, bit0, bit0));
+    walking &= static_cast<__mmask8>(~BitsSetWide(words, at, walking));
     const unsigned one_by_one = lanes & ~(walking | missed);
     // t_max per lane: (centre + 0.5 res - p) / dir or (centre - 0.5 res - p) / dir.
     __m512d t[3];
@@ -978,23 +974,9 @@ __attribute__((target("avx512f"))) std::size_t BlockedGrid::FirstLineHitWide(
     unsigned hit = 0;
     unsigned live = walking;
     while (live != 0) {
-      const auto on = static_cast<__mmask8>(live);
-      const __mmask8 c01 = _mm512_cmp_pd_mask(t[0], t[1], _CMP_LT_OQ);
-      const __mmask8 m0 = c01 & _mm512_cmp_pd_mask(t[0], t[2], _CMP_LT_OQ);
-      const __mmask8 m1 = static_cast<__mmask8>(~c01) & _mm512_cmp_pd_mask(t[1], t[2], _CMP_LT_OQ);
-      const auto m2 = static_cast<__mmask8>(~(m0 | m1));
-      const __m512d entry = _mm512_mask_mov_pd(_mm512_mask_mov_pd(t[2], m1, t[1]), m0, t[0]);
-      at = _mm512_add_epi64(
-          at, _mm512_mask_mov_epi64(_mm512_mask_mov_epi64(step[2], m1, step[1]), m0, step[0]));
-      t[0] = _mm512_mask_add_pd(t[0], m0, t[0], t_delta[0]);
-      t[1] = _mm512_mask_add_pd(t[1], m1, t[1], t_delta[1]);
-      t[2] = _mm512_mask_add_pd(t[2], m2, t[2], t_delta[2]);
-      const __mmask8 more = on & _mm512_cmp_pd_mask(entry, t_limit, _CMP_LE_OQ);
-      const __m512i word = _mm512_mask_i64gather_epi64(
-          _mm512_setzero_si512(), more, _mm512_maskz_srli_epi64(0xFF, at, 6), words, 8);
-      const __m512i b = _mm512_and_si512(
-          _mm512_maskz_srlv_epi64(0xFF, word, _mm512_and_si512(at, _mm512_set1_epi64(63))), one);
-      unsigned blocked = _mm512_mask_test_epi64_mask(more, b, b);
+      const __mmask8 more =
+          AdvanceWide(t, t_delta, step, t_limit, &at, static_cast<__mmask8>(live));
+      unsigned blocked = BitsSetWide(words, at, more);
       live = more;
       if (blocked != 0) {
         alignas(64) std::uint64_t ats[8];

@@ -287,6 +287,41 @@ GridCase MakeGridCase(std::mt19937_64& rng, int m, int lo, int hi) {
   return g;
 }
 
+// For the eight-at-a-time tests: a random map at one of five resolutions around a random centre,
+// its grid over +-half_side voxels (6 to 15), unknown voxels blocking or not.
+struct WideCase {
+  double res, half;  // m: the voxel and the grid's half side
+  Eigen::Vector3d centre;
+  bool unknown_blocks;
+  RandomMap rm;
+  BlockedGrid grid;
+};
+WideCase MakeWideCase(std::mt19937_64& rng, int m) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double resolutions[] = {0.05, 0.1, 0.15, 0.2, 0.3};
+  const double res = resolutions[m % 5];
+  const Eigen::Vector3d centre(20.0 * (u01(rng) - 0.5), 20.0 * (u01(rng) - 0.5),
+                               20.0 * (u01(rng) - 0.5));
+  const int half_side = 6 + static_cast<int>(rng() % 10);
+  WideCase c{
+      res,          half_side * res, centre, false, MakeRandomMap(rng, res, centre, half_side),
+      BlockedGrid()};
+  c.unknown_blocks = rng() % 2 == 0;
+  c.grid.Refresh(*c.rm.map, centre.array() - c.half, centre.array() + c.half, c.unknown_blocks);
+  return c;
+}
+
+// A point within +-0.5 extent of `centre` on each axis, its coordinates sometimes on a voxel's
+// border or centre.
+Eigen::Vector3d PointNear(std::mt19937_64& rng, const Eigen::Vector3d& centre, double extent,
+                          double res) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  Eigen::Vector3d p =
+      centre + extent * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
+  for (int k = 0; k < 3; ++k) p[k] = Snap(rng, p[k], res);
+  return p;
+}
+
 TEST(DenseCast, ClearanceIsALowerBoundOnTheDistanceToEveryBlockedVoxel) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
@@ -378,26 +413,15 @@ TEST(DenseCast, AnyBlockedWithAClearCubeAsWithout) {
 TEST(DenseCast, ProvenMissesEightAtATimeAreProvenMissOneByOne) {
   std::mt19937_64 rng(20261225);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  const double resolutions[] = {0.05, 0.1, 0.15, 0.2, 0.3};
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   long rays = 0, proven_rays = 0;
   for (int m = 0; m < 200; ++m) {
-    const double res = resolutions[m % 5];
-    const Eigen::Vector3d centre(20.0 * (u01(rng) - 0.5), 20.0 * (u01(rng) - 0.5),
-                                 20.0 * (u01(rng) - 0.5));
-    const int half_side = 6 + static_cast<int>(rng() % 10);
-    const RandomMap rm = MakeRandomMap(rng, res, centre, half_side);
-    const bool unknown_blocks = rng() % 2 == 0;
-    BlockedGrid grid;
-    const double half = half_side * res;
-    grid.Refresh(*rm.map, centre.array() - half, centre.array() + half, unknown_blocks);
+    const WideCase c = MakeWideCase(rng, m);
     for (int b = 0; b < 10; ++b) {
-      Eigen::Vector3d o =
-          centre + 1.3 * half * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
-      for (int k = 0; k < 3; ++k) o[k] = Snap(rng, o[k], res);
-      const double clear = rng() % 3 == 0 ? 0.0 : grid.clearance(o, 2.0 * half);
-      const BlockedGrid::Origin origin = grid.origin(o, clear - (rng() % 2 ? 0.0 : 0.5 * res));
+      const Eigen::Vector3d o = PointNear(rng, c.centre, 1.3 * c.half, c.res);
+      const double clear = rng() % 3 == 0 ? 0.0 : c.grid.clearance(o, 2.0 * c.half);
+      const BlockedGrid::Origin origin = c.grid.origin(o, clear - (rng() % 2 ? 0.0 : 0.5 * c.res));
       const std::size_t n = 1 + rng() % 400;
       std::vector<Eigen::Vector3d> dirs(n);
       std::vector<double> lengths(n);
@@ -413,14 +437,14 @@ TEST(DenseCast, ProvenMissesEightAtATimeAreProvenMissOneByOne) {
           dirs[i] = RandomDir(rng);
           if (beam == 1 || rng() % 2 == 0) dirs[i].normalize();
         }
-        lengths[i] = 1.5 * half * u01(rng);
+        lengths[i] = 1.5 * c.half * u01(rng);
         if (beam == 2) {
           switch (rng() % 12) {
             case 0:
               lengths[i] = 0.0;
               break;
             case 1:
-              lengths[i] = -res;
+              lengths[i] = -c.res;
               break;
             case 2:
               lengths[i] = rng() % 2 ? inf : nan;
@@ -436,22 +460,22 @@ TEST(DenseCast, ProvenMissesEightAtATimeAreProvenMissOneByOne) {
           }
         }
       }
-      const double cuts[] = {inf, 0.0, half * u01(rng), 0.3 * half * u01(rng), -res};
+      const double cuts[] = {inf, 0.0, c.half * u01(rng), 0.3 * c.half * u01(rng), -c.res};
       for (const double cut : cuts) {
         std::vector<std::uint64_t> wide((n + 63) / 64, ~std::uint64_t{0});
         std::vector<std::uint64_t> one_by_one((n + 63) / 64, ~std::uint64_t{0});
-        grid.ProvenMisses(origin, dirs.data(), lengths.data(), n, cut, wide.data(), true);
-        grid.ProvenMisses(origin, dirs.data(), lengths.data(), n, cut, one_by_one.data(), false);
+        c.grid.ProvenMisses(origin, dirs.data(), lengths.data(), n, cut, wide.data(), true);
+        c.grid.ProvenMisses(origin, dirs.data(), lengths.data(), n, cut, one_by_one.data(), false);
         for (std::size_t i = 0; i < n; ++i) {
           const bool w = (wide[i / 64] >> (i % 64)) & 1u;
           const bool s = (one_by_one[i / 64] >> (i % 64)) & 1u;
-          ASSERT_EQ(w, s) << rm.kind << " res " << res << " ray " << i << " of " << n << " o "
+          ASSERT_EQ(w, s) << c.rm.kind << " res " << c.res << " ray " << i << " of " << n << " o "
                           << o.transpose() << " d " << dirs[i].transpose() << " len " << lengths[i]
                           << " cut " << cut;
-          ASSERT_EQ(s, grid.ProvenMiss(origin, dirs[i], lengths[i], cut));
+          ASSERT_EQ(s, c.grid.ProvenMiss(origin, dirs[i], lengths[i], cut));
           if (s) {
-            ASSERT_EQ(grid.CastRayBelow(origin, dirs[i], lengths[i], cut), -1.0);
-            const double ref = RefCast(*rm.map, o, dirs[i], lengths[i], unknown_blocks);
+            ASSERT_EQ(c.grid.CastRayBelow(origin, dirs[i], lengths[i], cut), -1.0);
+            const double ref = RefCast(*c.rm.map, o, dirs[i], lengths[i], c.unknown_blocks);
             ASSERT_TRUE(ref == -1.0 || ref >= cut)
                 << "proven, but the walk meets a voxel at " << ref << " below the cut " << cut;
           }
@@ -472,53 +496,42 @@ TEST(DenseCast, ProvenMissesEightAtATimeAreProvenMissOneByOne) {
 TEST(DenseCast, CastRaysBelowIsCastRayBelowRayByRay) {
   std::mt19937_64 rng(20261226);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  const double resolutions[] = {0.05, 0.1, 0.15, 0.2, 0.3};
   const double inf = std::numeric_limits<double>::infinity();
   long rays = 0, hits = 0;
   for (int m = 0; m < 150; ++m) {
-    const double res = resolutions[m % 5];
-    const Eigen::Vector3d centre(20.0 * (u01(rng) - 0.5), 20.0 * (u01(rng) - 0.5),
-                                 20.0 * (u01(rng) - 0.5));
-    const int half_side = 6 + static_cast<int>(rng() % 10);
-    const RandomMap rm = MakeRandomMap(rng, res, centre, half_side);
-    const bool unknown_blocks = rng() % 2 == 0;
-    BlockedGrid grid;
-    const double half = half_side * res;
-    grid.Refresh(*rm.map, centre.array() - half, centre.array() + half, unknown_blocks);
+    const WideCase c = MakeWideCase(rng, m);
     for (int b = 0; b < 8; ++b) {
-      Eigen::Vector3d o =
-          centre + 1.3 * half * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
-      for (int k = 0; k < 3; ++k) o[k] = Snap(rng, o[k], res);
-      const double clear = rng() % 3 == 0 ? 0.0 : grid.clearance(o, 2.0 * half);
-      const BlockedGrid::Origin origin = grid.origin(o, clear);
+      const Eigen::Vector3d o = PointNear(rng, c.centre, 1.3 * c.half, c.res);
+      const double clear = rng() % 3 == 0 ? 0.0 : c.grid.clearance(o, 2.0 * c.half);
+      const BlockedGrid::Origin origin = c.grid.origin(o, clear);
       const std::size_t n = 1 + rng() % 150;
       std::vector<Eigen::Vector3d> dirs(n);
       std::vector<double> lengths(n);
       for (std::size_t i = 0; i < n; ++i) {
         dirs[i] = RandomDir(rng);
         if (rng() % 4 != 0) dirs[i].normalize();
-        lengths[i] = rng() % 20 == 0 ? 0.0 : 2.0 * half * u01(rng);
+        lengths[i] = rng() % 20 == 0 ? 0.0 : 2.0 * c.half * u01(rng);
         if (rng() % 40 == 0) dirs[i] = Eigen::Vector3d::Zero();
-        if (rng() % 40 == 0) lengths[i] = rng() % 2 ? inf : -res;
+        if (rng() % 40 == 0) lengths[i] = rng() % 2 ? inf : -c.res;
       }
       // Every ray, or a random subset in order (a beam's rays not proven).
       std::vector<std::uint32_t> which;
       for (std::size_t i = 0; i < n; ++i) {
         if (b % 2 == 0 || rng() % 3 == 0) which.push_back(static_cast<std::uint32_t>(i));
       }
-      const double cuts[] = {inf, 0.0, half * u01(rng), 0.3 * half * u01(rng)};
+      const double cuts[] = {inf, 0.0, c.half * u01(rng), 0.3 * c.half * u01(rng)};
       for (const double cut : cuts) {
         std::vector<double> got(which.size(), 7.0);
-        grid.CastRaysBelow(origin, dirs.data(), lengths.data(), which.data(), which.size(), cut,
-                           got.data());
+        c.grid.CastRaysBelow(origin, dirs.data(), lengths.data(), which.data(), which.size(), cut,
+                             got.data());
         for (std::size_t i = 0; i < which.size(); ++i) {
           const std::uint32_t k = which[i];
-          const double want = grid.CastRayBelow(origin, dirs[k], lengths[k], cut);
-          const double ref = RefCast(*rm.map, o, dirs[k], lengths[k], unknown_blocks);
+          const double want = c.grid.CastRayBelow(origin, dirs[k], lengths[k], cut);
+          const double ref = RefCast(*c.rm.map, o, dirs[k], lengths[k], c.unknown_blocks);
           // Both are CastRay's value below the cut, and -1 or CastRay's value above it.
           if (ref >= 0.0 && ref < cut) {
             ASSERT_EQ(got[i], ref)
-                << rm.kind << " res " << res << " ray " << k << " o " << o.transpose() << " d "
+                << c.rm.kind << " res " << c.res << " ray " << k << " o " << o.transpose() << " d "
                 << dirs[k].transpose() << " len " << lengths[k] << " cut " << cut;
           } else {
             ASSERT_TRUE(got[i] == -1.0 || got[i] == ref) << got[i] << " " << ref;
@@ -542,36 +555,27 @@ TEST(DenseCast, CastRaysBelowIsCastRayBelowRayByRay) {
 TEST(DenseCast, FirstLineHitIsTheFirstLineCastRayBelowHits) {
   std::mt19937_64 rng(20261227);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  const double resolutions[] = {0.05, 0.1, 0.15, 0.2, 0.3};
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   int chords = 0, hit_chords = 0, lines_checked = 0;
   for (int m = 0; m < 150; ++m) {
-    const double res = resolutions[m % 5];
-    const Eigen::Vector3d centre(20.0 * (u01(rng) - 0.5), 20.0 * (u01(rng) - 0.5),
-                                 20.0 * (u01(rng) - 0.5));
-    const int half_side = 6 + static_cast<int>(rng() % 10);
-    const RandomMap rm = MakeRandomMap(rng, res, centre, half_side);
-    const bool unknown_blocks = rng() % 2 == 0;
-    BlockedGrid grid;
-    const double half = half_side * res;
-    grid.Refresh(*rm.map, centre.array() - half, centre.array() + half, unknown_blocks);
-    for (int c = 0; c < 40; ++c) {
+    const WideCase c = MakeWideCase(rng, m);
+    for (int chord = 0; chord < 40; ++chord) {
       // A chord: one direction, lines from origins scattered around a point, short or long.
       Eigen::Vector3d dir = RandomDir(rng);
       if (rng() % 30 == 0) dir = Eigen::Vector3d::Zero();
       if (rng() % 30 == 0) dir.x() = rng() % 2 ? inf : nan;
       const Eigen::Vector3d at =
-          centre + 1.4 * half * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
-      const double spread = (rng() % 2 ? 0.5 : 3.0) * res;
-      const double length = (rng() % 2 ? 0.8 : 4.0) * res * u01(rng);
+          c.centre + 1.4 * c.half * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
+      const double spread = (rng() % 2 ? 0.5 : 3.0) * c.res;
+      const double length = (rng() % 2 ? 0.8 : 4.0) * c.res * u01(rng);
       const std::size_t n = 1 + rng() % 70;
       std::vector<Eigen::Vector3d> origins(n);
       std::vector<double> clear(n), lengths(n);
-      const double clear_at = rng() % 3 == 0 ? 0.0 : grid.clearance(at, 2.0 * half);
+      const double clear_at = rng() % 3 == 0 ? 0.0 : c.grid.clearance(at, 2.0 * c.half);
       for (std::size_t i = 0; i < n; ++i) {
         origins[i] = at + spread * Eigen::Vector3d(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
-        for (int k = 0; k < 3; ++k) origins[i][k] = Snap(rng, origins[i][k], res);
+        for (int k = 0; k < 3; ++k) origins[i][k] = Snap(rng, origins[i][k], c.res);
         clear[i] = clear_at - (origins[i] - at).norm();
         lengths[i] = length;
         switch (rng() % 60) {
@@ -582,7 +586,7 @@ TEST(DenseCast, FirstLineHitIsTheFirstLineCastRayBelowHits) {
             origins[i].z() = 1e7;  // off the tree
             break;
           case 2:
-            lengths[i] = rng() % 2 ? inf : -res;
+            lengths[i] = rng() % 2 ? inf : -c.res;
             break;
           case 3:
             clear[i] = rng() % 2 ? inf : nan;
@@ -593,13 +597,13 @@ TEST(DenseCast, FirstLineHitIsTheFirstLineCastRayBelowHits) {
       }
       std::size_t want = n;
       for (std::size_t i = 0; i < n && want == n; ++i) {
-        if (grid.CastRayBelow(grid.origin(origins[i], clear[i]), dir, lengths[i], inf) >= 0.0) {
+        if (c.grid.CastRayBelow(c.grid.origin(origins[i], clear[i]), dir, lengths[i], inf) >= 0.0) {
           want = i;
         }
         ++lines_checked;
       }
-      ASSERT_EQ(grid.FirstLineHit(origins.data(), clear.data(), lengths.data(), n, dir), want)
-          << rm.kind << " res " << res << " chord " << c << " of map " << m << ", " << n
+      ASSERT_EQ(c.grid.FirstLineHit(origins.data(), clear.data(), lengths.data(), n, dir), want)
+          << c.rm.kind << " res " << c.res << " chord " << chord << " of map " << m << ", " << n
           << " lines, dir " << dir.transpose() << " length " << length;
       ++chords;
       hit_chords += want < n;
