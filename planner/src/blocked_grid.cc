@@ -310,9 +310,11 @@ double BlockedGrid::clearance(const ClearCube& cube) const {
   return std::max(0.0, (cube.radius + 1) * res - 0.5 * std::sqrt(3.0) * res);
 }
 
-[[gnu::always_inline]] inline bool BlockedGrid::ProvedMiss(
-    const Origin& origin, const Eigen::Vector3d& dir_W, double dir_norm2, double max_length_m,
-    double cut_m, double* t_limit, bool* unchecked, bool prove_clear) const {
+[[gnu::always_inline]] inline bool BlockedGrid::ProvedMiss(const Origin& origin,
+                                                           const Eigen::Vector3d& dir_W,
+                                                           double dir_norm2, double max_length_m,
+                                                           double cut_m, double* t_limit,
+                                                           bool* unchecked) const {
   const double res = tree_->getResolution();
   // Past t_limit every voxel is entered beyond cut + half a diagonal: its centre is not nearer
   // than the cut (the entry point lies in the voxel), so it cannot lower a minimum of cut_m.
@@ -329,12 +331,11 @@ double BlockedGrid::clearance(const ClearCube& cube) const {
   *unchecked = reach <= origin.max_reach;
   // Walks that stay in the box and provably meet no blocked voxel return what the walk would.
   // The proof needs the direction only to far below its slack: a beam's is unit already.
-  return *unchecked && prove_clear &&
-         ProvenClear(origin,
-                     std::abs(dir_norm2 - 1.0) < 1e-12
-                         ? dir_W
-                         : Eigen::Vector3d(dir_W / std::sqrt(dir_norm2)),
-                     *t_limit);
+  return *unchecked && ProvenClear(origin,
+                                   std::abs(dir_norm2 - 1.0) < 1e-12
+                                       ? dir_W
+                                       : Eigen::Vector3d(dir_W / std::sqrt(dir_norm2)),
+                                   *t_limit);
 }
 
 namespace {
@@ -565,7 +566,7 @@ void BlockedGrid::ProvenMissesWide(const Origin& origin, const Eigen::Vector3d* 
 // OccupancyMap::CastRay (planner/src/occupancy_map.cc) up to its loop, statement for statement
 // (the origin's key looked up beforehand).
 bool BlockedGrid::SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m,
-                        double cut_m, Walk* w, double* result, bool prove_clear) const {
+                        double cut_m, Walk* w, double* result) const {
   const Eigen::Vector3d& origin_W = origin.p_W;
   const double dir_norm2 = dir_W.squaredNorm();  // norm() is its square root: the same test
   if (!ValidRay(origin, dir_W, dir_norm2, max_length_m)) {
@@ -578,8 +579,7 @@ bool BlockedGrid::SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, doub
     return false;
   }
   const double res = tree.getResolution();
-  if (ProvedMiss(origin, dir_W, dir_norm2, max_length_m, cut_m, &w->t_limit, &w->unchecked,
-                 prove_clear)) {
+  if (ProvedMiss(origin, dir_W, dir_norm2, max_length_m, cut_m, &w->t_limit, &w->unchecked)) {
     *result = -1.0;
     return false;
   }

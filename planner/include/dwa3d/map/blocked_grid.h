@@ -157,15 +157,13 @@ class BlockedGrid {
   // SetUp's proofs for a valid ray (input checked, origin in the tree): sets *t_limit and
   // *unchecked as SetUp does and returns whether the walk is proven to meet nothing.
   bool ProvedMiss(const Origin& origin, const Eigen::Vector3d& dir_W, double dir_norm2,
-                  double max_length_m, double cut_m, double* t_limit, bool* unchecked,
-                  bool prove_clear = true) const;
+                  double max_length_m, double cut_m, double* t_limit, bool* unchecked) const;
   void ProvenMissesWide(const Origin& origin, const Eigen::Vector3d* dirs_W,
                         const double* lengths_m, std::size_t n, double cut_m,
                         std::uint64_t* proven) const;
-  // Returns false with *result set when CastRay returns before walking (without `prove_clear`,
-  // ProvenClear is not tried).
+  // Returns false with *result set when CastRay returns before walking.
   bool SetUp(const Origin& origin, const Eigen::Vector3d& dir_W, double max_length_m, double cut_m,
-             Walk* w, double* result, bool prove_clear = true) const;
+             Walk* w, double* result) const;
   std::size_t FirstLineHitWide(const Eigen::Vector3d* origins_W, const double* clear_m,
                                const double* lengths_m, std::size_t n,
                                const Eigen::Vector3d& dir_W) const;
