@@ -284,7 +284,9 @@ TEST(MapInsertion, CloudToWorldIsTheReferenceLoopBitForBit) {
       const std::size_t kept = map_internal::CloudToWorld(points, X_WS, origin_W, factor, max_range,
                                                           wide, out.data(), &counts);
       ASSERT_EQ(kept, ref.size()) << "trial " << trial << (wide ? ", wide" : "");
-      ASSERT_EQ(std::memcmp(out.data(), ref.data(), kept * sizeof(map_internal::Point3f)), 0)
+      // (memcmp's pointers must not be null, even for no bytes: ref may be empty.)
+      ASSERT_TRUE(kept == 0 ||
+                  std::memcmp(out.data(), ref.data(), kept * sizeof(map_internal::Point3f)) == 0)
           << "trial " << trial << (wide ? ", wide" : "");
       EXPECT_EQ(counts.inserted, ref_counts.inserted);
       EXPECT_EQ(counts.dropped_nonfinite, ref_counts.dropped_nonfinite);
