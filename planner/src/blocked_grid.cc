@@ -386,6 +386,34 @@ namespace {
   return _mm512_mask_test_epi64_mask(m, bit, bit);
 }
 
+// std::min(a, b) lane by lane: b where b < a, else a (NaN in b gives a, as std::min).
+[[gnu::always_inline]] __attribute__((target("avx512f"))) inline __m512d MinWide(__m512d a,
+                                                                                 __m512d b) {
+  return _mm512_mask_mov_pd(a, _mm512_cmp_pd_mask(b, a, _CMP_LT_OQ), b);
+}
+
+// The lanes whose value is finite (NaN and +-inf fail).
+[[gnu::always_inline]] __attribute__((target("avx512f"))) inline __mmask8 FiniteWide(__m512d v) {
+  return _mm512_cmp_pd_mask(_mm512_abs_pd(v),
+                            _mm512_set1_pd(std::numeric_limits<double>::infinity()), _CMP_LT_OQ);
+}
+
+// Eigen's squaredNorm of (x, y, z) lane by lane: (x x + y y) + z z.
+[[gnu::always_inline]] __attribute__((target("avx512f"))) inline __m512d SquaredNormWide(
+    __m512d x, __m512d y, __m512d z) {
+  return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(x, x), _mm512_mul_pd(y, y)),
+                       _mm512_mul_pd(z, z));
+}
+
+// ProvedMiss's reach lane by lane from t_vox = t_limit * inv_res: (long) std::min(t_vox, 1e6) + 2
+// (the truncation to int32 is exact for every t_vox the reach test can pass).
+[[gnu::always_inline]] __attribute__((target("avx512f"))) inline __m512i ReachWide(__m512d t_vox) {
+  const __m512d capped = MinWide(t_vox, _mm512_set1_pd(1e6));
+  return _mm512_add_epi64(
+      _mm512_maskz_cvtepi32_epi64(0xFF, _mm512_maskz_cvttpd_epi32(0xFF, capped)),
+      _mm512_set1_epi64(2));
+}
+
 // Eight Vector3d from v (count <= 8 of them; the lanes past count are zero) as x, y and z: their
 // 24 doubles in three loads, two permutes a coordinate.
 [[gnu::always_inline]] __attribute__((target("avx512f"))) inline void LoadEightWide(
@@ -458,7 +486,6 @@ __attribute__((target("avx512f"))) void BlockedGrid::ProvenMissesWide(const Orig
                                                                       std::size_t n, double cut_m,
                                                                       std::uint64_t* proven) const {
   if (!origin.finite || !origin.in_tree) return;  // ProvenMiss: false for each
-  const __m512d inf = _mm512_set1_pd(std::numeric_limits<double>::infinity());
   const __m512d res = _mm512_set1_pd(tree_->getResolution());
   const __m512d cut = _mm512_set1_pd(cut_m + cut_slack_m_);
   const __m512d slack = _mm512_set1_pd(cut_slack_m_);
@@ -482,35 +509,23 @@ __attribute__((target("avx512f"))) void BlockedGrid::ProvenMissesWide(const Orig
     LoadEightWide(dirs_W + g, count, xyz);
     const __m512d x = xyz[0], y = xyz[1], z = xyz[2];
     const __m512d length = _mm512_maskz_loadu_pd(lanes, lengths_m + g);
-    const __mmask8 finite = _mm512_cmp_pd_mask(_mm512_abs_pd(x), inf, _CMP_LT_OQ) &
-                            _mm512_cmp_pd_mask(_mm512_abs_pd(y), inf, _CMP_LT_OQ) &
-                            _mm512_cmp_pd_mask(_mm512_abs_pd(z), inf, _CMP_LT_OQ) &
-                            _mm512_cmp_pd_mask(length, inf, _CMP_LT_OQ) &
+    const __mmask8 finite = FiniteWide(x) & FiniteWide(y) & FiniteWide(z) & FiniteWide(length) &
                             _mm512_cmp_pd_mask(length, _mm512_setzero_pd(), _CMP_GE_OQ);
-    // Eigen's squaredNorm: (x x + y y) + z z.
-    const __m512d norm2 =
-        _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(x, x), _mm512_mul_pd(y, y)), _mm512_mul_pd(z, z));
+    const __m512d norm2 = SquaredNormWide(x, y, z);
     const __mmask8 unit =
         lanes & finite &
         _mm512_cmp_pd_mask(_mm512_abs_pd(_mm512_sub_pd(norm2, _mm512_set1_pd(1.0))),
                            _mm512_set1_pd(1e-12), _CMP_LT_OQ);
     // ProvedMiss: t_limit = std::min(length + res, cut + slack), then the clearance's proof.
-    const __m512d a = _mm512_add_pd(length, res);
-    const __m512d t_limit = _mm512_mask_mov_pd(a, _mm512_cmp_pd_mask(cut, a, _CMP_LT_OQ), cut);
+    const __m512d t_limit = MinWide(_mm512_add_pd(length, res), cut);
     const __mmask8 clear =
         unit & _mm512_cmp_pd_mask(_mm512_add_pd(t_limit, slack), clear_m, _CMP_LT_OQ);
     __mmask8 ok = 0;
     const __mmask8 rest = unit & static_cast<__mmask8>(~clear);
     if (rest != 0 && !origin.near_blocked) {  // else ProvenClear is false
-      // reach = (long)std::min(t_limit / res, 1e6) + 2 <= max_reach.
-      const __m512d t_vox = _mm512_mul_pd(t_limit, inv_res), cap = _mm512_set1_pd(1e6);
-      const __m512d capped =
-          _mm512_mask_mov_pd(t_vox, _mm512_cmp_pd_mask(cap, t_vox, _CMP_LT_OQ), cap);
-      const __m512i reach = _mm512_add_epi64(
-          _mm512_maskz_cvtepi32_epi64(0xFF, _mm512_maskz_cvttpd_epi32(0xFF, capped)),
-          _mm512_set1_epi64(2));
+      const __m512d t_vox = _mm512_mul_pd(t_limit, inv_res);
       // ProvenClear.
-      ok = rest & _mm512_cmple_epi64_mask(reach, max_reach) &
+      ok = rest & _mm512_cmple_epi64_mask(ReachWide(t_vox), max_reach) &
            _mm512_cmp_pd_mask(t_vox, _mm512_setzero_pd(), _CMP_GE_OQ) &
            _mm512_cmp_pd_mask(t_vox, _mm512_set1_pd(1e4), _CMP_LE_OQ);
       const __m256i k_far =
@@ -709,7 +724,6 @@ __attribute__((target("avx512f"))) void BlockedGrid::CastRaysWide(
   const __m512d vres = _mm512_set1_pd(res), neg_res = _mm512_set1_pd(-res);
   const __m512d cut = _mm512_set1_pd(cut_m + cut_slack_m_), slack = _mm512_set1_pd(cut_slack_m_);
   const __m512d clear_m = _mm512_set1_pd(origin.clear_m), inv_res = _mm512_set1_pd(inv_res_);
-  const __m512d cap = _mm512_set1_pd(1e6);
   const __m512i max_reach = _mm512_set1_epi64(static_cast<long long>(origin.max_reach));
   const double* d = dirs_W[0].data();  // Vector3d: 3 doubles each, no padding
   static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double));
@@ -741,27 +755,17 @@ __attribute__((target("avx512f"))) void BlockedGrid::CastRaysWide(
       const __m512d length = _mm512_load_pd(len);
       // ValidRay (the origin's part holds): a finite direction of non-zero norm, a finite
       // length >= 0.
-      const __m512d norm2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(x, x), _mm512_mul_pd(y, y)),
-                                          _mm512_mul_pd(z, z));
-      const __mmask8 valid = lanes & _mm512_cmp_pd_mask(_mm512_abs_pd(x), inf, _CMP_LT_OQ) &
-                             _mm512_cmp_pd_mask(_mm512_abs_pd(y), inf, _CMP_LT_OQ) &
-                             _mm512_cmp_pd_mask(_mm512_abs_pd(z), inf, _CMP_LT_OQ) &
-                             _mm512_cmp_pd_mask(length, inf, _CMP_LT_OQ) &
-                             _mm512_cmp_pd_mask(length, zero, _CMP_GE_OQ) &
+      const __m512d norm2 = SquaredNormWide(x, y, z);
+      const __mmask8 valid = lanes & FiniteWide(x) & FiniteWide(y) & FiniteWide(z) &
+                             FiniteWide(length) & _mm512_cmp_pd_mask(length, zero, _CMP_GE_OQ) &
                              _mm512_cmp_pd_mask(norm2, zero, _CMP_GT_OQ);
       // ProvedMiss without ProvenClear: t_limit, the clearance's proof, and the reach.
-      const __m512d a = _mm512_add_pd(length, vres);
-      const __m512d t_limit = _mm512_mask_mov_pd(a, _mm512_cmp_pd_mask(cut, a, _CMP_LT_OQ), cut);
+      const __m512d t_limit = MinWide(_mm512_add_pd(length, vres), cut);
       const __mmask8 clear =
           valid & _mm512_cmp_pd_mask(_mm512_add_pd(t_limit, slack), clear_m, _CMP_LT_OQ);
-      const __m512d t_vox = _mm512_mul_pd(t_limit, inv_res);
-      const __m512d capped =
-          _mm512_mask_mov_pd(t_vox, _mm512_cmp_pd_mask(cap, t_vox, _CMP_LT_OQ), cap);
-      const __m512i reach = _mm512_add_epi64(
-          _mm512_maskz_cvtepi32_epi64(0xFF, _mm512_maskz_cvttpd_epi32(0xFF, capped)),
-          _mm512_set1_epi64(2));
       const __mmask8 walk =
-          valid & static_cast<__mmask8>(~clear) & _mm512_cmple_epi64_mask(reach, max_reach);
+          valid & static_cast<__mmask8>(~clear) &
+          _mm512_cmple_epi64_mask(ReachWide(_mm512_mul_pd(t_limit, inv_res)), max_reach);
       // The rest of SetUp for the walks: the unit direction, each axis's step, t_max, t_delta.
       const __m512d norm = _mm512_maskz_sqrt_pd(0xFF, norm2);
       const __m512d dir[3] = {_mm512_maskz_div_pd(0xFF, x, norm),
@@ -894,7 +898,7 @@ __attribute__((target("avx512f"))) std::size_t BlockedGrid::FirstLineHitWide(
   const __m512d zero = _mm512_setzero_pd(), inf = _mm512_set1_pd(kInfinity);
   const __m512d vfactor = _mm512_set1_pd(factor), vres = _mm512_set1_pd(res);
   const __m512d half_res = _mm512_set1_pd(0.5 * res), slack = _mm512_set1_pd(cut_slack_m_);
-  const __m512d inv_res = _mm512_set1_pd(inv_res_), cap = _mm512_set1_pd(1e6);
+  const __m512d inv_res = _mm512_set1_pd(inv_res_);
   const __m512i one = _mm512_set1_epi64(1);
   const __m512i max_val = _mm512_set1_epi64(map_internal::kTreeMaxVal);
   const __m512i key_max = _mm512_set1_epi64((std::int64_t{1} << tree.getTreeDepth()) - 1);
@@ -908,8 +912,7 @@ __attribute__((target("avx512f"))) std::size_t BlockedGrid::FirstLineHitWide(
     const __m512d length = _mm512_maskz_loadu_pd(lanes, lengths_m + g);
     const __m512d clear_in = _mm512_maskz_loadu_pd(lanes, clear_m + g);
     // origin(): finite, and the key (CoordToKeyChecked: |f c| < 1e9, floor, + max_val, in range).
-    __mmask8 common = lanes & _mm512_cmp_pd_mask(length, inf, _CMP_LT_OQ) &
-                      _mm512_cmp_pd_mask(length, zero, _CMP_GE_OQ);
+    __mmask8 common = lanes & FiniteWide(length) & _mm512_cmp_pd_mask(length, zero, _CMP_GE_OQ);
     __m512i key[3];
     for (int i = 0; i < 3; ++i) {
       const __m512d scaled = _mm512_mul_pd(vfactor, p[i]);
@@ -940,18 +943,12 @@ __attribute__((target("avx512f"))) std::size_t BlockedGrid::FirstLineHitWide(
     }
     // SetUp with the cut at infinity: t_limit = length + res; the clearance's proof; the reach.
     const __m512d t_limit = _mm512_add_pd(length, vres);
-    const __m512d clear = _mm512_mask_mov_pd(
-        zero, _mm512_cmp_pd_mask(_mm512_abs_pd(clear_in), inf, _CMP_LT_OQ), clear_in);
+    const __m512d clear = _mm512_maskz_mov_pd(FiniteWide(clear_in), clear_in);  // origin()'s
     const __mmask8 missed =
         common & _mm512_cmp_pd_mask(_mm512_add_pd(t_limit, slack), clear, _CMP_LT_OQ);
-    const __m512d t_vox = _mm512_mul_pd(t_limit, inv_res);
-    const __m512d capped =
-        _mm512_mask_mov_pd(t_vox, _mm512_cmp_pd_mask(cap, t_vox, _CMP_LT_OQ), cap);
-    const __m512i reach =
-        _mm512_add_epi64(_mm512_maskz_cvtepi32_epi64(0xFF, _mm512_maskz_cvttpd_epi32(0xFF, capped)),
-                         _mm512_set1_epi64(2));
     __mmask8 walking =
-        common & static_cast<__mmask8>(~missed) & _mm512_cmple_epi64_mask(reach, reach_max);
+        common & static_cast<__mmask8>(~missed) &
+        _mm512_cmple_epi64_mask(ReachWide(_mm512_mul_pd(t_limit, inv_res)), reach_max);
     // The start voxel's test: a blocked one goes one by one (HitAt decides).
     walking &= static_cast<__mmask8>(~BitsSetWide(words, at, walking));
     const unsigned one_by_one = lanes & ~(walking | missed);
