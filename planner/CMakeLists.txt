@@ -26,6 +26,7 @@ add_library(dwa3d_planner
   src/dwa3d_params.cc
   src/terms.cc
   src/dwa3d.cc
+  src/nearest_occupied.cc
   src/global/clearance_grid.cc
   src/global/global_planner.cc
   src/navigator.cc

@@ -11,6 +11,7 @@
 #include "beam_cast.h"
 #include "cpu.h"
 #include "dwa3d/map/blocked_grid.h"
+#include "nearest_occupied.h"
 
 namespace dwa3d {
 namespace {
@@ -57,13 +58,42 @@ const std::vector<MovingObstacle>* Predicted(const std::vector<MovingObstacle>* 
   return p.predict_motion && movers != nullptr && !movers->empty() ? movers : nullptr;
 }
 
-// A candidate's admissibility from its beam's dist_min and the moving obstacles (`movers`, may
-// be null); `sweep_clear` is asked only when the beam allows it. Sets s's fields.
+// The occupied voxels every candidate's d_col may need (Dwa3dParams::d_col_nearest): within
+// DColReach of its predicted position.
+internal::NearestOccupied NearestFor(const OccupancyMap& map, const Pose& pose,
+                                     const std::vector<Twist>& candidates, const Dwa3dParams& p) {
+  double radius = 0.0;
+  for (const Twist& v : candidates) {
+    const Pose predicted = PredictPose(pose, v, p.prediction_dt_s);
+    radius = std::max(radius, (predicted.p_W - pose.p_W).norm() + DColReach(v, p));
+  }
+  return internal::NearestOccupied(map, pose.p_W, radius);
+}
+
+// Its distance query, empty without one.
+NearestFn Closest(const std::optional<internal::NearestOccupied>& occupied) {
+  if (!occupied) return {};
+  return [&occupied](const Eigen::Vector3d& p_W, double max_m) {
+    return occupied->Distance(p_W, max_m);
+  };
+}
+
+// V_a's d_col from the predicted position o: the beam's closest hit, or the nearest obstacle in
+// any direction when nearer (`nearest` may be empty: the beam's only).
+double DCol(const Eigen::Vector3d& o, const Twist& v, double beam_dist_m, const NearestFn& nearest,
+            const Dwa3dParams& p) {
+  if (!p.d_col_nearest || !nearest) return beam_dist_m;
+  return std::min(beam_dist_m, nearest(o, DColReach(v, p)));
+}
+
+// A candidate's admissibility from its d_col and the moving obstacles (`movers`, may be null);
+// `sweep_clear` is asked only when d_col allows it. Sets s's fields (dist_min_m: the beam's).
 template <class SweepClear>
-void Judge(const Pose& pose, double beam_dist_m, const std::vector<MovingObstacle>* movers,
-           const Dwa3dParams& p, SweepClear&& sweep_clear, Scored* s) {
+void Judge(const Pose& pose, double beam_dist_m, double d_col_m,
+           const std::vector<MovingObstacle>* movers, const Dwa3dParams& p,
+           SweepClear&& sweep_clear, Scored* s) {
   s->dist_min_m = beam_dist_m;
-  bool clear = Admissible(s->v, beam_dist_m, p);
+  bool clear = Admissible(s->v, d_col_m, p);
   if (clear && p.swept_check) clear = sweep_clear();
   // Moving obstacles: it must still be able to stop clear of them (the paper's V_a, braking
   // before the obstacle, with the obstacle moving on); how far it keeps from them flying on
@@ -192,8 +222,12 @@ Decision Dwa3dPlanner::Plan(const Pose& pose, const Twist& current,
   if (params_.cast_backend == CastBackend::kDense) {
     return PlanDense(pose, current, subgoal_W, map, evaluation, horizon, movers);
   }
+  std::optional<internal::NearestOccupied> occupied;
+  if (params_.d_col_nearest && InputsFinite(pose, current, subgoal_W)) {
+    occupied.emplace(NearestFor(map, pose, CandidateVelocities(current, params_), params_));
+  }
   return Plan(pose, current, subgoal_W, OctomapCast(map, params_.unknown_is_obstacle, horizon),
-              evaluation, movers);
+              evaluation, movers, Closest(occupied));
 }
 
 std::vector<BeamRay> Dwa3dPlanner::BeamRays(const Pose& predicted, const Twist& v,
@@ -233,6 +267,9 @@ Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
   for (const Twist& v : candidates) {
     scored.push_back({v, PredictPose(pose, v, p.prediction_dt_s), p.r_search_m, false});
   }
+  std::optional<internal::NearestOccupied> occupied;
+  if (p.d_col_nearest) occupied.emplace(NearestFor(map, pose, candidates, p));
+  const NearestFn closest = Closest(occupied);  // V_a's closest obstacle (empty: the beam's hit)
   Eigen::Vector3d lo, hi;
   DenseCastBox(pose, current, p, map.resolution(), &lo, &hi);
   BlockedGrid grid;
@@ -308,7 +345,7 @@ Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
     first = nearest;
     decision.rays_cast += n_rays;
     Judge(
-        pose, dist_min, movers, p,
+        pose, dist_min, DCol(o, s.v, dist_min, closest, p), movers, p,
         [&] {
           const SweepResult sweep = internal::SweepChords(
               pose, s.v, p,
@@ -355,8 +392,8 @@ Decision Dwa3dPlanner::PlanDense(const Pose& pose, const Twist& current,
 
 Decision Dwa3dPlanner::Plan(const Pose& pose, const Twist& current,
                             const Eigen::Vector3d& subgoal_W, const RayCastFn& cast,
-                            Evaluation* evaluation,
-                            const std::vector<MovingObstacle>* movers) const {
+                            Evaluation* evaluation, const std::vector<MovingObstacle>* movers,
+                            const NearestFn& nearest) const {
   const Dwa3dParams& p = params_;
   movers = Predicted(movers, p);
   Decision decision;
@@ -377,7 +414,7 @@ Decision Dwa3dPlanner::Plan(const Pose& pose, const Twist& current,
     decision.rays_cast += beam.rays_cast;
     Scored s{v, predicted, beam.dist_min_m, false};
     Judge(
-        pose, beam.dist_min_m, movers, p,
+        pose, beam.dist_min_m, DCol(predicted.p_W, v, beam.dist_min_m, nearest, p), movers, p,
         [&] {
           const SweepResult sweep = CastSweep(pose, v, p, cast);
           decision.rays_cast += sweep.rays_cast;

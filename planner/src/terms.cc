@@ -129,6 +129,12 @@ bool Admissible(const Twist& v, double dist_min_m, const Dwa3dParams& p) {
   return std::hypot(v.vx_mps, v.vz_mps) <= std::sqrt(2.0 * d_col * a_max);
 }
 
+double DColReach(const Twist& v, const Dwa3dParams& p) {
+  const double a_max = std::min(p.a_max_x_mps2, p.a_max_z_mps2);
+  const double speed2 = v.vx_mps * v.vx_mps + v.vz_mps * v.vz_mps;
+  return (p.d_col_from_body ? p.r_drone_m : 0.0) + speed2 / (2.0 * a_max) + 0.01;
+}
+
 double MotionHorizon(const Dwa3dParams& p) {
   return p.prediction_dt_s + p.r_search_m / p.v_max_x_mps;
 }

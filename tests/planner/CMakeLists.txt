@@ -2,7 +2,7 @@
 # CI's builds: GoogleTest's code once per unit, not once per file).
 set(unit_sources test_terms.cc test_params.cc test_occupancy_map.cc test_map_insertion.cc
   test_dwa3d_planner.cc test_dense_cast.cc test_clearance_grid.cc test_sweep_lines.cc
-  test_height_fusion.cc test_huge_pages.cc)
+  test_height_fusion.cc test_huge_pages.cc test_nearest_occupied.cc)
 set(unit_libs dwa3d_planner dwa3d_test_support dwa3d_test_support_planner dwa3d_planner_internal)
 set(integration_sources test_navigator.cc)
 set(integration_libs dwa3d_test_support_planner)

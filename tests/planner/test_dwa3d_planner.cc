@@ -407,5 +407,51 @@ TEST(Dwa3dPlanner, WhenNoCommandCanStopClearItEvadesRatherThanBrakes) {
   EXPECT_EQ(d.moving_clearance_m, best);
 }
 
+// The vertical-beam trap (docs/decisions.md, "DWA-3D's limits, measured"): a column's voxels 0.3 m
+// to the left of the drone's centre, inside R_drone. At r_search 1 m a climb's or a descent's
+// beam has side rays r_search (1 - lambda_theta) = 0.25 m long, which miss it: with d_col the
+// beam's hit, climbs and descents are admissible, and the drone bobs in place. V_a's
+// closest obstacle in any direction (d_col_nearest, the paper's d_col) admits only commands whose
+// predicted body clears the column by their braking distance, and no climb or descent.
+TEST(Dwa3dPlanner, DColIsTheClosestObstacleInAnyDirectionNotOnlyTheBeams) {
+  MapBuilder b;
+  b.FreeBox({-3, -3, 0}, {3, 3, 3});
+  b.OccupiedBox({0.0, 0.3, 0.0}, {0.1, 0.4, 3.0});  // centres (0.05, 0.35, z)
+  const Pose pose{{0.05, 0.05, 1.05}, 0.0};
+  for (const bool nearest : {true, false}) {
+    Dwa3dParams p;
+    p.r_search_m = 1.0;
+    p.d_col_nearest = nearest;
+    const Dwa3dPlanner planner(p);
+    Evaluation eval;
+    const Decision d = planner.Plan(pose, {0, 0, 0}, {2, 0, 1.05}, b.map, &eval);
+    int vertical = 0, vertical_admissible = 0, admissible = 0;
+    for (const CandidateEvaluation& c : eval.candidates) {
+      const bool is_vertical = c.v.vx_mps == 0.0 && c.v.vz_mps != 0.0;
+      vertical += is_vertical;
+      vertical_admissible += is_vertical && c.admissible;
+      admissible += c.admissible;
+      const double speed2 = c.v.vx_mps * c.v.vx_mps + c.v.vz_mps * c.v.vz_mps;
+      if (!nearest || !c.admissible || speed2 == 0.0) continue;  // turning on the spot: a stop
+      // Admitted and moving: the predicted position clears every column voxel's centre by
+      // R_drone and the braking distance.
+      const Eigen::Vector3d o = PredictPose(pose, c.v, p.prediction_dt_s).p_W;
+      for (double z = 0.05; z < 3.0; z += 0.1) {
+        ASSERT_GE((Eigen::Vector3d(0.05, 0.35, z) - o).norm() - p.r_drone_m,
+                  speed2 / (2.0 * p.a_max_x_mps2) - 1e-12);
+      }
+    }
+    ASSERT_GT(vertical, 10);
+    if (nearest) {
+      EXPECT_EQ(vertical_admissible, 0);
+      EXPECT_GT(admissible, 0);
+      EXPECT_FALSE(d.emergency_brake);
+      EXPECT_EQ(d.command.vz_mps, 0.0);
+    } else {
+      EXPECT_GT(vertical_admissible, 0);  // the trap
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dwa3d

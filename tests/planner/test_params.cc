@@ -191,7 +191,7 @@ TEST(Dwa3dParams, SerializeVisitsEveryFieldOnceWithItsUnitInItsName) {
   test::FieldNames visitor;
   Dwa3dParams p;
   p.Serialize(&visitor);
-  EXPECT_EQ(visitor.names.size(), 34u);
+  EXPECT_EQ(visitor.names.size(), 35u);
   EXPECT_EQ(visitor.fields.size(), visitor.names.size()) << "a field visited twice";
   EXPECT_EQ(std::set<std::string>(visitor.names.begin(), visitor.names.end()).size(),
             visitor.names.size());
@@ -208,7 +208,7 @@ TEST(Dwa3dParams, MarkdownReferenceHasARowPerField) {
   Dwa3dParams p;
   MarkdownRows rows;
   p.Serialize(&rows);
-  EXPECT_EQ(std::count(rows.rows.begin(), rows.rows.end(), '\n'), 34);
+  EXPECT_EQ(std::count(rows.rows.begin(), rows.rows.end(), '\n'), 35);
   EXPECT_NE(rows.rows.find("| `v_max_x_mps` | m/s | 0.3 | > 0; at most 100 (a planner limit) |"),
             std::string::npos)
       << rows.rows;

@@ -94,10 +94,13 @@ class Dwa3dPlanner {
   std::vector<BeamRay> BeamRays(const Pose& predicted, const Twist& v, const OccupancyMap& map,
                                 const RayHorizon* horizon = nullptr) const;
 
-  // The same with any obstacle query (tests use analytic geometry); see RayCastFn.
+  // The same with any obstacle query (tests use analytic geometry); see RayCastFn. `nearest`
+  // answers V_a's closest obstacle (Dwa3dParams::d_col_nearest); empty, d_col is the beam's
+  // closest hit. The map overload asks the map's occupied voxels.
   Decision Plan(const Pose& pose, const Twist& current, const Eigen::Vector3d& subgoal_W,
                 const RayCastFn& cast, Evaluation* evaluation = nullptr,
-                const std::vector<MovingObstacle>* movers = nullptr) const;
+                const std::vector<MovingObstacle>* movers = nullptr,
+                const NearestFn& nearest = {}) const;
 
   const Dwa3dParams& params() const { return params_; }
 

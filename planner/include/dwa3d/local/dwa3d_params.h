@@ -86,6 +86,12 @@ struct Dwa3dParams {
   // paper's "euclidean distance from the predicted drone position to its closest obstacle",
   // dist_min itself.
   bool d_col_from_body = true;
+  // V_a's d_col is measured to the closest obstacle in any direction: the nearest occupied
+  // voxel's centre to the predicted position, or the beam's closest hit when nearer (the paper's
+  // "euclidean distance from the predicted drone position to its closest obstacle"; unknown space
+  // counts along the beam only, where unknown_is_obstacle says). false: the beam's closest hit
+  // only, whose short side rays miss a voxel beside a climbing body (versions before 2026-12-25).
+  bool d_col_nearest = true;
   // Not in the paper: obstacles that move (the navigator's MotionTracker) count where they will
   // be. A candidate is admissible only if the drone, flying it for one control period and then
   // braking at a_max, stays clear of every moving obstacle moving on at its velocity over
@@ -334,6 +340,11 @@ struct Dwa3dParams {
               .doc = "not in the paper: V_a's d_col is dist_min - r_drone (false: dist_min, "
                      "from the predicted position, as printed)"},
              &d_col_from_body);
+    a->Visit({.name = "d_col_nearest",
+              .unit = "",
+              .doc = "V_a's d_col to the nearest occupied voxel in any direction, or the beam's "
+                     "hit when nearer (the paper's closest obstacle; false: the beam's hit only)"},
+             &d_col_nearest);
     a->Visit({.name = "predict_motion",
               .unit = "",
               .doc = "not in the paper: a command must let the drone brake clear of the "

@@ -45,6 +45,10 @@ std::vector<double> BeamAngles(double max_rad, double step_rad);
 using RayCastFn = std::function<double(const Eigen::Vector3d& origin_W,
                                        const Eigen::Vector3d& dir_W, double max_length_m)>;
 
+// Distance from p_W to the centre of the nearest obstacle voxel when it is below max_m; any value
+// >= max_m (+inf) otherwise. V_a's closest obstacle (Dwa3dParams::d_col_nearest).
+using NearestFn = std::function<double(const Eigen::Vector3d& p_W, double max_m)>;
+
 struct BeamResult {
   double dist_min_m = 0.0;  // starts at r_search; only rays that meet something lower it
   std::size_t rays_cast = 0;
@@ -90,6 +94,10 @@ double DistanceTerm(double dist_min_m, const Dwa3dParams& p);
 // V_a: sqrt(v_x^2 + v_z^2) <= sqrt(2 * d_col * a_max), d_col = max(0, dist_min - R_drone),
 // a_max = min(a_max_x_mps2, a_max_z_mps2).
 bool Admissible(const Twist& v, double dist_min_m, const Dwa3dParams& p);
+// How far V_a's d_col needs measuring for v: an obstacle this far or farther (R_drone with
+// d_col_from_body, plus v's braking distance |v|^2 / (2 a_max), plus 1 cm) cannot make it
+// inadmissible.
+double DColReach(const Twist& v, const Dwa3dParams& p);
 
 // Not in the paper (Dwa3dParams::predict_motion): the least horizontal clearance between the
 // body (cylinder r_drone_m x h_drone_m) flying command v from `pose` and the moving obstacles,

@@ -1,0 +1,77 @@
+#include "nearest_occupied.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+
+namespace dwa3d::internal {
+
+NearestOccupied::NearestOccupied(const OccupancyMap& map, const Eigen::Vector3d& centre_W,
+                                 double radius_m)
+    : centre_W_(centre_W) {
+  octomap::OcTreeKey key;
+  if (!std::isfinite(radius_m) || radius_m < 0.0 || !map.KeyOf(centre_W, &key)) return;
+  // The key box around centre_W's voxel that holds every centre within radius_m (clamped to
+  // the tree's keys).
+  const long n = static_cast<long>(std::ceil(std::min(radius_m, 1e3) / map.resolution())) + 1;
+  octomap::OcTreeKey lo;
+  std::array<int, 3> size{};
+  for (int i = 0; i < 3; ++i) {
+    const long a = std::max(0L, static_cast<long>(key[i]) - n);
+    const long b = std::min(65535L, static_cast<long>(key[i]) + n);
+    lo[i] = static_cast<octomap::key_type>(a);
+    size[i] = static_cast<int>(b - a + 1);
+  }
+  std::vector<std::uint64_t> bits;
+  map.BlockedBits(lo, size, /*unknown_is_obstacle=*/false, &bits);
+  std::vector<Eigen::Vector3d> found;
+  std::vector<double> radii;
+  std::size_t i = 0;
+  for (int z = 0; z < size[2]; ++z) {
+    for (int y = 0; y < size[1]; ++y) {
+      for (int x = 0; x < size[0]; ++x, ++i) {
+        if (((bits[i >> 6] >> (i & 63)) & 1u) == 0) continue;
+        const octomap::OcTreeKey k(static_cast<octomap::key_type>(lo[0] + x),
+                                   static_cast<octomap::key_type>(lo[1] + y),
+                                   static_cast<octomap::key_type>(lo[2] + z));
+        const Eigen::Vector3d c = map.CenterOf(k);
+        const double r = (c - centre_W).norm();
+        if (r > radius_m) continue;
+        found.push_back(c);
+        radii.push_back(r);
+      }
+    }
+  }
+  std::vector<std::size_t> order(found.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(),
+            [&radii](std::size_t a, std::size_t b) { return radii[a] < radii[b]; });
+  centres_.reserve(order.size());
+  radii_.reserve(order.size());
+  for (std::size_t k : order) {
+    centres_.push_back(found[k]);
+    radii_.push_back(radii[k]);
+  }
+}
+
+double NearestOccupied::Distance(const Eigen::Vector3d& p_W, double max_m) const {
+  // |c - p| >= | |c - centre| - |p - centre| |: centres that far cannot beat the best so far.
+  // Squared distances compare as the distances do, and the root of the least is the least root.
+  const double r0 = (p_W - centre_W_).norm();
+  double best = max_m, best2 = max_m * max_m;
+  for (std::size_t k = 0; k < centres_.size(); ++k) {
+    if (radii_[k] - r0 >= best) break;  // and every one after it
+    if (r0 - radii_[k] >= best) continue;
+    const double d2 = (centres_[k] - p_W).squaredNorm();
+    if (d2 < best2) {
+      best2 = d2;
+      best = std::sqrt(d2);
+    }
+  }
+  return best < max_m ? best : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace dwa3d::internal

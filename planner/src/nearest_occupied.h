@@ -1,0 +1,33 @@
+// NearestOccupied: the occupied voxels around a point, for V_a's closest obstacle (DWA-3D's
+// d_col, Dwa3dParams::d_col_nearest). Private to the planner (dwa3d.cc); its tests hold it to a
+// brute-force scan of the map's leaves.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "dwa3d/map/occupancy_map.h"
+
+namespace dwa3d::internal {
+
+class NearestOccupied {
+ public:
+  // The centres of the occupied voxels (OccupancyMap::BlockedBits without unknown space) within
+  // radius_m of centre_W; none for a centre outside the tree or a radius not finite and >= 0.
+  // A copy: the map may change afterwards.
+  NearestOccupied(const OccupancyMap& map, const Eigen::Vector3d& centre_W, double radius_m);
+
+  // The distance from p_W to the nearest centre kept, when it is below max_m; +inf otherwise.
+  // Exact (the least of the same doubles, whatever the order) for every p_W and max_m with
+  // |p_W - centre_W| + max_m <= radius_m. Thread safety: const.
+  double Distance(const Eigen::Vector3d& p_W, double max_m) const;
+
+  std::size_t size() const { return centres_.size(); }
+
+ private:
+  Eigen::Vector3d centre_W_;
+  std::vector<Eigen::Vector3d> centres_;  // by distance from centre_W_, nearest first
+  std::vector<double> radii_;             // those distances
+};
+
+}  // namespace dwa3d::internal
