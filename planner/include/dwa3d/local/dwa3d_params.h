@@ -82,9 +82,9 @@ struct Dwa3dParams {
   // Not in the paper: with nothing admissible, the command is a stop and the vehicle's
   // controller brakes; false: the window's command nearest a stop (each component).
   bool brake_to_stop = true;
-  // Not in the paper: V_a's d_col is dist_min - r_drone, the clearance of the body; false: the
-  // paper's "euclidean distance from the predicted drone position to its closest obstacle",
-  // dist_min itself.
+  // Not in the paper: V_a's d_col is the closest obstacle's distance less r_drone, the clearance
+  // of the body; false: the paper's "euclidean distance from the predicted drone position to its
+  // closest obstacle" itself.
   bool d_col_from_body = true;
   // V_a's d_col is measured to the closest obstacle in any direction: the nearest occupied
   // voxel's centre to the predicted position, or the beam's closest hit when nearer (the paper's
@@ -337,8 +337,8 @@ struct Dwa3dParams {
              &brake_to_stop);
     a->Visit({.name = "d_col_from_body",
               .unit = "",
-              .doc = "not in the paper: V_a's d_col is dist_min - r_drone (false: dist_min, "
-                     "from the predicted position, as printed)"},
+              .doc = "not in the paper: V_a's d_col is the closest obstacle's distance less "
+                     "r_drone (false: the distance from the predicted position, as printed)"},
              &d_col_from_body);
     a->Visit({.name = "d_col_nearest",
               .unit = "",

@@ -91,8 +91,9 @@ SweepResult CastSweep(const Pose& from, const Twist& v, const Dwa3dParams& p,
 // Dist = max(0, (dist_min - R_drone) / (r_search - R_drone)).
 double DistanceTerm(double dist_min_m, const Dwa3dParams& p);
 
-// V_a: sqrt(v_x^2 + v_z^2) <= sqrt(2 * d_col * a_max), d_col = max(0, dist_min - R_drone),
-// a_max = min(a_max_x_mps2, a_max_z_mps2).
+// V_a: sqrt(v_x^2 + v_z^2) <= sqrt(2 * d_col * a_max), a_max = min(a_max_x_mps2,
+// a_max_z_mps2), from dist_min_m, the distance to the closest obstacle: d_col = max(0,
+// dist_min_m - R_drone) with d_col_from_body, dist_min_m itself without.
 bool Admissible(const Twist& v, double dist_min_m, const Dwa3dParams& p);
 // How far V_a's d_col needs measuring for v: an obstacle this far or farther (R_drone with
 // d_col_from_body, plus v's braking distance |v|^2 / (2 a_max), plus 1 cm) cannot make it
