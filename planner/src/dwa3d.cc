@@ -58,14 +58,20 @@ const std::vector<MovingObstacle>* Predicted(const std::vector<MovingObstacle>* 
   return p.predict_motion && movers != nullptr && !movers->empty() ? movers : nullptr;
 }
 
+// How far d_col's closest obstacle is looked for: DColReach, but never beyond r_search, which
+// the beam's hit (and so d_col) never exceeds.
+double DColQueryReach(const Twist& v, const Dwa3dParams& p) {
+  return std::min(DColReach(v, p), p.r_search_m);
+}
+
 // The occupied voxels every candidate's d_col may need (Dwa3dParams::d_col_nearest): within
-// DColReach of its predicted position.
+// DColQueryReach of its predicted position.
 internal::NearestOccupied NearestFor(const OccupancyMap& map, const Pose& pose,
                                      const std::vector<Twist>& candidates, const Dwa3dParams& p) {
   double radius = 0.0;
   for (const Twist& v : candidates) {
     const Pose predicted = PredictPose(pose, v, p.prediction_dt_s);
-    radius = std::max(radius, (predicted.p_W - pose.p_W).norm() + DColReach(v, p));
+    radius = std::max(radius, (predicted.p_W - pose.p_W).norm() + DColQueryReach(v, p));
   }
   return internal::NearestOccupied(map, pose.p_W, radius);
 }
@@ -83,7 +89,7 @@ NearestFn Closest(const std::optional<internal::NearestOccupied>& occupied) {
 double DCol(const Eigen::Vector3d& o, const Twist& v, double beam_dist_m, const NearestFn& nearest,
             const Dwa3dParams& p) {
   if (!p.d_col_nearest || !nearest) return beam_dist_m;
-  return std::min(beam_dist_m, nearest(o, DColReach(v, p)));
+  return std::min(beam_dist_m, nearest(o, DColQueryReach(v, p)));
 }
 
 // A candidate's admissibility from its d_col and the moving obstacles (`movers`, may be null);

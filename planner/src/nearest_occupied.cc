@@ -14,9 +14,10 @@ NearestOccupied::NearestOccupied(const OccupancyMap& map, const Eigen::Vector3d&
     : centre_W_(centre_W) {
   octomap::OcTreeKey key;
   if (!std::isfinite(radius_m) || radius_m < 0.0 || !map.KeyOf(centre_W, &key)) return;
-  // The key box around centre_W's voxel that holds every centre within radius_m (clamped to
-  // the tree's keys).
-  const long n = static_cast<long>(std::ceil(std::min(radius_m, 1e3) / map.resolution())) + 1;
+  // The key box around centre_W's voxel that holds every centre within radius_m, at most
+  // kMaxReach voxels each way (and clamped to the tree's keys): bounded work for any radius.
+  const long n = std::min<long>(
+      static_cast<long>(std::ceil(std::min(radius_m, 1e6) / map.resolution())) + 1, kMaxReach);
   octomap::OcTreeKey lo;
   std::array<int, 3> size{};
   for (int i = 0; i < 3; ++i) {

@@ -96,6 +96,12 @@ TEST(NearestOccupied, KeepsNothingForABadCentreOrRadius) {
   ASSERT_EQ(one.size(), 1u);
   EXPECT_NEAR(one.Distance({0.05, 0.05, 0.05}, 1.01), 1.0, 1e-12);
   EXPECT_EQ(one.Distance({0.05, 0.05, 0.05}, 0.99), inf);  // beyond max_m
+  // Any radius reads at most kMaxReach voxels each way: 12.7 m here.
+  map.SetOccupied({10.05, 0.05, 1.05});
+  map.SetOccupied({20.05, 0.05, 1.05});
+  const internal::NearestOccupied far(map, {0.05, 0.05, 1.05}, 1e9);
+  EXPECT_EQ(far.size(), 2u);  // itself and the one 10 m away
+  EXPECT_NEAR(far.Distance({5.05, 0.05, 1.05}, 5.5), 5.0, 1e-9);
 }
 
 }  // namespace
