@@ -65,13 +65,14 @@ double DColQueryReach(const Twist& v, const Dwa3dParams& p) {
 }
 
 // The occupied voxels every candidate's d_col may need (Dwa3dParams::d_col_nearest): within
-// DColQueryReach of its predicted position.
+// DColQueryReach of its predicted position, which lies |v| Delta t from the pose (PredictPose's
+// chord; a micrometre more for its rounding).
 internal::NearestOccupied NearestFor(const OccupancyMap& map, const Pose& pose,
                                      const std::vector<Twist>& candidates, const Dwa3dParams& p) {
   double radius = 0.0;
   for (const Twist& v : candidates) {
-    const Pose predicted = PredictPose(pose, v, p.prediction_dt_s);
-    radius = std::max(radius, (predicted.p_W - pose.p_W).norm() + DColQueryReach(v, p));
+    const double chord = std::hypot(v.vx_mps, v.vz_mps) * p.prediction_dt_s + 1e-6;
+    radius = std::max(radius, chord + DColQueryReach(v, p));
   }
   return internal::NearestOccupied(map, pose.p_W, radius);
 }

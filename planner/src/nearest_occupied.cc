@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <numeric>
 
 namespace dwa3d::internal {
 
@@ -28,8 +27,11 @@ NearestOccupied::NearestOccupied(const OccupancyMap& map, const Eigen::Vector3d&
   }
   std::vector<std::uint64_t> bits;
   map.BlockedBits(lo, size, /*unknown_is_obstacle=*/false, &bits);
-  std::vector<Eigen::Vector3d> found;
-  std::vector<double> radii;
+  struct Kept {
+    double radius;
+    Eigen::Vector3d centre;
+  };
+  std::vector<Kept> kept;
   std::size_t i = 0;
   for (int z = 0; z < size[2]; ++z) {
     for (int y = 0; y < size[1]; ++y) {
@@ -40,21 +42,17 @@ NearestOccupied::NearestOccupied(const OccupancyMap& map, const Eigen::Vector3d&
                                    static_cast<octomap::key_type>(lo[2] + z));
         const Eigen::Vector3d c = map.CenterOf(k);
         const double r = (c - centre_W).norm();
-        if (r > radius_m) continue;
-        found.push_back(c);
-        radii.push_back(r);
+        if (r <= radius_m) kept.push_back({r, c});
       }
     }
   }
-  std::vector<std::size_t> order(found.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(),
-            [&radii](std::size_t a, std::size_t b) { return radii[a] < radii[b]; });
-  centres_.reserve(order.size());
-  radii_.reserve(order.size());
-  for (std::size_t k : order) {
-    centres_.push_back(found[k]);
-    radii_.push_back(radii[k]);
+  std::sort(kept.begin(), kept.end(),
+            [](const Kept& a, const Kept& b) { return a.radius < b.radius; });
+  centres_.reserve(kept.size());
+  radii_.reserve(kept.size());
+  for (const Kept& k : kept) {
+    centres_.push_back(k.centre);
+    radii_.push_back(k.radius);
   }
 }
 
