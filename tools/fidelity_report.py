@@ -55,10 +55,10 @@ REASONS = {
     ("narrow_gaps", "outcome", "as_published"): NARROW_AS_PUBLISHED,
     ("narrow_gaps", "outcome", "default"): (
         "seed 5 slides toward b_right at 0.6 m/s (2.8 cm of true clearance at t = 14 s) and from "
-        "t = 16 s hovers there with a mapped voxel 0.381 m from its centre, inside R_drone: V_a "
-        "(the closest obstacle in any direction) admits no moving command and every turn on the "
-        "spot has Dist = 0, so nothing in G turns it away (docs/decisions.md \"Over 50 seeds on "
-        "2026-12-25\": 43 of 50 arrive, none collides)."),
+        "t = 16 s climbs and sinks beside it: b_right's voxels above and below the body, 0.381 m "
+        "across, bar every forward command, and a climb or a descent (its beam vertical) scores "
+        "Dist near 1 (docs/decisions.md \"the body's volume free\": 44 of 50 noisy seeds arrive, "
+        "none collides)."),
     ("narrow_gaps", "max_vx_after", "default"): (
         "after the gaps ours accelerates to v_max_x (0.75 m/s) in the open; why the paper's stayed "
         "at 0.4 m/s is not known (its plot is the velocity the vehicle flew)."),

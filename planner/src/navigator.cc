@@ -202,7 +202,12 @@ NavigatorOutput Navigator::Update(double t_s, const Eigen::Isometry3d& X_WB, con
                       !std::isfinite(velocity.wz_radps);
   if (params_.clear_own_volume && !out.pose_rejected) {
     const double half_h = 0.5 * params_.dwa.h_drone_m;
-    map_.MarkFreeIfUnknown(p_W, params_.dwa.r_drone_m, p_W.z() - half_h, p_W.z() + half_h);
+    const double r = params_.dwa.r_drone_m, z_lo = p_W.z() - half_h, z_hi = p_W.z() + half_h;
+    if (params_.clear_own_volume_occupied) {
+      map_.MarkFree(p_W, r, z_lo, z_hi);
+    } else {
+      map_.MarkFreeIfUnknown(p_W, r, z_lo, z_hi);
+    }
   }
   if (range && range->origin_W.allFinite() && std::isfinite(range->range_m)) {
     const double bottom = range->origin_W.z() - range->range_m + params_.rangefinder_margin_m;

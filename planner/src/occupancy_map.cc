@@ -386,6 +386,16 @@ bool OccupancyMap::SetFree(const Eigen::Vector3d& p_W) {
 
 std::size_t OccupancyMap::MarkFreeIfUnknown(const Eigen::Vector3d& axis_W, double radius_m,
                                             double z_min_m, double z_max_m) {
+  return MarkCylinderFree(axis_W, radius_m, z_min_m, z_max_m, /*occupied_too=*/false);
+}
+
+std::size_t OccupancyMap::MarkFree(const Eigen::Vector3d& axis_W, double radius_m, double z_min_m,
+                                   double z_max_m) {
+  return MarkCylinderFree(axis_W, radius_m, z_min_m, z_max_m, /*occupied_too=*/true);
+}
+
+std::size_t OccupancyMap::MarkCylinderFree(const Eigen::Vector3d& axis_W, double radius_m,
+                                           double z_min_m, double z_max_m, bool occupied_too) {
   if (!axis_W.allFinite() || !std::isfinite(radius_m) || !std::isfinite(z_min_m) ||
       !std::isfinite(z_max_m) || radius_m < 0.0 || z_max_m < z_min_m) {
     return 0;
@@ -407,9 +417,9 @@ std::size_t OccupancyMap::MarkFreeIfUnknown(const Eigen::Vector3d& axis_W, doubl
                                      static_cast<octomap::key_type>(ky),
                                      static_cast<octomap::key_type>(kz));
         const double z = tree_->keyToCoord(key[2]);
-        if (z < z_min_m - 1e-9 || z > z_max_m + 1e-9 || OccupancyAt(key) != Occupancy::kUnknown) {
-          continue;
-        }
+        if (z < z_min_m - 1e-9 || z > z_max_m + 1e-9) continue;
+        const Occupancy o = OccupancyAt(key);
+        if (o == Occupancy::kFree || (o == Occupancy::kOccupied && !occupied_too)) continue;
         SetVoxel(key, tree_->getClampingThresMinLog());
         ++n;
       }

@@ -162,6 +162,9 @@ TEST(MapInsertion, RandomScansGiveTheReferenceLogOddsBitForBit) {
         const Eigen::Vector3d c = X_WS.translation();
         EXPECT_EQ(m.fast.MarkFreeIfUnknown(c, 0.4, c.z() - 0.5, c.z() + 0.5),
                   m.ref.MarkFreeIfUnknown(c, 0.4, c.z() - 0.5, c.z() + 0.5));
+        const Eigen::Vector3d d = c + Eigen::Vector3d(0.5, 0.3, 0);  // into what it has seen
+        EXPECT_EQ(m.fast.MarkFree(d, 0.4, d.z() - 0.15, d.z() + 0.15),
+                  m.ref.MarkFree(d, 0.4, d.z() - 0.15, d.z() + 0.15));
         EXPECT_EQ(m.fast.SetOccupied(c + Eigen::Vector3d(0.3, 0, 0)),
                   m.ref.SetOccupied(c + Eigen::Vector3d(0.3, 0, 0)));
         EXPECT_EQ(m.fast.SetFree(c - Eigen::Vector3d(0.3, 0, 0)),

@@ -172,6 +172,42 @@ TEST(Navigator, ChosenBeamIsTheBeamOfTheChosenCommand) {
   EXPECT_LT(nearest, d.r_search_m);  // the wall 1.4 m ahead is within the beam's reach
 }
 
+// A stray return inside the drone's body (range noise in front of a column, narrow_gaps' seeds
+// 35 and 38): left occupied, the voxel is within R_drone of every predicted position, d_col is 0
+// for every command, and DWA-3D can only hover. Marked free with the rest of the body's volume,
+// the drone flies on to the goal ahead.
+TEST(Navigator, AStrayReturnInsideTheBodyDoesNotFreezeTheDrone) {
+  const Eigen::Vector3d p_W(-1.45, 0.05, 1.05);  // voxel centres at odd multiples of 5 cm
+  const Eigen::Vector3d stray_W = p_W + Eigen::Vector3d(0, 0.3, 0);
+  for (const bool clear_occupied : {true, false}) {
+    SCOPED_TRACE(clear_occupied ? "clear_own_volume_occupied on" : "off");
+    BoxScene scene;  // the room's +x wall is at x = 3
+    NavigatorParams p = Params(GlobalVariant::kNaive);
+    p.clear_own_volume_occupied = clear_occupied;
+    Navigator nav(p, {Eigen::Vector3d(1.5, 0.05, 1.05)});
+    nav.MarkTakeoffArea(p_W, p.dwa.r_drone_m, 0.0, p_W.z());
+    const Eigen::Isometry3d X_WS = PoseXYZYaw(p_W + Eigen::Vector3d(0, 0, 0.1), 0.0);
+    NavigatorOutput out;
+    // Hovering there, scanning, the stray return in every scan (k + 1 times, so that no scan
+    // has the last one's pose and point count: a frozen driver's repeat, refused).
+    for (int k = 0; k < 5; ++k) {
+      PointCloud cloud = scene.scan(X_WS, 32, 1024, 8.0);
+      cloud.points_S.insert(cloud.points_S.end(), k + 1, (X_WS.inverse() * stray_W).cast<float>());
+      cloud.stamp_s = k * kT;
+      out = nav.Update(k * kT, PoseXYZYaw(p_W, 0.0), {}, &cloud);
+    }
+    ASSERT_EQ(out.state, NavigatorState::kTracking);
+    if (clear_occupied) {
+      EXPECT_EQ(nav.map().occupancy(stray_W), Occupancy::kFree);
+      EXPECT_GT(out.command.vx_mps, 0.0);
+    } else {
+      EXPECT_EQ(nav.map().occupancy(stray_W), Occupancy::kOccupied);
+      EXPECT_EQ(out.command.vx_mps, 0.0);  // only a turn on the spot is admissible
+      EXPECT_EQ(out.command.vz_mps, 0.0);
+    }
+  }
+}
+
 TEST(Navigator, KeepsTheLastEvaluationOnlyWhenAsked) {
   BoxScene scene;
   Navigator plain(Params(GlobalVariant::kNaive), {Eigen::Vector3d(2.5, 0, 1.0)});

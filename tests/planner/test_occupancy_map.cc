@@ -158,6 +158,44 @@ TEST(OccupancyMap, MovedObstacleIsClearedByLaterScans) {
   EXPECT_EQ(map.occupancy({3.0, 0.0, 1.0}), Occupancy::kOccupied);
 }
 
+// The drone's own volume: MarkFreeIfUnknown fills in only what is unknown; MarkFree clears the
+// occupied voxels too. Both keep to the cylinder, and leave free voxels as they are.
+TEST(OccupancyMap, MarkFreeClearsOccupiedVoxelsInTheCylinderOnly) {
+  for (const MapInsertion insertion : {MapInsertion::kFast, MapInsertion::kOctomap}) {
+    SCOPED_TRACE(ToString(insertion));
+    OccupancyMapParams p;
+    p.insertion = insertion;
+    const Eigen::Vector3d axis(0.05, 0.05, 1.05);  // a voxel centre
+    const Eigen::Vector3d inside = axis + Eigen::Vector3d(0.3, 0, 0);
+    const Eigen::Vector3d above = axis + Eigen::Vector3d(0.3, 0, 0.2);  // beyond z_max
+    const Eigen::Vector3d beside = axis + Eigen::Vector3d(0.5, 0, 0);   // beyond the radius
+    const Eigen::Vector3d seen_free = axis + Eigen::Vector3d(0, 0.2, 0);
+    for (const bool all : {false, true}) {
+      OccupancyMap map(p);
+      for (const auto& q : {inside, above, beside}) ASSERT_TRUE(map.SetOccupied(q));
+      ASSERT_TRUE(map.SetFree(seen_free));
+      const double lo = axis.z() - 0.15, hi = axis.z() + 0.15;
+      const std::size_t n =
+          all ? map.MarkFree(axis, 0.4, lo, hi) : map.MarkFreeIfUnknown(axis, 0.4, lo, hi);
+      // The cylinder holds the voxels whose centres are within 0.4 m of the axis, 3 high; one is
+      // seen free, one occupied, the rest unknown.
+      std::size_t in_cylinder = 0;
+      for (int i = -4; i <= 4; ++i) {
+        for (int j = -4; j <= 4; ++j) in_cylinder += 0.1 * 0.1 * (i * i + j * j) <= 0.16 + 1e-9;
+      }
+      EXPECT_EQ(n, 3 * in_cylinder - 1 - (all ? 0 : 1));
+      EXPECT_EQ(map.occupancy(inside), all ? Occupancy::kFree : Occupancy::kOccupied);
+      EXPECT_EQ(map.occupancy(above), Occupancy::kOccupied);
+      EXPECT_EQ(map.occupancy(beside), Occupancy::kOccupied);
+      EXPECT_EQ(map.occupancy(seen_free), Occupancy::kFree);
+      EXPECT_EQ(map.occupancy(axis), Occupancy::kFree);
+      EXPECT_EQ(map.MarkFree(axis, 0.4, lo, hi), all ? 0u : 1u);  // what is left: `inside`
+      EXPECT_EQ(map.MarkFree(axis, std::nan(""), lo, hi), 0u);
+      EXPECT_EQ(map.MarkFree(axis, -1.0, lo, hi), 0u);
+    }
+  }
+}
+
 TEST(OccupancyMap, SaveAndLoadBtAndOt) {
   OccupancyMap map;
   map.InsertScan(WallCloud(2.0f), SensorPose({0, 0, 1}, 0));

@@ -46,6 +46,11 @@ struct NavigatorParams {
   // The space the drone's body occupies (cylinder R_drone x H_drone) is free by definition: each
   // update marks its unknown voxels free, so the volume flown through accumulates as free.
   bool clear_own_volume = true;
+  // With clear_own_volume, its occupied voxels too (a footprint clearing). DWA-3D measures
+  // obstacles at voxel centres; a centre inside the body, with no contact, is a stray return or
+  // a surface up to half a voxel diagonal beyond it. Left occupied, it put d_col at 0 for every
+  // moving command, and DWA-3D could only hover (docs/decisions.md, "The body's volume").
+  bool clear_own_volume_occupied = true;
   // The downward rangefinder sees straight down, inside the cone the OS0-32 never sees: a reading
   // r marks the unknown voxels of the drone's footprint column (radius R_drone) free down to
   // r - rangefinder_margin_m below the sensor. Observed voxels keep their state.
@@ -114,6 +119,11 @@ struct NavigatorParams {
               .doc = "not in the paper: the drone's own "
                      "volume is marked free where unknown"},
              &clear_own_volume);
+    a->Visit({.name = "clear_own_volume_occupied",
+              .unit = "",
+              .doc = "not in the paper: with "
+                     "clear_own_volume, its occupied voxels are marked free too"},
+             &clear_own_volume_occupied);
     a->Visit({.name = "rangefinder_margin_m",
               .unit = "m",
               .doc = "not in the paper: the "

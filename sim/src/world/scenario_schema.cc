@@ -485,6 +485,7 @@ void VisitScenario(V& v, Scenario& s) {
       if (s.planner.as_published) {
         nav.dwa.SetAsPublished();
         nav.goal_horizon = false;
+        nav.clear_own_volume_occupied = false;
       }
     }
   });

@@ -131,7 +131,8 @@ TEST(Scenario, PresetThenOverrides) {
 
 TEST(Scenario, AsPublishedHoldsOverTheListedKeysAndSurvivesTheEffectiveFile) {
   Scenario s = ParseScenario(
-      "name: x\nmission: {goal_W: [1, 0, 1]}\nplanner: {goal_horizon: true}\n"
+      "name: x\nmission: {goal_W: [1, 0, 1]}\n"
+      "planner: {goal_horizon: true, clear_own_volume_occupied: true}\n"
       "dwa: {preset: vertical, as_published: true, swept_check: true, r_search_m: 1.0}\n",
       "x.yaml", ".");
   const auto expect_published = [](const Scenario& t) {
@@ -141,6 +142,7 @@ TEST(Scenario, AsPublishedHoldsOverTheListedKeysAndSurvivesTheEffectiveFile) {
     EXPECT_FALSE(d.vs_nearest_edge || d.brake_to_stop || d.d_col_from_body);
     EXPECT_EQ(d.window_horizon_s, d.prediction_dt_s);
     EXPECT_FALSE(t.planner.navigator.goal_horizon);
+    EXPECT_FALSE(t.planner.navigator.clear_own_volume_occupied);
     EXPECT_DOUBLE_EQ(d.k_psi, 0.8);
     EXPECT_DOUBLE_EQ(d.r_search_m, 1.0);
   };

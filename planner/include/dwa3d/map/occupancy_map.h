@@ -207,6 +207,11 @@ class OccupancyMap {
   // drone occupies or has flown through, which its sensor may never see. Returns the count.
   std::size_t MarkFreeIfUnknown(const Eigen::Vector3d& axis_W, double radius_m, double z_min_m,
                                 double z_max_m);
+  // The same cylinder, every voxel in it marked free, the occupied ones too (with full
+  // confidence, as SetFree). For space known to be empty: the volume the drone's body occupies.
+  // Returns the count of voxels that were not free before.
+  std::size_t MarkFree(const Eigen::Vector3d& axis_W, double radius_m, double z_min_m,
+                       double z_max_m);
 
   // Walks the voxels along the ray from origin_W in direction dir_W (need not be unit) and
   // returns the first occupied voxel, or the first unknown one when unknown_is_obstacle, whose
@@ -260,6 +265,8 @@ class OccupancyMap {
   void ApplyParams();
   void SyncTree() const;  // kFast: dirty grid voxels -> tree
   void SetVoxel(const octomap::OcTreeKey& key, float log_odds);
+  std::size_t MarkCylinderFree(const Eigen::Vector3d& axis_W, double radius_m, double z_min_m,
+                               double z_max_m, bool occupied_too);
   void RebuildGrid();
 
   OccupancyMapParams params_;

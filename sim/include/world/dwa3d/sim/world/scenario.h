@@ -325,7 +325,8 @@ enum class DwaPreset { kLateral, kVertical };  // "lateral", "vertical" (Dwa3dPa
 struct PlannerConfig {
   DwaPreset preset = DwaPreset::kLateral;
   // `dwa.as_published`: DWA-3D as printed, applied after the `dwa:` and `planner:` keys, so it
-  // holds over them: Dwa3dParams::SetAsPublished() and navigator.goal_horizon false.
+  // holds over them: Dwa3dParams::SetAsPublished(), and navigator.goal_horizon and
+  // navigator.clear_own_volume_occupied false.
   bool as_published = false;
   // navigator.dwa: the preset, then the `dwa:` overrides. The global search ends after an
   // iteration budget (reproducible in any process and under any load); the wall-clock limit is
