@@ -55,10 +55,10 @@ REASONS = {
     ("narrow_gaps", "outcome", "as_published"): NARROW_AS_PUBLISHED,
     ("narrow_gaps", "outcome", "default"): (
         "seed 5 slides toward b_right at 0.6 m/s (2.8 cm of true clearance at t = 14 s) and from "
-        "t = 16 s climbs and sinks beside it: b_right's voxels above and below the body, 0.381 m "
-        "across, bar every forward command, and a climb or a descent (its beam vertical) scores "
-        "Dist near 1 (docs/decisions.md \"the body's volume free\": 44 of 50 noisy seeds arrive, "
-        "none collides)."),
+        "t = 16 s climbs and sinks beside it: a forward command's beam meets b_right just past "
+        "R_drone (Dist 0.01), a climb's or a descent's, vertical, passes b_right's voxels above and "
+        "below the body 0.381 m across (Dist 0.89), and G prefers them (docs/decisions.md \"the "
+        "body's volume free\": 44 of 50 noisy seeds arrive, none collides)."),
     ("narrow_gaps", "max_vx_after", "default"): (
         "after the gaps ours accelerates to v_max_x (0.75 m/s) in the open; why the paper's stayed "
         "at 0.4 m/s is not known (its plot is the velocity the vehicle flew)."),
