@@ -172,10 +172,10 @@ TEST(Navigator, ChosenBeamIsTheBeamOfTheChosenCommand) {
   EXPECT_LT(nearest, d.r_search_m);  // the wall 1.4 m ahead is within the beam's reach
 }
 
-// A stray return inside the drone's body (range noise in front of a column, narrow_gaps' seeds
-// 35 and 38): left occupied, the voxel is within R_drone of every predicted position, d_col is 0
-// for every command, and DWA-3D can only hover. Marked free with the rest of the body's volume,
-// the drone flies on to the goal ahead.
+// A stray return inside the drone's body (range noise in front of a column: narrow_gaps' seed 38
+// with sensor noise at 7753db8): left occupied, the voxel lies within R_drone of every predicted
+// position the window from rest reaches (0.1 m), d_col is 0 for every moving command, and DWA-3D
+// can only turn on the spot. Marked free with the rest of the body's volume, the drone flies on.
 TEST(Navigator, AStrayReturnInsideTheBodyDoesNotFreezeTheDrone) {
   const Eigen::Vector3d p_W(-1.45, 0.05, 1.05);  // voxel centres at odd multiples of 5 cm
   const Eigen::Vector3d stray_W = p_W + Eigen::Vector3d(0, 0.3, 0);
