@@ -27,11 +27,6 @@ NearestOccupied::NearestOccupied(const OccupancyMap& map, const Eigen::Vector3d&
   }
   std::vector<std::uint64_t> bits;
   map.BlockedBits(lo, size, /*unknown_is_obstacle=*/false, &bits);
-  struct Kept {
-    double radius;
-    Eigen::Vector3d centre;
-  };
-  std::vector<Kept> kept;
   std::size_t i = 0;
   for (int z = 0; z < size[2]; ++z) {
     for (int y = 0; y < size[1]; ++y) {
@@ -42,18 +37,12 @@ NearestOccupied::NearestOccupied(const OccupancyMap& map, const Eigen::Vector3d&
                                    static_cast<octomap::key_type>(lo[2] + z));
         const Eigen::Vector3d c = map.CenterOf(k);
         const double r = (c - centre_W).norm();
-        if (r <= radius_m) kept.push_back({r, c});
+        if (r <= radius_m) kept_.push_back({r, c});
       }
     }
   }
-  std::sort(kept.begin(), kept.end(),
-            [](const Kept& a, const Kept& b) { return a.radius < b.radius; });
-  centres_.reserve(kept.size());
-  radii_.reserve(kept.size());
-  for (const Kept& k : kept) {
-    centres_.push_back(k.centre);
-    radii_.push_back(k.radius);
-  }
+  std::sort(kept_.begin(), kept_.end(),
+            [](const Kept& a, const Kept& b) { return a.radius_m < b.radius_m; });
 }
 
 double NearestOccupied::Distance(const Eigen::Vector3d& p_W, double max_m) const {
@@ -61,10 +50,10 @@ double NearestOccupied::Distance(const Eigen::Vector3d& p_W, double max_m) const
   // Squared distances compare as the distances do, and the root of the least is the least root.
   const double r0 = (p_W - centre_W_).norm();
   double best = max_m, best2 = max_m * max_m;
-  for (std::size_t k = 0; k < centres_.size(); ++k) {
-    if (radii_[k] - r0 >= best) break;  // and every one after it
-    if (r0 - radii_[k] >= best) continue;
-    const double d2 = (centres_[k] - p_W).squaredNorm();
+  for (const Kept& k : kept_) {
+    if (k.radius_m - r0 >= best) break;  // and every one after it
+    if (r0 - k.radius_m >= best) continue;
+    const double d2 = (k.centre_W - p_W).squaredNorm();
     if (d2 < best2) {
       best2 = d2;
       best = std::sqrt(d2);

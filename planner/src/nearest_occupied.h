@@ -27,12 +27,15 @@ class NearestOccupied {
   // |p_W - centre_W| + max_m <= min(radius_m, (kMaxReach - 1) resolution). Thread safety: const.
   double Distance(const Eigen::Vector3d& p_W, double max_m) const;
 
-  std::size_t size() const { return centres_.size(); }
+  std::size_t size() const { return kept_.size(); }
 
  private:
+  struct Kept {
+    double radius_m;  // |centre_W - centre_W_|
+    Eigen::Vector3d centre_W;
+  };
   Eigen::Vector3d centre_W_;
-  std::vector<Eigen::Vector3d> centres_;  // by distance from centre_W_, nearest first
-  std::vector<double> radii_;             // those distances
+  std::vector<Kept> kept_;  // nearest to centre_W_ first
 };
 
 }  // namespace dwa3d::internal
